@@ -1,0 +1,7 @@
+//! One module per subcommand: parsed arguments in, an exit code (or an error) out.
+
+pub mod course;
+pub mod diff;
+pub mod generate;
+pub mod info;
+pub mod render;

@@ -1,0 +1,1 @@
+//! Procedural meshes: parameters in, a [`crate::Mesh`] out (placeholder).

@@ -1,0 +1,1 @@
+//! `meshshot info`: a Mesh in, a human-readable report out (placeholder).

@@ -1,0 +1,52 @@
+//! The `meshshot` command line: arguments in, images, movies, reports and exit codes out.
+//!
+//! Thin by design: each subcommand lives in `cli/<name>.rs` and calls the library.
+
+mod cli;
+
+use clap::{Parser, Subcommand};
+
+/// meshshot: a fast, byte-exact CPU renderer for triangle meshes (CIS 441 Project 1 and beyond).
+#[derive(Parser)]
+#[command(name = "meshshot", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Reproduce a course project (1a, 1b, 1c, 1d, 1e, 1f) exactly.
+    Course(cli::course::CourseArgs),
+    /// Render a mesh (or, with no input, the built-in demo scene) to an image.
+    Render(cli::render::RenderArgs),
+    /// Compare two images pixel by pixel (exit 0 identical, 1 different, 2 error).
+    Diff(cli::diff::DiffArgs),
+    /// Describe a mesh file: format, points, triangles, arrays, bounds.
+    Info(cli::info::InfoArgs),
+    /// Write a procedural mesh (isosurface, torus, height field, sphere) as VTK.
+    Generate(cli::generate::GenerateArgs),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Course(a) => cli::course::run(a),
+        Command::Render(a) => cli::render::run(a),
+        Command::Diff(a) => cli::diff::run(a),
+        Command::Info(a) => cli::info::run(a),
+        Command::Generate(a) => cli::generate::run(a),
+    };
+    match result {
+        Ok(code) => std::process::exit(code),
+        Err(e) => {
+            // One readable line: the error and its causes.
+            let mut msg = format!("meshshot: error: {e}");
+            for cause in e.chain().skip(1) {
+                msg.push_str(&format!(": {cause}"));
+            }
+            eprintln!("{msg}");
+            std::process::exit(2);
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! Vertex normals: an indexed mesh in, one unit normal per point out (placeholder).
