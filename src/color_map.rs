@@ -133,9 +133,15 @@ mod tests {
     #[test]
     fn course_map_hits_breakpoints_and_midpoints() {
         let m = ColorMap::course();
-        assert_eq!(m.lookup(1.0), Lookup::Inside([71.0 / 255.0, 71.0 / 255.0, 219.0 / 255.0]));
+        assert_eq!(
+            m.lookup(1.0),
+            Lookup::Inside([71.0 / 255.0, 71.0 / 255.0, 219.0 / 255.0])
+        );
         // Halfway between 2 (0,0,91) and 2.5 (0,255,255): (0, 127.5, 173) / 255.
-        assert_eq!(m.lookup(2.25), Lookup::Inside([0.0, 127.5 / 255.0, 173.0 / 255.0]));
+        assert_eq!(
+            m.lookup(2.25),
+            Lookup::Inside([0.0, 127.5 / 255.0, 173.0 / 255.0])
+        );
         assert!(matches!(m.lookup(6.0), Lookup::Clamped(_)));
         assert!(matches!(m.lookup(0.5), Lookup::Clamped(_)));
         assert!(matches!(m.lookup(f64::NAN), Lookup::Clamped(_)));

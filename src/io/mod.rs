@@ -2,6 +2,7 @@
 
 pub mod atomic;
 pub mod image;
+pub mod pfm;
 pub mod tris_txt;
 pub mod vtk;
 pub mod vtk_write;
