@@ -26,6 +26,10 @@ enum Command {
     Info(cli::info::InfoArgs),
     /// Write a procedural mesh (isosurface, torus, height field, sphere) as VTK.
     Generate(cli::generate::GenerateArgs),
+    /// Render a movie: every frame of the camera path, sharded, resumable, to PNGs, APNG or ffmpeg.
+    Movie(cli::movie::MovieArgs),
+    /// Time the standard workloads and print a table (frame times, triangles/s, pixels/s).
+    Bench(cli::bench::BenchArgs),
 }
 
 fn main() {
@@ -36,6 +40,8 @@ fn main() {
         Command::Diff(a) => cli::diff::run(a),
         Command::Info(a) => cli::info::run(a),
         Command::Generate(a) => cli::generate::run(a),
+        Command::Movie(a) => cli::movie::run(a),
+        Command::Bench(a) => cli::bench::run(a),
     };
     match result {
         Ok(code) => std::process::exit(code),
