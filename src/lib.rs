@@ -18,6 +18,7 @@ pub mod camera;
 pub mod color_map;
 pub mod course;
 pub mod diff;
+pub mod framing;
 pub mod framebuffer;
 pub mod generate;
 pub mod info;
