@@ -615,16 +615,23 @@ impl<'a> Parser<'a> {
         self.begin_binary();
         let start = self.pos;
         let rem = self.b.len() - start;
-        let need = dt.binary_len(count).filter(|&n| n <= rem).ok_or_else(|| {
-            self.err(
-                section,
-                start,
-                format!(
-                    "{count} values of {} bytes need more than the {rem} bytes left",
-                    dt.size()
-                ),
-            )
-        })?;
+        let need = match dt.binary_len(count) {
+            Some(n) if n <= rem => n,
+            Some(n) => {
+                return Err(self.err(
+                    section,
+                    start,
+                    format!("{count} values need {n} bytes, only {rem} are left"),
+                ))
+            }
+            None => {
+                return Err(self.err(
+                    section,
+                    start,
+                    format!("{count} values need more bytes than any file holds"),
+                ))
+            }
+        };
         self.pos += need;
         Ok((start, &self.b[start..start + need]))
     }
