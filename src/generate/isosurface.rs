@@ -35,8 +35,8 @@ pub const DEFAULT_RESOLUTION: usize = 64;
 pub const MIN_RESOLUTION: usize = 8;
 /// More cells than this take minutes (2048³ cells).
 pub const MAX_RESOLUTION: usize = 2048;
-/// Measured: triangles / r² is 16.2-16.4 from r = 32 to r = 512.
-pub const TRIANGLES_PER_RES2: f64 = 16.3;
+/// Measured: triangles / r² is 3.92-3.97 from r = 32 to r = 512 (3.78 at r = 16).
+pub const TRIANGLES_PER_RES2: f64 = 3.96;
 
 /// The grid: [-10, 10]³.
 pub const LO: f64 = -10.0;

@@ -396,101 +396,55 @@ pub fn marching_cubes(
     let res = grid.res;
     let n = grid.samples_per_axis();
     let coords: Vec<f64> = (0..n).map(|i| grid.coord(i)).collect();
-    let mut out = Surface::default();
+    let mut positions: Vec<[f64; 3]> = Vec::new();
+    let mut triangles: Vec<[u32; 3]> = Vec::new();
 
-    let mut f0 = vec![0.0f64; n * n];
-    let mut f1 = vec![0.0f64; n * n];
-    // Vertex index of the crossing on the x-edge (resp. y-edge, z-edge) starting at sample
-    // (i, j): index j n + i. Entries are only read where the samples say there is a crossing,
-    // and those are always written for the current slices, so nothing needs clearing.
-    let mut xe0 = vec![NONE; n * n];
-    let mut ye0 = vec![NONE; n * n];
-    let mut xe1 = vec![NONE; n * n];
-    let mut ye1 = vec![NONE; n * n];
+    // Creates the vertex on the edge from `a` (value fa) to `a` + 1 along `axis` (coordinate
+    // `b`, value fb).
+    let mut add = |a: [f64; 3], axis: usize, b: f64, fa: f64, fb: f64| -> u32 {
+        let t = (iso - fa) / (fb - fa);
+        let mut p = a;
+        p[axis] = a[axis] + t * (b - a[axis]);
+        let mut outward = [0.0; 3];
+        outward[axis] = if fa > iso { 1.0 } else { -1.0 };
+        let index = positions.len();
+        assert!(index < NONE as usize, "marching cubes: too many vertices");
+        positions.push(p);
+        vertex(p, outward);
+        index as u32
+    };
+
+    let mut lower = Slice::new(n);
+    let mut upper = Slice::new(n);
+    // z-edges between `lower` and `upper`, index j n + i.
     let mut ze = vec![NONE; n * n];
 
-    // Creates the vertex on the edge from `a` (value fa) to `b` (value fb), `a` + 1 along `axis`.
-    let mut add =
-        |positions: &mut Vec<[f64; 3]>, a: [f64; 3], axis: usize, b: f64, fa: f64, fb: f64| {
-            let t = (iso - fa) / (fb - fa);
-            let mut p = a;
-            p[axis] = a[axis] + t * (b - a[axis]);
-            let mut outward = [0.0; 3];
-            outward[axis] = if fa > iso { 1.0 } else { -1.0 };
-            let index = positions.len();
-            assert!(index < NONE as usize, "marching cubes: too many vertices");
-            positions.push(p);
-            vertex(p, outward);
-            index as u32
-        };
-
-    let slice_edges =
-        |k: usize,
-         f: &[f64],
-         xe: &mut [u32],
-         ye: &mut [u32],
-         positions: &mut Vec<[f64; 3]>,
-         add: &mut dyn FnMut(&mut Vec<[f64; 3]>, [f64; 3], usize, f64, f64, f64) -> u32| {
-            let z = coords[k];
-            for j in 0..n {
-                let row = j * n;
-                for i in 0..res {
-                    let (fa, fb) = (f[row + i], f[row + i + 1]);
-                    if (fa > iso) != (fb > iso) {
-                        xe[row + i] = add(
-                            positions,
-                            [coords[i], coords[j], z],
-                            0,
-                            coords[i + 1],
-                            fa,
-                            fb,
-                        );
-                    }
-                }
-            }
-            for j in 0..res {
-                let row = j * n;
-                for i in 0..n {
-                    let (fa, fb) = (f[row + i], f[row + n + i]);
-                    if (fa > iso) != (fb > iso) {
-                        ye[row + i] = add(
-                            positions,
-                            [coords[i], coords[j], z],
-                            1,
-                            coords[j + 1],
-                            fa,
-                            fb,
-                        );
-                    }
-                }
-            }
-        };
-
-    sample(0, &mut f0);
-    slice_edges(0, &f0, &mut xe0, &mut ye0, &mut out.positions, &mut add);
+    sample(0, &mut lower.f);
+    lower.find_edges(0, iso, &coords, &mut add);
     for k in 0..res {
-        sample(k + 1, &mut f1);
-        slice_edges(k + 1, &f1, &mut xe1, &mut ye1, &mut out.positions, &mut add);
+        sample(k + 1, &mut upper.f);
+        upper.find_edges(k + 1, iso, &coords, &mut add);
         let z = coords[k];
         for j in 0..n {
             let row = j * n;
-            for i in 0..n {
-                let (fa, fb) = (f0[row + i], f1[row + i]);
+            let (lo, hi) = union(lower.span[j], upper.span[j]);
+            for i in lo..hi {
+                let (fa, fb) = (lower.f[row + i], upper.f[row + i]);
                 if (fa > iso) != (fb > iso) {
-                    ze[row + i] = add(
-                        &mut out.positions,
-                        [coords[i], coords[j], z],
-                        2,
-                        coords[k + 1],
-                        fa,
-                        fb,
-                    );
+                    ze[row + i] = add([coords[i], coords[j], z], 2, coords[k + 1], fa, fb);
                 }
             }
         }
+        let (f0, f1) = (&lower.f, &upper.f);
+        let (xe0, ye0, xe1, ye1) = (&lower.xe, &lower.ye, &upper.xe, &upper.ye);
         for j in 0..res {
             let row = j * n;
-            for i in 0..res {
+            let (lo, hi) = union(
+                union(lower.span[j], lower.span[j + 1]),
+                union(upper.span[j], upper.span[j + 1]),
+            );
+            // Cell i uses samples i and i + 1: only cells touching [lo, hi) can be crossed.
+            for i in lo.saturating_sub(1)..hi.min(res) {
                 let c = row + i;
                 let corners = [
                     f0[c],
@@ -531,15 +485,89 @@ pub fn marching_cubes(
                     }
                     let tri = [v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]];
                     debug_assert!(tri.iter().all(|&x| x != NONE));
-                    out.triangles.push(tri);
+                    triangles.push(tri);
                 }
             }
         }
-        std::mem::swap(&mut f0, &mut f1);
-        std::mem::swap(&mut xe0, &mut xe1);
-        std::mem::swap(&mut ye0, &mut ye1);
+        std::mem::swap(&mut lower, &mut upper);
     }
-    out
+    Surface {
+        positions,
+        triangles,
+    }
+}
+
+/// The smallest range holding both (`lo >= hi` is empty).
+#[inline]
+fn union(a: (usize, usize), b: (usize, usize)) -> (usize, usize) {
+    (a.0.min(b.0), a.1.max(b.1))
+}
+
+/// One slice of samples and the vertices on its x- and y-edges.
+struct Slice {
+    n: usize,
+    /// Samples, index j n + i.
+    f: Vec<f64>,
+    /// Vertex on the x-edge (resp. y-edge) starting at sample (i, j), index j n + i. Entries
+    /// are only read where the samples say there is a crossing, and those are written for the
+    /// current slice, so nothing needs clearing.
+    xe: Vec<u32>,
+    ye: Vec<u32>,
+    /// Per row j: `(first inside i, last inside i + 1)`, or `(n, 0)` if none is inside.
+    span: Vec<(usize, usize)>,
+}
+
+impl Slice {
+    fn new(n: usize) -> Slice {
+        Slice {
+            n,
+            f: vec![0.0; n * n],
+            xe: vec![NONE; n * n],
+            ye: vec![NONE; n * n],
+            span: vec![(n, 0); n],
+        }
+    }
+
+    /// Computes the spans, then creates the vertices of the crossed x-edges (rows in j, then
+    /// i), then of the crossed y-edges.
+    fn find_edges(
+        &mut self,
+        k: usize,
+        iso: f64,
+        coords: &[f64],
+        add: &mut impl FnMut([f64; 3], usize, f64, f64, f64) -> u32,
+    ) {
+        let n = self.n;
+        let f = &self.f;
+        for (j, span) in self.span.iter_mut().enumerate() {
+            let row = &f[j * n..(j + 1) * n];
+            *span = match row.iter().position(|&v| v > iso) {
+                None => (n, 0),
+                Some(lo) => (lo, n - row.iter().rev().position(|&v| v > iso).unwrap()),
+            };
+        }
+        let z = coords[k];
+        for j in 0..n {
+            let row = j * n;
+            let (lo, hi) = self.span[j];
+            for i in lo.saturating_sub(1)..hi.min(n - 1) {
+                let (fa, fb) = (f[row + i], f[row + i + 1]);
+                if (fa > iso) != (fb > iso) {
+                    self.xe[row + i] = add([coords[i], coords[j], z], 0, coords[i + 1], fa, fb);
+                }
+            }
+        }
+        for j in 0..n - 1 {
+            let row = j * n;
+            let (lo, hi) = union(self.span[j], self.span[j + 1]);
+            for i in lo..hi {
+                let (fa, fb) = (f[row + i], f[row + n + i]);
+                if (fa > iso) != (fb > iso) {
+                    self.ye[row + i] = add([coords[i], coords[j], z], 1, coords[j + 1], fa, fb);
+                }
+            }
+        }
+    }
 }
 
 #[cfg(test)]
