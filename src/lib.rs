@@ -14,12 +14,13 @@
 //! `mul_add`, no reassociation. The plain path ([`raster::plain`]) is the executable
 //! specification; the fast path ([`raster::fast`]) must give the same bytes at any thread count.
 
+pub mod bench;
 pub mod camera;
 pub mod color_map;
 pub mod course;
 pub mod diff;
-pub mod framing;
 pub mod framebuffer;
+pub mod framing;
 pub mod generate;
 pub mod info;
 pub mod io;
