@@ -186,6 +186,24 @@ pub fn by_resolution(kind: Kind, resolution: usize) -> Result<Mesh, GenerateErro
     })
 }
 
+/// Rounds `mesh` to what a file of gen_mesh.py's layout holds: positions to `f32`
+/// (`POINTS n float`) and every point array declared `float` (the `Normals`) to `f32`;
+/// `double` arrays are left alone. A VTK writer that keeps exactly-representable values in
+/// their declared type then writes the same types (and, in BINARY, the same data bytes) as
+/// gen_mesh.py. Rounded normals are unit only to about 1e-7.
+pub fn round_to_file_types(mesh: &mut Mesh) {
+    for p in &mut mesh.positions {
+        *p = p.map(|v| v as f32 as f64);
+    }
+    for a in &mut mesh.point_arrays {
+        if a.data_type == "float" {
+            for v in &mut a.values {
+                *v = *v as f32 as f64;
+            }
+        }
+    }
+}
+
 /// Builds the mesh every generator returns: `hardyglobal` then `Normals` (flat `x y z`).
 pub(crate) fn assemble(
     format: String,
