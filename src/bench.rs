@@ -551,7 +551,10 @@ pub fn format_table(results: &[BenchResult], peer: Option<&PeerFigures>) -> Stri
         }
         s.push('\n');
     }
-    for r in results.iter().filter(|r| r.stages.len() > 2) {
+    for r in results
+        .iter()
+        .filter(|r| r.stages.len() > 2 || r.frames > 1)
+    {
         let parts: Vec<String> = r
             .stages
             .iter()
@@ -574,7 +577,8 @@ pub fn format_table(results: &[BenchResult], peer: Option<&PeerFigures>) -> Stri
     }
     s.push_str(
         "frame = scene (projection, colours, normals) + render (raster + Phong), mesh in memory; \
-         Mpx/s counts image pixels.\n",
+         Mpx/s counts image pixels; a movie's frame ms is its wall time / frames, its scene and \
+         render the mean per frame on its worker.\n",
     );
     if peer.is_some() {
         s.push_str(
