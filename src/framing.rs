@@ -137,7 +137,9 @@ pub fn camera_for(mesh: &Mesh, spec: &ViewSpec) -> Result<Camera, FramingError> 
             let dist = length(sub(eye, focus));
             let radius = mesh
                 .bounds()
-                .map(|(lo, hi)| length(sub(hi, lo)) / 2.0 + length(sub(scale(add(lo, hi), 0.5), focus)))
+                .map(|(lo, hi)| {
+                    length(sub(hi, lo)) / 2.0 + length(sub(scale(add(lo, hi), 0.5), focus))
+                })
                 .unwrap_or(dist);
             Ok(Camera {
                 near: (dist - radius * 1.5).max(dist * 1e-3),
@@ -173,11 +175,13 @@ fn color_source(mesh: &Mesh, spec: &ViewSpec) -> Result<ColorSource, FramingErro
     }
     let data_range = array.range(0).unwrap_or((0.0, 1.0));
     let in_course_range = data_range.0 >= 1.0 && data_range.1 < 6.0;
-    let map_name = spec.color_map.unwrap_or(if in_course_range && spec.range.is_none() {
-        MapName::Course
-    } else {
-        MapName::Viridis
-    });
+    let map_name = spec
+        .color_map
+        .unwrap_or(if in_course_range && spec.range.is_none() {
+            MapName::Course
+        } else {
+            MapName::Viridis
+        });
     let base = match map_name {
         MapName::Course => ColorMap::course(),
         MapName::Viridis => ColorMap::viridis(),

@@ -30,18 +30,26 @@ fn matrix_after(text: &str, title: &str) -> [[f64; 4]; 4] {
 
 fn assert_close(what: &str, got: &[f64], want: &[f64], tol: f64) {
     for (i, (g, w)) in got.iter().zip(want).enumerate() {
-        assert!((g - w).abs() <= tol, "{what}[{i}]: got {g}, course printed {w}");
+        assert!(
+            (g - w).abs() <= tol,
+            "{what}[{i}]: got {g}, course printed {w}"
+        );
     }
 }
 
 #[test]
 fn frame_zero_camera_and_matrices_match_the_course_debug_output() {
-    let Some(path) = refdata("2023/1e/1E_debugging_output.txt") else { return };
+    let Some(path) = refdata("2023/1e/1E_debugging_output.txt") else {
+        return;
+    };
     let text = std::fs::read_to_string(path).unwrap();
     let cam = get_camera(0, 1000);
     let f = cam.frame();
     for (name, v) in [("U", f.u), ("V", f.v), ("W", f.w), ("O", f.o)] {
-        let line = text.lines().find(|l| l.starts_with(&format!("Camera Frame: {name} ="))).unwrap();
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(&format!("Camera Frame: {name} =")))
+            .unwrap();
         assert_close(name, &v, &numbers(line.split('=').nth(1).unwrap()), 1e-6);
     }
     let checks = [
@@ -53,14 +61,28 @@ fn frame_zero_camera_and_matrices_match_the_course_debug_output() {
         let want = matrix_after(&text, title);
         for r in 0..4 {
             // Printed with 7 decimals: within half a unit of the last digit, plus rounding.
-            assert_close(&format!("{title} row {r}"), &m.0[r], &want[r], 0.5e-7 + 1e-9);
+            assert_close(
+                &format!("{title} row {r}"),
+                &m.0[r],
+                &want[r],
+                0.5e-7 + 1e-9,
+            );
         }
     }
     let total = cam.total_transform(1000, 1000);
     // The centre point: O - 5 W (on the near plane), printed as (0, 36.464466, 36.464466).
-    let centre = [f.o[0] - 5.0 * f.w[0], f.o[1] - 5.0 * f.w[1], f.o[2] - 5.0 * f.w[2]];
+    let centre = [
+        f.o[0] - 5.0 * f.w[0],
+        f.o[1] - 5.0 * f.w[1],
+        f.o[2] - 5.0 * f.w[2],
+    ];
     assert_close("centre", &centre, &[0.0, 36.464466, 36.464466], 1e-6);
-    assert_close("centre device", &to_device(&total, centre).unwrap(), &[500.0, 500.0, 1.0], 1e-6);
+    assert_close(
+        "centre device",
+        &to_device(&total, centre).unwrap(),
+        &[500.0, 500.0, 1.0],
+        1e-6,
+    );
     // The 2021 triangle 0 (the printed, 6-decimal coordinates) to the printed device points.
     for line in text.lines().filter(|l| l.starts_with("Transformed V")) {
         let v = numbers(line.split_once(" from ").unwrap().1);
@@ -69,7 +91,12 @@ fn frame_zero_camera_and_matrices_match_the_course_debug_output() {
     }
 }
 
-fn scene_for(rel: &str, project: char, edition: Edition, term: ShadeTerm) -> Option<meshshot::scene::Scene> {
+fn scene_for(
+    rel: &str,
+    project: char,
+    edition: Edition,
+    term: ShadeTerm,
+) -> Option<meshshot::scene::Scene> {
     let input = refdata(rel)?;
     let mesh = meshshot::io::read_mesh(&input).unwrap();
     let opts = match project {
@@ -81,7 +108,9 @@ fn scene_for(rel: &str, project: char, edition: Edition, term: ShadeTerm) -> Opt
 
 #[test]
 fn project_1e_2021_from_the_text_triangles_matches_exactly() {
-    let Some(reference) = refdata("2023/1e/proj1E_soln_frame0000.pnm") else { return };
+    let Some(reference) = refdata("2023/1e/proj1E_soln_frame0000.pnm") else {
+        return;
+    };
     let scene = scene_for("2023/ws_tris.txt", 'e', Edition::E2021, ShadeTerm::Total).unwrap();
     for path in [RenderPath::Plain, RenderPath::Fast { threads: 2 }] {
         let fb = render(&scene, &RenderOptions::default(), path);
@@ -91,9 +120,21 @@ fn project_1e_2021_from_the_text_triangles_matches_exactly() {
 
 #[test]
 fn project_1e_2021_from_the_vtk_file_is_within_the_course_tolerance() {
-    let Some(reference) = refdata("2023/1e/proj1E_soln_frame0000.pnm") else { return };
-    let scene = scene_for("2021/proj1f_geometry.vtk", 'e', Edition::E2021, ShadeTerm::Total).unwrap();
-    let fb = render(&scene, &RenderOptions::default(), RenderPath::Fast { threads: 2 });
+    let Some(reference) = refdata("2023/1e/proj1E_soln_frame0000.pnm") else {
+        return;
+    };
+    let scene = scene_for(
+        "2021/proj1f_geometry.vtk",
+        'e',
+        Edition::E2021,
+        ShadeTerm::Total,
+    )
+    .unwrap();
+    let fb = render(
+        &scene,
+        &RenderOptions::default(),
+        RenderPath::Fast { threads: 2 },
+    );
     // SPEC §6: the rules give 12 differing pixels from the full-precision file (the answer was
     // made from the rounded text file); the course allows 200.
     let r = assert_within("1e-2021-vtk", &fb, &reference, 200);
@@ -109,7 +150,9 @@ fn project_1f_2021_matches_the_answer_and_its_components() {
         (ShadeTerm::Diffuse, "2021/1f/diffuse.png"),
         (ShadeTerm::Specular, "2021/1f/specular.png"),
     ] {
-        let Some(reference) = refdata(rel) else { return };
+        let Some(reference) = refdata(rel) else {
+            return;
+        };
         let scene = scene_for("2021/proj1f_geometry.vtk", 'f', Edition::E2021, term).unwrap();
         for path in [RenderPath::Plain, RenderPath::Fast { threads: 3 }] {
             let fb = render(&scene, &RenderOptions::default(), path);
@@ -122,15 +165,29 @@ fn project_1f_2021_matches_the_answer_and_its_components() {
 
 #[test]
 fn project_1f_2021_pnm_answer_is_the_png_answer() {
-    let Some(pnm) = refdata("2023/1f/proj1F_soln.pnm") else { return };
-    let scene = scene_for("2021/proj1f_geometry.vtk", 'f', Edition::E2021, ShadeTerm::Total).unwrap();
-    let fb = render(&scene, &RenderOptions::default(), RenderPath::Fast { threads: 2 });
+    let Some(pnm) = refdata("2023/1f/proj1F_soln.pnm") else {
+        return;
+    };
+    let scene = scene_for(
+        "2021/proj1f_geometry.vtk",
+        'f',
+        Edition::E2021,
+        ShadeTerm::Total,
+    )
+    .unwrap();
+    let fb = render(
+        &scene,
+        &RenderOptions::default(),
+        RenderPath::Fast { threads: 2 },
+    );
     assert_within("1f-2021-pnm", &fb, &pnm, 0);
 }
 
 #[test]
 fn project_1f_2021_from_the_text_triangles_is_within_tolerance() {
-    let Some(reference) = refdata("2021/1f/proj1F_answer.png") else { return };
+    let Some(reference) = refdata("2021/1f/proj1F_answer.png") else {
+        return;
+    };
     let scene = scene_for("2023/ws_tris.txt", 'f', Edition::E2021, ShadeTerm::Total).unwrap();
     let fb = render(&scene, &RenderOptions::default(), RenderPath::Plain);
     let r = assert_within("1f-2021-ws", &fb, &reference, 200);

@@ -78,10 +78,18 @@ fn parse_ours(text: &str) -> BTreeMap<usize, Vec<Frag>> {
 
 #[test]
 fn first_ten_triangles_match_the_course_trace() {
-    let Some(reference) = refdata("2023/1d/first10.txt") else { return };
-    let Some(input) = refdata("2016/1d/proj1d_geometry.vtk") else { return };
+    let Some(reference) = refdata("2023/1d/first10.txt") else {
+        return;
+    };
+    let Some(input) = refdata("2016/1d/proj1d_geometry.vtk") else {
+        return;
+    };
     let expected = parse_reference(&std::fs::read_to_string(reference).unwrap());
-    assert_eq!(expected.len(), 10, "the course's trace covers ten triangles");
+    assert_eq!(
+        expected.len(),
+        10,
+        "the course's trace covers ten triangles"
+    );
     let mesh = meshshot::io::read_mesh(&input).unwrap();
     let (opts, render_opts) = course::project_1d(3);
     let scene = build_scene(&mesh, &opts).unwrap();
@@ -112,7 +120,9 @@ fn first_ten_triangles_match_the_course_trace() {
 
 #[test]
 fn trace_lists_rows_and_vertices_in_the_documented_format() {
-    let Some(input) = refdata("2016/1d/proj1d_geometry.vtk") else { return };
+    let Some(input) = refdata("2016/1d/proj1d_geometry.vtk") else {
+        return;
+    };
     let mesh = meshshot::io::read_mesh(&input).unwrap();
     let (opts, render_opts) = course::project_1d(3);
     let scene = build_scene(&mesh, &opts).unwrap();

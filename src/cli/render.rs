@@ -65,7 +65,10 @@ impl ViewArgs {
     pub fn spec(&self, frame_override: Option<(i64, i64)>) -> anyhow::Result<ViewSpec> {
         let mut camera = parse_camera(&self.camera).map_err(anyhow::Error::msg)?;
         if let (Some((f, n)), CameraSpec::Orbit { .. }) = (frame_override, camera) {
-            camera = CameraSpec::Orbit { frame: f, frames: n };
+            camera = CameraSpec::Orbit {
+                frame: f,
+                frames: n,
+            };
         }
         Ok(ViewSpec {
             width: self.size.0,
@@ -102,7 +105,9 @@ impl ViewArgs {
 
 /// Arguments of `meshshot render`.
 #[derive(clap::Args)]
-#[command(after_help = "Examples:\n  meshshot render -o demo.png                       (the built-in demo scene)\n  meshshot render mesh.vtk -o out.png --size 1920x1080 --camera orbit:250/1000\n  meshshot render mesh.vtk -o out.png --camera eye=0,0,50:focus=0,0,0:up=0,1,0:angle=30 --shading gouraud")]
+#[command(
+    after_help = "Examples:\n  meshshot render -o demo.png                       (the built-in demo scene)\n  meshshot render mesh.vtk -o out.png --size 1920x1080 --camera orbit:250/1000\n  meshshot render mesh.vtk -o out.png --camera eye=0,0,50:focus=0,0,0:up=0,1,0:angle=30 --shading gouraud"
+)]
 pub struct RenderArgs {
     /// Input mesh (.vtk or the course's .txt triangle format). None: the demo scene.
     pub input: Option<PathBuf>,
@@ -175,8 +180,14 @@ pub fn parse_size(s: &str) -> Result<(usize, usize), String> {
     let (w, h) = s
         .split_once(['x', 'X'])
         .ok_or_else(|| format!("expected WIDTHxHEIGHT, got {s:?}"))?;
-    let w: usize = w.trim().parse().map_err(|_| format!("bad width in {s:?}"))?;
-    let h: usize = h.trim().parse().map_err(|_| format!("bad height in {s:?}"))?;
+    let w: usize = w
+        .trim()
+        .parse()
+        .map_err(|_| format!("bad width in {s:?}"))?;
+    let h: usize = h
+        .trim()
+        .parse()
+        .map_err(|_| format!("bad height in {s:?}"))?;
     if w == 0 || h == 0 || w > 32768 || h > 32768 {
         return Err(format!("size {s:?}: each side must be 1 to 32768"));
     }
@@ -226,7 +237,10 @@ pub fn parse_color(s: &str) -> Result<[u8; 3], String> {
     }
     let mut out = [0u8; 3];
     for (o, p) in out.iter_mut().zip(parts) {
-        *o = p.trim().parse().map_err(|_| format!("{p:?} is not a byte (0-255)"))?;
+        *o = p
+            .trim()
+            .parse()
+            .map_err(|_| format!("{p:?} is not a byte (0-255)"))?;
     }
     Ok(out)
 }
@@ -239,8 +253,14 @@ pub fn parse_camera(s: &str) -> Result<CameraSpec, String> {
         let (f, n) = rest
             .split_once('/')
             .ok_or_else(|| format!("expected orbit:FRAME/N, got {s:?}"))?;
-        let frame: i64 = f.trim().parse().map_err(|_| format!("bad frame in {s:?}"))?;
-        let frames: i64 = n.trim().parse().map_err(|_| format!("bad frame count in {s:?}"))?;
+        let frame: i64 = f
+            .trim()
+            .parse()
+            .map_err(|_| format!("bad frame in {s:?}"))?;
+        let frames: i64 = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("bad frame count in {s:?}"))?;
         if frames < 1 || frame < 0 || frame > frames {
             return Err(format!("{s:?}: need 0 <= FRAME <= N and N >= 1"));
         }
@@ -263,7 +283,11 @@ pub fn parse_camera(s: &str) -> Result<CameraSpec, String> {
                     .filter(|a: &f64| *a > 0.0 && *a < 180.0)
                     .ok_or_else(|| format!("angle {v:?} must be in (0, 180) degrees"))?
             }
-            other => return Err(format!("unknown camera key {other:?} (eye, focus, up, angle)")),
+            other => {
+                return Err(format!(
+                    "unknown camera key {other:?} (eye, focus, up, angle)"
+                ))
+            }
         }
     }
     Ok(CameraSpec::Explicit {
