@@ -26,6 +26,7 @@ pub mod info;
 pub mod io;
 pub mod math;
 pub mod mesh;
+pub mod movie;
 pub mod normals;
 pub mod raster;
 pub mod render;
