@@ -5,8 +5,9 @@
 # Out: a key=value file (default /tmp/peer_llvmpipe.txt) for `meshshot bench --peer FILE`:
 #        <workload>.frame_s    median clear+draw+readback of --frames frames, LP_NUM_THREADS=2
 #        <workload>.<key>      every other figure peer_llvmpipe.py printed (load_s, draw_s, ...)
-#        <workload>.process_s  wall clock of one whole `python peer_llvmpipe.py FILE --frames 0
-#                              --png OUT` process (start-up + load + one frame + PNG)
+#        <workload>.process_s  median wall clock over PROCESS_RUNS runs of a whole
+#                              `python peer_llvmpipe.py FILE --frames 0 --png OUT` process
+#                              (start-up + load + one frame + PNG)
 #        torus_1m_1core.*      torus 1M at LP_NUM_THREADS=0 under `taskset -c 0` (one core)
 #
 # Steps: apt-get install of the Mesa EGL/DRI packages (when missing), a venv under /tmp with
@@ -14,7 +15,7 @@
 #
 # usage: scripts/bench_peer.sh [OUT_FILE]
 #   env: PEERS (peer dir), VENV (/tmp/peer-venv), MESHES (/tmp/meshes), FRAMES (10),
-#        ONLY (substring filter on workload keys), SKIP_SETUP=1 (assume all is installed)
+#        PROCESS_RUNS (3), ONLY (substring filter on workload keys), SKIP_SETUP=1 (assume all is installed)
 set -euo pipefail
 
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -24,6 +25,7 @@ PEERS=$(cd "$PEERS" && pwd)
 VENV=${VENV:-/tmp/peer-venv}
 MESHES=${MESHES:-/tmp/meshes}
 FRAMES=${FRAMES:-10}
+PROCESS_RUNS=${PROCESS_RUNS:-3}
 ONLY=${ONLY:-}
 OUT=${1:-/tmp/peer_llvmpipe.txt}
 PY="$VENV/bin/python"
@@ -64,7 +66,7 @@ emit() {
     echo "$line" | sed -n 's/.*renderer="\([^"]*\)".*/'"$key"'.renderer=\1/p'
 }
 
-# run KEY FILE SIZE [single]: timed frames, then one whole process with PNG output.
+# run KEY FILE SIZE [single]: timed frames, then PROCESS_RUNS whole processes with PNG output.
 run() {
     local key=$1 file=$2 size=$3 mode=${4:-}
     case "$key" in *"$ONLY"*) ;; *) return 0 ;; esac
@@ -75,13 +77,19 @@ run() {
     line=$("${pre[@]}" "$PY" "$PEERS/peer_llvmpipe.py" "$file" --size "$size" --frames "$FRAMES")
     log "  $line"
     emit "$key" "$line" >>"$OUT"
-    local png t0 t1
+    local png t0 t1 times=()
     png=$(mktemp /tmp/peer_XXXXXX.png)
-    t0=$(date +%s.%N)
-    "${pre[@]}" "$PY" "$PEERS/peer_llvmpipe.py" "$file" --size "$size" --frames 0 --png "$png" >/dev/null
-    t1=$(date +%s.%N)
+    for _ in $(seq "$PROCESS_RUNS"); do
+        t0=$(date +%s.%N)
+        "${pre[@]}" "$PY" "$PEERS/peer_llvmpipe.py" "$file" --size "$size" --frames 0 --png "$png" >/dev/null
+        t1=$(date +%s.%N)
+        times+=("$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.4f", b - a }')")
+    done
     rm -f "$png"
-    awk -v a="$t0" -v b="$t1" -v k="$key" 'BEGIN { printf "%s.process_s=%.4f\n", k, b - a }' >>"$OUT"
+    # The median of the runs.
+    printf '%s\n' "${times[@]}" | sort -g \
+        | awk -v k="$key" '{ v[NR] = $1 } END { m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2;
+                                                printf "%s.process_s=%.4f\n", k, m }' >>"$OUT"
 }
 
 if [ "${SKIP_SETUP:-0}" != 1 ]; then setup; fi
