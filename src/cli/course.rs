@@ -149,6 +149,9 @@ pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
         return Ok(0);
     }
     let (mesh, mut opts, render_opts) = setup(&args)?;
+    if args.components.is_some() && opts.shading == ShadingMode::None {
+        bail!("--components needs a shaded project (1E of the 2016 edition, or 1F)");
+    }
     opts.keep_vertex_shading = args.trace.is_some() && opts.shading == ShadingMode::Gouraud;
     let scene = build_scene(&mesh, &opts).context("building the scene")?;
     if scene.stats.behind_eye + scene.stats.nonfinite > 0 {
@@ -204,9 +207,6 @@ fn write_components(
     dir: &Path,
     args: &CourseArgs,
 ) -> anyhow::Result<()> {
-    if opts.shading == ShadingMode::None {
-        bail!("--components needs a shaded project (1E of 2016, or 1F)");
-    }
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let path = if args.plain {
         RenderPath::Plain
