@@ -360,6 +360,19 @@ fn indices_out_of_range() {
     // A cell claiming more corners than the list holds.
     let over = format!("{HEAD}POINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 1 4\n7 0 1 2\n");
     assert_err(over.as_bytes(), "POLYGONS", "at line 8", "has 7 corners");
+    // Cells before POINTS: checked at the end, located at the start of their list.
+    let late = format!("{HEAD}POLYGONS 1 4\n3 0 1 2\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n");
+    assert_eq!(
+        parse_case(late.as_bytes(), "late").unwrap().triangles,
+        vec![[0, 1, 2]]
+    );
+    let late = format!("{HEAD}POLYGONS 1 4\n3 0 1 5\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n");
+    assert_err(
+        late.as_bytes(),
+        "POLYGONS",
+        "at line 6",
+        "point index 5 is out of range",
+    );
     // 5.x offsets that go backwards.
     let v5 = "# vtk DataFile Version 5.1\nt\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n\
         POLYGONS 3 3\nOFFSETS vtktypeint64\n0 3 2\nCONNECTIVITY vtktypeint64\n0 1 2\n";

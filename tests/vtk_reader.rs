@@ -555,3 +555,90 @@ fn writer_picks_double_when_needed_and_writes_atomically() {
     assert_eq!(back.positions, m.positions);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A grid of about 1M triangles (~500k points) with a scalar and normals, as BINARY VTK.
+fn big_binary_file() -> Vec<u8> {
+    let k = 708usize; // k*k points, 2*(k-1)^2 = 999,698 triangles
+    let mut positions = Vec::with_capacity(k * k);
+    for j in 0..k {
+        for i in 0..k {
+            positions.push([i as f64, j as f64, ((i * j) % 7) as f64 * 0.125]);
+        }
+    }
+    let mut triangles = Vec::with_capacity(2 * (k - 1) * (k - 1));
+    for j in 0..k - 1 {
+        for i in 0..k - 1 {
+            let a = (j * k + i) as u32;
+            let (b, c, d) = (a + 1, a + k as u32, a + k as u32 + 1);
+            triangles.push([a, b, d]);
+            triangles.push([a, d, c]);
+        }
+    }
+    let n = positions.len();
+    let m = Mesh {
+        positions,
+        triangles,
+        point_arrays: vec![
+            DataArray {
+                name: "hardyglobal".into(),
+                kind: ArrayKind::Scalars,
+                data_type: "float".into(),
+                components: 1,
+                values: (0..n).map(|i| 1.0 + (i % 1000) as f64 / 256.0).collect(),
+            },
+            DataArray {
+                name: "Normals".into(),
+                kind: ArrayKind::Normals,
+                data_type: "float".into(),
+                components: 3,
+                values: (0..n).flat_map(|_| [0.0, 0.0, 1.0]).collect(),
+            },
+        ],
+        ..Mesh::default()
+    };
+    vtk_bytes(&m, true)
+}
+
+/// Timing (run with `cargo test --release --test vtk_reader -- --ignored --nocapture`).
+/// Writes the file to `$MESHSHOT_BIG_VTK` when that is set.
+#[test]
+#[ignore]
+fn timing_big_binary_file() {
+    let bytes = big_binary_file();
+    if let Some(p) = std::env::var_os("MESHSHOT_BIG_VTK") {
+        std::fs::write(&p, &bytes).unwrap();
+    }
+    let mut best = f64::INFINITY;
+    let mut tris = 0;
+    for _ in 0..7 {
+        let t = std::time::Instant::now();
+        let m = parse_vtk(&bytes, "big.vtk").unwrap();
+        best = best.min(t.elapsed().as_secs_f64());
+        tris = m.triangles.len();
+    }
+    println!(
+        "big binary file: {} bytes, {tris} triangles, best parse {:.1} ms",
+        bytes.len(),
+        best * 1e3
+    );
+    if let Some(p) = refdata("2016/1d/proj1d_geometry.vtk") {
+        let d = std::fs::read(p).unwrap();
+        let mut best = f64::INFINITY;
+        for _ in 0..7 {
+            let t = std::time::Instant::now();
+            let _ = parse_vtk(&d, "1d").unwrap();
+            best = best.min(t.elapsed().as_secs_f64());
+        }
+        println!("1D file: best parse {:.2} ms", best * 1e3);
+    }
+    if let Some(p) = refdata("2021/proj1f_geometry.vtk") {
+        let d = std::fs::read(p).unwrap();
+        let mut best = f64::INFINITY;
+        for _ in 0..7 {
+            let t = std::time::Instant::now();
+            let _ = parse_vtk(&d, "2021").unwrap();
+            best = best.min(t.elapsed().as_secs_f64());
+        }
+        println!("2021 ASCII file: best parse {:.2} ms", best * 1e3);
+    }
+}

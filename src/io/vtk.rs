@@ -221,6 +221,30 @@ fn decode_be(dt: DType, data: &[u8], count: usize) -> Vec<f64> {
     }
 }
 
+/// Decodes BINARY points straight into triples.
+fn decode_points(dt: DType, data: &[u8], count: usize) -> Vec<[f64; 3]> {
+    let f4 = |c: &[u8]| f64::from(f32::from_be_bytes([c[0], c[1], c[2], c[3]]));
+    let f8 = |c: &[u8]| {
+        let mut a = [0u8; 8];
+        a.copy_from_slice(c);
+        f64::from_be_bytes(a)
+    };
+    match dt {
+        DType::F32 => data
+            .chunks_exact(12)
+            .map(|c| [f4(&c[0..4]), f4(&c[4..8]), f4(&c[8..12])])
+            .collect(),
+        DType::F64 => data
+            .chunks_exact(24)
+            .map(|c| [f8(&c[0..8]), f8(&c[8..16]), f8(&c[16..24])])
+            .collect(),
+        _ => decode_be(dt, data, count)
+            .chunks_exact(3)
+            .map(|c| [c[0], c[1], c[2]])
+            .collect(),
+    }
+}
+
 /// An ASCII integer token: `(negative, magnitude)`.
 fn parse_int(tok: &[u8]) -> Option<(bool, u64)> {
     let (neg, digits) = match tok.first()? {
@@ -319,14 +343,21 @@ struct Block {
     elem: usize,
 }
 
+/// The values of a cell list: decoded, or (classic BINARY lists) the raw big-endian `int` bytes,
+/// walked in place.
+enum Conn<'a> {
+    Decoded(Vec<u32>),
+    RawI32(&'a [u8]),
+}
+
 /// A cell list in either layout.
-struct Cells {
+struct Cells<'a> {
     cells: usize,
     /// 5.x layout: `cells + 1` offsets into `conn` (checked). `None`: classic `count ids...`.
     offsets: Option<Vec<u32>>,
-    conn: Vec<u32>,
+    conn: Conn<'a>,
     block: Block,
-    /// The classic list is `int` (negative values wrap to >= 2^31: shown signed in messages).
+    /// The list is `int` (negative values wrap to >= 2^31: shown signed in messages).
     signed32: bool,
 }
 
@@ -343,27 +374,13 @@ enum Shape {
 struct Builder {
     triangles: Vec<[u32; 3]>,
     stats: ReadStats,
-    /// Largest point index used by a triangle: (value, section, block, value index, signed32).
-    max_idx: Option<(u32, &'static str, Block, usize, bool)>,
     /// Cells of every kind (what CELL_DATA counts).
     total_cells: usize,
+    /// Largest index of cells read before POINTS: (value, section, block), checked at the end.
+    deferred: Option<(u32, &'static str, Block, bool)>,
 }
 
 impl Builder {
-    #[inline]
-    fn track(&mut self, pts: &[u32], at: usize, section: &'static str, cells: &Cells) {
-        let mut best = 0usize;
-        for (k, &v) in pts.iter().enumerate().skip(1) {
-            if v > pts[best] {
-                best = k;
-            }
-        }
-        let v = pts[best];
-        if self.max_idx.is_none_or(|m| v > m.0) {
-            self.max_idx = Some((v, section, cells.block, at + best, cells.signed32));
-        }
-    }
-
     fn polygon(&mut self, pts: &[u32]) {
         let n = pts.len();
         if n < 3 {
@@ -397,20 +414,41 @@ impl Builder {
         }
     }
 
-    fn add(&mut self, shape: Shape, pts: &[u32], at: usize, section: &'static str, cells: &Cells) {
-        match shape {
-            Shape::Ignore => {
-                self.stats.ignored_cells += 1;
-                return;
+    /// Adds one cell; `Err(k)` when corner `k` is not below `limit`. Returns the largest index.
+    fn add(&mut self, shape: Shape, pts: &[u32], limit: u32) -> Result<u32, usize> {
+        if shape == Shape::Ignore {
+            self.stats.ignored_cells += 1;
+            return Ok(0);
+        }
+        if pts.len() >= 3 {
+            if let Some(k) = pts.iter().position(|&v| v >= limit) {
+                return Err(k);
             }
-            Shape::Polygon => self.polygon(pts),
+        }
+        match shape {
+            Shape::Polygon | Shape::Ignore => self.polygon(pts),
             Shape::Strip => self.strip(pts),
             Shape::Pixel if pts.len() == 4 => self.polygon(&[pts[0], pts[1], pts[3], pts[2]]),
             Shape::Pixel => self.polygon(pts),
         }
-        if pts.len() >= 3 {
-            self.track(pts, at, section, cells);
-        }
+        Ok(if pts.len() >= 3 {
+            pts.iter().copied().max().unwrap_or(0)
+        } else {
+            0
+        })
+    }
+}
+
+/// The shape of cell `c`: from its VTK cell type when there are types, else `shape`.
+fn shape_of(shape: Shape, types: Option<&[u32]>, c: usize) -> Shape {
+    match types {
+        None => shape,
+        Some(t) => match t[c] {
+            5 | 7 | 9 => Shape::Polygon,
+            6 => Shape::Strip,
+            8 => Shape::Pixel,
+            _ => Shape::Ignore,
+        },
     }
 }
 
@@ -423,8 +461,8 @@ enum Attr {
 }
 
 /// The UNSTRUCTURED_GRID cells, kept until their types are known.
-struct Grid {
-    cells: Cells,
+struct Grid<'a> {
+    cells: Cells<'a>,
     types: Option<Vec<u32>>,
 }
 
@@ -746,7 +784,7 @@ impl<'a> Parser<'a> {
     // --- sections -----------------------------------------------------------------------------
 
     /// `KEYWORD n m` and its data, in the classic or the 5.x layout.
-    fn read_cells(&mut self, section: &'static str) -> R<Cells> {
+    fn read_cells(&mut self, section: &'static str) -> R<Cells<'a>> {
         let n = self.expect_count(section, "the number of cells")?;
         let m = self.expect_count(section, "the size of the cell list")?;
         let is_offsets =
@@ -759,7 +797,13 @@ impl<'a> Parser<'a> {
                     format!("{n} cells cannot fit in a list of {m} values"),
                 ));
             }
-            let (conn, block) = self.read_ints(section, DType::I32, m)?;
+            let (conn, block) = if self.binary {
+                let (start, data) = self.take_binary(section, DType::I32, m)?;
+                (Conn::RawI32(data), Block { start, elem: 4 })
+            } else {
+                let (v, block) = self.read_ints(section, DType::I32, m)?;
+                (Conn::Decoded(v), block)
+            };
             self.skip_metadata();
             return Ok(Cells {
                 cells: n,
@@ -830,85 +874,193 @@ impl<'a> Parser<'a> {
         Ok(Cells {
             cells: n.saturating_sub(1),
             offsets: Some(offsets),
-            conn,
+            conn: Conn::Decoded(conn),
             block,
             signed32,
         })
     }
 
+    /// The error for point index `v` (value `i` of `block`) out of range.
+    fn index_err(
+        &self,
+        section: &str,
+        block: Block,
+        i: usize,
+        v: u32,
+        signed32: bool,
+        npts: Option<usize>,
+    ) -> VtkError {
+        let shown = if signed32 && v > i32::MAX as u32 {
+            (v as i32).to_string()
+        } else {
+            v.to_string()
+        };
+        let why = match npts {
+            Some(n) => format!("the file has {n} points"),
+            None => "it cannot be a point index".into(),
+        };
+        self.err(
+            section,
+            self.value_pos(block, i),
+            format!("point index {shown} is out of range ({why})"),
+        )
+    }
+
     /// Turns cells into triangles (`types` gives each cell's VTK type; `None`: all `shape`).
+    /// `npts`: the number of points, when POINTS has been read (indices are checked here then,
+    /// at the end otherwise).
     fn emit(
         &self,
         cells: &Cells,
         section: &'static str,
         shape: Shape,
         types: Option<&[u32]>,
+        npts: Option<usize>,
         out: &mut Builder,
     ) -> R<()> {
-        let shape_of = |c: usize| match types {
-            None => shape,
-            Some(t) => match t[c] {
-                5 | 7 | 9 => Shape::Polygon,
-                6 => Shape::Strip,
-                8 => Shape::Pixel,
-                _ => Shape::Ignore,
-            },
-        };
         out.total_cells += cells.cells;
-        let conn = &cells.conn[..];
-        match &cells.offsets {
-            Some(off) => {
+        let limit = npts.map_or(u32::MAX, |n| u32::try_from(n).unwrap_or(u32::MAX));
+        let max = match (&cells.offsets, &cells.conn) {
+            (Some(off), Conn::Decoded(conn)) => {
+                let mut max = 0;
                 for c in 0..cells.cells {
                     let (s, e) = (off[c] as usize, off[c + 1] as usize);
-                    out.add(shape_of(c), &conn[s..e], s, section, cells);
-                }
-            }
-            None => {
-                let len = conn.len();
-                let mut i = 0usize;
-                if shape == Shape::Polygon && types.is_none() {
-                    out.triangles.reserve(cells.cells);
-                }
-                for c in 0..cells.cells {
-                    if i >= len {
-                        return Err(self.err(
-                            section,
-                            self.value_pos(cells.block, len),
-                            format!("the cell list ends after {c} of {} cells", cells.cells),
-                        ));
+                    let pts = &conn[s..e];
+                    match out.add(shape_of(shape, types, c), pts, limit) {
+                        Ok(m) => max = max.max(m),
+                        Err(k) => {
+                            let (b, sg) = (cells.block, cells.signed32);
+                            return Err(self.index_err(section, b, s + k, pts[k], sg, npts));
+                        }
                     }
-                    let k = conn[i] as usize;
-                    if k > len - i - 1 {
-                        let shown = if cells.signed32 {
-                            (conn[i] as i32).to_string()
-                        } else {
-                            k.to_string()
-                        };
-                        return Err(self.err(
-                            section,
-                            self.value_pos(cells.block, i),
-                            format!(
-                                "cell {c} has {shown} corners but only {} values are left in the list",
-                                len - i - 1
-                            ),
-                        ));
-                    }
-                    out.add(shape_of(c), &conn[i + 1..i + 1 + k], i + 1, section, cells);
-                    i += 1 + k;
                 }
-                if i != len {
-                    return Err(self.err(
-                        section,
-                        self.value_pos(cells.block, i),
-                        format!(
-                            "the {} cells use {i} values but the list has {len}",
-                            cells.cells
-                        ),
-                    ));
-                }
+                max
             }
+            (Some(_), Conn::RawI32(_)) => 0, // not produced by read_cells
+            (None, Conn::Decoded(conn)) => self.walk_classic(
+                cells,
+                section,
+                shape,
+                types,
+                npts,
+                limit,
+                conn.len(),
+                |i| conn[i],
+                out,
+            )?,
+            (None, Conn::RawI32(data)) => self.walk_classic(
+                cells,
+                section,
+                shape,
+                types,
+                npts,
+                limit,
+                data.len() / 4,
+                |i| {
+                    let b = &data[4 * i..4 * i + 4];
+                    u32::from_be_bytes([b[0], b[1], b[2], b[3]])
+                },
+                out,
+            )?,
+        };
+        if npts.is_none() && out.deferred.is_none_or(|d| max > d.0) {
+            out.deferred = Some((max, section, cells.block, cells.signed32));
         }
         Ok(())
+    }
+
+    /// Walks a classic `count ids...` list of `len` values (`get(i)` is value `i`). Returns the
+    /// largest point index used.
+    #[allow(clippy::too_many_arguments)]
+    fn walk_classic(
+        &self,
+        cells: &Cells,
+        section: &'static str,
+        shape: Shape,
+        types: Option<&[u32]>,
+        npts: Option<usize>,
+        limit: u32,
+        len: usize,
+        get: impl Fn(usize) -> u32,
+        out: &mut Builder,
+    ) -> R<u32> {
+        let fast = shape == Shape::Polygon && types.is_none();
+        if fast {
+            out.triangles.reserve(cells.cells);
+        }
+        let mut buf: Vec<u32> = Vec::new();
+        let mut max = 0u32;
+        let mut i = 0usize;
+        for c in 0..cells.cells {
+            if i >= len {
+                return Err(self.err(
+                    section,
+                    self.value_pos(cells.block, len),
+                    format!("the cell list ends after {c} of {} cells", cells.cells),
+                ));
+            }
+            let k = get(i) as usize;
+            if k > len - i - 1 {
+                let shown = if cells.signed32 {
+                    (get(i) as i32).to_string()
+                } else {
+                    k.to_string()
+                };
+                return Err(self.err(
+                    section,
+                    self.value_pos(cells.block, i),
+                    format!(
+                        "cell {c} has {shown} corners but only {} values are left in the list",
+                        len - i - 1
+                    ),
+                ));
+            }
+            if fast && k == 3 {
+                let t = [get(i + 1), get(i + 2), get(i + 3)];
+                let m = t[0].max(t[1]).max(t[2]);
+                if m >= limit {
+                    let j = t.iter().position(|&v| v >= limit).unwrap_or(0);
+                    return Err(self.index_err(
+                        section,
+                        cells.block,
+                        i + 1 + j,
+                        t[j],
+                        cells.signed32,
+                        npts,
+                    ));
+                }
+                max = max.max(m);
+                out.triangles.push(t);
+            } else {
+                buf.clear();
+                buf.extend((i + 1..i + 1 + k).map(&get));
+                match out.add(shape_of(shape, types, c), &buf, limit) {
+                    Ok(m) => max = max.max(m),
+                    Err(j) => {
+                        return Err(self.index_err(
+                            section,
+                            cells.block,
+                            i + 1 + j,
+                            buf[j],
+                            cells.signed32,
+                            npts,
+                        ))
+                    }
+                }
+            }
+            i += 1 + k;
+        }
+        if i != len {
+            return Err(self.err(
+                section,
+                self.value_pos(cells.block, i),
+                format!(
+                    "the {} cells use {i} values but the list has {len}",
+                    cells.cells
+                ),
+            ));
+        }
+        Ok(max)
     }
 
     /// `FIELD name n` and its arrays.
@@ -1190,8 +1342,13 @@ impl<'a> Parser<'a> {
                     let count = n
                         .checked_mul(3)
                         .ok_or_else(|| self.err("POINTS", at, "the size overflows"))?;
-                    let v = self.read_values("POINTS", dt, count)?;
-                    mesh.positions = v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+                    mesh.positions = if self.binary {
+                        let (_, data) = self.take_binary("POINTS", dt, count)?;
+                        decode_points(dt, data, count)
+                    } else {
+                        let v = self.read_values("POINTS", dt, count)?;
+                        v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+                    };
                     self.skip_metadata();
                 }
                 "polygons" | "triangle_strips" | "vertices" | "lines" if polydata => {
@@ -1203,7 +1360,8 @@ impl<'a> Parser<'a> {
                         _ => ("LINES", Shape::Ignore),
                     };
                     let cells = self.read_cells(section)?;
-                    self.emit(&cells, section, shape, None, &mut out)?;
+                    let npts = points_at.map(|_| mesh.positions.len());
+                    self.emit(&cells, section, shape, None, npts, &mut out)?;
                 }
                 "cells" if !polydata => {
                     attr = Attr::None;
@@ -1344,12 +1502,21 @@ impl<'a> Parser<'a> {
             let Some(types) = g.types.as_deref() else {
                 return Err(self.err("CELLS", g.cells.block.start, "CELLS without CELL_TYPES"));
             };
-            self.emit(&g.cells, "CELLS", Shape::Ignore, Some(types), &mut out)?;
+            let npts = points_at.map(|_| mesh.positions.len());
+            self.emit(
+                &g.cells,
+                "CELLS",
+                Shape::Ignore,
+                Some(types),
+                npts,
+                &mut out,
+            )?;
         }
 
         let npts = mesh.positions.len();
-        if let Some((v, section, block, i, signed32)) = out.max_idx {
+        if let Some((v, section, block, signed32)) = out.deferred {
             if v as usize >= npts {
+                // Cells came before POINTS: located at the start of their list.
                 let shown = if signed32 && v > i32::MAX as u32 {
                     (v as i32).to_string()
                 } else {
@@ -1357,7 +1524,7 @@ impl<'a> Parser<'a> {
                 };
                 return Err(self.err(
                     section,
-                    self.value_pos(block, i),
+                    block.start,
                     format!("point index {shown} is out of range (the file has {npts} points)"),
                 ));
             }
@@ -1381,12 +1548,14 @@ impl<'a> Parser<'a> {
             }
         }
 
-        let pos = &mesh.positions;
-        let finite = |i: u32| pos[i as usize].iter().all(|c| c.is_finite());
-        let before = out.triangles.len();
-        out.triangles
-            .retain(|t| finite(t[0]) && finite(t[1]) && finite(t[2]));
-        out.stats.nonfinite_triangles = before - out.triangles.len();
+        let finite = |p: &[f64; 3]| p[0].is_finite() && p[1].is_finite() && p[2].is_finite();
+        if !mesh.positions.iter().all(finite) {
+            let ok: Vec<bool> = mesh.positions.iter().map(finite).collect();
+            let before = out.triangles.len();
+            out.triangles
+                .retain(|t| ok[t[0] as usize] && ok[t[1] as usize] && ok[t[2] as usize]);
+            out.stats.nonfinite_triangles = before - out.triangles.len();
+        }
         mesh.triangles = out.triangles;
         mesh.stats = out.stats;
         Ok(mesh)
