@@ -618,7 +618,7 @@ mod tests {
             for k in 0..4 {
                 if !inside(f[k]) && inside(f[(k + 1) % 4]) {
                     let mut m = k + 1;
-                    while !(inside(f[m % 4]) && !inside(f[(m + 1) % 4])) {
+                    while !inside(f[m % 4]) || inside(f[(m + 1) % 4]) {
                         m += 1;
                     }
                     let leave = edge_of(f[m % 4], f[(m + 1) % 4]);
