@@ -36,11 +36,7 @@ pub struct DataArray {
 impl DataArray {
     /// Number of tuples (`values.len() / components`).
     pub fn tuples(&self) -> usize {
-        if self.components == 0 {
-            0
-        } else {
-            self.values.len() / self.components
-        }
+        self.values.len().checked_div(self.components).unwrap_or(0)
     }
 
     /// Tuple `i` as a slice of `components` values.
