@@ -52,7 +52,11 @@ fn edition_2016_1e_highlight_sits_at_the_mirror_direction() {
         (c as f64 - expected.0).abs() <= 3.0 && (r as f64 - expected.1).abs() <= 3.0,
         "peak at ({c}, {r}), mirror direction says {expected:?}"
     );
-    let fb = render(&build_scene(&mesh, &opts).unwrap(), &RenderOptions::default(), RenderPath::Fast { threads: 2 });
+    let fb = render(
+        &build_scene(&mesh, &opts).unwrap(),
+        &RenderOptions::default(),
+        RenderPath::Fast { threads: 2 },
+    );
     assert!(fb.non_black() > 100_000);
 }
 
@@ -80,7 +84,10 @@ fn edition_2016_1f_highlight_sits_at_the_mirror_direction() {
 #[test]
 fn components_add_up_to_the_full_image_where_nothing_clamps() {
     let mesh = sphere();
-    for opts in [project_1e(&mesh, Edition::E2016, 0, 1000), project_1f(&mesh, Edition::E2021, 0, 1000)] {
+    for opts in [
+        project_1e(&mesh, Edition::E2016, 0, 1000),
+        project_1f(&mesh, Edition::E2021, 0, 1000),
+    ] {
         let shade_of = |term| {
             let scene = build_scene(&mesh, &with_term(&opts, term)).unwrap();
             render_shade_map(&scene, &RenderOptions::default())
@@ -99,13 +106,20 @@ fn components_add_up_to_the_full_image_where_nothing_clamps() {
                 continue;
             }
             let sum = parts[0][i] as f64 + parts[1][i] as f64 + parts[2][i] as f64;
-            assert!((sum - total[i] as f64).abs() < 1e-5, "pixel {i}: {sum} vs {}", total[i]);
+            assert!(
+                (sum - total[i] as f64).abs() < 1e-5,
+                "pixel {i}: {sum} vs {}",
+                total[i]
+            );
             for k in 0..3 {
                 let f = full.rgb[3 * i + k] as i32;
                 let s: i32 = comp.iter().map(|c| c.rgb[3 * i + k] as i32).sum();
                 if f < 255 && comp.iter().all(|c| c.rgb[3 * i + k] < 255) {
                     // Each image rounds up once: the sum of three may exceed by up to 2.
-                    assert!((0..=2).contains(&(s - f)), "pixel {i} channel {k}: full {f}, parts sum {s}");
+                    assert!(
+                        (0..=2).contains(&(s - f)),
+                        "pixel {i} channel {k}: full {f}, parts sum {s}"
+                    );
                     compared += 1;
                 }
             }

@@ -69,7 +69,11 @@ fn check_2021_trace(rel: &str, input: &str, how: Printed) {
             let pos = mesh.positions[p];
             let n = normals.tuple(p);
             let view = normalize(sub(cam.position, pos));
-            comps = Some((view, [n[0], n[1], n[2]], shade(&opts.lighting, [n[0], n[1], n[2]], light, view)));
+            comps = Some((
+                view,
+                [n[0], n[1], n[2]],
+                shade(&opts.lighting, [n[0], n[1], n[2]], light, view),
+            ));
         } else if let Some((view, n, s)) = comps {
             let what = format!("triangle {tri} vertex {vert}: {line}");
             let pairs: Vec<(&str, Vec<f64>)> = vec![
@@ -96,23 +100,36 @@ fn check_2021_trace(rel: &str, input: &str, how: Printed) {
         }
     }
     println!("{rel}: {checked} values reproduced to the printed precision");
-    assert!(checked >= 10 * 3 * 14, "{rel}: only {checked} values checked");
+    assert!(
+        checked >= 10 * 3 * 14,
+        "{rel}: only {checked} values checked"
+    );
 }
 
 #[test]
 fn edition_2021_vertex_shading_matches_the_2021_trace() {
-    check_2021_trace("2021/1f/first_ten_shading.txt", "2021/proj1f_geometry.vtk", Printed::Significant6);
+    check_2021_trace(
+        "2021/1f/first_ten_shading.txt",
+        "2021/proj1f_geometry.vtk",
+        Printed::Significant6,
+    );
 }
 
 #[test]
 fn edition_2021_vertex_shading_matches_the_2023_trace() {
     // The 2023 course worked from the rounded text file, as its answers did.
-    check_2021_trace("2023/1f/first_ten_shading.txt", "2023/ws_tris.txt", Printed::Fixed6);
+    check_2021_trace(
+        "2023/1f/first_ten_shading.txt",
+        "2023/ws_tris.txt",
+        Printed::Fixed6,
+    );
 }
 
 #[test]
 fn edition_2019_vertex_shading_matches_the_2019_trace() {
-    let Some(trace) = refdata("2019/1f/first_ten_shading.txt") else { return };
+    let Some(trace) = refdata("2019/1f/first_ten_shading.txt") else {
+        return;
+    };
     let text = std::fs::read_to_string(trace).unwrap();
     let mesh = meshshot::Mesh::default();
     let opts = project_1f(&mesh, Edition::E2019, 0, 1000);
@@ -126,9 +143,19 @@ fn edition_2019_vertex_shading_matches_the_2019_trace() {
             let n = floats(rest);
             normal = Some([n[0], n[1], n[2]]);
         } else if let Some(rest) = line.strip_prefix("Shading is ") {
-            let v = floats(&rest.replace("AMB =", "").replace("DIFF =", "").replace("SPEC =", ""));
+            let v = floats(
+                &rest
+                    .replace("AMB =", "")
+                    .replace("DIFF =", "")
+                    .replace("SPEC =", ""),
+            );
             let (p, n) = (pos.take().unwrap(), normal.take().unwrap());
-            let s = shade(&opts.lighting, n, opts.lighting.light_dir, normalize(sub(cam.position, p)));
+            let s = shade(
+                &opts.lighting,
+                n,
+                opts.lighting.light_dir,
+                normalize(sub(cam.position, p)),
+            );
             // The points and normals are the trace's own 6-digit prints (the 2019 input is not
             // available), so the inputs carry a rounding of 5e-7 in each normal component: that
             // moves the diffuse term by < 1e-6 (allow 2 units in the last digit), and R.V (about
@@ -140,7 +167,11 @@ fn edition_2019_vertex_shading_matches_the_2019_trace() {
                 checked += 1;
             }
             let tol = 5e-5 * v[3].abs() + 1e-15;
-            assert!((s.specular - v[3]).abs() <= tol, "{what}: specular ours {:e}", s.specular);
+            assert!(
+                (s.specular - v[3]).abs() <= tol,
+                "{what}: specular ours {:e}",
+                s.specular
+            );
             checked += 1;
         }
     }
