@@ -174,7 +174,7 @@ impl FramePattern {
                 "it needs exactly one %d field (e.g. frame%04d.png), and has none",
             ));
         };
-        let format = ImageFormat::from_path(Path::new(&suffix))
+        let format = ImageFormat::from_path(Path::new(&format!("{prefix}0{suffix}")))
             .ok_or_else(|| bad("the extension must be .png, .pnm or .ppm (it picks the format)"))?;
         Ok(FramePattern {
             source: pattern.into(),
@@ -611,6 +611,12 @@ where
         job.threads
     };
     report.threads = threads;
+    // Ordered sinks: set up the writer first, so a missing ffmpeg fails before any render.
+    let ordered = matches!(job.sink, Sink::Apng { .. } | Sink::Ffmpeg { .. });
+    let mut writer = match ordered && !frames.is_empty() {
+        true => Some(OrderedWriter::open(job, &frames, &frame_scene)?),
+        false => None,
+    };
     progress.start(frames.len(), report.skipped);
     if frames.is_empty() {
         report.wall = t0.elapsed();
@@ -687,52 +693,18 @@ where
         Ok((frame, payload))
     };
 
-    let ordered = matches!(job.sink, Sink::Apng { .. } | Sink::Ffmpeg { .. });
     let window = 2 * threads + 2;
     let dispatcher = Dispatcher::new(total, ordered.then_some(window));
 
-    let (worker_errors, writer_result) = if !ordered {
-        let results = pool.broadcast(|_| -> Result<(), MovieError> {
-            while let Some(k) = dispatcher.claim() {
-                match make_frame(k) {
-                    Ok((frame, _)) => {
-                        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                        progress.frame_done(frame, n, total);
-                    }
-                    Err(e) => {
-                        dispatcher.fail();
-                        return Err(e);
-                    }
-                }
-            }
-            Ok(())
-        });
-        (results, Ok(Duration::ZERO))
-    } else {
-        // Ordered sinks: set up the writer first, so a missing ffmpeg fails before any render.
-        let mut writer = OrderedWriter::open(job, &frames, &frame_scene)?;
-        let (tx, rx) = mpsc::sync_channel::<(usize, Payload)>(window);
-        std::thread::scope(|scope| {
-            let writer_thread = scope.spawn(|| {
-                let t = Instant::now();
-                let result = writer.run(rx, &frames, &dispatcher, &done, progress);
-                if result.is_err() {
-                    dispatcher.fail();
-                }
-                result.map(|()| t.elapsed())
-            });
+    let (worker_errors, writer_result) = match writer.as_mut() {
+        None => {
             let results = pool.broadcast(|_| -> Result<(), MovieError> {
-                let tx = tx.clone();
                 while let Some(k) = dispatcher.claim() {
                     match make_frame(k) {
-                        Ok((_, Some(payload))) => {
-                            if tx.send((k, payload)).is_err() {
-                                // The writer stopped; it reports why.
-                                dispatcher.fail();
-                                return Ok(());
-                            }
+                        Ok((frame, _)) => {
+                            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                            progress.frame_done(frame, n, total);
                         }
-                        Ok((_, None)) => unreachable!("ordered sinks get a payload"),
                         Err(e) => {
                             dispatcher.fail();
                             return Err(e);
@@ -741,12 +713,46 @@ where
                 }
                 Ok(())
             });
-            drop(tx);
-            let writer_result = writer_thread
-                .join()
-                .unwrap_or_else(|p| std::panic::resume_unwind(p));
-            (results, writer_result)
-        })
+            (results, Ok(Duration::ZERO))
+        }
+        Some(writer) => {
+            let (tx, rx) = mpsc::sync_channel::<(usize, Payload)>(window);
+            std::thread::scope(|scope| {
+                let writer_thread = scope.spawn(|| {
+                    let t = Instant::now();
+                    let result = writer.run(rx, &frames, &dispatcher, &done, progress);
+                    if result.is_err() {
+                        dispatcher.fail();
+                    }
+                    result.map(|()| t.elapsed())
+                });
+                let results = pool.broadcast(|_| -> Result<(), MovieError> {
+                    let tx = tx.clone();
+                    while let Some(k) = dispatcher.claim() {
+                        match make_frame(k) {
+                            Ok((_, Some(payload))) => {
+                                if tx.send((k, payload)).is_err() {
+                                    // The writer stopped; it reports why.
+                                    dispatcher.fail();
+                                    return Ok(());
+                                }
+                            }
+                            Ok((_, None)) => unreachable!("ordered sinks get a payload"),
+                            Err(e) => {
+                                dispatcher.fail();
+                                return Err(e);
+                            }
+                        }
+                    }
+                    Ok(())
+                });
+                drop(tx);
+                let writer_result = writer_thread
+                    .join()
+                    .unwrap_or_else(|p| std::panic::resume_unwind(p));
+                (results, writer_result)
+            })
+        }
     };
     // A worker's error is the cause; the writer's "incomplete" follows from it.
     if let Some(e) = worker_errors.into_iter().find_map(Result::err) {

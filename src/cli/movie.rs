@@ -1,9 +1,297 @@
-//! `meshshot movie`: arguments in, exit code out (placeholder).
+//! `meshshot movie [INPUT]`: a mesh (or the course's 1E/1F, or the demo scene), a frame range and
+//! a sink in; every frame of the camera path as PNG/PNM files, an APNG or an ffmpeg video out.
+
+use crate::cli::render::ViewArgs;
+use anyhow::bail;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use meshshot::course::{self, Edition};
+use meshshot::framing::{general_options, CameraSpec};
+use meshshot::io::image::PngCompression;
+use meshshot::movie::{
+    run_movie, FramePattern, MovieJob, MovieReport, NoProgress, Progress, Shard, Sink,
+};
+use meshshot::render::RenderOptions;
+use meshshot::scene::build_scene;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// The course projects that have a movie.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CourseMovie {
+    /// 1E (2016: screen-space Phong, every frame the same; 2019/2021: the camera, unshaded).
+    #[value(name = "1e")]
+    P1e,
+    /// 1F: the camera plus the edition's shading.
+    #[value(name = "1f")]
+    P1f,
+}
 
 /// Arguments of `meshshot movie`.
 #[derive(clap::Args)]
-pub struct MovieArgs {}
+#[command(after_help = "Examples:\n  \
+meshshot movie -o frames/ --size 640x480                    (the demo scene, 1000 frames)\n  \
+meshshot movie --course 1f --edition 2021 --input proj1f_geometry.vtk -o frames/\n  \
+meshshot movie mesh.vtk -o frames/ --shard 0/4 --resume     (a quarter of the frames)\n  \
+meshshot movie mesh.vtk --apng movie.png --size 320x240 --frames 120\n  \
+meshshot movie mesh.vtk --ffmpeg movie.mp4 --size 1280x720 --fps 60\n\n\
+Frame i uses the camera GetCamera(i, N) (--course) or orbit:i/N (a mesh or the demo scene); \
+frames are files DIR/PATTERN written atomically, so --resume after an interruption makes only \
+the missing ones.")]
+pub struct MovieArgs {
+    /// Input mesh (.vtk or the course's .txt). None and no --course: the demo scene.
+    pub input: Option<PathBuf>,
+    /// The course's movie of project 1e or 1f: frame i is `meshshot course 1f --frame i
+    /// --frames N`, pixel for pixel.
+    #[arg(long, value_enum, conflicts_with_all = [
+        "size", "camera", "shading", "color_by", "color_map", "range", "light", "ka", "kd",
+        "ks", "alpha", "one_sided", "renormalize", "background", "resolution",
+    ])]
+    pub course: Option<CourseMovie>,
+    /// With --course: the edition whose rules 1E/1F follow (default 2016).
+    #[arg(long, value_enum)]
+    pub edition: Option<Edition>,
+    /// The input mesh (the same as INPUT).
+    #[arg(
+        short = 'i',
+        long = "input",
+        id = "input_file",
+        value_name = "FILE",
+        conflicts_with = "input"
+    )]
+    pub input_file: Option<PathBuf>,
+    /// Output folder of the frame sequence (created if missing).
+    #[arg(short, long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
+    /// Frames on the camera path: the movie is frames 0 to N-1.
+    #[arg(long, default_value_t = 1000, value_name = "N")]
+    pub frames: i64,
+    /// Frame file names: printf-like with one %d or %0Nd field; .png or .pnm picks the format.
+    #[arg(long, default_value = "frame%04d.png")]
+    pub pattern: String,
+    /// First frame to make (default 0).
+    #[arg(long, value_name = "A")]
+    pub first: Option<i64>,
+    /// Last frame to make, inclusive (default N-1).
+    #[arg(long, value_name = "B")]
+    pub last: Option<i64>,
+    /// Make only the frames i with i % N == I (sequences only).
+    #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
+    pub shard: Option<Shard>,
+    /// Skip frames whose file exists (an interrupted run's finished frames are complete).
+    #[arg(long)]
+    pub resume: bool,
+    /// Write one animated PNG instead of a frame sequence.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["output", "ffmpeg", "no_output"])]
+    pub apng: Option<PathBuf>,
+    /// Pipe the frames to ffmpeg and write an H.264 video (the frame size must be even).
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["output", "no_output"])]
+    pub ffmpeg: Option<PathBuf>,
+    /// The ffmpeg program.
+    #[arg(long, value_name = "PATH", default_value = "ffmpeg")]
+    pub ffmpeg_bin: PathBuf,
+    /// Frames per second of the APNG or video.
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u16).range(1..=1000))]
+    pub fps: u16,
+    /// PNG compression of the frames (and the APNG).
+    #[arg(long, value_enum, default_value = "fast")]
+    pub compression: PngCompression,
+    /// Worker threads, one frame each (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// No progress and no summary.
+    #[arg(short, long)]
+    pub quiet: bool,
+    /// For measuring: render every frame and discard it (no encoding, no files).
+    #[arg(long, conflicts_with = "output")]
+    pub no_output: bool,
+    #[command(flatten)]
+    pub view: ViewArgs,
+}
 
-pub fn run(_args: MovieArgs) -> anyhow::Result<i32> {
-    anyhow::bail!("not written yet")
+/// An indicatif bar on a terminal.
+struct Bar(ProgressBar);
+
+impl Progress for Bar {
+    fn start(&self, to_render: usize, skipped: usize) {
+        self.0.set_length(to_render as u64);
+        if skipped > 0 {
+            self.0
+                .println(format!("movie: {skipped} frames already done, skipped"));
+        }
+        self.0.reset_elapsed();
+    }
+    fn frame_done(&self, _frame: i64, done: usize, _to_render: usize) {
+        self.0.set_position(done as u64);
+    }
+    fn finish(&self, _report: &MovieReport) {
+        self.0.finish_and_clear();
+    }
+}
+
+/// One stderr line per tenth of the job (and at the end) when stderr is not a terminal.
+struct Lines {
+    t0: Mutex<(Instant, usize)>,
+}
+
+impl Progress for Lines {
+    fn start(&self, to_render: usize, skipped: usize) {
+        *self.t0.lock().unwrap() = (Instant::now(), 0);
+        eprintln!("movie: {to_render} frames to make, {skipped} already done (skipped)");
+    }
+    fn frame_done(&self, _frame: i64, done: usize, to_render: usize) {
+        let mut state = self.t0.lock().unwrap();
+        let stage = done * 10 / to_render.max(1);
+        if stage > state.1 {
+            state.1 = stage;
+            let s = state.0.elapsed().as_secs_f64();
+            let rate = if s > 0.0 { done as f64 / s } else { 0.0 };
+            eprintln!("movie: {done}/{to_render} frames, {rate:.1} frames/s");
+        }
+    }
+}
+
+pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
+    if args.input.is_some() && args.input_file.is_some() {
+        bail!("give the input once: INPUT or --input FILE");
+    }
+    let input = args.input.clone().or(args.input_file.clone());
+    if args.edition.is_some() && args.course.is_none() {
+        bail!("--edition applies to --course 1e|1f only");
+    }
+    let sink = if let Some(path) = &args.apng {
+        Sink::Apng {
+            path: path.clone(),
+            fps: args.fps,
+        }
+    } else if let Some(path) = &args.ffmpeg {
+        Sink::Ffmpeg {
+            path: path.clone(),
+            bin: args.ffmpeg_bin.clone(),
+            fps: args.fps,
+        }
+    } else if args.no_output {
+        Sink::Discard
+    } else if let Some(dir) = &args.output {
+        Sink::Sequence {
+            dir: dir.clone(),
+            pattern: FramePattern::parse(&args.pattern)?,
+        }
+    } else {
+        bail!("say where the frames go: -o DIR (a frame sequence), --apng FILE, --ffmpeg FILE, or --no-output");
+    };
+    let job = MovieJob {
+        frames: args.frames,
+        first: args.first.unwrap_or(0),
+        last: args.last.unwrap_or(args.frames - 1),
+        shard: args.shard,
+        resume: args.resume,
+        sink,
+        compression: args.compression,
+        threads: args.threads,
+    };
+    job.validate()?;
+
+    let progress: Box<dyn Progress> = if args.quiet {
+        Box::new(NoProgress)
+    } else if std::io::stderr().is_terminal() {
+        let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
+        bar.set_style(
+            ProgressStyle::with_template(
+                "movie {wide_bar} {pos}/{len} frames, {per_sec}, {elapsed} elapsed, ETA {eta}",
+            )
+            .expect("a valid template"),
+        );
+        Box::new(Bar(bar))
+    } else {
+        Box::new(Lines {
+            t0: Mutex::new((Instant::now(), 0)),
+        })
+    };
+
+    let frames = args.frames;
+    let report = if let Some(project) = args.course {
+        let Some(path) = &input else {
+            bail!("movie --course needs --input FILE (the project's mesh)");
+        };
+        let mesh = meshshot::io::read_mesh(path)?;
+        let edition = args.edition.unwrap_or_default();
+        if project == CourseMovie::P1e && edition == Edition::E2016 && !args.quiet {
+            eprintln!("note: the 2016 1E has no camera: every frame is the same image");
+        }
+        run_movie(
+            &job,
+            |i| -> anyhow::Result<_> {
+                let opts = match project {
+                    CourseMovie::P1e => course::project_1e(&mesh, edition, i, frames),
+                    CourseMovie::P1f => course::project_1f(&mesh, edition, i, frames),
+                };
+                Ok((build_scene(&mesh, &opts)?, RenderOptions::default()))
+            },
+            progress.as_ref(),
+        )?
+    } else {
+        let mesh = args.view.load(input.as_deref())?;
+        let spec0 = args.view.spec(Some((0, frames)))?;
+        if !matches!(spec0.camera, CameraSpec::Orbit { .. }) && !args.quiet {
+            eprintln!("note: an explicit --camera does not move: every frame is the same image");
+        }
+        // Fail on a bad option before starting the workers.
+        general_options(&mesh, &spec0)?;
+        let view = &args.view;
+        run_movie(
+            &job,
+            |i| -> anyhow::Result<_> {
+                let spec = view.spec(Some((i, frames)))?;
+                let (opts, render_opts) = general_options(&mesh, &spec)?;
+                Ok((build_scene(&mesh, &opts)?, render_opts))
+            },
+            progress.as_ref(),
+        )?
+    };
+    if !args.quiet {
+        eprintln!("{}", summary(&report, &job));
+    }
+    Ok(0)
+}
+
+fn ms_per_frame(d: std::time::Duration, n: usize) -> f64 {
+    d.as_secs_f64() * 1e3 / n.max(1) as f64
+}
+
+/// The closing line: frames, time, rate, where the time went, where the frames are.
+fn summary(r: &MovieReport, job: &MovieJob) -> String {
+    let dest = match &job.sink {
+        Sink::Sequence { dir, pattern } => format!("{}", dir.join(pattern.as_str()).display()),
+        Sink::Apng { path, .. } | Sink::Ffmpeg { path, .. } => path.display().to_string(),
+        Sink::Discard => "nothing (--no-output)".into(),
+    };
+    let mut s = format!(
+        "movie: {} frames in {:.2} s ({:.1} frames/s, {} threads), {} skipped",
+        r.rendered,
+        r.wall.as_secs_f64(),
+        r.frames_per_second(),
+        r.threads,
+        r.skipped
+    );
+    if r.removed_temps > 0 {
+        s.push_str(&format!(
+            ", {} stale temporary files removed",
+            r.removed_temps
+        ));
+    }
+    if r.rendered > 0 {
+        s.push_str(&format!(
+            "; per frame: scene {:.1} ms, render {:.1} ms, encode+write {:.1} ms",
+            ms_per_frame(r.scene, r.rendered),
+            ms_per_frame(r.render, r.rendered),
+            ms_per_frame(r.encode, r.rendered)
+        ));
+        if !r.write.is_zero() {
+            s.push_str(&format!(", writer thread {:.2} s", r.write.as_secs_f64()));
+        }
+    }
+    s.push_str(&format!("; wrote {dest}"));
+    s
 }
