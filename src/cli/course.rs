@@ -152,7 +152,7 @@ pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
     if args.components.is_some() && opts.shading == ShadingMode::None {
         bail!("--components needs a shaded project (1E of the 2016 edition, or 1F)");
     }
-    opts.keep_vertex_shading = args.trace.is_some() && opts.shading == ShadingMode::Gouraud;
+    opts.keep_vertex_shading = args.trace.is_some() && opts.shading != ShadingMode::None;
     let scene = build_scene(&mesh, &opts).context("building the scene")?;
     if scene.stats.behind_eye + scene.stats.nonfinite > 0 {
         eprintln!(
