@@ -84,19 +84,19 @@ fn section(s: &mut String, title: &str, arrays: &[DataArray]) {
             let vals: Vec<String> = a.values.iter().map(|&v| g(v)).collect();
             let _ = writeln!(s, "    values {}", vals.join(" "));
         }
-        let bad = a.values.iter().filter(|v| !v.is_finite()).count();
+        let (ranges, bad) = ranges(a);
         if bad > 0 {
             let _ = writeln!(s, "    {bad} NaN or infinite values");
         }
-        for c in 0..a.components {
+        for (c, r) in ranges.iter().enumerate() {
             let label = if a.components == 1 {
                 "range".to_string()
             } else {
                 format!("component {c} range")
             };
-            match a.range(c) {
+            match r {
                 Some((lo, hi)) => {
-                    let _ = writeln!(s, "    {label} [{}, {}]", g(lo), g(hi));
+                    let _ = writeln!(s, "    {label} [{}, {}]", g(*lo), g(*hi));
                 }
                 None => {
                     let _ = writeln!(s, "    {label}: no finite values");
@@ -104,6 +104,32 @@ fn section(s: &mut String, title: &str, arrays: &[DataArray]) {
             }
         }
     }
+}
+
+/// Per-component range of the finite values (as [`DataArray::range`]) and the number of
+/// non-finite values, in one pass.
+fn ranges(a: &DataArray) -> (Vec<Option<(f64, f64)>>, usize) {
+    let c = a.components;
+    if c == 0 {
+        return (Vec::new(), 0);
+    }
+    let mut lo = vec![f64::INFINITY; c];
+    let mut hi = vec![f64::NEG_INFINITY; c];
+    let mut bad = 0;
+    for t in a.values.chunks_exact(c) {
+        for (k, &v) in t.iter().enumerate() {
+            if v.is_finite() {
+                lo[k] = lo[k].min(v);
+                hi[k] = hi[k].max(v);
+            } else {
+                bad += 1;
+            }
+        }
+    }
+    let r = (0..c)
+        .map(|k| (lo[k] <= hi[k]).then_some((lo[k], hi[k])))
+        .collect();
+    (r, bad)
 }
 
 /// The VTK keyword of an array kind.

@@ -50,15 +50,15 @@ fn ws_tris_matches_the_2021_vtk_file() {
     assert_eq!(t.triangles.len(), v.triangles.len());
     let (tn, vn) = (t.point_normals().unwrap(), v.point_normals().unwrap());
     for (i, tri) in v.triangles.iter().enumerate() {
-        for k in 0..3 {
-            let (p, q) = (v.positions[tri[k] as usize], t.positions[3 * i + k]);
+        for (k, &corner) in tri.iter().enumerate() {
+            let (p, q) = (v.positions[corner as usize], t.positions[3 * i + k]);
             for d in 0..3 {
                 assert!(
                     (p[d] - q[d]).abs() < 6e-7,
                     "triangle {i} corner {k}: {p:?} vs {q:?}"
                 );
             }
-            let (a, b) = (vn.tuple(tri[k] as usize), tn.tuple(3 * i + k));
+            let (a, b) = (vn.tuple(corner as usize), tn.tuple(3 * i + k));
             for d in 0..3 {
                 assert!((a[d] - b[d]).abs() < 6e-7, "normal {i}/{k}: {a:?} vs {b:?}");
             }

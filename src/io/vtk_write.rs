@@ -161,6 +161,9 @@ impl Ty {
     }
 }
 
+/// 2^63.
+const TWO63: f64 = (1u64 << 63) as f64;
+
 /// Whether `v` is exactly a value of type `ty`.
 fn fits(ty: Ty, v: f64) -> bool {
     let int_in = |lo: f64, hi: f64| v.fract() == 0.0 && v >= lo && v <= hi;
@@ -175,10 +178,8 @@ fn fits(ty: Ty, v: f64) -> bool {
         Ty::I32 => int_in(-2147483648.0, 2147483647.0),
         Ty::U32 => int_in(0.0, 4294967295.0),
         // Strictly below 2^63 / 2^64 (those are the first values that do not fit).
-        Ty::I64 => {
-            v.fract() == 0.0 && (-9.223372036854775808e18..9.223372036854775808e18).contains(&v)
-        }
-        Ty::U64 => v.fract() == 0.0 && (0.0..1.8446744073709551616e19).contains(&v),
+        Ty::I64 => v.fract() == 0.0 && (-TWO63..TWO63).contains(&v),
+        Ty::U64 => v.fract() == 0.0 && (0.0..2.0 * TWO63).contains(&v),
     }
 }
 
@@ -252,7 +253,7 @@ impl Writer {
             self.out
                 .push(if (i + 1) % per_line == 0 { b'\n' } else { b' ' });
         }
-        if vals.len() % per_line != 0 {
+        if !vals.len().is_multiple_of(per_line) {
             self.out.push(b'\n');
         }
     }
@@ -381,7 +382,8 @@ mod tests {
         assert!(fits(Ty::U8, 255.0));
         assert!(!fits(Ty::U8, 256.0));
         assert!(!fits(Ty::I32, 1.5));
-        assert!(!fits(Ty::I64, 9.223372036854775808e18));
+        assert!(!fits(Ty::I64, TWO63));
+        assert!(fits(Ty::I64, -TWO63));
     }
 
     #[test]
