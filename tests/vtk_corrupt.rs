@@ -545,3 +545,16 @@ mod random_small_inputs {
         }
     }
 }
+
+#[test]
+fn names_cannot_break_the_one_line_message() {
+    let t = format!(
+        "{HEAD}POINTS 1 float\n0 0 0\nPOINT_DATA 1\nSCALARS a%0Ab float\nLOOKUP_TABLE default\nx\n"
+    );
+    let e = err_of(t.as_bytes());
+    assert!(
+        e.to_string()
+            .starts_with("case.vtk: SCALARS a\\nb at line 10: "),
+        "{e}"
+    );
+}

@@ -1075,7 +1075,7 @@ impl<'a> Parser<'a> {
                 continue;
             }
             let name = decode_name(tok);
-            let sec = format!("{section} array {name}");
+            let sec = format!("{section} array {}", name.escape_debug());
             let ncomp = self.expect_count(&sec, "the number of components")?;
             let ntuples = self.expect_count(&sec, "the number of tuples")?;
             let (dt, type_name) = self.expect_dtype(&sec)?;
@@ -1100,7 +1100,7 @@ impl<'a> Parser<'a> {
         let upper = kw.to_ascii_uppercase();
         if kw == "lookup_table" {
             let name = self.expect_name(&upper)?;
-            let sec = format!("LOOKUP_TABLE {name}");
+            let sec = format!("LOOKUP_TABLE {}", name.escape_debug());
             let size = self.expect_count(&sec, "the table size")?;
             let count = size
                 .checked_mul(4)
@@ -1110,7 +1110,7 @@ impl<'a> Parser<'a> {
             return Ok(None);
         }
         let name = self.expect_name(&upper)?;
-        let sec = format!("{upper} {name}");
+        let sec = format!("{upper} {}", name.escape_debug());
         let (kind, dt, type_name, ncomp) = match kw {
             "scalars" => {
                 let (dt, tn) = self.expect_dtype(&sec)?;
@@ -1431,7 +1431,7 @@ impl<'a> Parser<'a> {
                                 at,
                                 format!(
                                     "array {} has {} tuples, the section has {n}",
-                                    a.name,
+                                    a.name.escape_debug(),
                                     a.tuples()
                                 ),
                             ));
