@@ -954,10 +954,11 @@ impl OrderedWriter {
                     }
                     let w = stdin.as_mut().expect("stdin is open while frames arrive");
                     w.write_all(&rgb).map_err(|e| {
-                        pipe_error = Some(e.to_string());
+                        let message = format!("frame {}: writing to ffmpeg: {e}", frames[k]);
+                        pipe_error = Some(message.clone());
                         MovieError::Ffmpeg {
                             file: file.clone(),
-                            message: format!("frame {}: writing to ffmpeg: {e}", frames[k]),
+                            message,
                         }
                     })
                 });
@@ -989,8 +990,8 @@ impl OrderedWriter {
                 match n {
                     Err(e) => {
                         let _ = std::fs::remove_file(&*tmp);
-                        if pipe_error.is_some() {
-                            return Err(fail(with_log(e.to_string())));
+                        if let Some(message) = pipe_error {
+                            return Err(fail(with_log(message)));
                         }
                         return Err(e);
                     }

@@ -413,9 +413,8 @@ fn ffmpeg_gets_raw_rgb_frames_in_order() {
         "the pipe carries the frames, top row first, in order"
     );
     let args = std::fs::read_to_string(dir.join("args.txt")).unwrap();
-    for needle in ["-f rawvideo -pix_fmt rgb24 -s 64x48 -r 25 -i - -c:v libx264 -pix_fmt yuv420p"] {
-        assert!(args.contains(needle), "{args}");
-    }
+    let needle = "-f rawvideo -pix_fmt rgb24 -s 64x48 -r 25 -i - -c:v libx264 -pix_fmt yuv420p";
+    assert!(args.contains(needle), "{args}");
     assert_eq!(
         names(&dir.join("out")),
         ["movie.mp4"],

@@ -1,0 +1,385 @@
+//! `meshshot movie` as a process: options in; frames equal to `meshshot render` / `meshshot
+//! course` of the same frame, shards that partition the movie, a killed run resumed to the same
+//! frames, an APNG, progress lines, and clear errors (exit 2) out.
+
+mod common;
+
+use meshshot::io::image::{read_image, RgbImage};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_meshshot");
+/// A small, quick demo scene.
+const SMALL: [&str; 4] = ["--size", "64x48", "--resolution", "24"];
+
+fn meshshot(args: &[&str]) -> Output {
+    Command::new(BIN).args(args).output().expect("run meshshot")
+}
+
+fn ok(args: &[&str]) -> Output {
+    let out = meshshot(args);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "meshshot {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// Exit 2 and a message containing `needle`.
+fn fails(args: &[&str], needle: &str) {
+    let out = meshshot(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "meshshot {args:?}: {err}");
+    assert!(
+        err.contains(needle),
+        "meshshot {args:?}: {err:?} lacks {needle:?}"
+    );
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("cli_movie")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn names(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+fn frame(dir: &Path, i: i64) -> RgbImage {
+    read_image(&dir.join(format!("frame{i:04}.png"))).unwrap()
+}
+
+#[test]
+fn general_frames_equal_render_with_the_orbit_camera() {
+    let dir = tmp("general");
+    let mesh = dir.join("sphere.vtk");
+    meshshot::io::vtk_write::write_vtk(&meshshot::generate::sphere(10), &mesh, true).unwrap();
+    let extra = ["--shading", "gouraud", "--background", "10,20,30"];
+    // The demo scene (no input), an INPUT and the --input spelling.
+    for (name, input) in [
+        ("demo", vec![]),
+        ("input", vec![s(&mesh)]),
+        ("flag", vec!["--input", s(&mesh)]),
+    ] {
+        let out = dir.join(name);
+        let mut args = vec!["movie", "-q", "--frames", "12", "-o", s(&out)];
+        args.extend(&input);
+        args.extend(SMALL);
+        args.extend(extra);
+        ok(&args);
+        assert_eq!(names(&out).len(), 12, "{name}");
+        for i in [0, 5, 11] {
+            let png = dir.join(format!("{name}-render{i}.png"));
+            let camera = format!("orbit:{i}/12");
+            let mut args = vec!["render", "-o", s(&png), "--camera", &camera];
+            args.extend(input.iter().filter(|a| **a != "--input"));
+            args.extend(SMALL);
+            args.extend(extra);
+            ok(&args);
+            assert_eq!(
+                frame(&out, i),
+                read_image(&png).unwrap(),
+                "{name} frame {i}"
+            );
+        }
+        assert_ne!(frame(&out, 0), frame(&out, 5), "the camera moves");
+    }
+}
+
+#[test]
+fn course_frames_equal_meshshot_course() {
+    let Some(vtk) = common::refdata("2021/proj1f_geometry.vtk") else {
+        return;
+    };
+    let dir = tmp("course");
+    for project in ["1f", "1e"] {
+        let out = dir.join(project);
+        ok(&[
+            "movie",
+            "-q",
+            "--course",
+            project,
+            "--edition",
+            "2021",
+            "--input",
+            s(&vtk),
+            "--frames",
+            "12",
+            "--first",
+            "3",
+            "--last",
+            "5",
+            "-o",
+            s(&out),
+            "--compression",
+            "default",
+        ]);
+        assert_eq!(
+            names(&out),
+            ["frame0003.png", "frame0004.png", "frame0005.png"]
+        );
+        for i in 3..=5 {
+            let png = dir.join(format!("{project}-course{i}.png"));
+            let f = i.to_string();
+            ok(&[
+                "course",
+                project,
+                "--edition",
+                "2021",
+                "--input",
+                s(&vtk),
+                "--frame",
+                &f,
+                "--frames",
+                "12",
+                "-o",
+                s(&png),
+            ]);
+            assert_eq!(
+                frame(&out, i),
+                read_image(&png).unwrap(),
+                "{project} frame {i}"
+            );
+            // Same encoder settings: the very same file.
+            assert!(
+                std::fs::read(out.join(format!("frame{i:04}.png"))).unwrap()
+                    == std::fs::read(&png).unwrap(),
+                "{project} frame {i}: the files differ"
+            );
+        }
+    }
+}
+
+#[test]
+fn three_shards_make_the_movie_once() {
+    let dir = tmp("shards");
+    let full = dir.join("full");
+    let mut args = vec!["movie", "-q", "--frames", "12", "-o", s(&full)];
+    args.extend(SMALL);
+    ok(&args);
+    let mut seen = Vec::new();
+    for i in 0..3 {
+        let out = dir.join(format!("shard{i}"));
+        let shard = format!("{i}/3");
+        let mut args = vec![
+            "movie",
+            "-q",
+            "--frames",
+            "12",
+            "--shard",
+            &shard,
+            "-o",
+            s(&out),
+        ];
+        args.extend(SMALL);
+        ok(&args);
+        let got = names(&out);
+        assert_eq!(got.len(), 4, "shard {i}: {got:?}");
+        for name in got {
+            let f: i64 = name[5..9].parse().unwrap();
+            assert_eq!(f % 3, i, "{name} in shard {i}");
+            assert!(
+                std::fs::read(out.join(&name)).unwrap() == std::fs::read(full.join(&name)).unwrap(),
+                "{name}"
+            );
+            seen.push(name);
+        }
+    }
+    seen.sort();
+    assert_eq!(seen, names(&full), "the union is the movie, no frame twice");
+}
+
+#[test]
+fn a_killed_run_resumes_to_the_same_frames() {
+    let dir = tmp("resume");
+    let (killed, whole) = (dir.join("killed"), dir.join("whole"));
+    let frames = "300";
+    let mut args = vec!["movie", "-q", "--frames", frames];
+    args.extend(SMALL);
+    let mut child = Command::new(BIN)
+        .args(&args)
+        .args(["--threads", "1"])
+        .args(["-o", s(&killed)])
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    let count = |d: &Path| {
+        std::fs::read_dir(d).map_or(0, |r| {
+            r.filter(|e| {
+                e.as_ref()
+                    .is_ok_and(|e| e.file_name().to_string_lossy().starts_with("frame"))
+            })
+            .count()
+        })
+    };
+    while count(&killed) < 3 {
+        assert!(t0.elapsed() < Duration::from_secs(60), "no frames appeared");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "finished before it could be killed"
+        );
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let done = count(&killed);
+    assert!(done < 300, "the run was killed part-way ({done} frames)");
+    println!("killed after {done} frames, {:?}", t0.elapsed());
+    // As a kill in the middle of a write leaves it.
+    std::fs::write(killed.join(".frame0299.png.tmp-4242-7"), b"half a frame").unwrap();
+    // What a kill leaves is complete frames (and perhaps a hidden temporary file).
+    for name in names(&killed).iter().filter(|n| !n.starts_with('.')) {
+        read_image(&killed.join(name)).unwrap();
+    }
+    let out = meshshot(&[&args[..], &["-o", s(&killed), "--resume"]].concat());
+    assert_eq!(out.status.code(), Some(0));
+    ok(&[&args[..], &["-o", s(&whole), "--threads", "2"]].concat());
+    assert_eq!(
+        names(&killed),
+        names(&whole),
+        "every frame, no temporary files"
+    );
+    assert_eq!(names(&whole).len(), 300);
+    for name in names(&whole) {
+        assert_eq!(
+            read_image(&killed.join(&name)).unwrap(),
+            read_image(&whole.join(&name)).unwrap(),
+            "{name}"
+        );
+    }
+    // The resumed run reported its skipped frames.
+    let loud: Vec<&str> = args.iter().copied().filter(|a| *a != "-q").collect();
+    let out = meshshot(&[&loud[..], &["-o", s(&killed), "--resume"]].concat());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("0 frames in") && err.contains("300 skipped"),
+        "{err}"
+    );
+}
+
+#[test]
+fn apng_holds_the_sequence_frames() {
+    let dir = tmp("apng");
+    let (seq, apng) = (dir.join("seq"), dir.join("movie.png"));
+    let mut args = vec!["movie", "-q", "--frames", "12", "--first", "6"];
+    args.extend(SMALL);
+    ok(&[&args[..], &["-o", s(&seq)]].concat());
+    ok(&[
+        &args[..],
+        &["--apng", s(&apng), "--fps", "12", "--threads", "3"],
+    ]
+    .concat());
+    let dec = png::Decoder::new(std::fs::File::open(&apng).unwrap());
+    let mut reader = dec.read_info().unwrap();
+    let n = reader.info().animation_control.unwrap().num_frames;
+    assert_eq!(n, 6);
+    let mut buf = vec![0; reader.output_buffer_size()];
+    for i in 6..12 {
+        let info = reader.next_frame(&mut buf).unwrap();
+        let img = RgbImage {
+            width: info.width as usize,
+            height: info.height as usize,
+            rgb: buf[..info.buffer_size()].to_vec(),
+        };
+        assert_eq!(img, frame(&seq, i), "APNG frame of {i}");
+    }
+}
+
+#[test]
+fn progress_lines_when_not_a_terminal_and_quiet_means_silent() {
+    let dir = tmp("progress");
+    let mut args = vec!["movie", "--frames", "20"];
+    args.extend(SMALL);
+    let out = ok(&[&args[..], &["-o", s(&dir), "--pattern", "f%03d.pnm"]].concat());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("movie: 20 frames to make, 0 already done"),
+        "{err}"
+    );
+    assert!(err.contains("movie: 10/20 frames, "), "{err}");
+    assert!(
+        err.contains("movie: 20/20 frames, ") && err.contains(" frames/s"),
+        "{err}"
+    );
+    assert!(err.contains("movie: 20 frames in "), "{err}");
+    assert!(err.lines().count() <= 13, "one line per tenth: {err}");
+    assert_eq!(names(&dir)[0], "f000.pnm");
+    assert!(std::fs::read(dir.join("f019.pnm"))
+        .unwrap()
+        .starts_with(b"P6\n64 48\n255\n"));
+    let out = ok(&[&args[..], &["-q", "--no-output"][..]].concat());
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn errors_are_clear() {
+    let dir = tmp("errors");
+    let mp4 = dir.join("m.mp4");
+    let o = s(&dir);
+    let ff = ["--ffmpeg", s(&mp4), "--frames", "3"];
+    fails(
+        &[
+            &["movie", "--ffmpeg-bin", "/nonexistent/ffmpeg"],
+            &ff[..],
+            &SMALL[..],
+        ]
+        .concat(),
+        "ffmpeg not found at /nonexistent/ffmpeg: install it (apt-get install ffmpeg)",
+    );
+    fails(
+        &[&["movie", "--size", "63x48", "--resolution", "24"], &ff[..]].concat(),
+        "H.264 (yuv420p) needs an even width and height, and the frames are 63x48",
+    );
+    assert!(!mp4.exists());
+    fails(
+        &["movie", "-o", o, "--pattern", "f%d%d.png"],
+        "exactly one %d field",
+    );
+    fails(
+        &["movie", "-o", o, "--pattern", "f.png"],
+        "exactly one %d field",
+    );
+    fails(&["movie", "-o", o, "--pattern", "f%d.gif"], "extension");
+    fails(&["movie", "-o", o, "--shard", "3/3"], "0 <= I < N");
+    fails(
+        &["movie", "-o", o, "--first", "5", "--last", "1000"],
+        "range",
+    );
+    fails(&["movie", "-o", o, "--course", "1f"], "--input FILE");
+    fails(
+        &["movie", "-o", o, "--course", "1f", "--size", "64x48"],
+        "cannot be used with",
+    );
+    fails(&["movie", "-o", o, "--edition", "2021"], "--course");
+    fails(&["movie"], "-o DIR");
+    fails(&["movie", "--apng", "a.png", "--resume"], "sequences only");
+    fails(
+        &["movie", "--apng", "a.png", "-o", o],
+        "cannot be used with",
+    );
+    fails(
+        &["movie", "-o", o, "/nonexistent/mesh.vtk"],
+        "/nonexistent/mesh.vtk",
+    );
+}
