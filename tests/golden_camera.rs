@@ -59,14 +59,9 @@ fn frame_zero_camera_and_matrices_match_the_course_debug_output() {
     ];
     for (title, m) in checks {
         let want = matrix_after(&text, title);
-        for r in 0..4 {
+        for (r, (got, printed)) in m.0.iter().zip(&want).enumerate() {
             // Printed with 7 decimals: within half a unit of the last digit, plus rounding.
-            assert_close(
-                &format!("{title} row {r}"),
-                &m.0[r],
-                &want[r],
-                0.5e-7 + 1e-9,
-            );
+            assert_close(&format!("{title} row {r}"), got, printed, 0.5e-7 + 1e-9);
         }
     }
     let total = cam.total_transform(1000, 1000);
