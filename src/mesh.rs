@@ -69,7 +69,7 @@ pub struct ReadStats {
     pub triangles_from_splits: usize,
     /// Triangle strips read.
     pub strips: usize,
-    /// Cells with fewer than three corners in POLYGONS (ignored).
+    /// Polygons or strips with fewer than three corners (ignored).
     pub degenerate_cells: usize,
     /// Triangles skipped because a corner has a NaN or infinite coordinate.
     pub nonfinite_triangles: usize,
@@ -80,7 +80,7 @@ pub struct ReadStats {
 /// A triangle mesh as read from a file.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Mesh {
-    /// Where it came from, e.g. `legacy VTK 3.0 BINARY POLYDATA` (for `meshshot info`).
+    /// Where it came from, e.g. `legacy VTK 3.0, BINARY, POLYDATA` (for `meshshot info`).
     pub format: String,
     pub positions: Vec<[f64; 3]>,
     /// Indices into `positions`, in input order (the order decides depth ties).
