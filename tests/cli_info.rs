@@ -1,6 +1,9 @@
 //! `meshshot info` as a process: a mesh file in, a report on stdout and exit 0 out; a bad file
 //! gives one line on stderr and exit 2.
 
+mod common;
+use common::refdata;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -10,16 +13,6 @@ fn info(args: &[&std::ffi::OsStr]) -> Output {
         .args(args)
         .output()
         .expect("run meshshot")
-}
-
-fn refdata(rel: &str) -> Option<PathBuf> {
-    let Some(dir) = std::env::var_os("MESHSHOT_REFDATA") else {
-        println!("skipped: MESHSHOT_REFDATA not set");
-        return None;
-    };
-    let p = Path::new(&dir).join(rel);
-    assert!(p.is_file(), "missing reference file {}", p.display());
-    Some(p)
 }
 
 fn temp_dir(tag: &str) -> PathBuf {

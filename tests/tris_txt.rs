@@ -1,19 +1,12 @@
 //! The course's triangle text reader: `ws_tris.txt` (through `MESHSHOT_REFDATA`, checked against
 //! the 2021 VTK file it was made from) and hand-made texts in, meshes or one-line errors out.
 
+mod common;
+use common::refdata;
+
 use meshshot::io::tris_txt::{parse_tris_txt, read_tris_txt_file};
 use meshshot::mesh::ArrayKind;
-use std::path::{Path, PathBuf};
-
-fn refdata(rel: &str) -> Option<PathBuf> {
-    let Some(dir) = std::env::var_os("MESHSHOT_REFDATA") else {
-        println!("skipped: MESHSHOT_REFDATA not set");
-        return None;
-    };
-    let p = Path::new(&dir).join(rel);
-    assert!(p.is_file(), "missing reference file {}", p.display());
-    Some(p)
-}
+use std::path::Path;
 
 #[test]
 fn course_ws_tris() {

@@ -1,11 +1,14 @@
 //! Bad VTK input in (truncated and bit-flipped course files, each kind of malformed file),
 //! one clear error or a valid mesh out: never a panic, a hang or a huge allocation.
 
+mod common;
+use common::refdata;
+
 use meshshot::io::vtk::{parse_vtk, read_vtk_file, Location, VtkError};
 use meshshot::Mesh;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 // --- the largest allocation made by this thread -----------------------------------------------
 
@@ -40,16 +43,6 @@ fn largest_alloc<T>(f: impl FnOnce() -> T) -> (T, usize) {
 }
 
 // --- helpers ------------------------------------------------------------------------------------
-
-fn refdata(rel: &str) -> Option<PathBuf> {
-    let Some(dir) = std::env::var_os("MESHSHOT_REFDATA") else {
-        println!("skipped: MESHSHOT_REFDATA not set");
-        return None;
-    };
-    let p = Path::new(&dir).join(rel);
-    assert!(p.is_file(), "missing reference file {}", p.display());
-    Some(p)
-}
 
 /// xorshift64*: a fixed-seed generator, no dependency.
 struct Rng(u64);

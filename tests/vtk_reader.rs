@@ -1,22 +1,13 @@
 //! The legacy VTK reader and writer: the course's two files (through `MESHSHOT_REFDATA`) and
 //! hand-made ASCII, BINARY and 5.x files in, checked meshes (and round trips) out.
 
+mod common;
+use common::refdata;
+
 use meshshot::io::vtk::parse_vtk;
 use meshshot::io::vtk_write::vtk_bytes;
 use meshshot::mesh::{ArrayKind, DataArray};
 use meshshot::Mesh;
-use std::path::{Path, PathBuf};
-
-/// A reference file, or `None` (after saying so) when `MESHSHOT_REFDATA` is not set.
-fn refdata(rel: &str) -> Option<PathBuf> {
-    let Some(dir) = std::env::var_os("MESHSHOT_REFDATA") else {
-        println!("skipped: MESHSHOT_REFDATA not set");
-        return None;
-    };
-    let p = Path::new(&dir).join(rel);
-    assert!(p.is_file(), "missing reference file {}", p.display());
-    Some(p)
-}
 
 fn close6(a: [f64; 3], b: [f64; 3]) {
     for k in 0..3 {
