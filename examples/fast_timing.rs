@@ -1,0 +1,101 @@
+//! Timing of the fast path on the standard workloads: a workload name in, ms per frame out.
+//!
+//! usage: cargo run --release --example fast_timing -- [torus10k|torus100k|torus1m|torus4m|
+//!        torus1m4k|hf1m|all] [threads] [frames] [band_height] [--plain] [--check]
+
+use meshshot::course::{project_1e, Edition};
+use meshshot::raster::fast::{render_fast_with_stats, FastConfig};
+use meshshot::render::{render_plain, RenderOptions};
+use meshshot::scene::build_scene;
+use std::time::Instant;
+
+fn mesh_for(name: &str) -> (meshshot::Mesh, usize) {
+    match name {
+        "torus10k" => (meshshot::generate::torus(50), 1000),
+        "torus100k" => (meshshot::generate::torus(158), 1000),
+        "torus1m" => (meshshot::generate::torus(500), 1000),
+        "torus4m" => (meshshot::generate::torus(1000), 1000),
+        "torus1m4k" => (meshshot::generate::torus(500), 4000),
+        "hf1m" => (meshshot::generate::height_field(708), 1000),
+        other => panic!("unknown workload {other}"),
+    }
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    v[v.len() / 2]
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let flags: Vec<&String> = args.iter().filter(|a| a.starts_with("--")).collect();
+    let pos: Vec<&String> = args.iter().filter(|a| !a.starts_with("--")).collect();
+    let which = pos.first().map_or("all", |s| s.as_str());
+    let threads: usize = pos.get(1).map_or(0, |s| s.parse().unwrap());
+    let frames: usize = pos.get(2).map_or(10, |s| s.parse().unwrap());
+    let band: usize = pos.get(3).map_or(0, |s| s.parse().unwrap());
+    let plain = flags.iter().any(|f| *f == "--plain");
+    let check = flags.iter().any(|f| *f == "--check");
+    let names: Vec<&str> = if which == "all" {
+        vec![
+            "torus10k",
+            "torus100k",
+            "torus1m",
+            "torus4m",
+            "torus1m4k",
+            "hf1m",
+        ]
+    } else {
+        vec![which]
+    };
+    let ropts = RenderOptions::default();
+    for name in names {
+        let (mesh, size) = mesh_for(name);
+        let mut sopts = project_1e(&mesh, Edition::E2016, 0, 1000);
+        sopts.width = size;
+        sopts.height = size;
+        let t = Instant::now();
+        let scene = build_scene(&mesh, &sopts).unwrap();
+        let build_ms = t.elapsed().as_secs_f64() * 1e3;
+        let cfg = FastConfig {
+            threads,
+            band_height: band,
+        };
+        let mut times = Vec::new();
+        let mut last = None;
+        for _ in 0..frames.max(1) {
+            let (fb, st) = render_fast_with_stats(&scene, &ropts, cfg);
+            times.push(st);
+            last = Some(fb);
+        }
+        let fb = last.unwrap();
+        let ms = |f: &dyn Fn(&meshshot::raster::fast::FastStats) -> std::time::Duration| {
+            median(times.iter().map(|s| f(s).as_secs_f64() * 1e3).collect())
+        };
+        let s = &times[0];
+        println!(
+            "{name}: tris {} build_scene {build_ms:.2} ms | fast total {:.2} ms (setup {:.2} raster {:.2} shade {:.2}) | culled {} rasterized {} frags {} kept {} covered {}",
+            scene.triangles.len(),
+            ms(&|s| s.total),
+            ms(&|s| s.setup),
+            ms(&|s| s.raster),
+            ms(&|s| s.shade),
+            s.triangles_culled,
+            s.triangles_rasterized,
+            s.fragments_tested,
+            s.fragments_kept,
+            fb.non_black(),
+        );
+        if plain || check {
+            let t = Instant::now();
+            let p = render_plain(&scene, &ropts);
+            let pms = t.elapsed().as_secs_f64() * 1e3;
+            let same = p.rgb == fb.rgb
+                && p.depth
+                    .iter()
+                    .zip(&fb.depth)
+                    .all(|(a, b)| a.to_bits() == b.to_bits());
+            println!("{name}: plain {pms:.2} ms, identical: {same}");
+        }
+    }
+}
