@@ -358,7 +358,8 @@ pub struct MovieReport {
     pub scene: Duration,
     pub render: Duration,
     pub encode: Duration,
-    /// The ordered sink's writer thread: assembling the APNG / feeding ffmpeg (and its finish).
+    /// The ordered sink's writer thread, busy (not waiting for frames): assembling the APNG /
+    /// feeding ffmpeg, and finishing the file.
     pub write: Duration,
     /// Frame size (of the last frame made; 0x0 when none was).
     pub width: usize,
@@ -724,7 +725,8 @@ where
                     if result.is_err() {
                         dispatcher.fail();
                     }
-                    result.map(|()| t.elapsed())
+                    // Busy time: the writer's life minus its waits for the next frame.
+                    result.map(|waited| t.elapsed().saturating_sub(waited))
                 });
                 let results = pool.broadcast(|_| -> Result<(), MovieError> {
                     let tx = tx.clone();
@@ -868,13 +870,17 @@ impl OrderedWriter {
         dispatcher: &Dispatcher,
         done: &AtomicUsize,
         progress: &dyn Progress,
-    ) -> Result<(), MovieError> {
+    ) -> Result<Duration, MovieError> {
         let total = frames.len();
+        let waited = std::cell::Cell::new(Duration::ZERO);
         // Frames in order: from the channel through a small reorder buffer.
         let in_order = |sink: &mut dyn FnMut(usize, Payload) -> Result<(), MovieError>| {
             let mut pending = BTreeMap::new();
             let mut next = 0;
-            for (k, payload) in rx.iter() {
+            loop {
+                let t = Instant::now();
+                let Ok((k, payload)) = rx.recv() else { break };
+                waited.set(waited.get() + t.elapsed());
                 pending.insert(k, payload);
                 while let Some(p) = pending.remove(&next) {
                     sink(next, p)?;
@@ -886,7 +892,7 @@ impl OrderedWriter {
             }
             Ok::<usize, MovieError>(next)
         };
-        match self {
+        let result = match self {
             OrderedWriter::Apng { path, fps } => {
                 let file = path.display().to_string();
                 let (fps, path) = (*fps, path.clone());
@@ -1018,7 +1024,8 @@ impl OrderedWriter {
                     }
                 })
             }
-        }
+        };
+        result.map(|()| waited.get())
     }
 }
 

@@ -289,7 +289,7 @@ fn summary(r: &MovieReport, job: &MovieJob) -> String {
             ms_per_frame(r.encode, r.rendered)
         ));
         if !r.write.is_zero() {
-            s.push_str(&format!(", writer thread {:.2} s", r.write.as_secs_f64()));
+            s.push_str(&format!(", writer thread busy {:.2} s", r.write.as_secs_f64()));
         }
     }
     s.push_str(&format!("; wrote {dest}"));
