@@ -612,6 +612,11 @@ where
         job.threads
     };
     report.threads = threads;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .thread_name(|i| format!("movie-{i}"))
+        .build()
+        .map_err(|e| MovieError::BadJob(format!("cannot start {threads} worker threads: {e}")))?;
     // Ordered sinks: set up the writer first, so a missing ffmpeg fails before any render.
     let ordered = matches!(job.sink, Sink::Apng { .. } | Sink::Ffmpeg { .. });
     let mut writer = match ordered && !frames.is_empty() {
@@ -625,11 +630,6 @@ where
         return Ok(report);
     }
 
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .thread_name(|i| format!("movie-{i}"))
-        .build()
-        .map_err(|e| MovieError::BadJob(format!("cannot start {threads} worker threads: {e}")))?;
     let timers = Timers {
         scene: AtomicU64::new(0),
         render: AtomicU64::new(0),

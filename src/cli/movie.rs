@@ -115,6 +115,10 @@ struct Bar(ProgressBar);
 
 impl Progress for Bar {
     fn start(&self, to_render: usize, skipped: usize) {
+        if to_render == 0 {
+            self.0.finish_and_clear();
+            return;
+        }
         self.0.set_length(to_render as u64);
         if skipped > 0 {
             self.0
@@ -199,9 +203,15 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
         bar.set_style(
             ProgressStyle::with_template(
-                "movie {wide_bar} {pos}/{len} frames, {per_sec}, {elapsed} elapsed, ETA {eta}",
+                "movie {wide_bar} {pos}/{len} frames, {fps}, {elapsed} elapsed, ETA {eta}",
             )
-            .expect("a valid template"),
+            .expect("a valid template")
+            .with_key(
+                "fps",
+                |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                    let _ = write!(w, "{:.1} frames/s", state.per_sec());
+                },
+            ),
         );
         Box::new(Bar(bar))
     } else {
@@ -289,7 +299,10 @@ fn summary(r: &MovieReport, job: &MovieJob) -> String {
             ms_per_frame(r.encode, r.rendered)
         ));
         if !r.write.is_zero() {
-            s.push_str(&format!(", writer thread busy {:.2} s", r.write.as_secs_f64()));
+            s.push_str(&format!(
+                ", writer thread busy {:.2} s",
+                r.write.as_secs_f64()
+            ));
         }
     }
     s.push_str(&format!("; wrote {dest}"));
