@@ -183,6 +183,10 @@ pub struct BenchResult {
     pub runs: usize,
     /// Median wall time of a run.
     pub total: Duration,
+    /// Fastest run's wall time (a noise-robust figure on a shared machine).
+    pub fastest: Duration,
+    /// The 1-minute load average when the workload started (`/proc/loadavg`; `None` elsewhere).
+    pub load_before: Option<f64>,
     /// Median of each stage, in order (for a movie: the mean per frame on its worker).
     pub stages: Vec<(&'static str, Duration)>,
     /// Pixels that are not background in the warm-up's image (the last frame for a movie).
@@ -195,6 +199,11 @@ impl BenchResult {
     /// Wall time per frame.
     pub fn frame_time(&self) -> Duration {
         self.total / self.frames.max(1) as u32
+    }
+
+    /// The fastest run's wall time per frame.
+    pub fn fastest_frame_time(&self) -> Duration {
+        self.fastest / self.frames.max(1) as u32
     }
 
     /// The median of a stage, zero if the workload has no such stage.
@@ -274,6 +283,7 @@ pub fn run_workload(w: &Workload, opts: &BenchOptions) -> anyhow::Result<BenchRe
 
 fn run_in_pool(w: &Workload, opts: &BenchOptions) -> anyhow::Result<BenchResult> {
     let threads = rayon::current_num_threads();
+    let load_before = load_average();
     let path = RenderPath::Fast {
         threads: opts.threads,
     };
@@ -383,10 +393,22 @@ fn run_in_pool(w: &Workload, opts: &BenchOptions) -> anyhow::Result<BenchResult>
         threads,
         runs: repeat,
         total: median(samples.iter().map(|s| s.total).collect()),
+        fastest: samples.iter().map(|s| s.total).min().unwrap_or_default(),
+        load_before,
         stages,
         covered_px: warm.covered_px.unwrap_or(0),
         setup,
     })
+}
+
+/// The 1-minute load average, where the system reports one.
+pub fn load_average() -> Option<f64> {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
 }
 
 /// One run of the movie: every frame in parallel on the current pool, one frame per worker
@@ -509,11 +531,14 @@ pub fn format_table(results: &[BenchResult], peer: Option<&PeerFigures>) -> Stri
     if let Some(r) = results.first() {
         let _ = writeln!(
             s,
-            "meshshot bench: {} thread{}, median of {} run{} after 1 warm-up, fast path",
+            "meshshot bench: {} thread{}, median of {} run{} after 1 warm-up, fast path{}",
             r.threads,
             if r.threads == 1 { "" } else { "s" },
             r.runs,
-            if r.runs == 1 { "" } else { "s" }
+            if r.runs == 1 { "" } else { "s" },
+            r.load_before
+                .map(|l| format!("; load average {l:.2} at the start (other work slows runs)"))
+                .unwrap_or_default()
         );
     }
     let _ = write!(
@@ -620,8 +645,9 @@ pub fn format_json(results: &[BenchResult], peer: Option<&PeerFigures>) -> Strin
             s,
             "  {{\"workload\": {}, \"triangles\": {}, \"width\": {}, \"height\": {}, \
              \"frames\": {}, \"threads\": {}, \"runs\": {}, \"total_s\": {:.6}, \
-             \"frame_s\": {:.6}, \"stages_s\": {{{}}}, \"triangles_per_s\": {:.0}, \
-             \"pixels_per_s\": {:.0}, \"covered_px\": {}, \"setup_s\": {:.6}",
+             \"frame_s\": {:.6}, \"fastest_frame_s\": {:.6}, \"stages_s\": {{{}}}, \
+             \"triangles_per_s\": {:.0}, \"pixels_per_s\": {:.0}, \"covered_px\": {}, \
+             \"setup_s\": {:.6}, \"load_before\": {}",
             json_str(&r.name),
             r.triangles,
             r.width,
@@ -631,11 +657,14 @@ pub fn format_json(results: &[BenchResult], peer: Option<&PeerFigures>) -> Strin
             r.runs,
             r.total.as_secs_f64(),
             r.frame_time().as_secs_f64(),
+            r.fastest_frame_time().as_secs_f64(),
             stages.join(", "),
             r.triangles_per_s(),
             r.pixels_per_s(),
             r.covered_px,
             r.setup.as_secs_f64(),
+            r.load_before
+                .map_or_else(|| "null".to_string(), |l| format!("{l:.2}")),
         );
         if let Some(t) = peer.and_then(|p| p.seconds_for(r)) {
             let _ = write!(
@@ -676,6 +705,8 @@ mod tests {
             threads,
             runs: 3,
             total: Duration::from_millis(10),
+            fastest: Duration::from_millis(9),
+            load_before: Some(1.5),
             stages,
             covered_px: 10,
             setup: Duration::ZERO,
@@ -749,5 +780,7 @@ mod tests {
         let j = format_json(&[result("a\"b", None, 2, true)], Some(&p));
         assert!(j.contains("\"a\\\"b\""), "{j}");
         assert!(j.contains("\"read\": 0.005000"), "{j}");
+        assert!(j.contains("\"fastest_frame_s\": 0.009000"), "{j}");
+        assert!(j.contains("\"load_before\": 1.50"), "{j}");
     }
 }
