@@ -6,9 +6,10 @@
 use crate::camera::{to_device, Camera};
 use crate::color_map::{ColorMap, Lookup};
 use crate::math::{normalize, scale, sub, Mat4, Vec3};
-use crate::mesh::{ArrayKind, Mesh};
+use crate::mesh::{ArrayKind, DataArray, Mesh};
 use crate::raster::{Attrs, RasterVertex, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS};
 use crate::shade::{shade, LightingParameters, ShadeComponents, ShadeTerm};
+use rayon::prelude::*;
 
 /// How world positions become pixel coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -269,97 +270,153 @@ pub enum SceneError {
     BadSize(usize, usize),
 }
 
-/// Per point colours in [0, 1].
-fn point_colors(
-    mesh: &Mesh,
-    source: &ColorSource,
-    stats: &mut SceneStats,
-) -> Result<Vec<[f64; 3]>, SceneError> {
-    let n = mesh.positions.len();
-    match source {
-        ColorSource::Constant(c) => Ok(vec![*c; n]),
-        ColorSource::PointColors { name } => {
-            let arr = mesh
-                .point_array(name)
-                .filter(|a| (a.components == 3 || a.components == 4) && a.tuples() >= n)
-                .ok_or_else(|| SceneError::MissingColors(name.clone()))?;
-            let div = if arr.data_type.contains("char") && arr.kind != ArrayKind::ColorScalars {
-                255.0
-            } else {
-                1.0
-            };
-            Ok((0..n)
-                .map(|i| {
-                    let t = arr.tuple(i);
-                    if div == 1.0 {
-                        [t[0], t[1], t[2]]
-                    } else {
-                        [t[0] / div, t[1] / div, t[2] / div]
-                    }
-                })
-                .collect())
-        }
-        ColorSource::Scalar { name, map, course } => {
-            let arr = match name {
-                Some(nm) => mesh.point_array(nm).filter(|a| a.components >= 1),
-                None => mesh.default_scalar(),
+/// Where each point's colour comes from, resolved once (the array looked up, the divisor chosen).
+enum PointColors<'a> {
+    Constant([f64; 3]),
+    Array {
+        arr: &'a DataArray,
+        div: f64,
+    },
+    Scalar {
+        arr: &'a DataArray,
+        map: &'a ColorMap,
+        course: bool,
+    },
+}
+
+impl<'a> PointColors<'a> {
+    fn new(mesh: &'a Mesh, source: &'a ColorSource) -> Result<PointColors<'a>, SceneError> {
+        let n = mesh.positions.len();
+        match source {
+            ColorSource::Constant(c) => Ok(PointColors::Constant(*c)),
+            ColorSource::PointColors { name } => {
+                let arr = mesh
+                    .point_array(name)
+                    .filter(|a| (a.components == 3 || a.components == 4) && a.tuples() >= n)
+                    .ok_or_else(|| SceneError::MissingColors(name.clone()))?;
+                let div = if arr.data_type.contains("char") && arr.kind != ArrayKind::ColorScalars {
+                    255.0
+                } else {
+                    1.0
+                };
+                Ok(PointColors::Array { arr, div })
             }
-            .filter(|a| a.tuples() >= n)
-            .ok_or_else(|| SceneError::MissingScalar(name.clone()))?;
-            let (lo, hi) = map.range();
-            let mut out = Vec::with_capacity(n);
-            for i in 0..n {
-                let raw = arr.values[i * arr.components];
-                // The course reads its scalar as a float.
-                let v = if *course { raw as f32 as f64 } else { raw };
-                match map.lookup(v) {
-                    Lookup::Inside(c) => out.push(c),
-                    Lookup::Clamped(c) => {
-                        if *course {
-                            return Err(SceneError::ScalarOutOfRange {
-                                point: i,
-                                name: arr.name.clone(),
-                                value: v,
-                                lo,
-                                hi,
-                            });
-                        }
-                        stats.clamped_scalars += 1;
-                        out.push(c);
-                    }
+            ColorSource::Scalar { name, map, course } => {
+                let arr = match name {
+                    Some(nm) => mesh.point_array(nm).filter(|a| a.components >= 1),
+                    None => mesh.default_scalar(),
+                }
+                .filter(|a| a.tuples() >= n)
+                .ok_or_else(|| SceneError::MissingScalar(name.clone()))?;
+                Ok(PointColors::Scalar {
+                    arr,
+                    map,
+                    course: *course,
+                })
+            }
+        }
+    }
+
+    /// The scalar as the map sees it (course mode reads it as a float).
+    #[inline]
+    fn scalar(arr: &DataArray, course: bool, i: usize) -> f64 {
+        let raw = arr.values[i * arr.components];
+        if course {
+            raw as f32 as f64
+        } else {
+            raw
+        }
+    }
+
+    /// Point `i`'s colour in [0, 1], and whether its scalar was outside the map (clamped).
+    #[inline]
+    fn at(&self, i: usize) -> ([f64; 3], bool) {
+        match self {
+            PointColors::Constant(c) => (*c, false),
+            PointColors::Array { arr, div } => {
+                let t = arr.tuple(i);
+                if *div == 1.0 {
+                    ([t[0], t[1], t[2]], false)
+                } else {
+                    ([t[0] / div, t[1] / div, t[2] / div], false)
                 }
             }
-            Ok(out)
+            PointColors::Scalar { arr, map, course } => {
+                match map.lookup(Self::scalar(arr, *course, i)) {
+                    Lookup::Inside(c) => (c, false),
+                    Lookup::Clamped(c) => (c, true),
+                }
+            }
+        }
+    }
+
+    /// Course mode: the first point whose scalar is outside the map is an error.
+    fn course_error(&self, first_clamped: usize) -> Option<SceneError> {
+        match self {
+            PointColors::Scalar {
+                arr,
+                map,
+                course: true,
+            } => {
+                let (lo, hi) = map.range();
+                Some(SceneError::ScalarOutOfRange {
+                    point: first_clamped,
+                    name: arr.name.clone(),
+                    value: Self::scalar(arr, true, first_clamped),
+                    lo,
+                    hi,
+                })
+            }
+            _ => None,
         }
     }
 }
 
-/// Maps positions to device space; `None` for a point at or behind the eye or non-finite.
-fn device_positions(mesh: &Mesh, opts: &SceneOptions) -> Vec<Option<Vec3>> {
-    match opts.projection {
-        Projection::Identity => mesh
-            .positions
-            .iter()
-            .map(|p| p.iter().all(|v| v.is_finite()).then_some(*p))
-            .collect(),
-        Projection::Course1E => mesh
-            .positions
-            .iter()
-            .map(|p| {
+/// How positions become device coordinates, resolved once (the camera's matrix built).
+enum DeviceMap {
+    Identity,
+    Course1E,
+    Camera(Mat4),
+}
+
+impl DeviceMap {
+    fn new(opts: &SceneOptions) -> DeviceMap {
+        match opts.projection {
+            Projection::Identity => DeviceMap::Identity,
+            Projection::Course1E => DeviceMap::Course1E,
+            Projection::Camera(cam) => {
+                DeviceMap::Camera(cam.total_transform(opts.width, opts.height))
+            }
+        }
+    }
+
+    /// The device position of `p`; `None` for a point at or behind the eye or non-finite.
+    #[inline]
+    fn map(&self, p: Vec3) -> Option<Vec3> {
+        match self {
+            DeviceMap::Identity => p.iter().all(|v| v.is_finite()).then_some(p),
+            DeviceMap::Course1E => {
                 let d = [
                     (p[0] + 10.0) * 50.0,
                     (p[1] + 10.0) * 50.0,
                     (p[2] - 10.0) * 0.05,
                 ];
                 d.iter().all(|v| v.is_finite()).then_some(d)
-            })
-            .collect(),
-        Projection::Camera(cam) => {
-            let m: Mat4 = cam.total_transform(opts.width, opts.height);
-            mesh.positions.iter().map(|p| to_device(&m, *p)).collect()
+            }
+            DeviceMap::Camera(m) => to_device(m, p),
         }
     }
 }
+
+/// Per-point flags of the point pass.
+const PT_CLAMPED: u8 = 1;
+/// At or behind the eye, or a non-finite device position.
+const PT_NO_DEVICE: u8 = 2;
+/// A non-finite value among the point's device position and attributes.
+const PT_NONFINITE: u8 = 4;
+
+/// Below this many points or triangles the passes run on the calling thread.
+const PAR_MIN: usize = 1 << 14;
 
 /// The eye position and `norm(O - F)` of the projection (a default for the fixed mappings).
 fn eye_and_toward_eye(opts: &SceneOptions) -> (Option<Vec3>, Vec3) {
@@ -371,6 +428,9 @@ fn eye_and_toward_eye(opts: &SceneOptions) -> (Option<Vec3>, Vec3) {
 
 /// Builds the scene: maps every point, colours it, computes its shade when shading per vertex,
 /// and keeps the triangles that can be drawn.
+///
+/// The points and the triangles are processed in parallel (rayon) when there are many; every
+/// value is computed by the same expression as one at a time, so the scene is the same.
 pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError> {
     if opts.width == 0 || opts.height == 0 || opts.width > 32768 || opts.height > 32768 {
         return Err(SceneError::BadSize(opts.width, opts.height));
@@ -379,22 +439,30 @@ pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError
         input_triangles: mesh.triangles.len(),
         ..SceneStats::default()
     };
-    let colors = point_colors(mesh, &opts.colors, &mut stats)?;
-    let device = device_positions(mesh, opts);
+    let n = mesh.positions.len();
+    let colors = PointColors::new(mesh, &opts.colors)?;
+    let device = DeviceMap::new(opts);
 
     let needs_normals = opts.shading != ShadingMode::None;
-    let normals: Vec<Vec3> = match mesh.point_normals() {
-        Some(a) if a.tuples() >= mesh.positions.len() => (0..mesh.positions.len())
-            .map(|i| {
+    let file_normals = mesh.point_normals().filter(|a| a.tuples() >= n);
+    let computed_normals: Option<Vec<Vec3>> = if file_normals.is_none() && needs_normals {
+        stats.computed_normals = true;
+        Some(crate::normals::vertex_normals(
+            &mesh.positions,
+            &mesh.triangles,
+        ))
+    } else {
+        None
+    };
+    let normal_of = |i: usize| -> Vec3 {
+        match (file_normals, &computed_normals) {
+            (Some(a), _) => {
                 let t = a.tuple(i);
                 [t[0], t[1], t[2]]
-            })
-            .collect(),
-        _ if needs_normals => {
-            stats.computed_normals = true;
-            crate::normals::vertex_normals(&mesh.positions, &mesh.triangles)
+            }
+            (None, Some(c)) => c[i],
+            (None, None) => [0.0; 3],
         }
-        _ => vec![[0.0; 3]; mesh.positions.len()],
     };
 
     let (eye, toward_eye) = eye_and_toward_eye(opts);
@@ -414,68 +482,131 @@ pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError
     };
 
     let per_vertex = opts.shading == ShadingMode::Gouraud;
-    let mut vertex_shading = opts
-        .keep_vertex_shading
-        .then(|| Vec::with_capacity(mesh.positions.len()));
-    let mut points = Vec::with_capacity(mesh.positions.len());
-    for (i, d) in device.iter().enumerate() {
+    // One point: its device position, colour, normal and (Gouraud) shade, and its flags.
+    let point = |i: usize| -> (RasterVertex, u8) {
+        let d = device.map(mesh.positions[i]);
         let (x, y, z) = match d {
             Some(d) => (d[0], d[1], d[2]),
             None => (f64::NAN, f64::NAN, f64::NAN),
         };
-        let n = normals[i];
-        let c = colors[i];
+        let n = normal_of(i);
+        let (c, clamped) = colors.at(i);
         let mut attrs = [0.0; N_ATTRS];
         attrs[ATTR_Z] = z;
         attrs[ATTR_R..ATTR_R + 3].copy_from_slice(&c);
         attrs[ATTR_NX..ATTR_NX + 3].copy_from_slice(&n);
         attrs[ATTR_SHADE] = 1.0;
-        if per_vertex || vertex_shading.is_some() {
+        if per_vertex {
             let comps = shade(&opts.lighting, n, light, vertex_view(mesh.positions[i]));
-            if per_vertex {
-                attrs[ATTR_SHADE] = comps.term(opts.term);
-            }
-            if let Some(vs) = vertex_shading.as_mut() {
-                vs.push(comps);
-            }
+            attrs[ATTR_SHADE] = comps.term(opts.term);
         }
-        points.push(RasterVertex { x, y, attrs });
+        let v = RasterVertex { x, y, attrs };
+        let flags = if clamped { PT_CLAMPED } else { 0 }
+            | if d.is_none() { PT_NO_DEVICE } else { 0 }
+            | if v.is_finite() { 0 } else { PT_NONFINITE };
+        (v, flags)
+    };
+    let (points, flags): (Vec<RasterVertex>, Vec<u8>) = if n < PAR_MIN {
+        (0..n).map(point).unzip()
+    } else {
+        (0..n).into_par_iter().with_min_len(4096).map(point).unzip()
+    };
+    let clamped = |f: &u8| f & PT_CLAMPED != 0;
+    let first_clamped = if n < PAR_MIN {
+        flags.iter().position(clamped)
+    } else {
+        flags.par_iter().position_first(clamped)
+    };
+    if let Some(i) = first_clamped {
+        if let Some(err) = colors.course_error(i) {
+            return Err(err);
+        }
+        stats.clamped_scalars = flags.iter().filter(|f| clamped(f)).count();
     }
+    let vertex_shading = opts.keep_vertex_shading.then(|| {
+        let comps = |i: usize| {
+            shade(
+                &opts.lighting,
+                normal_of(i),
+                light,
+                vertex_view(mesh.positions[i]),
+            )
+        };
+        if n < PAR_MIN {
+            (0..n).map(comps).collect()
+        } else {
+            (0..n).into_par_iter().map(comps).collect()
+        }
+    });
 
-    let mut triangles = Vec::with_capacity(mesh.triangles.len());
-    let mut source_ids = Vec::with_capacity(mesh.triangles.len());
-    let mut face_shade = (opts.shading == ShadingMode::Flat).then(Vec::new);
-    for (id, tri) in mesh.triangles.iter().enumerate() {
-        let corners = tri.map(|k| &device[k as usize]);
-        if corners.iter().any(|d| d.is_none()) {
-            // Behind the eye (camera) or not finite.
-            let behind = matches!(opts.projection, Projection::Camera(_))
-                && tri
-                    .iter()
-                    .all(|&k| mesh.positions[k as usize].iter().all(|v| v.is_finite()));
-            if behind {
-                stats.behind_eye += 1;
-            } else {
-                stats.nonfinite += 1;
+    let nt = mesh.triangles.len();
+    let bad = PT_NO_DEVICE | PT_NONFINITE;
+    // Every point drawable and every index valid (the common case): all triangles are kept.
+    let all_kept = if nt < PAR_MIN {
+        flags.iter().all(|f| f & bad == 0)
+            && mesh
+                .triangles
+                .iter()
+                .all(|t| t.iter().all(|&k| (k as usize) < n))
+    } else {
+        flags.par_iter().all(|f| f & bad == 0)
+            && mesh
+                .triangles
+                .par_iter()
+                .all(|t| t.iter().all(|&k| (k as usize) < n))
+    };
+    let (triangles, source_ids) = if all_kept {
+        if nt < PAR_MIN {
+            (mesh.triangles.clone(), (0..nt as u32).collect())
+        } else {
+            let mut tris = Vec::with_capacity(nt);
+            tris.par_extend(mesh.triangles.par_iter().copied());
+            let ids: Vec<u32> = (0..nt as u32).into_par_iter().collect();
+            (tris, ids)
+        }
+    } else {
+        let mut triangles = Vec::with_capacity(nt);
+        let mut source_ids = Vec::with_capacity(nt);
+        for (id, tri) in mesh.triangles.iter().enumerate() {
+            let f = tri.map(|k| flags[k as usize]);
+            if f.iter().any(|f| f & PT_NO_DEVICE != 0) {
+                // Behind the eye (camera) or not finite.
+                let behind = matches!(opts.projection, Projection::Camera(_))
+                    && tri
+                        .iter()
+                        .all(|&k| mesh.positions[k as usize].iter().all(|v| v.is_finite()));
+                if behind {
+                    stats.behind_eye += 1;
+                } else {
+                    stats.nonfinite += 1;
+                }
+                continue;
             }
-            continue;
+            if f.iter().any(|f| f & PT_NONFINITE != 0) {
+                stats.nonfinite += 1;
+                continue;
+            }
+            triangles.push(*tri);
+            source_ids.push(id as u32);
         }
-        if !tri.iter().all(|&k| points[k as usize].is_finite()) {
-            stats.nonfinite += 1;
-            continue;
-        }
-        if let Some(face) = face_shade.as_mut() {
+        (triangles, source_ids)
+    };
+    let face_shade = (opts.shading == ShadingMode::Flat).then(|| {
+        let face = |tri: &[u32; 3]| {
             let [a, b, c] = tri.map(|k| mesh.positions[k as usize]);
             let n = crate::normals::face_normal(a, b, c);
             let centroid = scale(
                 [a[0] + b[0] + c[0], a[1] + b[1] + c[1], a[2] + b[2] + c[2]],
                 1.0 / 3.0,
             );
-            face.push(shade(&opts.lighting, n, light, vertex_view(centroid)).term(opts.term));
+            shade(&opts.lighting, n, light, vertex_view(centroid)).term(opts.term)
+        };
+        if triangles.len() < PAR_MIN {
+            triangles.iter().map(face).collect()
+        } else {
+            triangles.par_iter().map(face).collect()
         }
-        triangles.push(*tri);
-        source_ids.push(id as u32);
-    }
+    });
 
     let shader = match opts.shading {
         ShadingMode::None => PixelShader::Unlit,
