@@ -7,7 +7,7 @@
 #        <workload>.<key>      every other figure peer_llvmpipe.py printed (load_s, draw_s, ...)
 #        <workload>.process_s  median wall clock over PROCESS_RUNS runs of a whole
 #                              `python peer_llvmpipe.py FILE --frames 0 --png OUT` process
-#                              (start-up + load + one frame + PNG)
+#                              (start-up + load + one frame + PNG); process_min_s the fastest
 #        torus_1m_1core.*      torus 1M at LP_NUM_THREADS=0 under `taskset -c 0` (one core)
 #
 # Steps: apt-get install of the Mesa EGL/DRI packages (when missing), a venv under /tmp with
@@ -89,7 +89,7 @@ run() {
     # The median of the runs.
     printf '%s\n' "${times[@]}" | sort -g \
         | awk -v k="$key" '{ v[NR] = $1 } END { m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2;
-                                                printf "%s.process_s=%.4f\n", k, m }' >>"$OUT"
+                                                printf "%s.process_s=%.4f\n%s.process_min_s=%.4f\n", k, m, k, v[1] }' >>"$OUT"
 }
 
 if [ "${SKIP_SETUP:-0}" != 1 ]; then setup; fi

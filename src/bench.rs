@@ -506,11 +506,20 @@ impl PeerFigures {
     /// llvmpipe's seconds for a result: `process_s` for the whole process, else `frame_s`; at
     /// one thread, the single-core figures (`<key>_1core.*`), else the 2-thread ones.
     pub fn seconds_for(&self, r: &BenchResult) -> Option<f64> {
+        self.figure_for(r, "process_s", "frame_s")
+    }
+
+    /// llvmpipe's fastest run for a result (`process_min_s` / `frame_min_s`).
+    pub fn fastest_for(&self, r: &BenchResult) -> Option<f64> {
+        self.figure_for(r, "process_min_s", "frame_min_s")
+    }
+
+    fn figure_for(&self, r: &BenchResult, process: &str, frame: &str) -> Option<f64> {
         let key = r.peer_key?;
         let figure = if r.stages.iter().any(|s| s.0 == "read") {
-            "process_s"
+            process
         } else {
-            "frame_s"
+            frame
         };
         if r.threads == 1 {
             self.get(&format!("{key}_1core.{figure}"))
@@ -673,6 +682,13 @@ pub fn format_json(results: &[BenchResult], peer: Option<&PeerFigures>) -> Strin
                 t / r.frame_time().as_secs_f64()
             );
         }
+        if let Some(t) = peer.and_then(|p| p.fastest_for(r)) {
+            let _ = write!(
+                s,
+                ", \"llvmpipe_fastest_s\": {t:.6}, \"ratio_fastest\": {:.4}",
+                t / r.fastest_frame_time().as_secs_f64()
+            );
+        }
         s.push('}');
         if i + 1 < results.len() {
             s.push(',');
@@ -757,7 +773,7 @@ mod tests {
     fn peer_figures_and_ratio() {
         let p = PeerFigures::parse(
             "# comment\ndate=x\ntorus_1m.frame_s=0.020\ntorus_1m.process_s=0.5\n\
-             torus_1m_1core.frame_s=0.040\nrenderer=llvmpipe (LLVM, 256 bits)\n",
+             torus_1m_1core.frame_s=0.040\ntorus_1m.process_min_s=0.45\nrenderer=llvmpipe (LLVM, 256 bits)\n",
         );
         assert_eq!(p.get("torus_1m.frame_s"), Some(0.02));
         assert_eq!(p.values["renderer"], "llvmpipe (LLVM, 256 bits)");
@@ -777,10 +793,11 @@ mod tests {
         let t = format_table(&[result("torus 1M", Some("torus_1m"), 2, false)], Some(&p));
         assert!(t.contains("torus 1M"), "{t}");
         assert!(t.contains("2.00x"), "{t}");
-        let j = format_json(&[result("a\"b", None, 2, true)], Some(&p));
+        let j = format_json(&[result("a\"b", Some("torus_1m"), 2, true)], Some(&p));
         assert!(j.contains("\"a\\\"b\""), "{j}");
         assert!(j.contains("\"read\": 0.005000"), "{j}");
         assert!(j.contains("\"fastest_frame_s\": 0.009000"), "{j}");
         assert!(j.contains("\"load_before\": 1.50"), "{j}");
+        assert!(j.contains("\"ratio_fastest\": 50.0000"), "{j}");
     }
 }
