@@ -48,12 +48,24 @@ fn table_has_the_row_and_the_peer_ratio() {
 
 #[test]
 fn json_and_errors() {
-    let out = bench(&["--only", "=torus 10k", "--repeat", "1", "--json"]);
+    let file = std::env::temp_dir().join(format!("meshshot-cli-bench-{}.json", std::process::id()));
+    let out = bench(&[
+        "--only",
+        "=torus 10k",
+        "--repeat",
+        "1",
+        "--json",
+        "--json-out",
+        file.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(0));
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.trim_start().starts_with('['), "{stdout}");
     assert!(stdout.contains("\"workload\": \"torus 10k\""), "{stdout}");
     assert!(stdout.contains("\"render\": "), "{stdout}");
+    let written = std::fs::read_to_string(&file).unwrap();
+    assert!(written.contains("\"workload\": \"torus 10k\""), "{written}");
+    let _ = std::fs::remove_file(&file);
 
     let out = bench(&["--only", "no such workload"]);
     assert_eq!(out.status.code(), Some(2));

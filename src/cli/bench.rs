@@ -34,6 +34,9 @@ pub struct BenchArgs {
     /// Print JSON instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Also write the JSON to FILE (the table still goes to stdout).
+    #[arg(long, value_name = "FILE")]
+    pub json_out: Option<PathBuf>,
     /// llvmpipe's figures (the key=value file from scripts/bench_peer.sh): adds its time and the
     /// ratio llvmpipe / meshshot.
     #[arg(long, value_name = "FILE")]
@@ -80,6 +83,12 @@ pub fn run(args: BenchArgs) -> anyhow::Result<i32> {
         let r = run_workload(w, &opts).with_context(|| format!("workload {}", w.name))?;
         eprintln!(" {:.2} ms", r.frame_time().as_secs_f64() * 1e3);
         results.push(r);
+    }
+    if let Some(p) = &args.json_out {
+        meshshot::io::atomic::write_atomic(p, |w| {
+            w.write_all(format_json(&results, peer.as_ref()).as_bytes())
+        })
+        .with_context(|| format!("writing {}", p.display()))?;
     }
     if args.json {
         print!("{}", format_json(&results, peer.as_ref()));
