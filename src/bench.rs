@@ -624,6 +624,45 @@ pub fn format_table(results: &[BenchResult], peer: Option<&PeerFigures>) -> Stri
     s
 }
 
+/// The results as a Markdown table for BENCHMARKS.md: meshshot's median frame and its stages,
+/// llvmpipe's median, the ratio llvmpipe / meshshot of the medians and of the fastest runs.
+pub fn format_markdown(results: &[BenchResult], peer: Option<&PeerFigures>) -> String {
+    let mut s = String::from(
+        "| workload | triangles | size | threads | meshshot ms | stages ms | llvmpipe ms | \
+         ratio | ratio, fastest runs |\n|---|---:|---|---:|---:|---|---:|---:|---:|\n",
+    );
+    for r in results {
+        let stages: Vec<String> = r
+            .stages
+            .iter()
+            .map(|(n, d)| format!("{n} {:.1}", ms(*d)))
+            .collect();
+        let median = peer.and_then(|p| p.seconds_for(r));
+        let fastest = peer.and_then(|p| p.fastest_for(r));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {}x{} | {} | {:.1} | {} | {} | {} | {} |",
+            r.name,
+            r.triangles,
+            r.width,
+            r.height,
+            r.threads,
+            ms(r.frame_time()),
+            stages.join(" + "),
+            median.map_or("-".into(), |t| format!("{:.1}", t * 1e3)),
+            median.map_or("-".into(), |t| format!(
+                "{:.2}x",
+                t / r.frame_time().as_secs_f64()
+            )),
+            fastest.map_or("-".into(), |t| format!(
+                "{:.2}x",
+                t / r.fastest_frame_time().as_secs_f64()
+            )),
+        );
+    }
+    s
+}
+
 fn json_str(s: &str) -> String {
     let mut o = String::with_capacity(s.len() + 2);
     o.push('"');
@@ -793,6 +832,8 @@ mod tests {
         let t = format_table(&[result("torus 1M", Some("torus_1m"), 2, false)], Some(&p));
         assert!(t.contains("torus 1M"), "{t}");
         assert!(t.contains("2.00x"), "{t}");
+        let m = format_markdown(&[result("torus 1M", Some("torus_1m"), 2, false)], Some(&p));
+        assert!(m.contains("| torus 1M | 1000 | 100x100 | 2 | 10.0 | scene 2.0 + render 8.0 | 20.0 | 2.00x | - |"), "{m}");
         let j = format_json(&[result("a\"b", Some("torus_1m"), 2, true)], Some(&p));
         assert!(j.contains("\"a\\\"b\""), "{j}");
         assert!(j.contains("\"read\": 0.005000"), "{j}");

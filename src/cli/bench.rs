@@ -3,8 +3,8 @@
 
 use anyhow::{bail, Context};
 use meshshot::bench::{
-    format_json, format_table, matches_filter, run_workload, standard_workloads, BenchOptions,
-    PeerFigures,
+    format_json, format_markdown, format_table, matches_filter, run_workload, standard_workloads,
+    BenchOptions, PeerFigures,
 };
 use std::path::PathBuf;
 
@@ -34,6 +34,9 @@ pub struct BenchArgs {
     /// Print JSON instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Print a Markdown table (for BENCHMARKS.md) instead of the text table.
+    #[arg(long, conflicts_with = "json")]
+    pub markdown: bool,
     /// Also write the JSON to FILE (the table still goes to stdout).
     #[arg(long, value_name = "FILE")]
     pub json_out: Option<PathBuf>,
@@ -92,6 +95,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<i32> {
     }
     if args.json {
         print!("{}", format_json(&results, peer.as_ref()));
+    } else if args.markdown {
+        print!("{}", format_markdown(&results, peer.as_ref()));
     } else {
         print!("{}", format_table(&results, peer.as_ref()));
     }
