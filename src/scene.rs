@@ -137,7 +137,7 @@ pub enum PixelShader {
 
 impl PixelShader {
     /// The shade of a fragment (1 when unlit): the value the pixel's colour is multiplied by.
-    #[inline]
+    #[inline(always)]
     pub fn shade_of(&self, attrs: &Attrs) -> f64 {
         match self {
             PixelShader::Unlit => 1.0,
@@ -147,7 +147,7 @@ impl PixelShader {
     }
 
     /// Phong's components at a fragment (`None` unless per-pixel shading).
-    #[inline]
+    #[inline(always)]
     pub fn components_of(&self, attrs: &Attrs) -> Option<(ShadeComponents, ShadeTerm)> {
         match self {
             PixelShader::Phong {
@@ -168,7 +168,7 @@ impl PixelShader {
     }
 
     /// The pixel's bytes.
-    #[inline]
+    #[inline(always)]
     pub fn color_of(&self, attrs: &Attrs) -> [u8; 3] {
         use crate::shade::{color_byte, shaded_byte};
         let c = [attrs[ATTR_R], attrs[ATTR_R + 1], attrs[ATTR_R + 2]];

@@ -24,15 +24,16 @@
 //! records can be applied per band in any order; the front end still emits them in input order.
 
 use std::cell::RefCell;
+use std::mem::MaybeUninit;
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-use super::plain::{clipped_range, row_intercepts, sort_by_y};
-use super::{Attrs, N_ATTRS};
+use super::plain::clipped_range;
+use super::{Attrs, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS};
 use crate::render::RenderOptions;
-use crate::scene::Scene;
+use crate::scene::{PixelShader, Scene};
 use crate::Framebuffer;
 
 /// How the fast path splits the work.
@@ -104,43 +105,51 @@ pub fn render_fast_with_stats(
 ) -> (Framebuffer, FastStats) {
     let t0 = Instant::now();
     let (w, h) = (scene.width, scene.height);
-    // Zeroed allocations are lazily mapped; every band touches (and fills) its own rows, so
-    // the first touch is parallel too.
-    let mut fb = Framebuffer {
-        width: w,
-        height: h,
-        rgb: vec![0; 3 * w * h],
-        depth: vec![0.0; w * h],
-    };
+    // Uninitialised: every band writes each of its pixels exactly once (no memset, and the
+    // first touch of fresh pages happens in parallel).
+    let mut rgb: Vec<u8> = Vec::with_capacity(3 * w * h);
+    let mut depth: Vec<f64> = Vec::with_capacity(w * h);
     let bg = opts.background;
     let shader = scene.shader;
     let dt = opts.depth_test;
     let stats = run(scene, cfg, t0, |exec, geo, bins, st| {
-        let out = band_outputs_rgb(&mut fb.rgb, geo);
+        let out: Vec<&mut [MaybeUninit<u8>]> = rgb.spare_capacity_mut()[..3 * w * h]
+            .chunks_mut(3 * geo.band_px().max(1))
+            .collect();
+        let depth = &mut depth.spare_capacity_mut()[..w * h];
         band_phase(
             exec,
             scene,
             geo,
             bins,
             dt,
-            &mut fb.depth,
+            depth,
             out,
             st,
-            |o, i, a| match a {
-                Some(a) => o[3 * i..3 * i + 3].copy_from_slice(&shader.color_of(a)),
-                None => o[3 * i..3 * i + 3].copy_from_slice(&bg),
-            },
+            RgbWriter { shader, bg },
         )
     });
+    // SAFETY: the band phase wrote every pixel's colour and depth (pass 1 fills each band's
+    // depth, pass 2 writes each of its pixels); on a panic we never get here.
+    unsafe {
+        rgb.set_len(3 * w * h);
+        depth.set_len(w * h);
+    }
+    let fb = Framebuffer {
+        width: w,
+        height: h,
+        rgb,
+        depth,
+    };
     (fb, stats)
 }
 
 /// The fast path's [`crate::render::render_shade_map`]: the total shade of the visible fragment
 /// at every pixel (NaN where nothing is drawn), identical to the plain path's.
 pub fn render_shade_map_fast(scene: &Scene, opts: &RenderOptions, threads: usize) -> Vec<f32> {
-    let (w, h) = (scene.width, scene.height);
-    let mut depth = vec![0.0; w * h];
-    let mut shade = vec![0.0f32; w * h];
+    let n = scene.width * scene.height;
+    let mut depth: Vec<f64> = Vec::with_capacity(n);
+    let mut shade: Vec<f32> = Vec::with_capacity(n);
     let shader = scene.shader;
     let cfg = FastConfig {
         threads,
@@ -148,22 +157,65 @@ pub fn render_shade_map_fast(scene: &Scene, opts: &RenderOptions, threads: usize
     };
     let dt = opts.depth_test;
     run(scene, cfg, Instant::now(), |exec, geo, bins, st| {
-        let out: Vec<&mut [f32]> = shade.chunks_mut(geo.band_px().max(1)).collect();
+        let out: Vec<&mut [MaybeUninit<f32>]> = shade.spare_capacity_mut()[..n]
+            .chunks_mut(geo.band_px().max(1))
+            .collect();
+        let depth = &mut depth.spare_capacity_mut()[..n];
         band_phase(
             exec,
             scene,
             geo,
             bins,
             dt,
-            &mut depth,
+            depth,
             out,
             st,
-            |o, i, a| {
-                o[i] = a.map_or(f32::NAN, |a| shader.shade_of(a) as f32);
-            },
+            ShadeWriter { shader },
         )
     });
+    // SAFETY: as in `render_fast_with_stats`, every pixel was written.
+    unsafe { shade.set_len(n) };
     shade
+}
+
+/// Writes pixel `i` of a band's output: `Some(attrs)` for a covered pixel, `None` for the
+/// background. Inlined into the bands' code (a closure would not be, and would lose AVX2's
+/// `roundsd` for `ceil`).
+trait PixelWriter<O>: Sync {
+    fn write(&self, out: &mut O, i: usize, attrs: Option<&Attrs>);
+}
+
+struct RgbWriter {
+    shader: PixelShader,
+    bg: [u8; 3],
+}
+
+impl PixelWriter<&mut [MaybeUninit<u8>]> for RgbWriter {
+    #[inline(always)]
+    fn write(&self, out: &mut &mut [MaybeUninit<u8>], i: usize, attrs: Option<&Attrs>) {
+        let c = match attrs {
+            Some(a) => self.shader.color_of(a),
+            None => self.bg,
+        };
+        out[3 * i].write(c[0]);
+        out[3 * i + 1].write(c[1]);
+        out[3 * i + 2].write(c[2]);
+    }
+}
+
+struct ShadeWriter {
+    shader: PixelShader,
+}
+
+impl PixelWriter<&mut [MaybeUninit<f32>]> for ShadeWriter {
+    #[inline(always)]
+    fn write(&self, out: &mut &mut [MaybeUninit<f32>], i: usize, attrs: Option<&Attrs>) {
+        let v = match attrs {
+            Some(a) => self.shader.shade_of(a) as f32,
+            None => f32::NAN,
+        };
+        out[i].write(v);
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -368,6 +420,20 @@ struct Bins {
     fragments: u64,
 }
 
+impl Bins {
+    fn new(bands: usize) -> Bins {
+        Bins {
+            frags: (0..bands).map(|_| Vec::new()).collect(),
+            spans: (0..bands).map(|_| Vec::new()).collect(),
+            bigs: (0..bands).map(|_| Vec::new()).collect(),
+            big: Vec::new(),
+            nonfinite: 0,
+            rasterized: 0,
+            fragments: 0,
+        }
+    }
+}
+
 /// The image split into bands.
 #[derive(Debug, Clone, Copy)]
 struct Geometry {
@@ -432,35 +498,145 @@ fn run(
     st
 }
 
-fn front_end(exec: &Exec, scene: &Scene, geo: Geometry) -> Vec<Bins> {
-    let n = scene.triangles.len();
-    if geo.width == 0 || geo.height == 0 {
-        return Vec::new();
-    }
-    // Enough chunks to balance the workers, few enough that per-band lists stay long.
-    let chunk = if exec.is_seq() {
-        n.max(1)
-    } else {
-        n.div_ceil(8 * exec.threads()).max(4096)
-    };
-    let nchunks = n.div_ceil(chunk);
-    let one = |k: usize| front_end_chunk(scene, geo, k * chunk..((k + 1) * chunk).min(n));
-    if exec.is_seq() {
-        (0..nchunks).map(one).collect()
-    } else {
-        (0..nchunks).into_par_iter().map(one).collect()
+/// A point reduced to what the front end needs: x, y, z, and its rows' and columns' integer
+/// bounds, so that most triangles are culled with integer min/max and no division.
+///
+/// `cy = ceil441(y)`, `fy = floor441(y)` clamped to `[-1, height]`; `cx = ceil441(x - MARGIN)`,
+/// `fx = floor441(x + MARGIN)` clamped to `[-1, width]` (clamping commutes with min and max, and
+/// keeps every off-screen case off-screen). `cy == SLOW` marks a point whose triangles take the
+/// exact path: a non-finite value, a coordinate beyond [`MODERATE`], or a y within 1e-5 of an
+/// integer without being one (its rows can reach past the corner, `t` outside [0, 1]).
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(32))]
+struct FrontPt {
+    x: f64,
+    y: f64,
+    z: f64,
+    cy: i16,
+    fy: i16,
+    cx: i16,
+    fx: i16,
+}
+
+const SLOW: i16 = i16::MIN;
+/// Bound on |x| and |y| for the integer cull.
+const MODERATE: f64 = 1_048_576.0;
+/// With every row's `t` in [0, 1], an intercept `a + t (b - a)` lies within the corners' x range
+/// up to `4u max(|a|, |b|)` (u = 2^-53), below 4.7e-10 for |x| < 2^20: the x range widened by
+/// `MARGIN` holds every span.
+const MARGIN: f64 = 1e-9;
+
+#[inline(always)]
+fn front_pt(p: &super::RasterVertex, width: usize, height: usize) -> FrontPt {
+    let (x, y) = (p.x, p.y);
+    let cy = crate::ceil441(y);
+    let fy = crate::floor441(y);
+    let ok = width < i16::MAX as usize
+        && height < i16::MAX as usize
+        && p.is_finite()
+        && x.abs() < MODERATE
+        && y.abs() < MODERATE
+        && cy >= y
+        && fy <= y;
+    let (w, h) = (width as f64, height as f64);
+    FrontPt {
+        x,
+        y,
+        z: p.attrs[super::ATTR_Z],
+        cy: if ok { cy.clamp(-1.0, h) as i16 } else { SLOW },
+        fy: if ok { fy.clamp(-1.0, h) as i16 } else { 0 },
+        cx: if ok {
+            crate::ceil441(x - MARGIN).clamp(-1.0, w) as i16
+        } else {
+            0
+        },
+        fx: if ok {
+            crate::floor441(x + MARGIN).clamp(-1.0, w) as i16
+        } else {
+            0
+        },
     }
 }
 
-fn front_end_chunk(scene: &Scene, geo: Geometry, range: std::ops::Range<usize>) -> Bins {
+fn front_pts(points: &[super::RasterVertex], out: &mut [FrontPt], w: usize, h: usize) {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { front_end_chunk_avx2(scene, geo, range) };
+            return unsafe { front_pts_avx2(points, out, w, h) };
         }
     }
-    front_end_chunk_impl(scene, geo, range)
+    front_pts_impl(points, out, w, h)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn front_pts_avx2(points: &[super::RasterVertex], out: &mut [FrontPt], w: usize, h: usize) {
+    front_pts_impl(points, out, w, h)
+}
+
+#[inline(always)]
+fn front_pts_impl(points: &[super::RasterVertex], out: &mut [FrontPt], w: usize, h: usize) {
+    for (o, p) in out.iter_mut().zip(points) {
+        *o = front_pt(p, w, h);
+    }
+}
+
+/// The front-end points, kept between frames: a fresh allocation of this size would be paid
+/// in page faults every frame.
+static FRONT_PTS: Mutex<Vec<FrontPt>> = Mutex::new(Vec::new());
+
+fn front_end(exec: &Exec, scene: &Scene, geo: Geometry) -> Vec<Bins> {
+    let n = scene.triangles.len();
+    if geo.width == 0 || geo.height == 0 || n == 0 {
+        return Vec::new();
+    }
+    let mut fp = std::mem::take(&mut *FRONT_PTS.lock().unwrap());
+    fp.clear();
+    fp.resize(scene.points.len(), FrontPt::default());
+    let (w, h) = (geo.width, geo.height);
+    const POINT_CHUNK: usize = 16384;
+    if exec.is_seq() {
+        front_pts(&scene.points, &mut fp, w, h);
+    } else {
+        fp.par_chunks_mut(POINT_CHUNK)
+            .zip(scene.points.par_chunks(POINT_CHUNK))
+            .for_each(|(out, pts)| front_pts(pts, out, w, h));
+    }
+    // Enough chunks to balance the workers, few enough that per-band lists stay long.
+    let chunk = if exec.is_seq() {
+        n
+    } else {
+        n.div_ceil(8 * exec.threads()).max(4096)
+    };
+    let nchunks = n.div_ceil(chunk);
+    let one = |k: usize| front_end_chunk(scene, &fp, geo, k * chunk..((k + 1) * chunk).min(n));
+    let bins = if exec.is_seq() {
+        (0..nchunks).map(one).collect()
+    } else {
+        (0..nchunks).into_par_iter().map(one).collect()
+    };
+    let mut keep = FRONT_PTS.lock().unwrap();
+    if keep.capacity() < fp.capacity() {
+        *keep = fp;
+    }
+    bins
+}
+
+fn front_end_chunk(
+    scene: &Scene,
+    fp: &[FrontPt],
+    geo: Geometry,
+    range: std::ops::Range<usize>,
+) -> Bins {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { front_end_chunk_avx2(scene, fp, geo, range) };
+        }
+    }
+    front_end_chunk_impl(scene, fp, geo, range)
 }
 
 /// The same code compiled with AVX2 (and so SSE4.1's `roundsd` for `ceil`/`floor` instead of a
@@ -469,146 +645,144 @@ fn front_end_chunk(scene: &Scene, geo: Geometry, range: std::ops::Range<usize>) 
 #[target_feature(enable = "avx2")]
 unsafe fn front_end_chunk_avx2(
     scene: &Scene,
+    fp: &[FrontPt],
     geo: Geometry,
     range: std::ops::Range<usize>,
 ) -> Bins {
-    front_end_chunk_impl(scene, geo, range)
+    front_end_chunk_impl(scene, fp, geo, range)
 }
 
 #[inline(always)]
-fn front_end_chunk_impl(scene: &Scene, geo: Geometry, range: std::ops::Range<usize>) -> Bins {
-    let nb = geo.bands;
-    let mut bins = Bins {
-        frags: (0..nb).map(|_| Vec::new()).collect(),
-        spans: (0..nb).map(|_| Vec::new()).collect(),
-        bigs: (0..nb).map(|_| Vec::new()).collect(),
-        big: Vec::new(),
-        nonfinite: 0,
-        rasterized: 0,
-        fragments: 0,
-    };
-    let (w, h, bh) = (geo.width, geo.height, geo.band_height);
-    let points = &scene.points;
-    let flat = scene.flat_color;
+fn front_end_chunk_impl(
+    scene: &Scene,
+    fp: &[FrontPt],
+    geo: Geometry,
+    range: std::ops::Range<usize>,
+) -> Bins {
+    let mut bins = Bins::new(geo.bands);
+    let (w, h) = (geo.width as i16, geo.height as i16);
     let face = scene.face_shade.as_deref();
     for i in range {
         let [ia, ib, ic] = scene.triangles[i];
-        let (pa, pb, pc) = (
-            &points[ia as usize],
-            &points[ib as usize],
-            &points[ic as usize],
-        );
-        // `Scene::triangle` + `RasterVertex::is_finite`, without the copies: with flat colour
-        // every corner carries corner 0's colour, with face shading the triangle's shade.
-        let geo_ok = |p: &super::RasterVertex| {
-            let a = &p.attrs;
-            p.x.is_finite()
-                & p.y.is_finite()
-                & a[super::ATTR_Z].is_finite()
-                & a[super::ATTR_NX].is_finite()
-                & a[super::ATTR_NX + 1].is_finite()
-                & a[super::ATTR_NX + 2].is_finite()
-                & (face.is_some() | a[super::ATTR_SHADE].is_finite())
-        };
-        let col_ok = |p: &super::RasterVertex| {
-            let a = &p.attrs;
-            a[super::ATTR_R].is_finite()
-                & a[super::ATTR_R + 1].is_finite()
-                & a[super::ATTR_R + 2].is_finite()
-        };
-        let ok = geo_ok(pa)
-            & geo_ok(pb)
-            & geo_ok(pc)
-            & col_ok(pa)
-            & (flat | (col_ok(pb) & col_ok(pc)))
-            & face.is_none_or(|f| f[i].is_finite());
-        if !ok {
+        let (a, b, c) = (&fp[ia as usize], &fp[ib as usize], &fp[ic as usize]);
+        let cy = a.cy.min(b.cy).min(c.cy);
+        if cy == SLOW {
+            exact_triangle(scene, geo, i, &mut bins);
+            continue;
+        }
+        // The plain path's row range `ceil441(y_lo) ..= floor441(y_hi)` clipped, and a column
+        // range that holds every row's span (see `MARGIN`): empty means no fragment.
+        let r0 = cy.max(0);
+        let r1 = a.fy.max(b.fy).max(c.fy).min(h - 1);
+        let c0 = a.cx.min(b.cx).min(c.cx).max(0);
+        let c1 = a.fx.max(b.fx).max(c.fx).min(w - 1);
+        if (r0 > r1) | (c0 > c1) {
+            continue;
+        }
+        if face.is_some_and(|f| !f[i].is_finite()) {
             bins.nonfinite += 1;
             continue;
         }
-        let pt = |p: &super::RasterVertex| Pt {
+        let pt = |p: &FrontPt| Pt {
             x: p.x,
             y: p.y,
-            z: p.attrs[super::ATTR_Z],
+            z: p.z,
         };
-        let s = sort3(pt(pa), pt(pb), pt(pc));
-        let [lo, mid, hi] = s;
-        let Some((r0, r1)) = clipped_range(lo.y, hi.y, h) else {
-            continue;
-        };
-        if hi.y == lo.y {
+        let s = sort3(pt(a), pt(b), pt(c));
+        if s[2].y == s[0].y {
             // No height: the plain path draws nothing (`row_intercepts` gives `None`).
             continue;
         }
-        // A cheap exact cull: when every row lies within [lo.y, hi.y], every `t` is in [0, 1]
-        // and every intercept within the corners' x range up to a few ulps (4u max|x|), so a
-        // widened x range that holds no column centre means no row does.
-        let (xmin, xmax) = (lo.x.min(mid.x).min(hi.x), lo.x.max(mid.x).max(hi.x));
-        let m = (-xmin).max(xmax);
-        if r0 as f64 >= lo.y && r1 as f64 <= hi.y && m < 1e290 && lo.y > -1e290 && hi.y < 1e290 {
-            let d = m * 1e-15 + 1e-300;
-            if clipped_range(xmin - d, xmax + d, w).is_none() {
-                continue;
-            }
-        }
-        let id = i as u32 + 1;
-        if r1 - r0 < SMALL_ROWS {
-            let mut any = false;
-            for r in r0..=r1 {
-                let Some(g) = row_span(&s, r as f64, w) else {
-                    continue;
-                };
-                any = true;
-                let band = r / bh;
-                let row = (r - band * bh) as u32;
-                bins.fragments += u64::from(g.c1 - g.c0 + 1);
-                if g.c0 == g.c1 {
-                    bins.frags[band].push(Frag {
-                        idx: row * w as u32 + g.c0,
-                        id,
-                        z: g.z_at(g.c0),
-                    });
-                } else {
-                    bins.spans[band].push(Span { id, row, g });
-                }
-            }
-            bins.rasterized += usize::from(any);
-        } else {
-            // Trim rows without a span at both ends; a triangle with none is culled.
-            let Some(first) = (r0..=r1).find(|&r| row_span(&s, r as f64, w).is_some()) else {
-                continue;
-            };
-            let last = (first..=r1)
-                .rev()
-                .find(|&r| row_span(&s, r as f64, w).is_some())
-                .unwrap_or(first);
-            bins.rasterized += 1;
-            let k = bins.big.len() as u32;
-            bins.big.push(BigTri {
-                id,
-                r0: first as u32,
-                r1: last as u32,
-                s,
-            });
-            for band in first / bh..=last / bh {
-                bins.bigs[band].push(k);
-            }
-        }
+        emit(&mut bins, geo, &s, r0 as usize, r1 as usize, i as u32 + 1);
     }
     bins
+}
+
+/// A triangle with a corner marked [`SLOW`]: `Scene::triangle`'s rules and the plain path's
+/// checks, without the integer cull.
+#[inline(never)]
+fn exact_triangle(scene: &Scene, geo: Geometry, i: usize, bins: &mut Bins) {
+    let tri = scene.triangle(i);
+    if !tri.iter().all(super::RasterVertex::is_finite) {
+        bins.nonfinite += 1;
+        return;
+    }
+    let pt = |p: &super::RasterVertex| Pt {
+        x: p.x,
+        y: p.y,
+        z: p.attrs[super::ATTR_Z],
+    };
+    let s = sort3(pt(&tri[0]), pt(&tri[1]), pt(&tri[2]));
+    let Some((r0, r1)) = clipped_range(s[0].y, s[2].y, geo.height) else {
+        return;
+    };
+    if s[2].y == s[0].y {
+        return;
+    }
+    emit(bins, geo, &s, r0, r1, i as u32 + 1);
+}
+
+/// Sends the rows `r0..=r1` of a triangle (sorted by y, with height) to their bands: the spans
+/// themselves for a small triangle, a [`BigTri`] per band for a tall one.
+#[inline(always)]
+fn emit(bins: &mut Bins, geo: Geometry, s: &[Pt; 3], r0: usize, r1: usize, id: u32) {
+    let (w, bh) = (geo.width, geo.band_height);
+    if r1 - r0 < SMALL_ROWS {
+        let mut any = false;
+        for r in r0..=r1 {
+            let Some(g) = row_span(s, r as f64, w) else {
+                continue;
+            };
+            any = true;
+            let band = r / bh;
+            let row = (r - band * bh) as u32;
+            bins.fragments += u64::from(g.c1 - g.c0 + 1);
+            if g.c0 == g.c1 {
+                bins.frags[band].push(Frag {
+                    idx: row * w as u32 + g.c0,
+                    id,
+                    z: g.z_at(g.c0),
+                });
+            } else {
+                bins.spans[band].push(Span { id, row, g });
+            }
+        }
+        bins.rasterized += usize::from(any);
+    } else {
+        // Trim rows without a span at both ends; a triangle with none is culled.
+        let Some(first) = (r0..=r1).find(|&r| row_span(s, r as f64, w).is_some()) else {
+            return;
+        };
+        let last = (first..=r1)
+            .rev()
+            .find(|&r| row_span(s, r as f64, w).is_some())
+            .unwrap_or(first);
+        bins.rasterized += 1;
+        let k = bins.big.len() as u32;
+        bins.big.push(BigTri {
+            id,
+            r0: first as u32,
+            r1: last as u32,
+            s: *s,
+        });
+        for band in first / bh..=last / bh {
+            bins.bigs[band].push(k);
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
 // The bands: pass 1 (depth test, winner ids) and pass 2 (shade once per covered pixel).
 
-/// Per band, its slice of the colour buffer.
-fn band_outputs_rgb(rgb: &mut [u8], geo: Geometry) -> Vec<&mut [u8]> {
-    rgb.chunks_mut(3 * geo.band_px().max(1)).collect()
+/// Scratch of the band being rendered, reused from band to band on each worker.
+#[derive(Default)]
+struct Scratch {
+    ids: Vec<u32>,
+    runs: Vec<Run>,
 }
 
 thread_local! {
-    /// Winner ids of the band being rendered, reused from band to band.
-    static IDS: RefCell<Vec<u32>> = const { RefCell::new(Vec::new()) };
+    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
 }
 
 #[derive(Default)]
@@ -628,19 +802,19 @@ fn band_phase<O: Send>(
     geo: Geometry,
     bins: &[Bins],
     depth_test: bool,
-    depth: &mut [f64],
+    depth: &mut [MaybeUninit<f64>],
     outs: Vec<O>,
     st: &mut FastStats,
-    write: impl Fn(&mut O, usize, Option<&Attrs>) + Sync,
+    write: impl PixelWriter<O>,
 ) {
     if geo.width == 0 || geo.height == 0 {
         return;
     }
     let band_px = geo.band_px();
-    let one = |(b, (d, mut o)): (usize, (&mut [f64], O))| -> BandStats {
-        IDS.with(|ids| {
-            let mut ids = ids.borrow_mut();
-            render_band(scene, geo, bins, b, depth_test, d, &mut ids, &mut o, &write)
+    let one = |(b, (d, mut o)): (usize, (&mut [MaybeUninit<f64>], O))| -> BandStats {
+        SCRATCH.with(|s| {
+            let mut s = s.borrow_mut();
+            render_band(scene, geo, bins, b, depth_test, d, &mut s, &mut o, &write)
         })
     };
     let per_band: Vec<BandStats> = if exec.is_seq() {
@@ -655,6 +829,7 @@ fn band_phase<O: Send>(
             .par_chunks_mut(band_px)
             .zip(outs.into_par_iter())
             .enumerate()
+            .with_max_len(1)
             .map(one)
             .collect()
     };
@@ -673,21 +848,25 @@ fn render_band<O>(
     bins: &[Bins],
     band: usize,
     depth_test: bool,
-    depth: &mut [f64],
-    ids: &mut Vec<u32>,
+    depth: &mut [MaybeUninit<f64>],
+    scratch: &mut Scratch,
     out: &mut O,
-    write: &impl Fn(&mut O, usize, Option<&Attrs>),
+    write: &impl PixelWriter<O>,
 ) -> BandStats {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has AVX2 (checked just above).
             return unsafe {
-                render_band_avx2(scene, geo, bins, band, depth_test, depth, ids, out, write)
+                render_band_avx2(
+                    scene, geo, bins, band, depth_test, depth, scratch, out, write,
+                )
             };
         }
     }
-    render_band_impl(scene, geo, bins, band, depth_test, depth, ids, out, write)
+    render_band_impl(
+        scene, geo, bins, band, depth_test, depth, scratch, out, write,
+    )
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -699,12 +878,14 @@ unsafe fn render_band_avx2<O>(
     bins: &[Bins],
     band: usize,
     depth_test: bool,
-    depth: &mut [f64],
-    ids: &mut Vec<u32>,
+    depth: &mut [MaybeUninit<f64>],
+    scratch: &mut Scratch,
     out: &mut O,
-    write: &impl Fn(&mut O, usize, Option<&Attrs>),
+    write: &impl PixelWriter<O>,
 ) -> BandStats {
-    render_band_impl(scene, geo, bins, band, depth_test, depth, ids, out, write)
+    render_band_impl(
+        scene, geo, bins, band, depth_test, depth, scratch, out, write,
+    )
 }
 
 #[inline(always)]
@@ -715,17 +896,17 @@ fn render_band_impl<O>(
     bins: &[Bins],
     band: usize,
     depth_test: bool,
-    depth: &mut [f64],
-    ids: &mut Vec<u32>,
+    depth: &mut [MaybeUninit<f64>],
+    scratch: &mut Scratch,
     out: &mut O,
-    write: &impl Fn(&mut O, usize, Option<&Attrs>),
+    write: &impl PixelWriter<O>,
 ) -> BandStats {
     let t0 = Instant::now();
     let n = depth.len();
-    depth.fill(-1.0);
-    ids.clear();
-    ids.resize(n, 0);
-    let ids = &mut ids[..n];
+    let depth = init_fill(depth, -1.0);
+    scratch.ids.clear();
+    scratch.ids.resize(n, 0);
+    let ids = &mut scratch.ids[..n];
     let row0 = band * geo.band_height;
     let rows = n / geo.width;
     let fragments = if depth_test {
@@ -734,7 +915,18 @@ fn render_band_impl<O>(
         pass1::<false>(geo, bins, band, row0, rows, depth, ids)
     };
     let t1 = Instant::now();
-    let kept = pass2(scene, geo, row0, rows, ids, out, write);
+    let runs = &mut scratch.runs;
+    let kept = match scene.shader {
+        PixelShader::Unlit => {
+            pass2::<_, 3, UnlitSlots>(scene, geo, row0, rows, ids, depth, runs, out, write)
+        }
+        PixelShader::Interpolated => {
+            pass2::<_, 4, InterpolatedSlots>(scene, geo, row0, rows, ids, depth, runs, out, write)
+        }
+        PixelShader::Phong { .. } => {
+            pass2::<_, 6, PhongSlots>(scene, geo, row0, rows, ids, depth, runs, out, write)
+        }
+    };
     BandStats {
         raster: t1 - t0,
         shade: t1.elapsed(),
@@ -743,18 +935,57 @@ fn render_band_impl<O>(
     }
 }
 
-/// Keeps fragment `(z, id)` at pixel `i` when it beats the stored one (see the module docs).
+/// Fills `s` with `v` and returns it as initialised.
 #[inline(always)]
-fn depth_test_set<const DT: bool>(depth: &mut [f64], ids: &mut [u32], i: usize, z: f64, id: u32) {
-    let (zb, ib) = (depth[i], ids[i]);
-    let wins = if DT {
-        z > zb || (z == zb && id > ib)
+fn init_fill<T: Copy>(s: &mut [MaybeUninit<T>], v: T) -> &mut [T] {
+    for x in s.iter_mut() {
+        x.write(v);
+    }
+    // SAFETY: every element was just written, and `MaybeUninit<T>` has `T`'s layout.
+    unsafe { &mut *(s as *mut [MaybeUninit<T>] as *mut [T]) }
+}
+
+/// Whether fragment `(z, id)` beats the stored `(zb, ib)` (see the module docs).
+#[inline(always)]
+fn wins<const DT: bool>(z: f64, id: u32, zb: f64, ib: u32) -> bool {
+    if DT {
+        (z > zb) | ((z == zb) & (id > ib))
     } else {
         id > ib
-    };
-    if wins {
+    }
+}
+
+/// Keeps fragment `(z, id)` at pixel `i` when it wins.
+#[inline(always)]
+fn depth_test_set<const DT: bool>(depth: &mut [f64], ids: &mut [u32], i: usize, z: f64, id: u32) {
+    if wins::<DT>(z, id, depth[i], ids[i]) {
         depth[i] = z;
         ids[i] = id;
+    }
+}
+
+/// Depth-tests a span's fragments: `depth` and `ids` start at column `g.c0`. Branch-free, so
+/// that it vectorizes (the same IEEE operations per lane as [`RowSpan::z_at`]).
+#[inline(always)]
+fn depth_test_span<const DT: bool>(depth: &mut [f64], ids: &mut [u32], g: &RowSpan, id: u32) {
+    let n = (g.c1 - g.c0) as usize + 1;
+    let (depth, ids) = (&mut depth[..n], &mut ids[..n]);
+    if g.dx != 0.0 {
+        let c0 = g.c0 as i32;
+        for (k, (zb, ib)) in depth.iter_mut().zip(ids.iter_mut()).enumerate() {
+            let t = (f64::from(c0 + k as i32) - g.xl) / g.dx;
+            let z = g.zl + t * g.dz;
+            let w = wins::<DT>(z, id, *zb, *ib);
+            *zb = if w { z } else { *zb };
+            *ib = if w { id } else { *ib };
+        }
+    } else {
+        let z = g.z_at(g.c0);
+        for (zb, ib) in depth.iter_mut().zip(ids.iter_mut()) {
+            let w = wins::<DT>(z, id, *zb, *ib);
+            *zb = if w { z } else { *zb };
+            *ib = if w { id } else { *ib };
+        }
     }
 }
 
@@ -777,10 +1008,8 @@ fn pass1<const DT: bool>(
             depth_test_set::<DT>(depth, ids, f.idx as usize, f.z, f.id);
         }
         for s in &bin.spans[band] {
-            let base = s.row as usize * w;
-            for c in s.g.c0..=s.g.c1 {
-                depth_test_set::<DT>(depth, ids, base + c as usize, s.g.z_at(c), s.id);
-            }
+            let i = s.row as usize * w + s.g.c0 as usize;
+            depth_test_span::<DT>(&mut depth[i..], &mut ids[i..], &s.g, s.id);
         }
         for &k in &bin.bigs[band] {
             let t = &bin.big[k as usize];
@@ -791,90 +1020,218 @@ fn pass1<const DT: bool>(
                     continue;
                 };
                 fragments += u64::from(g.c1 - g.c0 + 1);
-                let base = (r - row0) * w;
-                for c in g.c0..=g.c1 {
-                    depth_test_set::<DT>(depth, ids, base + c as usize, g.z_at(c), t.id);
-                }
+                let i = (r - row0) * w + g.c0 as usize;
+                depth_test_span::<DT>(&mut depth[i..], &mut ids[i..], &g, t.id);
             }
         }
     }
     fragments
 }
 
-/// The winning triangle's two row ends with every attribute, as the plain path computes them.
-struct RowEnds {
+/// A run of pixels of one row won by the same triangle.
+#[derive(Debug, Clone, Copy)]
+struct Run {
+    /// Row inside the band.
+    row: u32,
+    c0: u32,
+    c1: u32,
     id: u32,
-    left: super::Intercept,
-    right: super::Intercept,
-    dx: f64,
 }
 
-impl RowEnds {
-    fn new(scene: &Scene, id: u32, y: f64) -> RowEnds {
-        let sorted = sort_by_y(&scene.triangle(id as usize - 1));
-        let [long, short] =
-            row_intercepts(&sorted, y).expect("a triangle with a fragment has height");
-        let (left, right) = if short.x < long.x {
+/// The attribute slots a shader reads, known at compile time so that the per-slot rules (flat
+/// colour, face shade) fold away.
+trait Slots<const N: usize> {
+    const SLOTS: [usize; N];
+}
+
+struct UnlitSlots;
+impl Slots<3> for UnlitSlots {
+    const SLOTS: [usize; 3] = [ATTR_R, ATTR_R + 1, ATTR_R + 2];
+}
+
+struct InterpolatedSlots;
+impl Slots<4> for InterpolatedSlots {
+    const SLOTS: [usize; 4] = [ATTR_R, ATTR_R + 1, ATTR_R + 2, ATTR_SHADE];
+}
+
+struct PhongSlots;
+impl Slots<6> for PhongSlots {
+    const SLOTS: [usize; 6] = [
+        ATTR_R,
+        ATTR_R + 1,
+        ATTR_R + 2,
+        ATTR_NX,
+        ATTR_NX + 1,
+        ATTR_NX + 2,
+    ];
+}
+
+/// A row's two ends for the winning triangle: x and the `N` attribute slots the shader reads,
+/// computed as `row_intercepts` computes them.
+struct RowEnds<const N: usize> {
+    xl: f64,
+    dx: f64,
+    l: [f64; N],
+    r: [f64; N],
+}
+
+impl<const N: usize> RowEnds<N> {
+    #[inline(always)]
+    fn new<S: Slots<N>>(scene: &Scene, id: u32, y: f64) -> RowEnds<N> {
+        let i = id as usize - 1;
+        let [ia, ib, ic] = scene.triangles[i];
+        let points = &scene.points;
+        let p0 = &points[ia as usize];
+        let (mut a, mut b, mut c) = (p0, &points[ib as usize], &points[ic as usize]);
+        // `sort_by_y`'s swaps, on references.
+        if b.y < a.y {
+            std::mem::swap(&mut a, &mut b);
+        }
+        if c.y < b.y {
+            std::mem::swap(&mut b, &mut c);
+            if b.y < a.y {
+                std::mem::swap(&mut a, &mut b);
+            }
+        }
+        let (lo, mid, hi) = (a, b, c);
+        let flat = scene.flat_color;
+        let face = scene.face_shade.as_deref().map(|f| f[i]);
+        // Slot `k` of a corner with `Scene::triangle`'s rules: with flat colour every corner
+        // has corner 0's colour, with face shading the triangle's shade.
+        let value = |p: &super::RasterVertex, k: usize| -> f64 {
+            let slot = S::SLOTS[k];
+            if flat && (ATTR_R..ATTR_R + 3).contains(&slot) {
+                p0.attrs[slot]
+            } else if slot == ATTR_SHADE {
+                face.unwrap_or(p.attrs[slot])
+            } else {
+                p.attrs[slot]
+            }
+        };
+        // `row_intercepts`: the long edge, then the active short edge.
+        let edge = |a: &super::RasterVertex, b: &super::RasterVertex| {
+            let t = (y - a.y) / (b.y - a.y);
+            let mut v = [0.0; N];
+            for (k, v) in v.iter_mut().enumerate() {
+                let (va, vb) = (value(a, k), value(b, k));
+                *v = va + t * (vb - va);
+            }
+            (a.x + t * (b.x - a.x), v)
+        };
+        let long = edge(lo, hi);
+        let use_lower = if y < mid.y {
+            mid.y != lo.y
+        } else {
+            hi.y == mid.y
+        };
+        let short = if use_lower {
+            edge(lo, mid)
+        } else {
+            edge(mid, hi)
+        };
+        let ((xl, l), (xr, r)) = if short.0 < long.0 {
             (short, long)
         } else {
             (long, short)
         };
         RowEnds {
-            id,
-            dx: right.x - left.x,
-            left,
-            right,
+            xl,
+            dx: xr - xl,
+            l,
+            r,
         }
-    }
-
-    /// The fragment's attributes at column `c`: `a + t (b - a)` with the plain path's `t`.
-    #[inline(always)]
-    fn at(&self, c: usize) -> Attrs {
-        let t = if self.dx != 0.0 {
-            (c as f64 - self.left.x) / self.dx
-        } else {
-            0.0
-        };
-        let (a, b) = (&self.left.attrs, &self.right.attrs);
-        let mut out = [0.0; N_ATTRS];
-        for k in 0..N_ATTRS {
-            out[k] = a[k] + t * (b[k] - a[k]);
-        }
-        out
     }
 }
+
+/// Hints the cache about `p` (no effect on results).
+#[inline(always)]
+fn prefetch<T>(p: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch never faults, whatever the address.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(p as *const i8);
+    }
+}
+
+/// Prefetch distances (in runs) for the winner's triangle record and for its corners: pass 2
+/// visits triangles in screen order, far apart in memory, and the shading between two visits
+/// is too long for the out-of-order window to overlap the misses by itself.
+const PREFETCH_TRI: usize = 12;
+const PREFETCH_POINTS: usize = 6;
 
 /// Pass 2 of one band: every pixel written once, shaded from its winner. Returns the number of
 /// covered pixels.
 #[inline(always)]
-fn pass2<O>(
+#[allow(clippy::too_many_arguments)]
+fn pass2<O, const N: usize, S: Slots<N>>(
     scene: &Scene,
     geo: Geometry,
     row0: usize,
     rows: usize,
     ids: &[u32],
+    depth: &[f64],
+    runs: &mut Vec<Run>,
     out: &mut O,
-    write: &impl Fn(&mut O, usize, Option<&Attrs>),
+    write: &impl PixelWriter<O>,
 ) -> u64 {
     let w = geo.width;
+    runs.clear();
     let mut kept = 0u64;
     for r in 0..rows {
-        let y = (row0 + r) as f64;
-        let mut ends: Option<RowEnds> = None;
-        for c in 0..w {
-            let i = r * w + c;
-            let id = ids[i];
+        let row = &ids[r * w..(r + 1) * w];
+        let mut c = 0;
+        while c < w {
+            let id = row[c];
             if id == 0 {
-                write(out, i, None);
+                write.write(out, r * w + c, None);
+                c += 1;
                 continue;
             }
-            kept += 1;
-            if ends.as_ref().is_none_or(|e| e.id != id) {
-                ends = Some(RowEnds::new(scene, id, y));
+            let c0 = c;
+            while c < w && row[c] == id {
+                c += 1;
             }
-            let attrs = ends.as_ref().map(|e| e.at(c)).unwrap_or_default();
-            write(out, i, Some(&attrs));
+            runs.push(Run {
+                row: r as u32,
+                c0: c0 as u32,
+                c1: c as u32 - 1,
+                id,
+            });
         }
+    }
+    let tris = &scene.triangles;
+    let points = &scene.points;
+    for k in 0..runs.len() {
+        if let Some(ahead) = runs.get(k + PREFETCH_TRI) {
+            prefetch(&tris[ahead.id as usize - 1]);
+        }
+        if let Some(ahead) = runs.get(k + PREFETCH_POINTS) {
+            for &p in &tris[ahead.id as usize - 1] {
+                let p = &points[p as usize] as *const super::RasterVertex;
+                prefetch(p);
+                prefetch(p.wrapping_byte_add(std::mem::size_of::<super::RasterVertex>() - 8));
+            }
+        }
+        let run = runs[k];
+        let e = RowEnds::<N>::new::<S>(scene, run.id, (row0 + run.row as usize) as f64);
+        let base = run.row as usize * w;
+        for c in run.c0..=run.c1 {
+            let i = base + c as usize;
+            // The plain path's `t` and `a + t (b - a)` for every slot the shader reads; z is
+            // the depth buffer's (the same bits).
+            let t = if e.dx != 0.0 {
+                (c as f64 - e.xl) / e.dx
+            } else {
+                0.0
+            };
+            let mut attrs = [0.0; N_ATTRS];
+            attrs[ATTR_Z] = depth[i];
+            for k in 0..N {
+                attrs[S::SLOTS[k]] = e.l[k] + t * (e.r[k] - e.l[k]);
+            }
+            write.write(out, i, Some(&attrs));
+        }
+        kept += u64::from(run.c1 - run.c0 + 1);
     }
     kept
 }
