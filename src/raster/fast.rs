@@ -432,6 +432,39 @@ impl Bins {
             fragments: 0,
         }
     }
+
+    /// Empties every list, keeping its memory, for `bands` bands.
+    fn reset(&mut self, bands: usize) {
+        self.frags.resize_with(bands, Vec::new);
+        self.spans.resize_with(bands, Vec::new);
+        self.bigs.resize_with(bands, Vec::new);
+        self.frags.iter_mut().for_each(Vec::clear);
+        self.spans.iter_mut().for_each(Vec::clear);
+        self.bigs.iter_mut().for_each(Vec::clear);
+        self.big.clear();
+        self.nonfinite = 0;
+        self.rasterized = 0;
+        self.fragments = 0;
+    }
+}
+
+/// The record lists, kept between frames: growing them afresh every frame costs more in
+/// reallocation and page faults (about 2 µs per fresh 4 KB page here) than filling them.
+static BINS_POOL: Mutex<Vec<Bins>> = Mutex::new(Vec::new());
+
+/// `n` empty [`Bins`] for `bands` bands, reusing pooled ones.
+fn take_bins(n: usize, bands: usize) -> Vec<Bins> {
+    let mut pool = BINS_POOL.lock().unwrap();
+    let keep = pool.len().saturating_sub(n);
+    let mut out: Vec<Bins> = pool.drain(keep..).collect();
+    drop(pool);
+    out.iter_mut().for_each(|b| b.reset(bands));
+    out.resize_with(n, || Bins::new(bands));
+    out
+}
+
+fn give_back_bins(bins: Vec<Bins>) {
+    BINS_POOL.lock().unwrap().extend(bins);
 }
 
 /// The image split into bands.
@@ -493,6 +526,7 @@ fn run(
         let tb = Instant::now();
         bands(&exec, geo, &bins, &mut st);
         st.bands = tb.elapsed();
+        give_back_bins(bins);
     });
     st.total = t0.elapsed();
     st
@@ -577,7 +611,11 @@ unsafe fn front_pts_avx2(points: &[super::RasterVertex], out: &mut [FrontPt], w:
 
 #[inline(always)]
 fn front_pts_impl(points: &[super::RasterVertex], out: &mut [FrontPt], w: usize, h: usize) {
-    for (o, p) in out.iter_mut().zip(points) {
+    for (k, (o, p)) in out.iter_mut().zip(points).enumerate() {
+        if let Some(q) = points.get(k + 16) {
+            prefetch(q);
+            prefetch((q as *const super::RasterVertex).wrapping_byte_add(64));
+        }
         *o = front_pt(p, w, h);
     }
 }
@@ -610,11 +648,15 @@ fn front_end(exec: &Exec, scene: &Scene, geo: Geometry) -> Vec<Bins> {
         n.div_ceil(8 * exec.threads()).max(4096)
     };
     let nchunks = n.div_ceil(chunk);
-    let one = |k: usize| front_end_chunk(scene, &fp, geo, k * chunk..((k + 1) * chunk).min(n));
+    let pooled = take_bins(nchunks, geo.bands);
+    let one = |(k, mut b): (usize, Bins)| {
+        front_end_chunk(scene, &fp, geo, k * chunk..((k + 1) * chunk).min(n), &mut b);
+        b
+    };
     let bins = if exec.is_seq() {
-        (0..nchunks).map(one).collect()
+        pooled.into_iter().enumerate().map(one).collect()
     } else {
-        (0..nchunks).into_par_iter().map(one).collect()
+        pooled.into_par_iter().enumerate().map(one).collect()
     };
     let mut keep = FRONT_PTS.lock().unwrap();
     if keep.capacity() < fp.capacity() {
@@ -628,15 +670,16 @@ fn front_end_chunk(
     fp: &[FrontPt],
     geo: Geometry,
     range: std::ops::Range<usize>,
-) -> Bins {
+    bins: &mut Bins,
+) {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { front_end_chunk_avx2(scene, fp, geo, range) };
+            return unsafe { front_end_chunk_avx2(scene, fp, geo, range, bins) };
         }
     }
-    front_end_chunk_impl(scene, fp, geo, range)
+    front_end_chunk_impl(scene, fp, geo, range, bins)
 }
 
 /// The same code compiled with AVX2 (and so SSE4.1's `roundsd` for `ceil`/`floor` instead of a
@@ -648,9 +691,14 @@ unsafe fn front_end_chunk_avx2(
     fp: &[FrontPt],
     geo: Geometry,
     range: std::ops::Range<usize>,
-) -> Bins {
-    front_end_chunk_impl(scene, fp, geo, range)
+    bins: &mut Bins,
+) {
+    front_end_chunk_impl(scene, fp, geo, range, bins)
 }
+
+/// How many triangles ahead the front end prefetches corners (measured: 64 and more halve the
+/// cost of the gathers on the 4M torus, 16 gains little).
+const PREFETCH_FRONT: usize = 128;
 
 #[inline(always)]
 fn front_end_chunk_impl(
@@ -658,16 +706,22 @@ fn front_end_chunk_impl(
     fp: &[FrontPt],
     geo: Geometry,
     range: std::ops::Range<usize>,
-) -> Bins {
-    let mut bins = Bins::new(geo.bands);
+    bins: &mut Bins,
+) {
     let (w, h) = (geo.width as i16, geo.height as i16);
     let face = scene.face_shade.as_deref();
+    let tris = &scene.triangles;
     for i in range {
-        let [ia, ib, ic] = scene.triangles[i];
+        if let Some(t) = tris.get(i + PREFETCH_FRONT) {
+            for &p in t {
+                prefetch(fp.as_ptr().wrapping_add(p as usize));
+            }
+        }
+        let [ia, ib, ic] = tris[i];
         let (a, b, c) = (&fp[ia as usize], &fp[ib as usize], &fp[ic as usize]);
         let cy = a.cy.min(b.cy).min(c.cy);
         if cy == SLOW {
-            exact_triangle(scene, geo, i, &mut bins);
+            exact_triangle(scene, geo, i, bins);
             continue;
         }
         // The plain path's row range `ceil441(y_lo) ..= floor441(y_hi)` clipped, and a column
@@ -693,9 +747,8 @@ fn front_end_chunk_impl(
             // No height: the plain path draws nothing (`row_intercepts` gives `None`).
             continue;
         }
-        emit(&mut bins, geo, &s, r0 as usize, r1 as usize, i as u32 + 1);
+        emit(bins, geo, &s, r0 as usize, r1 as usize, i as u32 + 1);
     }
-    bins
 }
 
 /// A triangle with a corner marked [`SLOW`]: `Scene::triangle`'s rules and the plain path's
