@@ -1,21 +1,31 @@
 #!/usr/bin/env bash
-# Sets up and runs the Mesa llvmpipe peer (../shared/peers) on meshshot's standard workloads.
+# Sets up and runs the Mesa llvmpipe peer (../shared/peers) on meshshot's standard workloads,
+# optionally interleaved with meshshot's own runs of the same workload (back to back).
 #
-# In:  nothing but the peer scripts in ../shared/peers (never copied: referenced in place).
+# In:  the peer scripts in ../shared/peers (referenced in place, never copied); with MESHSHOT=BIN,
+#      a meshshot binary.
 # Out: a key=value file (default /tmp/peer_llvmpipe.txt) for `meshshot bench --peer FILE`:
-#        <workload>.frame_s    median clear+draw+readback of --frames frames, LP_NUM_THREADS=2
-#        <workload>.<key>      every other figure peer_llvmpipe.py printed (load_s, draw_s, ...)
-#        <workload>.process_s  median wall clock over PROCESS_RUNS runs of a whole
-#                              `python peer_llvmpipe.py FILE --frames 0 --png OUT` process
-#                              (start-up + load + one frame + PNG); process_min_s the fastest
-#        torus_1m_1core.*      torus 1M at LP_NUM_THREADS=0 under `taskset -c 0` (one core)
+#        <workload>.frame_s        median clear+draw+readback of FRAMES frames, LP_NUM_THREADS=2
+#        <workload>.<key>          every other figure peer_llvmpipe.py printed (load_s, draw_s,
+#                                  frame_min_s, covered_px, renderer, ...)
+#        <workload>.process_s      median wall clock over PROCESS_RUNS runs of a whole
+#                                  `python peer_llvmpipe.py FILE --frames 0 --png OUT` process
+#                                  (start-up + load + one frame + PNG); process_min_s the fastest
+#        torus_1m_1core.*          torus 1M at LP_NUM_THREADS=0 under `taskset -c 0` (one core)
+#      With MESHSHOT=BIN, also OUT with .txt replaced by .meshshot.md: right after each peer
+#      workload, `BIN bench --markdown` rows of the same workload (2 threads; 1 thread pinned to
+#      core 0 for torus_1m_1core) with llvmpipe's figures and the ratios, and the median wall clock
+#      of PROCESS_RUNS whole `BIN course 1e` processes on the same torus 1M file (in
+#      OUT with .txt replaced by .meshshot.process.txt: <key>.meshshot_process_s, ..._min_s).
 #
 # Steps: apt-get install of the Mesa EGL/DRI packages (when missing), a venv under /tmp with
 # ../shared/peers/requirements.txt, gen_mesh.py for the binary meshes, then the peer per workload.
 #
 # usage: scripts/bench_peer.sh [OUT_FILE]
 #   env: PEERS (peer dir), VENV (/tmp/peer-venv), MESHES (/tmp/meshes), FRAMES (10),
-#        PROCESS_RUNS (3), ONLY (substring filter on workload keys), SKIP_SETUP=1 (assume all is installed)
+#        PROCESS_RUNS (3), ONLY (space-separated workload keys, e.g. "torus_1m torus_4m"),
+#        SKIP_SETUP=1 (assume all is installed), MESHSHOT (meshshot binary: interleave its runs),
+#        MS_REPEAT (7: meshshot's --repeat)
 set -euo pipefail
 
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -27,7 +37,10 @@ MESHES=${MESHES:-/tmp/meshes}
 FRAMES=${FRAMES:-10}
 PROCESS_RUNS=${PROCESS_RUNS:-3}
 ONLY=${ONLY:-}
+MESHSHOT=${MESHSHOT:-}
+MS_REPEAT=${MS_REPEAT:-7}
 OUT=${1:-/tmp/peer_llvmpipe.txt}
+MD="${OUT%.txt}.meshshot.md"
 PY="$VENV/bin/python"
 
 log() { echo "[bench_peer] $*" >&2; }
@@ -66,10 +79,55 @@ emit() {
     echo "$line" | sed -n 's/.*renderer="\([^"]*\)".*/'"$key"'.renderer=\1/p'
 }
 
+# wall CMD...: runs CMD PROCESS_RUNS times; prints "median min" of the wall clock in seconds.
+wall() {
+    local t0 t1 times=()
+    for _ in $(seq "$PROCESS_RUNS"); do
+        t0=$(date +%s.%N)
+        "$@" >/dev/null 2>&1
+        t1=$(date +%s.%N)
+        times+=("$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.4f", b - a }')")
+    done
+    printf '%s\n' "${times[@]}" | sort -g | awk '{ v[NR] = $1 }
+        END { m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2; printf "%.4f %.4f\n", m, v[1] }'
+}
+
+# meshshot THREADS NAME...: meshshot's rows of the named workloads, against the figures so far.
+meshshot() {
+    [ -n "$MESHSHOT" ] || return 0
+    local threads=$1 pre=()
+    shift
+    if [ "$threads" = 1 ]; then pre=(taskset -c 0); fi
+    local only=() n
+    for n in "$@"; do only+=(--only "=$n"); done
+    log "  meshshot --threads $threads ${*}"
+    "${pre[@]}" "$MESHSHOT" bench --threads "$threads" --repeat "$MS_REPEAT" "${only[@]}" \
+        --peer "$OUT" --markdown 2>/dev/null | grep '^| ' | grep -v '^| workload ' >>"$MD"
+}
+
+# meshshot_process THREADS: whole `meshshot course 1e` processes on torus 1M.
+meshshot_process() {
+    [ -n "$MESHSHOT" ] || return 0
+    local threads=$1 pre=() png key=torus_1m
+    if [ "$threads" = 1 ]; then pre=(taskset -c 0) key=torus_1m_1core; fi
+    png=$(mktemp /tmp/meshshot_XXXXXX.png)
+    local r
+    r=$(wall "${pre[@]}" "$MESHSHOT" course 1e --edition 2016 --threads "$threads" \
+        --input "$MESHES/torus_1m_binary.vtk" -o "$png")
+    rm -f "$png"
+    {
+        echo "$key.meshshot_process_s=${r% *}"
+        echo "$key.meshshot_process_min_s=${r#* }"
+    } >>"${MD%.md}.process.txt"
+    log "  meshshot course 1e process (median min): $r"
+}
+
+# want KEY: whether ONLY selects the workload.
+want() { [ -z "$ONLY" ] || [[ " $ONLY " == *" $1 "* ]]; }
+
 # run KEY FILE SIZE [single]: timed frames, then PROCESS_RUNS whole processes with PNG output.
 run() {
     local key=$1 file=$2 size=$3 mode=${4:-}
-    case "$key" in *"$ONLY"*) ;; *) return 0 ;; esac
     local pre=(env LP_NUM_THREADS=2)
     if [ "$mode" = single ]; then pre=(env LP_NUM_THREADS=0 taskset -c 0); fi
     log "$key: $(basename "$file") at ${size}x${size} (${pre[*]})"
@@ -77,19 +135,12 @@ run() {
     line=$("${pre[@]}" "$PY" "$PEERS/peer_llvmpipe.py" "$file" --size "$size" --frames "$FRAMES")
     log "  $line"
     emit "$key" "$line" >>"$OUT"
-    local png t0 t1 times=()
+    local png r
     png=$(mktemp /tmp/peer_XXXXXX.png)
-    for _ in $(seq "$PROCESS_RUNS"); do
-        t0=$(date +%s.%N)
-        "${pre[@]}" "$PY" "$PEERS/peer_llvmpipe.py" "$file" --size "$size" --frames 0 --png "$png" >/dev/null
-        t1=$(date +%s.%N)
-        times+=("$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.4f", b - a }')")
-    done
+    r=$(wall "${pre[@]}" "$PY" "$PEERS/peer_llvmpipe.py" "$file" --size "$size" --frames 0 --png "$png")
     rm -f "$png"
-    # The median of the runs.
-    printf '%s\n' "${times[@]}" | sort -g \
-        | awk -v k="$key" '{ v[NR] = $1 } END { m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2;
-                                                printf "%s.process_s=%.4f\n%s.process_min_s=%.4f\n", k, m, k, v[1] }' >>"$OUT"
+    echo "$key.process_s=${r% *}" >>"$OUT"
+    echo "$key.process_min_s=${r#* }" >>"$OUT"
 }
 
 if [ "${SKIP_SETUP:-0}" != 1 ]; then setup; fi
@@ -100,14 +151,48 @@ if [ "${SKIP_SETUP:-0}" != 1 ]; then setup; fi
     echo "cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -1)"
     echo "frames=$FRAMES"
 } >"$OUT"
+if [ -n "$MESHSHOT" ]; then
+    {
+        echo "| workload | triangles | size | threads | meshshot ms | stages ms | llvmpipe ms | ratio | ratio, fastest runs |"
+        echo "|---|---:|---|---:|---:|---|---:|---:|---:|"
+    } >"$MD"
+    : >"${MD%.md}.process.txt"
+fi
 
-run torus_10k "$MESHES/torus_10k_binary.vtk" 1000
-run torus_100k "$MESHES/torus_100k_binary.vtk" 1000
-run torus_1m "$MESHES/torus_1m_binary.vtk" 1000
-run torus_4m "$MESHES/torus_4m_binary.vtk" 1000
-run torus_1m_4000 "$MESHES/torus_1m_binary.vtk" 4000
-run heightfield_1m "$MESHES/heightfield_1m_binary.vtk" 1000
-run torus_1m_1core "$MESHES/torus_1m_binary.vtk" 1000 single
+if want torus_10k; then
+    run torus_10k "$MESHES/torus_10k_binary.vtk" 1000
+    meshshot 2 "torus 10k"
+fi
+if want torus_100k; then
+    run torus_100k "$MESHES/torus_100k_binary.vtk" 1000
+    meshshot 2 "torus 100k"
+fi
+if want torus_1m; then
+    run torus_1m "$MESHES/torus_1m_binary.vtk" 1000
+    meshshot 2 "torus 1M" "whole process torus 1M"
+    meshshot_process 2
+fi
+if want torus_4m; then
+    run torus_4m "$MESHES/torus_4m_binary.vtk" 1000
+    meshshot 2 "torus 4M"
+fi
+if want torus_1m_4000; then
+    run torus_1m_4000 "$MESHES/torus_1m_binary.vtk" 4000
+    meshshot 2 "torus 1M 4000x4000"
+fi
+if want heightfield_1m; then
+    run heightfield_1m "$MESHES/heightfield_1m_binary.vtk" 1000
+    meshshot 2 "heightfield 1M"
+fi
+if want torus_1m_1core; then
+    run torus_1m_1core "$MESHES/torus_1m_binary.vtk" 1000 single
+    meshshot 1 "torus 1M" "whole process torus 1M"
+    meshshot_process 1
+fi
 
 log "wrote $OUT"
 cat "$OUT"
+if [ -n "$MESHSHOT" ]; then
+    log "wrote $MD"
+    cat "$MD" "${MD%.md}.process.txt"
+fi
