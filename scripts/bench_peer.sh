@@ -25,7 +25,9 @@
 #   env: PEERS (peer dir), VENV (/tmp/peer-venv), MESHES (/tmp/meshes), FRAMES (10),
 #        PROCESS_RUNS (3), ONLY (space-separated workload keys, e.g. "torus_1m torus_4m"),
 #        SKIP_SETUP=1 (assume all is installed), MESHSHOT (meshshot binary: interleave its runs),
-#        MS_REPEAT (7: meshshot's --repeat)
+#        MS_REPEAT (7: meshshot's --repeat), PASSES (1; with N > 1 every file gets .passI before
+#        its extension, the last pass's figures are copied to OUT_FILE, and with MESHSHOT a
+#        summary, OUT with .txt replaced by .summary.md, gives each row's median over passes)
 set -euo pipefail
 
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -42,6 +44,7 @@ MS_REPEAT=${MS_REPEAT:-7}
 OUT=${1:-/tmp/peer_llvmpipe.txt}
 MD="${OUT%.txt}.meshshot.md"
 PY="$VENV/bin/python"
+mkdir -p "$(dirname "$OUT")"
 
 log() { echo "[bench_peer] $*" >&2; }
 
@@ -145,54 +148,120 @@ run() {
 
 if [ "${SKIP_SETUP:-0}" != 1 ]; then setup; fi
 
-{
-    echo "# llvmpipe figures from scripts/bench_peer.sh"
-    echo "date=$(date -u +%Y-%m-%dT%H:%M:%SZ)"
-    echo "cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -1)"
-    echo "frames=$FRAMES"
-} >"$OUT"
-if [ -n "$MESHSHOT" ]; then
+# one_pass: every selected workload once, the peer's figures into $OUT, meshshot's rows into $MD.
+one_pass() {
     {
-        echo "| workload | triangles | size | threads | meshshot ms | stages ms | llvmpipe ms | ratio | ratio, fastest runs |"
-        echo "|---|---:|---|---:|---:|---|---:|---:|---:|"
-    } >"$MD"
-    : >"${MD%.md}.process.txt"
-fi
+        echo "# llvmpipe figures from scripts/bench_peer.sh"
+        echo "date=$(date -u +%Y-%m-%dT%H:%M:%SZ)"
+        echo "cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -1)"
+        echo "frames=$FRAMES"
+        echo "load_before=$(cut -d' ' -f1 /proc/loadavg)"
+    } >"$OUT"
+    if [ -n "$MESHSHOT" ]; then
+        {
+            echo "| workload | triangles | size | threads | meshshot ms | stages ms | llvmpipe ms | ratio | ratio, fastest runs |"
+            echo "|---|---:|---|---:|---:|---|---:|---:|---:|"
+        } >"$MD"
+        : >"${MD%.md}.process.txt"
+    fi
+    if want torus_10k; then
+        run torus_10k "$MESHES/torus_10k_binary.vtk" 1000
+        meshshot 2 "torus 10k"
+    fi
+    if want torus_100k; then
+        run torus_100k "$MESHES/torus_100k_binary.vtk" 1000
+        meshshot 2 "torus 100k"
+    fi
+    if want torus_1m; then
+        run torus_1m "$MESHES/torus_1m_binary.vtk" 1000
+        meshshot 2 "torus 1M" "whole process torus 1M"
+        meshshot_process 2
+    fi
+    if want torus_4m; then
+        run torus_4m "$MESHES/torus_4m_binary.vtk" 1000
+        meshshot 2 "torus 4M"
+    fi
+    if want torus_1m_4000; then
+        run torus_1m_4000 "$MESHES/torus_1m_binary.vtk" 4000
+        meshshot 2 "torus 1M 4000x4000"
+    fi
+    if want heightfield_1m; then
+        run heightfield_1m "$MESHES/heightfield_1m_binary.vtk" 1000
+        meshshot 2 "heightfield 1M"
+    fi
+    if want torus_1m_1core; then
+        run torus_1m_1core "$MESHES/torus_1m_binary.vtk" 1000 single
+        meshshot 1 "torus 1M" "whole process torus 1M"
+        meshshot_process 1
+    fi
+    echo "load_after=$(cut -d' ' -f1 /proc/loadavg)" >>"$OUT"
+    log "wrote $OUT${MESHSHOT:+ and $MD}"
+}
 
-if want torus_10k; then
-    run torus_10k "$MESHES/torus_10k_binary.vtk" 1000
-    meshshot 2 "torus 10k"
-fi
-if want torus_100k; then
-    run torus_100k "$MESHES/torus_100k_binary.vtk" 1000
-    meshshot 2 "torus 100k"
-fi
-if want torus_1m; then
-    run torus_1m "$MESHES/torus_1m_binary.vtk" 1000
-    meshshot 2 "torus 1M" "whole process torus 1M"
-    meshshot_process 2
-fi
-if want torus_4m; then
-    run torus_4m "$MESHES/torus_4m_binary.vtk" 1000
-    meshshot 2 "torus 4M"
-fi
-if want torus_1m_4000; then
-    run torus_1m_4000 "$MESHES/torus_1m_binary.vtk" 4000
-    meshshot 2 "torus 1M 4000x4000"
-fi
-if want heightfield_1m; then
-    run heightfield_1m "$MESHES/heightfield_1m_binary.vtk" 1000
-    meshshot 2 "heightfield 1M"
-fi
-if want torus_1m_1core; then
-    run torus_1m_1core "$MESHES/torus_1m_binary.vtk" 1000 single
-    meshshot 1 "torus 1M" "whole process torus 1M"
-    meshshot_process 1
-fi
+# summary BASE N: the median over passes of each row's times and ratios, with the ratio's range.
+summary() {
+    "$PY" - "$1" "$2" <<'PY'
+import statistics as st, sys
+base, n = sys.argv[1], int(sys.argv[2])
+rows, order, proc = {}, [], {}
+for i in range(1, n + 1):
+    for line in open(f"{base}.pass{i}.meshshot.md"):
+        c = [x.strip() for x in line.strip().strip("|").split("|")]
+        if len(c) != 9 or c[0] == "workload" or c[0].startswith("---"):
+            continue
+        key = (c[0], c[3])
+        if key not in rows:
+            order.append(key)
+        rows.setdefault(key, []).append(c)
+    for line in open(f"{base}.pass{i}.meshshot.process.txt"):
+        k, v = line.strip().split("=")
+        proc.setdefault(k, []).append(float(v))
+    for line in open(f"{base}.pass{i}.txt"):
+        if ".process_s=" in line or ".process_min_s=" in line:
+            k, v = line.strip().split("=")
+            proc.setdefault("llvmpipe:" + k, []).append(float(v))
+num = lambda s: float(s.rstrip("x")) if s not in ("-", "") else None
+med = lambda v: st.median(v) if v else None
+fmt = lambda v, f: "-" if v is None else f.format(v)
+print(f"Median of {n} passes (each pass: llvmpipe, then meshshot, per workload); range = lowest to highest pass.\n")
+print("| workload | triangles | size | threads | meshshot ms | llvmpipe ms | ratio | ratio range | ratio, fastest runs |")
+print("|---|---:|---|---:|---:|---:|---:|---|---:|")
+for key in order:
+    rs = rows[key]
+    ms = med([num(r[4]) for r in rs])
+    lp = med([num(r[6]) for r in rs if num(r[6]) is not None])
+    ra = [num(r[7]) for r in rs if num(r[7]) is not None]
+    rf = [num(r[8]) for r in rs if num(r[8]) is not None]
+    rng = f"{min(ra):.2f}-{max(ra):.2f}x" if ra else "-"
+    print(f"| {key[0]} | {rs[0][1]} | {rs[0][2]} | {key[1]} | {fmt(ms, '{:.1f}')} | {fmt(lp, '{:.1f}')} "
+          f"| {fmt(med(ra), '{:.2f}x')} | {rng} | {fmt(med(rf), '{:.2f}x')} |")
+for k in ("torus_1m", "torus_1m_1core"):
+    m, l = med(proc.get(f"{k}.meshshot_process_s", [])), med(proc.get(f"llvmpipe:{k}.process_s", []))
+    if m and l:
+        t = "1 thread, pinned" if k.endswith("1core") else "2 threads"
+        print(f"\nWhole process, `meshshot course 1e` vs `python peer_llvmpipe.py --frames 0 --png` on "
+              f"torus 1M ({t}): meshshot {m * 1e3:.0f} ms, llvmpipe {l * 1e3:.0f} ms, ratio {l / m:.2f}x "
+              f"(medians over {n} passes of each pass's median process).")
+PY
+}
 
-log "wrote $OUT"
-cat "$OUT"
-if [ -n "$MESHSHOT" ]; then
-    log "wrote $MD"
-    cat "$MD" "${MD%.md}.process.txt"
+PASSES=${PASSES:-1}
+if [ "$PASSES" -le 1 ]; then
+    one_pass
+    cat "$OUT"
+    if [ -n "$MESHSHOT" ]; then cat "$MD" "${MD%.md}.process.txt"; fi
+else
+    BASE=${OUT%.txt}
+    for i in $(seq "$PASSES"); do
+        log "pass $i of $PASSES"
+        OUT="$BASE.pass$i.txt"
+        MD="$BASE.pass$i.meshshot.md"
+        one_pass
+    done
+    cp "$OUT" "$BASE.txt"
+    if [ -n "$MESHSHOT" ]; then
+        summary "$BASE" "$PASSES" >"$BASE.summary.md"
+        log "wrote $BASE.summary.md"
+        cat "$BASE.summary.md"
+    fi
 fi
