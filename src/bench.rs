@@ -332,7 +332,7 @@ fn run_in_pool(w: &Workload, opts: &BenchOptions) -> anyhow::Result<BenchResult>
                     timed(|| build_scene(&mesh, &course_1e_options(&mesh, size)));
                 let scene = scene?;
                 let (fb, t_render) = timed(|| render(&scene, &RenderOptions::default(), path));
-                let (res, t_png) = timed(|| write_framebuffer(&fb, &png, PngCompression::Default));
+                let (res, t_png) = timed(|| write_framebuffer(&fb, &png, PngCompression::Fast));
                 res?;
                 let total = t0.elapsed();
                 Ok(Sample {

@@ -1,6 +1,7 @@
 //! `meshshot course PROJECT`: a course project (1a-1f) and its options in, the course's image
 //! (plus traces and component images on request) out.
 
+use super::stages::Stages;
 use anyhow::{bail, Context};
 use clap::ValueEnum;
 use meshshot::course::{self, Edition};
@@ -9,6 +10,7 @@ use meshshot::render::{render, RenderOptions, RenderPath};
 use meshshot::scene::{build_scene, SceneOptions, ShadingMode};
 use meshshot::shade::ShadeTerm;
 use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 /// The course's projects.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -77,8 +79,11 @@ pub struct CourseArgs {
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
     /// PNG compression.
-    #[arg(long, value_enum, default_value = "default")]
+    #[arg(long, value_enum, default_value = "fast")]
     pub compression: PngCompression,
+    /// Print the time of each stage and the triangle and fragment counts.
+    #[arg(long)]
+    pub stats: bool,
 }
 
 fn default_output(args: &CourseArgs) -> PathBuf {
@@ -148,12 +153,17 @@ pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
         eprintln!("wrote {}", output.display());
         return Ok(0);
     }
+    let mut stages = Stages::default();
+    let t = Instant::now();
     let (mesh, mut opts, render_opts) = setup(&args)?;
+    stages.read = t.elapsed();
     if args.components.is_some() && opts.shading == ShadingMode::None {
         bail!("--components needs a shaded project (1E of the 2016 edition, or 1F)");
     }
     opts.keep_vertex_shading = args.trace.is_some() && opts.shading != ShadingMode::None;
+    let t = Instant::now();
     let scene = build_scene(&mesh, &opts).context("building the scene")?;
+    stages.setup = t.elapsed();
     if scene.stats.behind_eye + scene.stats.nonfinite > 0 {
         eprintln!(
             "note: {} triangles behind the eye and {} with non-finite coordinates were dropped",
@@ -182,16 +192,12 @@ pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
             fb.expect("set by the closure")
         }
     } else {
-        let path = if args.plain {
-            RenderPath::Plain
-        } else {
-            RenderPath::Fast {
-                threads: args.threads,
-            }
-        };
-        render(&scene, &render_opts, path)
+        stages.render(&scene, &render_opts, args.plain, args.threads)
     };
-    write_framebuffer(&fb, &output, args.compression)?;
+    stages.write(&fb, &output, args.compression)?;
+    if args.stats {
+        eprintln!("{}", stages.report(&scene));
+    }
     eprintln!("wrote {}", output.display());
     if let Some(dir) = &args.components {
         write_components(&mesh, &opts, &render_opts, dir, &args)?;

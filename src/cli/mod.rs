@@ -7,3 +7,4 @@ pub mod generate;
 pub mod info;
 pub mod movie;
 pub mod render;
+pub mod stages;

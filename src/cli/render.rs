@@ -1,10 +1,10 @@
 //! `meshshot render [INPUT]`: a mesh (or, with none, the built-in demo scene) and view options
 //! in, an image out.
 
+use super::stages::Stages;
 use anyhow::{bail, Context};
 use meshshot::framing::{general_options, CameraSpec, MapName, ViewSpec};
-use meshshot::io::image::{write_framebuffer, PngCompression};
-use meshshot::render::{render, RenderPath};
+use meshshot::io::image::PngCompression;
 use meshshot::scene::{build_scene, ShadingMode};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -123,7 +123,7 @@ pub struct RenderArgs {
     #[arg(long)]
     pub plain: bool,
     /// PNG compression.
-    #[arg(long, value_enum, default_value = "default")]
+    #[arg(long, value_enum, default_value = "fast")]
     pub compression: PngCompression,
     /// Print the time of each stage and the triangle counts.
     #[arg(long)]
@@ -131,39 +131,19 @@ pub struct RenderArgs {
 }
 
 pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
-    let t0 = Instant::now();
+    let mut stages = Stages::default();
+    let t = Instant::now();
     let mesh = args.view.load(args.input.as_deref())?;
-    let t_read = t0.elapsed();
+    stages.read = t.elapsed();
     let spec = args.view.spec(None)?;
-    let t1 = Instant::now();
+    let t = Instant::now();
     let (opts, render_opts) = general_options(&mesh, &spec)?;
     let scene = build_scene(&mesh, &opts).context("building the scene")?;
-    let t_setup = t1.elapsed();
-    let t2 = Instant::now();
-    let path = if args.plain {
-        RenderPath::Plain
-    } else {
-        RenderPath::Fast {
-            threads: args.threads,
-        }
-    };
-    let fb = render(&scene, &render_opts, path);
-    let t_render = t2.elapsed();
-    let t3 = Instant::now();
-    write_framebuffer(&fb, &args.output, args.compression)?;
-    let t_write = t3.elapsed();
+    stages.setup = t.elapsed();
+    let fb = stages.render(&scene, &render_opts, args.plain, args.threads);
+    stages.write(&fb, &args.output, args.compression)?;
     if args.stats {
-        eprintln!(
-            "read {:.1} ms, scene {:.1} ms, render {:.1} ms, encode+write {:.1} ms; {} triangles, {} behind the eye, {} non-finite; {} pixels covered",
-            t_read.as_secs_f64() * 1e3,
-            t_setup.as_secs_f64() * 1e3,
-            t_render.as_secs_f64() * 1e3,
-            t_write.as_secs_f64() * 1e3,
-            scene.stats.input_triangles,
-            scene.stats.behind_eye,
-            scene.stats.nonfinite,
-            fb.depth.iter().filter(|&&d| d > -1.0).count()
-        );
+        eprintln!("{}", stages.report(&scene));
     }
     if scene.stats.clamped_scalars > 0 {
         eprintln!(

@@ -1,0 +1,119 @@
+//! Timed rendering for the CLI: a scene and the path in, the framebuffer and a `--stats` line
+//! (time per stage, triangles culled, fragments tested and kept) out.
+
+use meshshot::io::atomic::write_atomic;
+use meshshot::io::image::{encode_png, encode_pnm, ImageFormat, PngCompression, RgbImage};
+use meshshot::raster::fast::{render_fast_with_stats, FastConfig, FastStats};
+use meshshot::render::{render_plain, RenderOptions};
+use meshshot::scene::Scene;
+use meshshot::Framebuffer;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// Wall time of each stage of one render.
+#[derive(Debug, Default)]
+pub struct Stages {
+    pub read: Duration,
+    pub setup: Duration,
+    pub render: Duration,
+    pub encode: Duration,
+    pub write: Duration,
+    pub fast: Option<FastStats>,
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+impl Stages {
+    /// Renders on the plain path or the fast path with `threads` workers, timing it.
+    pub fn render(
+        &mut self,
+        scene: &Scene,
+        opts: &RenderOptions,
+        plain: bool,
+        threads: usize,
+    ) -> Framebuffer {
+        let t = Instant::now();
+        let fb = if plain {
+            render_plain(scene, opts)
+        } else {
+            let (fb, st) = render_fast_with_stats(
+                scene,
+                opts,
+                FastConfig {
+                    threads,
+                    band_height: 0,
+                },
+            );
+            self.fast = Some(st);
+            fb
+        };
+        self.render = t.elapsed();
+        fb
+    }
+
+    /// Encodes (PNG or PNM by extension) and writes atomically, timing both.
+    pub fn write(
+        &mut self,
+        fb: &Framebuffer,
+        path: &Path,
+        compression: PngCompression,
+    ) -> anyhow::Result<()> {
+        let format = ImageFormat::from_path(path).ok_or_else(|| {
+            anyhow::anyhow!(
+                "{}: unknown image format (expected .png or .pnm/.ppm)",
+                path.display()
+            )
+        })?;
+        let t = Instant::now();
+        let img = RgbImage::from_framebuffer(fb);
+        let mut bytes = Vec::with_capacity(img.rgb.len() / 2 + 1024);
+        match format {
+            ImageFormat::Png => encode_png(&img, compression, &mut bytes)?,
+            ImageFormat::Pnm => encode_pnm(&img, &mut bytes)?,
+        }
+        self.encode = t.elapsed();
+        let t = Instant::now();
+        write_atomic(path, |w| w.write_all(&bytes))
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        self.write = t.elapsed();
+        Ok(())
+    }
+
+    /// The `--stats` report: one line of stage times, one of counts.
+    pub fn report(&self, scene: &Scene) -> String {
+        let mut s = format!(
+            "stats: read {:.1} ms, setup {:.1} ms, render {:.1} ms",
+            ms(self.read),
+            ms(self.setup),
+            ms(self.render)
+        );
+        if let Some(f) = &self.fast {
+            s.push_str(&format!(
+                " (binning {:.1} ms; raster {:.1} ms and shade {:.1} ms busy over {} threads, bands of {} rows)",
+                ms(f.setup),
+                ms(f.raster),
+                ms(f.shade),
+                f.threads,
+                f.band_height
+            ));
+        }
+        s.push_str(&format!(
+            ", encode {:.1} ms, write {:.1} ms\n",
+            ms(self.encode),
+            ms(self.write)
+        ));
+        s.push_str(&format!(
+            "stats: {} triangles in the mesh, {} behind the eye, {} non-finite",
+            scene.stats.input_triangles, scene.stats.behind_eye, scene.stats.nonfinite
+        ));
+        if let Some(f) = &self.fast {
+            s.push_str(&format!(
+                "; {} rasterized, {} culled (no pixel centre covered); {} fragments tested, {} kept",
+                f.triangles_rasterized, f.triangles_culled, f.fragments_tested, f.fragments_kept
+            ));
+        }
+        s
+    }
+}
