@@ -224,8 +224,8 @@ num = lambda s: float(s.rstrip("x")) if s not in ("-", "") else None
 med = lambda v: st.median(v) if v else None
 fmt = lambda v, f: "-" if v is None else f.format(v)
 print(f"Median of {n} passes (each pass: llvmpipe, then meshshot, per workload); range = lowest to highest pass.\n")
-print("| workload | triangles | size | threads | meshshot ms | llvmpipe ms | ratio | ratio range | ratio, fastest runs |")
-print("|---|---:|---|---:|---:|---:|---:|---|---:|")
+print("| workload | triangles | size | threads | meshshot ms | meshshot stages ms | llvmpipe ms | ratio | ratio range | ratio, fastest runs |")
+print("|---|---:|---|---:|---:|---|---:|---:|---|---:|")
 for key in order:
     rs = rows[key]
     ms = med([num(r[4]) for r in rs])
@@ -233,7 +233,11 @@ for key in order:
     ra = [num(r[7]) for r in rs if num(r[7]) is not None]
     rf = [num(r[8]) for r in rs if num(r[8]) is not None]
     rng = f"{min(ra):.2f}-{max(ra):.2f}x" if ra else "-"
-    print(f"| {key[0]} | {rs[0][1]} | {rs[0][2]} | {key[1]} | {fmt(ms, '{:.1f}')} | {fmt(lp, '{:.1f}')} "
+    names = [p.rsplit(" ", 1)[0] for p in rs[0][5].split(" + ")]
+    stages = " + ".join(
+        f"{nm} {st.median(float(dict(p.rsplit(' ', 1) for p in r[5].split(' + '))[nm]) for r in rs):.1f}"
+        for nm in names)
+    print(f"| {key[0]} | {rs[0][1]} | {rs[0][2]} | {key[1]} | {fmt(ms, '{:.1f}')} | {stages} | {fmt(lp, '{:.1f}')} "
           f"| {fmt(med(ra), '{:.2f}x')} | {rng} | {fmt(med(rf), '{:.2f}x')} |")
 for k in ("torus_1m", "torus_1m_1core"):
     m, l = med(proc.get(f"{k}.meshshot_process_s", [])), med(proc.get(f"llvmpipe:{k}.process_s", []))
