@@ -401,7 +401,7 @@ struct Span {
 #[derive(Debug, Clone, Copy)]
 struct BigTri {
     id: u32,
-    /// First and last row with a non-empty span.
+    /// First row with a non-empty span, and the last row.
     r0: u32,
     r1: u32,
     s: [Pt; 3],
@@ -411,9 +411,9 @@ struct BigTri {
 struct Bins {
     frags: Vec<Vec<Frag>>,
     spans: Vec<Vec<Span>>,
-    /// Per band, indices into `big`.
-    bigs: Vec<Vec<u32>>,
-    big: Vec<BigTri>,
+    /// Per band, the tall triangles crossing it (copied: each crosses few bands, and the band
+    /// then reads its list in order).
+    bigs: Vec<Vec<BigTri>>,
     nonfinite: usize,
     rasterized: usize,
     /// Fragments of the small triangles (the bands count the big ones').
@@ -426,7 +426,6 @@ impl Bins {
             frags: (0..bands).map(|_| Vec::new()).collect(),
             spans: (0..bands).map(|_| Vec::new()).collect(),
             bigs: (0..bands).map(|_| Vec::new()).collect(),
-            big: Vec::new(),
             nonfinite: 0,
             rasterized: 0,
             fragments: 0,
@@ -441,7 +440,6 @@ impl Bins {
         self.frags.iter_mut().for_each(Vec::clear);
         self.spans.iter_mut().for_each(Vec::clear);
         self.bigs.iter_mut().for_each(Vec::clear);
-        self.big.clear();
         self.nonfinite = 0;
         self.rasterized = 0;
         self.fragments = 0;
@@ -802,24 +800,20 @@ fn emit(bins: &mut Bins, geo: Geometry, s: &[Pt; 3], r0: usize, r1: usize, id: u
         }
         bins.rasterized += usize::from(any);
     } else {
-        // Trim rows without a span at both ends; a triangle with none is culled.
+        // Skip the leading rows without a span; a triangle with none is culled. (Empty rows
+        // further up cost the bands a row each, less than finding them here.)
         let Some(first) = (r0..=r1).find(|&r| row_span(s, r as f64, w).is_some()) else {
             return;
         };
-        let last = (first..=r1)
-            .rev()
-            .find(|&r| row_span(s, r as f64, w).is_some())
-            .unwrap_or(first);
         bins.rasterized += 1;
-        let k = bins.big.len() as u32;
-        bins.big.push(BigTri {
+        let t = BigTri {
             id,
             r0: first as u32,
-            r1: last as u32,
+            r1: r1 as u32,
             s: *s,
-        });
-        for band in first / bh..=last / bh {
-            bins.bigs[band].push(k);
+        };
+        for band in first / bh..=r1 / bh {
+            bins.bigs[band].push(t);
         }
     }
 }
@@ -832,6 +826,8 @@ fn emit(bins: &mut Bins, geo: Geometry, s: &[Pt; 3], r0: usize, r1: usize, id: u
 struct Scratch {
     ids: Vec<u32>,
     runs: Vec<Run>,
+    /// Spans of the band's tall triangles, computed before they are depth-tested.
+    spans: Vec<Span>,
 }
 
 thread_local! {
@@ -963,9 +959,9 @@ fn render_band_impl<O>(
     let row0 = band * geo.band_height;
     let rows = n / geo.width;
     let fragments = if depth_test {
-        pass1::<true>(geo, bins, band, row0, rows, depth, ids)
+        pass1::<true>(geo, bins, band, row0, rows, depth, ids, &mut scratch.spans)
     } else {
-        pass1::<false>(geo, bins, band, row0, rows, depth, ids)
+        pass1::<false>(geo, bins, band, row0, rows, depth, ids, &mut scratch.spans)
     };
     let t1 = Instant::now();
     let runs = &mut scratch.runs;
@@ -1045,6 +1041,7 @@ fn depth_test_span<const DT: bool>(depth: &mut [f64], ids: &mut [u32], g: &RowSp
 /// Pass 1 of one band: every record's fragments depth-tested. Returns the number of fragments
 /// of the big triangles (the front end counted the others).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn pass1<const DT: bool>(
     geo: Geometry,
     bins: &[Bins],
@@ -1053,6 +1050,7 @@ fn pass1<const DT: bool>(
     rows: usize,
     depth: &mut [f64],
     ids: &mut [u32],
+    spans: &mut Vec<Span>,
 ) -> u64 {
     let w = geo.width;
     let mut fragments = 0u64;
@@ -1064,18 +1062,26 @@ fn pass1<const DT: bool>(
             let i = s.row as usize * w + s.g.c0 as usize;
             depth_test_span::<DT>(&mut depth[i..], &mut ids[i..], &s.g, s.id);
         }
-        for &k in &bin.bigs[band] {
-            let t = &bin.big[k as usize];
+        // The tall triangles' spans first, then their depth tests: two tight loops overlap
+        // far better than one that waits on each span's divisions before testing it.
+        spans.clear();
+        for t in &bin.bigs[band] {
             let first = (t.r0 as usize).max(row0);
             let last = (t.r1 as usize).min(row0 + rows - 1);
             for r in first..=last {
-                let Some(g) = row_span(&t.s, r as f64, w) else {
-                    continue;
-                };
-                fragments += u64::from(g.c1 - g.c0 + 1);
-                let i = (r - row0) * w + g.c0 as usize;
-                depth_test_span::<DT>(&mut depth[i..], &mut ids[i..], &g, t.id);
+                if let Some(g) = row_span(&t.s, r as f64, w) {
+                    spans.push(Span {
+                        id: t.id,
+                        row: (r - row0) as u32,
+                        g,
+                    });
+                }
             }
+        }
+        for s in spans.iter() {
+            fragments += u64::from(s.g.c1 - s.g.c0 + 1);
+            let i = s.row as usize * w + s.g.c0 as usize;
+            depth_test_span::<DT>(&mut depth[i..], &mut ids[i..], &s.g, s.id);
         }
     }
     fragments
