@@ -5,7 +5,8 @@ use meshshot::camera::get_camera;
 use meshshot::color_map::ColorMap;
 use meshshot::mesh::{ArrayKind, DataArray, Mesh};
 use meshshot::raster::fast::{
-    render_fast, render_fast_with, render_fast_with_stats, render_shade_map_fast, FastConfig,
+    render_fast, render_fast_with, render_fast_with_stats, render_shade_map_fast,
+    use_portable_code, FastConfig,
 };
 use meshshot::raster::plain::{rasterize_triangle, FragmentSink};
 use meshshot::raster::Attrs;
@@ -524,6 +525,39 @@ fn odd_size_image_with_thousands_of_triangles() {
             );
         }
     }
+}
+
+/// The portable code (what runs without AVX2) against the plain path. Other tests may run at the
+/// same time with either code: both must give the same bytes, so the switch cannot make them
+/// fail.
+#[test]
+fn portable_code_matches_plain() {
+    use_portable_code(true);
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
+        cases: 64,
+        ..ProptestConfig::default()
+    });
+    let result = runner.run(&(random_mesh(200), random_options()), |(m, o)| {
+        let m = to_world(&m, &o);
+        let mesh = to_mesh(&m, o.with_normals);
+        if let Ok(scene) = build_scene(&mesh, &scene_options(&m, &o)) {
+            let opts = RenderOptions {
+                depth_test: o.depth_test,
+                background: [1, 2, 3],
+            };
+            check_scene(&scene, &opts, &[(1, 0), (2, 3)]);
+        }
+        Ok(())
+    });
+    for shading in [ShadingMode::Phong, ShadingMode::Flat] {
+        check_scene(
+            &odd_size_scene(shading),
+            &RenderOptions::default(),
+            &[(1, 0), (3, 5)],
+        );
+    }
+    use_portable_code(false);
+    result.unwrap();
 }
 
 #[test]

@@ -218,6 +218,24 @@ impl PixelWriter<&mut [MaybeUninit<f32>]> for ShadeWriter {
     }
 }
 
+/// Set by [`use_portable_code`].
+static PORTABLE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Makes the fast path use its portable code instead of its AVX2-compiled copies (for tests: the
+/// results must be the same either way).
+#[doc(hidden)]
+pub fn use_portable_code(on: bool) {
+    PORTABLE.store(on, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Whether to call the AVX2-compiled copies of the hot loops.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn use_avx2() -> bool {
+    !PORTABLE.load(std::sync::atomic::Ordering::Relaxed)
+        && std::arch::is_x86_feature_detected!("avx2")
+}
+
 // ---------------------------------------------------------------------------------------------
 // Execution: the calling thread, the current rayon pool, or a pool of the asked size.
 
@@ -593,7 +611,7 @@ fn front_pt(p: &super::RasterVertex, width: usize, height: usize) -> FrontPt {
 fn front_pts(points: &[super::RasterVertex], out: &mut [FrontPt], w: usize, h: usize) {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if use_avx2() {
             // SAFETY: the CPU has AVX2 (checked just above).
             return unsafe { front_pts_avx2(points, out, w, h) };
         }
@@ -672,7 +690,7 @@ fn front_end_chunk(
 ) {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if use_avx2() {
             // SAFETY: the CPU has AVX2 (checked just above).
             return unsafe { front_end_chunk_avx2(scene, fp, geo, range, bins) };
         }
@@ -904,7 +922,7 @@ fn render_band<O>(
 ) -> BandStats {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if use_avx2() {
             // SAFETY: the CPU has AVX2 (checked just above).
             return unsafe {
                 render_band_avx2(
