@@ -10,6 +10,7 @@ use crate::mesh::{ArrayKind, DataArray, Mesh};
 use crate::raster::{Attrs, RasterVertex, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS};
 use crate::shade::{shade, LightingParameters, ShadeComponents, ShadeTerm};
 use rayon::prelude::*;
+use std::mem::MaybeUninit;
 
 /// How world positions become pixel coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -417,6 +418,8 @@ const PT_NONFINITE: u8 = 4;
 
 /// Below this many points or triangles the passes run on the calling thread.
 const PAR_MIN: usize = 1 << 14;
+/// Points or triangles per parallel task.
+const CHUNK: usize = 1 << 13;
 
 /// The eye position and `norm(O - F)` of the projection (a default for the fixed mappings).
 fn eye_and_toward_eye(opts: &SceneOptions) -> (Option<Vec3>, Vec3) {
@@ -506,22 +509,42 @@ pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError
             | if v.is_finite() { 0 } else { PT_NONFINITE };
         (v, flags)
     };
-    let (points, flags): (Vec<RasterVertex>, Vec<u8>) = if n < PAR_MIN {
-        (0..n).map(point).unzip()
-    } else {
-        (0..n).into_par_iter().with_min_len(4096).map(point).unzip()
+    // Points and flags written in place, chunk by chunk; each chunk reports whether it has an
+    // undrawable point and its first clamped scalar.
+    let bad = PT_NO_DEVICE | PT_NONFINITE;
+    let mut points: Vec<RasterVertex> = Vec::with_capacity(n);
+    let mut flags = vec![0u8; n];
+    let fill = |base: usize, out: &mut [MaybeUninit<RasterVertex>], fl: &mut [u8]| {
+        let (mut any_bad, mut first_clamped) = (false, None);
+        for (k, (o, f)) in out.iter_mut().zip(fl.iter_mut()).enumerate() {
+            let (v, fv) = point(base + k);
+            o.write(v);
+            *f = fv;
+            any_bad |= fv & bad != 0;
+            if fv & PT_CLAMPED != 0 && first_clamped.is_none() {
+                first_clamped = Some(base + k);
+            }
+        }
+        (any_bad, first_clamped)
     };
-    let clamped = |f: &u8| f & PT_CLAMPED != 0;
-    let first_clamped = if n < PAR_MIN {
-        flags.iter().position(clamped)
+    let spare = &mut points.spare_capacity_mut()[..n];
+    let (any_bad, first_clamped) = if n < PAR_MIN {
+        fill(0, spare, &mut flags)
     } else {
-        flags.par_iter().position_first(clamped)
+        spare
+            .par_chunks_mut(CHUNK)
+            .zip(flags.par_chunks_mut(CHUNK))
+            .enumerate()
+            .map(|(c, (o, f))| fill(c * CHUNK, o, f))
+            .reduce(|| (false, None), |a, b| (a.0 | b.0, a.1.or(b.1)))
     };
+    // SAFETY: `fill` wrote every one of the `n` points.
+    unsafe { points.set_len(n) };
     if let Some(i) = first_clamped {
         if let Some(err) = colors.course_error(i) {
             return Err(err);
         }
-        stats.clamped_scalars = flags.iter().filter(|f| clamped(f)).count();
+        stats.clamped_scalars = flags.iter().filter(|&&f| f & PT_CLAMPED != 0).count();
     }
     let vertex_shading = opts.keep_vertex_shading.then(|| {
         let comps = |i: usize| {
@@ -540,30 +563,48 @@ pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError
     });
 
     let nt = mesh.triangles.len();
-    let bad = PT_NO_DEVICE | PT_NONFINITE;
-    // Every point drawable and every index valid (the common case): all triangles are kept.
-    let all_kept = if nt < PAR_MIN {
-        flags.iter().all(|f| f & bad == 0)
-            && mesh
-                .triangles
-                .iter()
-                .all(|t| t.iter().all(|&k| (k as usize) < n))
+    // Every point drawable (the common case): all triangles are kept, copied in parallel while
+    // their indices are checked (an invalid one sends us to the loop below, which panics on it
+    // as the one-at-a-time code does).
+    let copied = if any_bad {
+        None
     } else {
-        flags.par_iter().all(|f| f & bad == 0)
-            && mesh
-                .triangles
-                .par_iter()
-                .all(|t| t.iter().all(|&k| (k as usize) < n))
-    };
-    let (triangles, source_ids) = if all_kept {
-        if nt < PAR_MIN {
-            (mesh.triangles.clone(), (0..nt as u32).collect())
+        let mut tris: Vec<[u32; 3]> = Vec::with_capacity(nt);
+        let mut ids: Vec<u32> = Vec::with_capacity(nt);
+        let copy = |base: usize, t: &mut [MaybeUninit<[u32; 3]>], d: &mut [MaybeUninit<u32>]| {
+            let mut valid = true;
+            for (k, (t, d)) in t.iter_mut().zip(d.iter_mut()).enumerate() {
+                let tri = mesh.triangles[base + k];
+                valid &= tri.iter().all(|&i| (i as usize) < n);
+                t.write(tri);
+                d.write((base + k) as u32);
+            }
+            valid
+        };
+        let (t, d) = (
+            &mut tris.spare_capacity_mut()[..nt],
+            &mut ids.spare_capacity_mut()[..nt],
+        );
+        let valid = if nt < PAR_MIN {
+            copy(0, t, d)
         } else {
-            let mut tris = Vec::with_capacity(nt);
-            tris.par_extend(mesh.triangles.par_iter().copied());
-            let ids: Vec<u32> = (0..nt as u32).into_par_iter().collect();
+            t.par_chunks_mut(CHUNK)
+                .zip(d.par_chunks_mut(CHUNK))
+                .enumerate()
+                .map(|(c, (t, d))| copy(c * CHUNK, t, d))
+                .reduce(|| true, |a, b| a & b)
+        };
+        valid.then(|| {
+            // SAFETY: `copy` wrote all `nt` triangles and ids.
+            unsafe {
+                tris.set_len(nt);
+                ids.set_len(nt);
+            }
             (tris, ids)
-        }
+        })
+    };
+    let (triangles, source_ids) = if let Some(copied) = copied {
+        copied
     } else {
         let mut triangles = Vec::with_capacity(nt);
         let mut source_ids = Vec::with_capacity(nt);
