@@ -2,18 +2,27 @@
 //! same colour bytes and depth bits) out, from bands of rows rendered in parallel, visibility
 //! first and one shade per covered pixel.
 //!
-//! # How it stays identical to the plain path
-//! - **Front end** (parallel over chunks of triangles, in input order): each triangle is read
-//!   like [`Scene::triangle`] reads it, skipped when the plain path skips it (a non-finite
-//!   value), sorted by y with [`sort_by_y`]'s swaps, and its rows and columns are computed with
-//!   the plain path's formulas (`clipped_range`, the same `t`s, the same edge choice). Small
-//!   triangles are scan-converted right there into span and fragment records (x and z only);
-//!   taller ones become one record per band they touch. Records go to the band of their row.
-//! - **Pass 1** (parallel over bands): every record's fragments get the plain path's z and are
-//!   depth-tested into the band's depth buffer, keeping the id of the winning triangle.
-//! - **Pass 2** (same band, right after): every covered pixel re-derives its winning fragment's
-//!   attributes exactly as the plain path does ([`row_intercepts`], then `a + t (b - a)` with
-//!   the same `t`) and calls the scene's one shading function, [`PixelShader::color_of`].
+//! # The stages
+//! - **Points** (parallel): every point reduced to x, y, z and the integer bounds of its rows
+//!   and columns (`FrontPt`); a point with a non-finite value, a huge coordinate or a y within
+//!   1e-5 of an integer is marked so that its triangles take the exact path.
+//! - **Front end** (parallel over chunks of triangles): the row range `ceil441(y_lo) ..=
+//!   floor441(y_hi)` and a column range that holds every span come from integer min/max of the
+//!   corners' bounds, so most empty triangles cost no division. The others are sorted by y with
+//!   `sort_by_y`'s swaps and, when at most `SMALL_ROWS` rows tall, scan-converted right there
+//!   with the plain path's formulas (the same `t`s, the same edge choice, `clipped_range`) into
+//!   records holding x and z only: a `Frag` for a one-column span (its z computed), a `Span`
+//!   otherwise. Taller triangles go as a `BigTri` to every band they cross. Triangles with a
+//!   marked corner are read through [`Scene::triangle`] and checked like the plain path checks
+//!   them.
+//! - **Pass 1** (parallel over bands, dynamically scheduled): every record's fragments get the
+//!   plain path's z and are depth-tested into the band's depth buffer, keeping the id of the
+//!   winning triangle.
+//! - **Pass 2** (the same band, right after, while its buffers are in cache): every covered
+//!   pixel re-derives its winning fragment's attributes exactly as the plain path does
+//!   (`row_intercepts` on the winner, then `a + t (b - a)` with the same `t`), for the slots the
+//!   shader reads, and calls the scene's one shading function, [`PixelShader::color_of`].
+//!   Neighbouring pixels of a row won by the same triangle share the row's two ends.
 //!
 //! # Why the order of fragments does not matter
 //! With the depth test, the plain path keeps a fragment when `z >= zbuf`, so the depth buffer is
@@ -21,7 +30,21 @@
 //! (fragments with NaN z or z below -1 never pass). That is the largest `(z, triangle index)`
 //! in lexicographic order, an order-free reduction: a fragment wins over the stored one when
 //! `z > zbuf || (z == zbuf && id > idbuf)`. Without the depth test the largest index wins. So
-//! records can be applied per band in any order; the front end still emits them in input order.
+//! a band may apply its records in any order (it applies them chunk by chunk, kind by kind).
+//!
+//! # Exactness of the shortcuts
+//! Every value that decides a pixel is computed by the plain path's expression in `f64`, in its
+//! order; vector lanes (AVX2, chosen at run time, or the compiler's) do the same IEEE
+//! operations per lane, and `ceil`/`floor` compile to `roundsd`/`roundpd`. The integer column
+//! cull is conservative: with every row inside the triangle's y range, each intercept lies within
+//! the corners' x range up to a few ulps, covered by `MARGIN`. `tests/fast_path.rs` renders
+//! random scenes on both paths, at several thread counts and band heights, with the AVX2 and the
+//! portable code.
+//!
+//! # What is kept between frames
+//! The point array and the record lists are pooled (page faults on fresh memory cost about
+//! 2 µs per 4 KB page on the machines measured, more than filling the lists), and each worker
+//! keeps its band scratch. The framebuffer itself is new for every call.
 
 use std::cell::RefCell;
 use std::mem::MaybeUninit;
@@ -61,9 +84,13 @@ pub struct FastStats {
     pub shade: Duration,
     /// Wall-clock of the band phase (pass 1 and pass 2 of every band).
     pub bands: Duration,
+    /// The whole call, the framebuffer's allocation included.
     pub total: Duration,
+    /// Workers used.
     pub threads: usize,
+    /// Rows per band used.
     pub band_height: usize,
+    /// `scene.triangles.len()`.
     pub triangles_input: usize,
     /// Triangles that produced no fragment: non-finite, degenerate (no height), off-screen, or
     /// covering no pixel centre.
@@ -498,10 +525,13 @@ impl Geometry {
     }
 }
 
-/// Band height when not given: about 16 rows (measured best on 1000x1000 with 2 threads),
-/// more bands than workers so that uneven bands balance.
-fn auto_band_height(height: usize, _threads: usize) -> usize {
-    16.min(height.max(1))
+/// Band height when not given: 32 rows. Measured on 1000x1000 and 4000x4000 with 2 threads,
+/// 16 to 64 are within noise of each other; 8 costs the front end more lists, and much more
+/// than 64 leaves too few bands (31 here) to balance the torus's uneven rows across workers.
+/// A band's depth, ids and colour (12 + 3 bytes a pixel) stay in the L2 cache up to ~4000
+/// columns.
+fn auto_band_height(height: usize) -> usize {
+    32.min(height.max(1))
 }
 
 /// Runs the front end, then `bands` (which runs the band phase and returns its stats).
@@ -514,7 +544,7 @@ fn run(
     let exec = Exec::new(cfg.threads);
     let threads = exec.threads();
     let band_height = if cfg.band_height == 0 {
-        auto_band_height(scene.height, threads)
+        auto_band_height(scene.height)
     } else {
         cfg.band_height.min(scene.height.max(1))
     };
@@ -740,6 +770,10 @@ fn front_end_chunk_impl(
             exact_triangle(scene, geo, i, bins);
             continue;
         }
+        if face.is_some_and(|f| !f[i].is_finite()) {
+            bins.nonfinite += 1;
+            continue;
+        }
         // The plain path's row range `ceil441(y_lo) ..= floor441(y_hi)` clipped, and a column
         // range that holds every row's span (see `MARGIN`): empty means no fragment.
         let r0 = cy.max(0);
@@ -747,10 +781,6 @@ fn front_end_chunk_impl(
         let c0 = a.cx.min(b.cx).min(c.cx).max(0);
         let c1 = a.fx.max(b.fx).max(c.fx).min(w - 1);
         if (r0 > r1) | (c0 > c1) {
-            continue;
-        }
-        if face.is_some_and(|f| !f[i].is_finite()) {
-            bins.nonfinite += 1;
             continue;
         }
         let pt = |p: &FrontPt| Pt {
