@@ -1,7 +1,11 @@
 //! Timing of the fast path on the standard workloads: a workload name in, ms per frame out.
 //!
 //! usage: cargo run --release --example fast_timing -- [torus10k|torus100k|torus1m|torus4m|
-//!        torus1m4k|hf1m|all] [threads] [frames] [band_height] [--plain] [--check]
+//!        torus1m4k|hf1m|all] [threads] [frames] [band_height] [--plain] [--check] [--mallopt]
+//!
+//! Prints, per workload, `build_scene`'s median and the fast render's median (`MIN=1`: minimum)
+//! with its stages. `--check` also renders on the plain path and compares the bytes;
+//! `--mallopt` makes glibc keep freed large blocks (no page faults after the first frame).
 
 use meshshot::course::{project_1e, Edition};
 use meshshot::raster::fast::{render_fast_with_stats, FastConfig};
@@ -23,11 +27,38 @@ fn mesh_for(name: &str) -> (meshshot::Mesh, usize) {
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    if std::env::var_os("MIN").is_some() {
+        return v[0];
+    }
     v[v.len() / 2]
 }
 
+#[cfg(target_os = "linux")]
+extern "C" {
+    fn mallopt(param: i32, value: i32) -> i32;
+}
+
+/// `--mallopt`: glibc keeps freed large blocks for reuse instead of unmapping them (what a
+/// binary can choose; a library should not), so frames after the first take no page faults.
+#[cfg(target_os = "linux")]
+fn keep_freed_memory() {
+    const M_TRIM_THRESHOLD: i32 = -1;
+    const M_MMAP_THRESHOLD: i32 = -3;
+    // SAFETY: plain glibc calls with valid parameters.
+    unsafe {
+        mallopt(M_MMAP_THRESHOLD, 1 << 30);
+        mallopt(M_TRIM_THRESHOLD, i32::MAX);
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn keep_freed_memory() {}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.iter().any(|a| a == "--mallopt") {
+        keep_freed_memory();
+    }
     let flags: Vec<&String> = args.iter().filter(|a| a.starts_with("--")).collect();
     let pos: Vec<&String> = args.iter().filter(|a| !a.starts_with("--")).collect();
     let which = pos.first().map_or("all", |s| s.as_str());
@@ -50,13 +81,27 @@ fn main() {
     };
     let ropts = RenderOptions::default();
     for name in names {
-        let (mesh, size) = mesh_for(name);
+        let (mut mesh, size) = mesh_for(name);
+        // As `meshshot bench` does: x' = k x + 10 (k - 1) fills a size x size image.
+        let k = size as f64 / 1000.0;
+        if size != 1000 {
+            for p in &mut mesh.positions {
+                p[0] = k * p[0] + 10.0 * (k - 1.0);
+                p[1] = k * p[1] + 10.0 * (k - 1.0);
+            }
+        }
         let mut sopts = project_1e(&mesh, Edition::E2016, 0, 1000);
         sopts.width = size;
         sopts.height = size;
-        let t = Instant::now();
-        let scene = build_scene(&mesh, &sopts).unwrap();
-        let build_ms = t.elapsed().as_secs_f64() * 1e3;
+        let mut builds = Vec::new();
+        let mut scene = build_scene(&mesh, &sopts).unwrap();
+        for _ in 0..frames.clamp(1, 5) {
+            drop(scene);
+            let t = Instant::now();
+            scene = build_scene(&mesh, &sopts).unwrap();
+            builds.push(t.elapsed().as_secs_f64() * 1e3);
+        }
+        let build_ms = median(builds);
         let cfg = FastConfig {
             threads,
             band_height: band,
