@@ -596,6 +596,39 @@ fn stats_add_up() {
     assert!(st.total >= st.setup);
 }
 
+/// Images at and beyond the sizes the front end's 16-bit bounds cover (wider ones take the exact
+/// path), with triangles across the whole image and beyond it.
+#[test]
+fn very_wide_and_very_tall_images() {
+    for (w, h) in [(32766usize, 3usize), (32768, 2), (3, 32768)] {
+        let (fw, fh) = (w as f64, h as f64);
+        let mesh = Mesh {
+            positions: vec![
+                [-5.0, -1.0, 0.0],
+                [fw + 5.0, 0.5, 0.2],
+                [fw * 0.5, fh + 1.0, -0.3],
+                [fw - 1.5, fh - 1.0, 0.5],
+                [fw - 0.5, fh - 1.0, 0.5],
+                [fw - 1.0, fh - 0.2, 0.5],
+                [1.0, 1.0, 0.9],
+                [fw * 0.25, 2.0, 0.9],
+                [1.0, fh * 0.75, 0.9],
+            ],
+            triangles: vec![[0, 1, 2], [3, 4, 5], [6, 7, 8]],
+            ..Mesh::default()
+        };
+        let so = SceneOptions {
+            width: w,
+            height: h,
+            colors: ColorSource::Constant([0.25, 0.5, 1.0]),
+            projection: Projection::Identity,
+            ..SceneOptions::course_1d()
+        };
+        let scene = build_scene(&mesh, &so).unwrap();
+        check_scene(&scene, &RenderOptions::default(), &[(1, 0), (2, 7)]);
+    }
+}
+
 #[test]
 fn empty_and_one_pixel_scenes() {
     let mesh = Mesh {

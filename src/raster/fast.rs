@@ -506,9 +506,30 @@ fn take_bins(n: usize, bands: usize) -> Vec<Bins> {
     out
 }
 
-fn give_back_bins(bins: Vec<Bins>) {
-    BINS_POOL.lock().unwrap().extend(bins);
+/// Capacity in bytes of a list of lists.
+fn list_bytes<T>(lists: &[Vec<T>]) -> usize {
+    lists
+        .iter()
+        .map(|l| l.capacity() * std::mem::size_of::<T>())
+        .sum()
 }
+
+/// Returns lists to the pool, up to [`POOL_BYTES`] of capacity in all (the rest is freed).
+fn give_back_bins(bins: Vec<Bins>) {
+    let bytes = |b: &Bins| list_bytes(&b.frags) + list_bytes(&b.spans) + list_bytes(&b.bigs);
+    let mut pool = BINS_POOL.lock().unwrap();
+    let mut total: usize = pool.iter().map(bytes).sum();
+    for b in bins {
+        total += bytes(&b);
+        if total <= POOL_BYTES {
+            pool.push(b);
+        }
+    }
+}
+
+/// The most record-list memory kept between frames (a 4000x4000 frame of a 1M-triangle mesh
+/// uses about 150 MB; beyond the cap, lists are grown afresh each frame).
+const POOL_BYTES: usize = 512 << 20;
 
 /// The image split into bands.
 #[derive(Debug, Clone, Copy)]
