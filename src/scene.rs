@@ -171,17 +171,31 @@ impl PixelShader {
     /// The pixel's bytes.
     #[inline(always)]
     pub fn color_of(&self, attrs: &Attrs) -> [u8; 3] {
-        use crate::shade::{color_byte, shaded_byte};
+        use crate::shade::{color_byte, phong_pixel, shaded_byte};
         let c = [attrs[ATTR_R], attrs[ATTR_R + 1], attrs[ATTR_R + 2]];
         match self {
             PixelShader::Unlit => [color_byte(c[0]), color_byte(c[1]), color_byte(c[2])],
-            _ => {
-                let s = self.shade_of(attrs);
+            PixelShader::Interpolated => {
+                let s = attrs[ATTR_SHADE];
                 [
                     shaded_byte(c[0], s),
                     shaded_byte(c[1], s),
                     shaded_byte(c[2], s),
                 ]
+            }
+            PixelShader::Phong {
+                params,
+                light,
+                view,
+                term,
+                renormalize,
+            } => {
+                let mut n = [attrs[ATTR_NX], attrs[ATTR_NX + 1], attrs[ATTR_NX + 2]];
+                if *renormalize {
+                    n = normalize(n);
+                }
+                // The same bytes as shading with `shade` (see `phong_pixel`), mostly without pow.
+                phong_pixel(params, n, *light, *view, *term, c)
             }
         }
     }

@@ -87,6 +87,34 @@ impl ShadeComponents {
 /// `R_i = 2 (L.N) N_i - L_i`, `spec = Ks * pow(R.V, alpha)` when `R.V > 0`.
 #[inline]
 pub fn shade(params: &LightingParameters, n: Vec3, l: Vec3, v: Vec3) -> ShadeComponents {
+    let p = phong_parts(params, n, l, v);
+    let specular = if p.r_dot_v > 0.0 {
+        params.ks * p.r_dot_v.powf(params.alpha)
+    } else {
+        0.0
+    };
+    ShadeComponents {
+        ambient: p.ambient,
+        diffuse: p.diffuse,
+        specular,
+        total: p.ambient + p.diffuse + specular,
+        l_dot_n: p.l_dot_n,
+        reflection: p.reflection,
+        r_dot_v: p.r_dot_v,
+    }
+}
+
+/// Everything [`shade`] computes before the power: the one place these formulas are written.
+struct PhongParts {
+    ambient: f64,
+    diffuse: f64,
+    l_dot_n: f64,
+    reflection: Vec3,
+    r_dot_v: f64,
+}
+
+#[inline(always)]
+fn phong_parts(params: &LightingParameters, n: Vec3, l: Vec3, v: Vec3) -> PhongParts {
     let l_dot_n = dot(l, n);
     let diffuse = match params.diffuse {
         Sidedness::TwoSided => l_dot_n.abs(),
@@ -100,23 +128,103 @@ pub fn shade(params: &LightingParameters, n: Vec3, l: Vec3, v: Vec3) -> ShadeCom
     if params.normalize_reflection {
         r = normalize(r);
     }
-    let r_dot_v = dot(r, v);
-    let specular = if r_dot_v > 0.0 {
-        params.ks * r_dot_v.powf(params.alpha)
-    } else {
-        0.0
-    };
-    let ambient = params.ka;
-    let diffuse = params.kd * diffuse;
-    ShadeComponents {
-        ambient,
-        diffuse,
-        specular,
-        total: ambient + diffuse + specular,
+    PhongParts {
+        ambient: params.ka,
+        diffuse: params.kd * diffuse,
         l_dot_n,
         reflection: r,
-        r_dot_v,
+        r_dot_v: dot(r, v),
     }
+}
+
+/// The bytes of a Phong-shaded pixel of colour `c` showing `term`: exactly
+/// `shaded_byte(c_k, shade(..).term(term))` per channel, but usually without calling `pow`.
+///
+/// Why it is exact: the byte is a monotone function of the specular value `s` (`(a + d) + s`,
+/// `c * total`, `min(1, .)`, `255 * .`, `ceil(. - 1e-5)` never decrease when `s` grows, for
+/// `c >= 0`). So when `s` is known to lie in `[s_lo, s_hi]` and both ends give the same bytes,
+/// so does `s`. The bounds come from [`pow_bounds`], which brackets libm's `pow` with a margin
+/// of 1e-12 relative (libm is within 1 ULP, the bracket's own arithmetic within a few); only
+/// when a byte boundary falls inside the bracket (about one pixel in 10^9) is `pow` called.
+#[inline(always)]
+pub fn phong_pixel(
+    params: &LightingParameters,
+    n: Vec3,
+    l: Vec3,
+    v: Vec3,
+    term: ShadeTerm,
+    c: [f64; 3],
+) -> [u8; 3] {
+    let p = phong_parts(params, n, l, v);
+    let bytes = |shade: f64| {
+        [
+            shaded_byte(c[0], shade),
+            shaded_byte(c[1], shade),
+            shaded_byte(c[2], shade),
+        ]
+    };
+    let base = p.ambient + p.diffuse;
+    let with_specular = |s: f64| match term {
+        ShadeTerm::Total => bytes(base + s),
+        ShadeTerm::Specular => bytes(s),
+        ShadeTerm::Ambient => bytes(p.ambient),
+        ShadeTerm::Diffuse => bytes(p.diffuse),
+    };
+    if p.r_dot_v <= 0.0
+        || matches!(term, ShadeTerm::Ambient | ShadeTerm::Diffuse)
+        || c.iter().any(|&k| !(k >= 0.0))
+    {
+        // No power needed (or a negative/NaN colour, where monotonicity does not hold).
+        let s = if p.r_dot_v > 0.0 && matches!(term, ShadeTerm::Total | ShadeTerm::Specular) {
+            params.ks * p.r_dot_v.powf(params.alpha)
+        } else {
+            0.0
+        };
+        return with_specular(s);
+    }
+    if let Some((lo, hi)) = pow_bounds(p.r_dot_v, params.alpha) {
+        let at_lo = with_specular(params.ks * lo);
+        if params.ks >= 0.0 && at_lo == with_specular(params.ks * hi) {
+            return at_lo;
+        }
+    }
+    with_specular(params.ks * p.r_dot_v.powf(params.alpha))
+}
+
+/// `(lo, hi)` with `lo <= x.powf(alpha) <= hi` for `x > 0` and a half-integer `alpha` in
+/// [1.5, 400] (the course's 2.5, 7.5 and 50.5 are), computed without `pow`: `x^k` by squaring
+/// and, for a half, one `sqrt`. `None` when out of that domain or when the result could leave
+/// the normal range (where relative error bounds stop holding).
+#[inline(always)]
+pub fn pow_bounds(x: f64, alpha: f64) -> Option<(f64, f64)> {
+    let twice = alpha * 2.0;
+    if !(1.5..=400.0).contains(&alpha) || twice != twice.trunc() || !(x > 0.0) || !x.is_finite() {
+        return None;
+    }
+    let k = alpha as u32; // floor: alpha >= 1.5
+    let half = (twice as u32) & 1 == 1;
+    // The binary exponent of x bounds every intermediate: x^j for j <= k + 1.
+    let e = ((x.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    let worst = (e.abs() + 1) * (k as i32 + 1);
+    if worst > 900 {
+        // Could under- or overflow. For x < 1 the power is below x itself (alpha >= 1.5).
+        return (x < 1.0).then_some((0.0, x));
+    }
+    let mut result = 1.0;
+    let mut base = x;
+    let mut j = k;
+    while j > 0 {
+        if j & 1 == 1 {
+            result *= base;
+        }
+        base *= base;
+        j >>= 1;
+    }
+    if half {
+        result *= x.sqrt();
+    }
+    // At most ~2 log2(k) + 2 roundings of 2^-53 each, plus libm's 1 ULP: far inside 1e-12.
+    Some((result * (1.0 - 1e-12), result * (1.0 + 1e-12)))
 }
 
 /// The course's pixel rule for a shaded colour: `ceil441(255 * min(1, c * shade))`, clamped to
@@ -173,6 +281,88 @@ mod tests {
         let p = LightingParameters::default();
         let s = shade(&p, [0.0, 0.0, 1.0], p.light_dir, [-0.6, 0.0, 0.8]);
         assert_eq!(s.specular, 0.0);
+    }
+
+    #[test]
+    fn pow_bounds_bracket_libm() {
+        let mut x = 1e-300f64;
+        let mut seed = 0x9e3779b97f4a7c15u64;
+        for _ in 0..200_000 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            x = match seed % 3 {
+                0 => (seed >> 11) as f64 / (1u64 << 53) as f64,
+                1 => x * 1.37 % 3.0 + 1e-300,
+                _ => f64::from_bits(seed >> 2),
+            };
+            for alpha in [1.5, 2.5, 7.5, 50.5, 2.0, 3.0, 399.5] {
+                if let Some((lo, hi)) = pow_bounds(x, alpha) {
+                    let p = x.powf(alpha);
+                    assert!(
+                        lo <= p && p <= hi,
+                        "pow({x:e}, {alpha}) = {p:e} not in [{lo:e}, {hi:e}]"
+                    );
+                }
+            }
+        }
+        assert_eq!(pow_bounds(0.5, 7.3), None);
+        assert_eq!(pow_bounds(-0.5, 7.5), None);
+    }
+
+    #[test]
+    fn phong_pixel_equals_the_plain_rule() {
+        // Random normals, colours and parameters, biased towards byte boundaries: phong_pixel
+        // must equal the bytes of `shade` exactly.
+        let mut seed = 0x2545f4914f6cdd1du64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let terms = [
+            ShadeTerm::Total,
+            ShadeTerm::Ambient,
+            ShadeTerm::Diffuse,
+            ShadeTerm::Specular,
+        ];
+        for i in 0..400_000 {
+            let mut p = LightingParameters::default();
+            p.alpha = [7.5, 2.5, 50.5, 7.3][i % 4];
+            p.ks = [5.3, 2.3, 2.8, 0.5][(i / 4) % 4];
+            p.normalize_reflection = i % 3 == 0;
+            p.diffuse = if i % 2 == 0 {
+                Sidedness::TwoSided
+            } else {
+                Sidedness::OneSided
+            };
+            let n = normalize([rnd() - 0.5, rnd() - 0.5, rnd() - 0.5]);
+            let n = scale_vec(n, 0.9 + 0.1 * rnd());
+            let v = normalize([rnd() - 0.5, rnd() - 0.5, rnd() - 0.5]);
+            // Colours on k/255 grids hit boundaries of the ceil more often.
+            let c = [
+                (rnd() * 255.0).floor() / 255.0,
+                rnd(),
+                (rnd() * 64.0).floor() / 64.0,
+            ];
+            let term = terms[i % 4];
+            let s = shade(&p, n, p.light_dir, v).term(term);
+            let want = [
+                shaded_byte(c[0], s),
+                shaded_byte(c[1], s),
+                shaded_byte(c[2], s),
+            ];
+            assert_eq!(
+                phong_pixel(&p, n, p.light_dir, v, term, c),
+                want,
+                "case {i}"
+            );
+        }
+    }
+
+    fn scale_vec(a: Vec3, s: f64) -> Vec3 {
+        [a[0] * s, a[1] * s, a[2] * s]
     }
 
     #[test]
