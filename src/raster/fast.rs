@@ -210,6 +210,14 @@ pub fn render_shade_map_fast(scene: &Scene, opts: &RenderOptions, threads: usize
 /// `roundsd` for `ceil`).
 trait PixelWriter<O>: Sync {
     fn write(&self, out: &mut O, i: usize, attrs: Option<&Attrs>);
+
+    /// Pixels `i..i + n` are background.
+    #[inline(always)]
+    fn background(&self, out: &mut O, i: usize, n: usize) {
+        for k in i..i + n {
+            self.write(out, k, None);
+        }
+    }
 }
 
 struct RgbWriter {
@@ -228,6 +236,21 @@ impl PixelWriter<&mut [MaybeUninit<u8>]> for RgbWriter {
         out[3 * i + 1].write(c[1]);
         out[3 * i + 2].write(c[2]);
     }
+
+    #[inline(always)]
+    fn background(&self, out: &mut &mut [MaybeUninit<u8>], i: usize, n: usize) {
+        let bytes = &mut out[3 * i..3 * (i + n)];
+        let [r, g, b] = self.bg;
+        if r == g && g == b {
+            bytes.fill(MaybeUninit::new(r));
+        } else {
+            for px in bytes.chunks_exact_mut(3) {
+                px[0].write(r);
+                px[1].write(g);
+                px[2].write(b);
+            }
+        }
+    }
 }
 
 struct ShadeWriter {
@@ -242,6 +265,11 @@ impl PixelWriter<&mut [MaybeUninit<f32>]> for ShadeWriter {
             None => f32::NAN,
         };
         out[i].write(v);
+    }
+
+    #[inline(always)]
+    fn background(&self, out: &mut &mut [MaybeUninit<f32>], i: usize, n: usize) {
+        out[i..i + n].fill(MaybeUninit::new(f32::NAN));
     }
 }
 
@@ -1311,8 +1339,16 @@ fn pass2<O, const N: usize, S: Slots<N>>(
         while c < w {
             let id = row[c];
             if id == 0 {
-                write.write(out, r * w + c, None);
+                // Background up to the next covered pixel, skipped eight ids at a time.
+                let c0 = c;
                 c += 1;
+                while c + 8 <= w && row[c..c + 8].iter().fold(0, |a, &x| a | x) == 0 {
+                    c += 8;
+                }
+                while c < w && row[c] == 0 {
+                    c += 1;
+                }
+                write.background(out, r * w + c0, c - c0);
                 continue;
             }
             let c0 = c;
