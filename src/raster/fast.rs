@@ -448,8 +448,10 @@ fn row_span(s: &[Pt; 3], y: f64, width: usize) -> Option<RowSpan> {
 // ---------------------------------------------------------------------------------------------
 // The front end: triangles in, per-band records out.
 
-/// Triangles with at most this many rows are scan-converted in the front end.
-const SMALL_ROWS: usize = 4;
+/// Triangles with at most this many rows are scan-converted in the front end; taller ones by
+/// the bands. Measured: 8 beats 4 on the 100k torus (18 vs 20 ms at 2 threads) and at
+/// 4000x4000 (258 vs 267 ms), the other workloads are unchanged; more rows cost record memory.
+const SMALL_ROWS: usize = 8;
 
 /// One fragment of a one-column span, its z already computed.
 #[derive(Debug, Clone, Copy)]
