@@ -1,14 +1,15 @@
 //! Timing of the fast path on the standard workloads: a workload name in, ms per frame out.
 //!
 //! usage: cargo run --release --example fast_timing -- [torus10k|torus100k|torus1m|torus4m|
-//!        torus1m4k|hf1m|all] [threads] [frames] [band_height] [--plain] [--check] [--mallopt]
+//!        torus1m4k|hf1m|all] [threads] [frames] [band_height] [--plain] [--check] [--mallopt] [--into]
 //!
 //! Prints, per workload, `build_scene`'s median and the fast render's median (`MIN=1`: minimum)
 //! with its stages. `--check` also renders on the plain path and compares the bytes;
-//! `--mallopt` makes glibc keep freed large blocks (no page faults after the first frame).
+//! `--mallopt` makes glibc keep freed large blocks (no page faults after the first frame);
+//! `--into` renders every frame into one reused framebuffer (`render_fast_into`).
 
 use meshshot::course::{project_1e, Edition};
-use meshshot::raster::fast::{render_fast_with_stats, FastConfig};
+use meshshot::raster::fast::{render_fast_into, render_fast_with_stats, FastConfig};
 use meshshot::render::{render_plain, RenderOptions};
 use meshshot::scene::build_scene;
 use std::time::Instant;
@@ -67,6 +68,7 @@ fn main() {
     let band: usize = pos.get(3).map_or(0, |s| s.parse().unwrap());
     let plain = flags.iter().any(|f| *f == "--plain");
     let check = flags.iter().any(|f| *f == "--check");
+    let into = flags.iter().any(|f| *f == "--into");
     let names: Vec<&str> = if which == "all" {
         vec![
             "torus10k",
@@ -108,11 +110,17 @@ fn main() {
         };
         let mut times = Vec::new();
         let mut last = None;
+        let mut reused = meshshot::Framebuffer::new(0, 0);
         for _ in 0..frames.max(1) {
-            let (fb, st) = render_fast_with_stats(&scene, &ropts, cfg);
-            times.push(st);
-            last = Some(fb);
+            if into {
+                times.push(render_fast_into(&scene, &ropts, cfg, &mut reused));
+            } else {
+                let (fb, st) = render_fast_with_stats(&scene, &ropts, cfg);
+                times.push(st);
+                last = Some(fb);
+            }
         }
+        let last = if into { Some(reused) } else { last };
         let fb = last.unwrap();
         let ms = |f: &dyn Fn(&meshshot::raster::fast::FastStats) -> std::time::Duration| {
             median(times.iter().map(|s| f(s).as_secs_f64() * 1e3).collect())

@@ -5,7 +5,7 @@ use meshshot::camera::get_camera;
 use meshshot::color_map::ColorMap;
 use meshshot::mesh::{ArrayKind, DataArray, Mesh};
 use meshshot::raster::fast::{
-    render_fast, render_fast_with, render_fast_with_stats, render_shade_map_fast,
+    render_fast, render_fast_into, render_fast_with, render_fast_with_stats, render_shade_map_fast,
     use_portable_code, FastConfig,
 };
 use meshshot::raster::plain::{rasterize_triangle, FragmentSink};
@@ -558,6 +558,25 @@ fn portable_code_matches_plain() {
     }
     use_portable_code(false);
     result.unwrap();
+}
+
+/// Rendering into a used framebuffer of another size overwrites all of it.
+#[test]
+fn render_into_a_used_framebuffer() {
+    let scene = odd_size_scene(ShadingMode::Phong);
+    let opts = RenderOptions::default();
+    let plain = render_plain(&scene, &opts);
+    for (w, h) in [(1000, 7), (3, 2), (257, 131)] {
+        let mut fb = Framebuffer::new(w, h);
+        fb.rgb.fill(200);
+        fb.depth.fill(7.0);
+        let cfg = FastConfig {
+            threads: 2,
+            band_height: 0,
+        };
+        render_fast_into(&scene, &opts, cfg, &mut fb);
+        assert_eq!(first_difference(&plain, &fb), None);
+    }
 }
 
 #[test]

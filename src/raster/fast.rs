@@ -130,12 +130,34 @@ pub fn render_fast_with_stats(
     opts: &RenderOptions,
     cfg: FastConfig,
 ) -> (Framebuffer, FastStats) {
+    let mut fb = Framebuffer {
+        width: 0,
+        height: 0,
+        rgb: Vec::new(),
+        depth: Vec::new(),
+    };
+    let stats = render_fast_into(scene, opts, cfg, &mut fb);
+    (fb, stats)
+}
+
+/// [`render_fast_with_stats`] into an existing framebuffer, resized to the scene and fully
+/// overwritten; its memory is reused. For frame sequences: a fresh 4000x4000 framebuffer costs
+/// about 50 ms of page faults on the machines measured, whatever the thread count.
+pub fn render_fast_into(
+    scene: &Scene,
+    opts: &RenderOptions,
+    cfg: FastConfig,
+    fb: &mut Framebuffer,
+) -> FastStats {
     let t0 = Instant::now();
     let (w, h) = (scene.width, scene.height);
     // Uninitialised: every band writes each of its pixels exactly once (no memset, and the
     // first touch of fresh pages happens in parallel).
-    let mut rgb: Vec<u8> = Vec::with_capacity(3 * w * h);
-    let mut depth: Vec<f64> = Vec::with_capacity(w * h);
+    let (mut rgb, mut depth) = (std::mem::take(&mut fb.rgb), std::mem::take(&mut fb.depth));
+    rgb.clear();
+    rgb.reserve(3 * w * h);
+    depth.clear();
+    depth.reserve(w * h);
     let bg = opts.background;
     let shader = scene.shader;
     let dt = opts.depth_test;
@@ -162,13 +184,13 @@ pub fn render_fast_with_stats(
         rgb.set_len(3 * w * h);
         depth.set_len(w * h);
     }
-    let fb = Framebuffer {
+    *fb = Framebuffer {
         width: w,
         height: h,
         rgb,
         depth,
     };
-    (fb, stats)
+    stats
 }
 
 /// The fast path's [`crate::render::render_shade_map`]: the total shade of the visible fragment
