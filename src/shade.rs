@@ -172,7 +172,7 @@ pub fn phong_pixel(
     };
     if p.r_dot_v <= 0.0
         || matches!(term, ShadeTerm::Ambient | ShadeTerm::Diffuse)
-        || c.iter().any(|&k| !(k >= 0.0))
+        || c.iter().any(|&k| k.is_nan() || k < 0.0)
     {
         // No power needed (or a negative/NaN colour, where monotonicity does not hold).
         let s = if p.r_dot_v > 0.0 && matches!(term, ShadeTerm::Total | ShadeTerm::Specular) {
@@ -198,7 +198,12 @@ pub fn phong_pixel(
 #[inline(always)]
 pub fn pow_bounds(x: f64, alpha: f64) -> Option<(f64, f64)> {
     let twice = alpha * 2.0;
-    if !(1.5..=400.0).contains(&alpha) || twice != twice.trunc() || !(x > 0.0) || !x.is_finite() {
+    if !(1.5..=400.0).contains(&alpha)
+        || twice != twice.trunc()
+        || x.is_nan()
+        || x <= 0.0
+        || x.is_infinite()
+    {
         return None;
     }
     let k = alpha as u32; // floor: alpha >= 1.5
@@ -328,14 +333,16 @@ mod tests {
             ShadeTerm::Specular,
         ];
         for i in 0..400_000 {
-            let mut p = LightingParameters::default();
-            p.alpha = [7.5, 2.5, 50.5, 7.3][i % 4];
-            p.ks = [5.3, 2.3, 2.8, 0.5][(i / 4) % 4];
-            p.normalize_reflection = i % 3 == 0;
-            p.diffuse = if i % 2 == 0 {
-                Sidedness::TwoSided
-            } else {
-                Sidedness::OneSided
+            let p = LightingParameters {
+                alpha: [7.5, 2.5, 50.5, 7.3][i % 4],
+                ks: [5.3, 2.3, 2.8, 0.5][(i / 4) % 4],
+                normalize_reflection: i % 3 == 0,
+                diffuse: if i % 2 == 0 {
+                    Sidedness::TwoSided
+                } else {
+                    Sidedness::OneSided
+                },
+                ..LightingParameters::default()
             };
             let n = normalize([rnd() - 0.5, rnd() - 0.5, rnd() - 0.5]);
             let n = scale_vec(n, 0.9 + 0.1 * rnd());

@@ -50,12 +50,15 @@ pub fn sort_by_y(tri: &[RasterVertex; 3]) -> [RasterVertex; 3] {
 }
 
 /// The inclusive range of rows `ceil441(lo) ..= floor441(hi)` clipped to `0..limit`, computed in
-/// f64 so that huge coordinates never reach an integer cast. `None` when empty.
+/// f64 so that huge coordinates never reach an integer cast. `None` when empty, and when an end
+/// is NaN (an intercept of a huge edge can be `0 * inf`): such a row is drawn nowhere.
 #[inline]
 pub fn clipped_range(lo: f64, hi: f64, limit: usize) -> Option<(usize, usize)> {
+    if lo.is_nan() || hi.is_nan() {
+        return None;
+    }
     let first = ceil441(lo).max(0.0);
     let last = floor441(hi).min(limit as f64 - 1.0);
-    // Written so that NaN gives `None`.
     if first <= last {
         Some((first as usize, last as usize))
     } else {
@@ -207,6 +210,16 @@ mod tests {
         assert!(c.0.iter().all(|f| f.2.iter().all(|a| a.is_finite())));
         // The huge triangle covers the whole 10x10 image.
         assert!(c.0.len() >= 100);
+    }
+
+    #[test]
+    fn nan_ends_cover_nothing() {
+        assert_eq!(clipped_range(f64::NAN, 5.0, 10), None);
+        assert_eq!(clipped_range(0.0, f64::NAN, 10), None);
+        assert_eq!(
+            clipped_range(-f64::INFINITY, f64::INFINITY, 10),
+            Some((0, 9))
+        );
     }
 
     #[test]
