@@ -281,6 +281,12 @@ pub enum SceneError {
         lo: f64,
         hi: f64,
     },
+    #[error("triangle {triangle} refers to point {index}, but the mesh has {points} points")]
+    IndexOutOfRange {
+        triangle: usize,
+        index: u32,
+        points: usize,
+    },
     #[error("image size {0}x{1} is not usable (each side must be 1 to 32768 pixels)")]
     BadSize(usize, usize),
 }
@@ -578,8 +584,7 @@ pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError
 
     let nt = mesh.triangles.len();
     // Every point drawable (the common case): all triangles are kept, copied in parallel while
-    // their indices are checked (an invalid one sends us to the loop below, which panics on it
-    // as the one-at-a-time code does).
+    // their indices are checked (an invalid one sends us to the loop below, which reports it).
     let copied = if any_bad {
         None
     } else {
@@ -623,6 +628,13 @@ pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError
         let mut triangles = Vec::with_capacity(nt);
         let mut source_ids = Vec::with_capacity(nt);
         for (id, tri) in mesh.triangles.iter().enumerate() {
+            if let Some(&index) = tri.iter().find(|&&k| k as usize >= n) {
+                return Err(SceneError::IndexOutOfRange {
+                    triangle: id,
+                    index,
+                    points: n,
+                });
+            }
             let f = tri.map(|k| flags[k as usize]);
             if f.iter().any(|f| f & PT_NO_DEVICE != 0) {
                 // Behind the eye (camera) or not finite.

@@ -161,3 +161,16 @@ fn flat_shading_uses_the_face_normal_and_gouraud_the_vertex_shade() {
         "per-vertex shades {shades:?}"
     );
 }
+
+#[test]
+fn an_index_out_of_range_is_an_error_not_a_panic() {
+    let m = mesh(
+        vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        vec![[0, 1, 2], [0, 1, 7]],
+    );
+    let err = build_scene(&m, &camera_opts()).unwrap_err().to_string();
+    assert!(
+        err.contains("triangle 1") && err.contains("point 7"),
+        "{err}"
+    );
+}
