@@ -127,8 +127,6 @@ fn course_frames_equal_meshshot_course() {
             "5",
             "-o",
             s(&out),
-            "--compression",
-            "default",
         ]);
         assert_eq!(
             names(&out),
