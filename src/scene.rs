@@ -158,10 +158,7 @@ impl PixelShader {
                 term,
                 renormalize,
             } => {
-                let mut n = [attrs[ATTR_NX], attrs[ATTR_NX + 1], attrs[ATTR_NX + 2]];
-                if *renormalize {
-                    n = normalize(n);
-                }
+                let n = fragment_normal(attrs, *renormalize);
                 Some((shade(params, n, *light, *view), *term))
             }
             _ => None,
@@ -190,14 +187,22 @@ impl PixelShader {
                 term,
                 renormalize,
             } => {
-                let mut n = [attrs[ATTR_NX], attrs[ATTR_NX + 1], attrs[ATTR_NX + 2]];
-                if *renormalize {
-                    n = normalize(n);
-                }
+                let n = fragment_normal(attrs, *renormalize);
                 // The same bytes as shading with `shade` (see `phong_pixel`), mostly without pow.
                 phong_pixel(params, n, *light, *view, *term, c)
             }
         }
+    }
+}
+
+/// The interpolated normal of a fragment, renormalised when asked (not the course's way).
+#[inline(always)]
+fn fragment_normal(attrs: &Attrs, renormalize: bool) -> Vec3 {
+    let n = [attrs[ATTR_NX], attrs[ATTR_NX + 1], attrs[ATTR_NX + 2]];
+    if renormalize {
+        normalize(n)
+    } else {
+        n
     }
 }
 

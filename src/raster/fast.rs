@@ -53,7 +53,7 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-use super::plain::clipped_range;
+use super::plain::{clipped_range, sort3_by_y};
 use super::{Attrs, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS};
 use crate::render::RenderOptions;
 use crate::scene::{PixelShader, Scene};
@@ -384,21 +384,6 @@ struct Pt {
     x: f64,
     y: f64,
     z: f64,
-}
-
-/// `sort_by_y`'s swaps (stable: ties keep input order) on x, y, z only.
-#[inline(always)]
-fn sort3(mut a: Pt, mut b: Pt, mut c: Pt) -> [Pt; 3] {
-    if b.y < a.y {
-        std::mem::swap(&mut a, &mut b);
-    }
-    if c.y < b.y {
-        std::mem::swap(&mut b, &mut c);
-        if b.y < a.y {
-            std::mem::swap(&mut a, &mut b);
-        }
-    }
-    [a, b, c]
 }
 
 /// One row's span: columns `c0..=c1` and what a fragment's z needs.
@@ -861,7 +846,7 @@ fn front_end_chunk_impl(
             y: p.y,
             z: p.z,
         };
-        let s = sort3(pt(a), pt(b), pt(c));
+        let s = sort3_by_y([pt(a), pt(b), pt(c)], |p| p.y);
         if s[2].y == s[0].y {
             // No height: the plain path draws nothing (`row_intercepts` gives `None`).
             continue;
@@ -884,7 +869,7 @@ fn exact_triangle(scene: &Scene, geo: Geometry, i: usize, bins: &mut Bins) {
         y: p.y,
         z: p.attrs[super::ATTR_Z],
     };
-    let s = sort3(pt(&tri[0]), pt(&tri[1]), pt(&tri[2]));
+    let s = sort3_by_y([pt(&tri[0]), pt(&tri[1]), pt(&tri[2])], |p| p.y);
     let Some((r0, r1)) = clipped_range(s[0].y, s[2].y, geo.height) else {
         return;
     };

@@ -36,13 +36,20 @@ fn edge_intercept(a: &RasterVertex, b: &RasterVertex, y: f64) -> Intercept {
 /// Sorts the corners by y (stable: ties keep input order) into `[lo, mid, hi]`.
 #[inline]
 pub fn sort_by_y(tri: &[RasterVertex; 3]) -> [RasterVertex; 3] {
-    let [mut a, mut b, mut c] = *tri;
-    if b.y < a.y {
+    sort3_by_y(*tri, |v| v.y)
+}
+
+/// The swaps of [`sort_by_y`] on any corner type (the fast path sorts lighter records with the
+/// very same comparisons, so ties resolve the same way).
+#[inline(always)]
+pub fn sort3_by_y<T: Copy>(tri: [T; 3], y: impl Fn(&T) -> f64) -> [T; 3] {
+    let [mut a, mut b, mut c] = tri;
+    if y(&b) < y(&a) {
         std::mem::swap(&mut a, &mut b);
     }
-    if c.y < b.y {
+    if y(&c) < y(&b) {
         std::mem::swap(&mut b, &mut c);
-        if b.y < a.y {
+        if y(&b) < y(&a) {
             std::mem::swap(&mut a, &mut b);
         }
     }
