@@ -32,7 +32,30 @@ enum Command {
     Bench(cli::bench::BenchArgs),
 }
 
+/// Keeps freed large blocks in glibc's heap instead of unmapping them, so that a movie's or a
+/// benchmark's next frame reuses warm memory: a fresh page costs about 2 µs here, and a 4M
+/// triangle scene is 224 MB of them (measured on repeated torus 4M frames: `build_scene` 72 -> 36
+/// ms in `examples/fast_timing`, 78 -> 67 ms in `meshshot bench`). A choice for the binary, not
+/// the library; it changes no pixel.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+fn keep_freed_memory() {
+    extern "C" {
+        fn mallopt(param: i32, value: i32) -> i32;
+    }
+    const M_TRIM_THRESHOLD: i32 = -1;
+    const M_MMAP_THRESHOLD: i32 = -3;
+    // SAFETY: plain glibc calls with valid parameters; glibc ignores values it does not accept.
+    unsafe {
+        mallopt(M_MMAP_THRESHOLD, 1 << 30);
+        mallopt(M_TRIM_THRESHOLD, i32::MAX);
+    }
+}
+
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn keep_freed_memory() {}
+
 fn main() {
+    keep_freed_memory();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Course(a) => cli::course::run(a),
