@@ -101,8 +101,9 @@ pub fn parse_vtk(bytes: &[u8], name: &str) -> Result<Mesh, VtkError> {
 // ---------------------------------------------------------------------------------------------
 // Data types
 
+/// A legacy VTK data type, as named in a file (the one name table; the writer uses it too).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum DType {
+pub(crate) enum DType {
     Bit,
     I8,
     U8,
@@ -119,7 +120,7 @@ enum DType {
 }
 
 impl DType {
-    fn from_name(tok: &[u8]) -> Option<DType> {
+    pub(crate) fn from_name(tok: &[u8]) -> Option<DType> {
         const NAMES: &[(&str, DType)] = &[
             ("bit", DType::Bit),
             ("char", DType::I8),

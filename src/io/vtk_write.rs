@@ -125,22 +125,22 @@ enum Ty {
 }
 
 impl Ty {
-    /// The type a `data_type` name stands for (as the reader understands it).
+    /// The type a `data_type` name stands for, by the reader's own name table.
     fn from_name(name: &str) -> Option<Ty> {
-        Some(match name.to_ascii_lowercase().as_str() {
-            "bit" => Ty::Bit,
-            "char" | "signed_char" | "vtktypeint8" => Ty::I8,
-            "unsigned_char" | "vtktypeuint8" => Ty::U8,
-            "short" | "vtktypeint16" => Ty::I16,
-            "unsigned_short" | "vtktypeuint16" => Ty::U16,
+        use super::vtk::DType;
+        Some(match DType::from_name(name.as_bytes())? {
+            DType::Bit => Ty::Bit,
+            DType::I8 => Ty::I8,
+            DType::U8 => Ty::U8,
+            DType::I16 => Ty::I16,
+            DType::U16 => Ty::U16,
             // vtkIdType is 4 bytes in legacy BINARY files, as VTK writes it.
-            "int" | "vtktypeint32" | "vtkidtype" => Ty::I32,
-            "unsigned_int" | "vtktypeuint32" => Ty::U32,
-            "long" | "long_long" | "vtktypeint64" => Ty::I64,
-            "unsigned_long" | "unsigned_long_long" | "vtktypeuint64" => Ty::U64,
-            "float" | "vtktypefloat32" => Ty::F32,
-            "double" | "vtktypefloat64" => Ty::F64,
-            _ => return None,
+            DType::I32 | DType::IdType => Ty::I32,
+            DType::U32 => Ty::U32,
+            DType::I64 => Ty::I64,
+            DType::U64 => Ty::U64,
+            DType::F32 => Ty::F32,
+            DType::F64 => Ty::F64,
         })
     }
 
