@@ -200,7 +200,7 @@ pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
     }
     eprintln!("wrote {}", output.display());
     if let Some(dir) = &args.components {
-        write_components(&mesh, &opts, &render_opts, dir, &args)?;
+        write_components(&mesh, &scene, &opts, &render_opts, dir, &args)?;
     }
     Ok(0)
 }
@@ -208,6 +208,7 @@ pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
 /// ambient.png, diffuse.png, specular.png (each term alone times the colour) and shade.pfm.
 fn write_components(
     mesh: &meshshot::Mesh,
+    scene: &meshshot::scene::Scene,
     opts: &SceneOptions,
     render_opts: &RenderOptions,
     dir: &Path,
@@ -230,8 +231,8 @@ fn write_components(
         let fb = render(&scene, render_opts, path);
         write_framebuffer(&fb, &dir.join(name), args.compression)?;
     }
-    let scene = build_scene(mesh, opts)?;
-    let shade = meshshot::render::render_shade_map(&scene, render_opts);
+    // The full image's own scene gives the total shade.
+    let shade = meshshot::render::render_shade_map(scene, render_opts);
     meshshot::io::pfm::write_pfm(&dir.join("shade.pfm"), scene.width, scene.height, &shade)?;
     eprintln!(
         "wrote ambient.png, diffuse.png, specular.png, shade.pfm in {}",
