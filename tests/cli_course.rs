@@ -140,7 +140,7 @@ fn course_1c_draws_flat_triangles_from_vertex_zero_colours() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let img = meshshot::io::image::read_image(&out).unwrap();
+    let img = meshshot_core::io::image::read_image(&out).unwrap();
     assert_eq!((img.width, img.height), (1786, 1344));
     // File rows are top-down: picture row r is file row 1343 - r.
     let at = |c: usize, r: usize| img.get(c, 1343 - r);
@@ -265,7 +265,7 @@ fn course_1f_components_write_four_files() {
         assert!(dir.join(f).is_file(), "{f}");
     }
     let pfm = std::fs::read(dir.join("shade.pfm")).unwrap();
-    let (w, h, values) = meshshot::io::pfm::read_pfm(&pfm).unwrap();
+    let (w, h, values) = meshshot_core::io::pfm::read_pfm(&pfm).unwrap();
     assert_eq!((w, h), (1000, 1000));
     // Covered pixels hold Ka + Kd*diffuse + spec >= Ka = 0.3.
     assert!(values
@@ -287,7 +287,7 @@ fn render_demo_and_bad_options() {
         "24",
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let img = meshshot::io::image::read_image(&out).unwrap();
+    let img = meshshot_core::io::image::read_image(&out).unwrap();
     assert_eq!((img.width, img.height), (160, 120));
     assert!(
         img.rgb.chunks_exact(3).filter(|p| p != &[0, 0, 0]).count() > 1000,

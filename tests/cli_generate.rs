@@ -38,7 +38,7 @@ fn every_kind_writes_a_readable_file() {
         );
         assert_eq!(stdout.lines().count(), 1, "{stdout}");
         assert!(path.is_file(), "{kind}: no file");
-        let mesh = meshshot::io::read_mesh(&path).expect("read back");
+        let mesh = meshshot_core::io::read_mesh(&path).expect("read back");
         if let Some(t) = triangles {
             assert_eq!(mesh.triangles.len(), t, "{kind}");
         }
@@ -57,10 +57,10 @@ fn every_kind_writes_a_readable_file() {
             )
         );
         let s = mesh.point_array("hardyglobal").expect("hardyglobal");
-        assert_eq!((s.data_type.as_str(), s.components), ("double", 1));
+        assert_eq!((s.data_type.legacy_name(), s.components), ("double", 1));
         assert!(s.values.iter().all(|v| (1.0..6.0).contains(v)));
         let n = mesh.point_normals().expect("Normals");
-        assert_eq!(n.data_type, "float");
+        assert_eq!(n.data_type.legacy_name(), "float");
         assert_eq!(n.tuples(), mesh.positions.len());
     }
 }
@@ -80,14 +80,14 @@ fn ascii_and_binary_hold_the_same_mesh() {
     assert!(String::from_utf8_lossy(&head(&a)).contains("\nASCII\n"));
     assert!(String::from_utf8_lossy(&head(&b)).contains("\nBINARY\n"));
     assert_eq!(std::fs::read(&b).unwrap(), std::fs::read(&d).unwrap());
-    let ma = meshshot::io::read_mesh(&a).unwrap();
-    let mb = meshshot::io::read_mesh(&b).unwrap();
+    let ma = meshshot_core::io::read_mesh(&a).unwrap();
+    let mb = meshshot_core::io::read_mesh(&b).unwrap();
     assert_eq!(ma.positions, mb.positions);
     assert_eq!(ma.triangles, mb.triangles);
     assert_eq!(ma.point_arrays, mb.point_arrays);
     // What was written is the generator's mesh rounded to the declared types.
-    let mut m = meshshot::generate::torus(12);
-    meshshot::generate::round_to_file_types(&mut m);
+    let mut m = meshshot_core::generate::torus(12);
+    meshshot_core::generate::round_to_file_types(&mut m);
     assert_eq!(mb.positions, m.positions);
     assert_eq!(mb.triangles, m.triangles);
     assert_eq!(

@@ -4,7 +4,7 @@
 
 mod common;
 
-use meshshot::io::image::{read_image, RgbImage};
+use meshshot_core::io::image::{read_image, RgbImage};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -69,7 +69,8 @@ fn frame(dir: &Path, i: i64) -> RgbImage {
 fn general_frames_equal_render_with_the_orbit_camera() {
     let dir = tmp("general");
     let mesh = dir.join("sphere.vtk");
-    meshshot::io::vtk_write::write_vtk(&meshshot::generate::sphere(10), &mesh, true).unwrap();
+    meshshot_core::io::vtk_write::write_vtk(&meshshot_core::generate::sphere(10), &mesh, true)
+        .unwrap();
     let extra = ["--shading", "gouraud", "--background", "10,20,30"];
     // The demo scene (no input), an INPUT and the --input spelling.
     for (name, input) in [

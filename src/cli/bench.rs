@@ -2,7 +2,7 @@
 //! staged timings on stdout and exit code 0 out (progress goes to stderr).
 
 use anyhow::{bail, Context};
-use meshshot::bench::{
+use meshshot_core::bench::{
     format_json, format_markdown, format_table, matches_filter, run_workload, standard_workloads,
     BenchOptions, PeerFigures,
 };
@@ -88,7 +88,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<i32> {
         results.push(r);
     }
     if let Some(p) = &args.json_out {
-        meshshot::io::atomic::write_atomic(p, |w| {
+        meshshot_core::io::atomic::write_atomic(p, |w| {
             w.write_all(format_json(&results, peer.as_ref()).as_bytes())
         })
         .with_context(|| format!("writing {}", p.display()))?;

@@ -4,11 +4,11 @@
 use super::stages::Stages;
 use anyhow::{bail, Context};
 use clap::ValueEnum;
-use meshshot::course::{self, Edition};
-use meshshot::io::image::{write_framebuffer, PngCompression};
-use meshshot::render::{render, RenderOptions, RenderPath};
-use meshshot::scene::{build_scene, SceneOptions, ShadingMode};
-use meshshot::shade::ShadeTerm;
+use meshshot_core::course::{self, Edition};
+use meshshot_core::io::image::{write_framebuffer, PngCompression};
+use meshshot_core::render::{render, RenderOptions, RenderPath};
+use meshshot_core::scene::{build_scene, SceneOptions, ShadingMode};
+use meshshot_core::shade::ShadeTerm;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -55,7 +55,7 @@ pub struct CourseArgs {
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(1..=3))]
     pub phase: u8,
     /// The course edition whose rules 1E and 1F follow.
-    #[arg(long, value_enum, default_value = "2016")]
+    #[arg(long, value_parser = super::named::<Edition>(), default_value = "2016")]
     pub edition: Edition,
     /// 1E/1F: the camera frame (GetCamera(frame, frames)).
     #[arg(long, default_value_t = 0)]
@@ -79,7 +79,7 @@ pub struct CourseArgs {
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
     /// PNG compression.
-    #[arg(long, value_enum, default_value = "fast")]
+    #[arg(long, value_parser = super::named::<PngCompression>(), default_value = "fast")]
     pub compression: PngCompression,
     /// Print the time of each stage and the triangle and fragment counts.
     #[arg(long)]
@@ -95,18 +95,18 @@ fn default_output(args: &CourseArgs) -> PathBuf {
     })
 }
 
-fn read_input(args: &CourseArgs) -> anyhow::Result<meshshot::Mesh> {
+fn read_input(args: &CourseArgs) -> anyhow::Result<meshshot_core::Mesh> {
     let Some(path) = &args.input else {
         bail!(
             "course {:?} needs --input FILE (the project's mesh)",
             args.project
         );
     };
-    Ok(meshshot::io::read_mesh(path)?)
+    Ok(meshshot_core::io::read_mesh(path)?)
 }
 
 /// The scene options and render options of the chosen project.
-fn setup(args: &CourseArgs) -> anyhow::Result<(meshshot::Mesh, SceneOptions, RenderOptions)> {
+fn setup(args: &CourseArgs) -> anyhow::Result<(meshshot_core::Mesh, SceneOptions, RenderOptions)> {
     if (args.frame < 0 || args.frame > args.frames)
         && matches!(args.project, Project::P1e | Project::P1f)
     {
@@ -172,15 +172,15 @@ pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
     }
     let fb = if let Some(trace_path) = &args.trace {
         let range =
-            meshshot::trace::parse_range(&args.trace_triangles).map_err(anyhow::Error::msg)?;
+            meshshot_core::trace::parse_range(&args.trace_triangles).map_err(anyhow::Error::msg)?;
         if trace_path == Path::new("-") {
             let stdout = std::io::stdout();
             let mut lock = std::io::BufWriter::new(stdout.lock());
-            meshshot::trace::render_traced(&scene, &render_opts, range, &mut lock)?
+            meshshot_core::trace::render_traced(&scene, &render_opts, range, &mut lock)?
         } else {
             let mut fb = None;
-            meshshot::io::atomic::write_atomic(trace_path, |w| {
-                fb = Some(meshshot::trace::render_traced(
+            meshshot_core::io::atomic::write_atomic(trace_path, |w| {
+                fb = Some(meshshot_core::trace::render_traced(
                     &scene,
                     &render_opts,
                     range,
@@ -207,8 +207,8 @@ pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
 
 /// ambient.png, diffuse.png, specular.png (each term alone times the colour) and shade.pfm.
 fn write_components(
-    mesh: &meshshot::Mesh,
-    scene: &meshshot::scene::Scene,
+    mesh: &meshshot_core::Mesh,
+    scene: &meshshot_core::scene::Scene,
     opts: &SceneOptions,
     render_opts: &RenderOptions,
     dir: &Path,
@@ -232,8 +232,8 @@ fn write_components(
         write_framebuffer(&fb, &dir.join(name), args.compression)?;
     }
     // The full image's own scene gives the total shade.
-    let shade = meshshot::render::render_shade_map(scene, render_opts);
-    meshshot::io::pfm::write_pfm(&dir.join("shade.pfm"), scene.width, scene.height, &shade)?;
+    let shade = meshshot_core::render::render_shade_map(scene, render_opts);
+    meshshot_core::io::pfm::write_pfm(&dir.join("shade.pfm"), scene.width, scene.height, &shade)?;
     eprintln!(
         "wrote ambient.png, diffuse.png, specular.png, shade.pfm in {}",
         dir.display()

@@ -2,8 +2,8 @@
 //! (0 identical, 1 different, 2 error).
 
 use anyhow::Context;
-use meshshot::diff::{diff_image, diff_images};
-use meshshot::io::image::{read_image, write_image, PngCompression};
+use meshshot_core::diff::{diff_image, diff_images};
+use meshshot_core::io::image::{read_image, write_image, PngCompression};
 use std::path::PathBuf;
 
 /// Arguments of `meshshot diff`.

@@ -1,7 +1,7 @@
 //! `meshshot generate KIND -o FILE.vtk`: a shape name and size in, a legacy VTK file and a one-line summary on stdout out.
 
 use anyhow::Context;
-use meshshot::generate::{self, Kind};
+use meshshot_core::generate::{self, Kind};
 use std::path::PathBuf;
 
 /// Arguments of `meshshot generate`.
@@ -68,7 +68,7 @@ pub fn run(args: GenerateArgs) -> anyhow::Result<i32> {
     };
     generate::round_to_file_types(&mut mesh);
     let binary = !args.ascii;
-    meshshot::io::vtk_write::write_vtk(&mesh, &args.output, binary)
+    meshshot_core::io::vtk_write::write_vtk(&mesh, &args.output, binary)
         .with_context(|| format!("cannot write {}", args.output.display()))?;
     println!(
         "{}: {} points, {} triangles -> {}",

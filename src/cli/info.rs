@@ -12,7 +12,7 @@ pub struct InfoArgs {
 }
 
 pub fn run(args: InfoArgs) -> anyhow::Result<i32> {
-    let mesh = meshshot::io::read_mesh(&args.input)?;
-    print!("{}", meshshot::info::describe(&mesh));
+    let mesh = meshshot_core::io::read_mesh(&args.input)?;
+    print!("{}", meshshot_core::info::describe(&mesh));
     Ok(0)
 }

@@ -8,3 +8,12 @@ pub mod info;
 pub mod movie;
 pub mod render;
 pub mod stages;
+
+use clap::builder::TypedValueParser;
+use meshshot_core::named::Named;
+
+/// A clap parser for one of the library's named option enums: its names are the choices.
+pub fn named<T: Named + Clone + Send + Sync>() -> impl TypedValueParser<Value = T> {
+    clap::builder::PossibleValuesParser::new(T::NAMES.iter().map(|(n, _)| *n))
+        .map(|s: String| T::from_name(&s).expect("clap accepted one of the listed names"))
+}

@@ -4,14 +4,14 @@
 use crate::cli::render::ViewArgs;
 use anyhow::bail;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use meshshot::course::{self, Edition};
-use meshshot::framing::{general_options, CameraSpec};
-use meshshot::io::image::PngCompression;
-use meshshot::movie::{
+use meshshot_core::course::{self, Edition};
+use meshshot_core::framing::{general_options, CameraSpec};
+use meshshot_core::io::image::PngCompression;
+use meshshot_core::movie::{
     run_movie, FramePattern, MovieJob, MovieReport, NoProgress, Progress, Shard, Sink,
 };
-use meshshot::render::RenderOptions;
-use meshshot::scene::build_scene;
+use meshshot_core::render::RenderOptions;
+use meshshot_core::scene::build_scene;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -50,7 +50,7 @@ pub struct MovieArgs {
     ])]
     pub course: Option<CourseMovie>,
     /// With --course: the edition whose rules 1E/1F follow (default 2016).
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = super::named::<Edition>())]
     pub edition: Option<Edition>,
     /// The input mesh (the same as INPUT).
     #[arg(
@@ -95,7 +95,7 @@ pub struct MovieArgs {
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u16).range(1..=1000))]
     pub fps: u16,
     /// PNG compression of the frames (and the APNG).
-    #[arg(long, value_enum, default_value = "fast")]
+    #[arg(long, value_parser = super::named::<PngCompression>(), default_value = "fast")]
     pub compression: PngCompression,
     /// Worker threads, one frame each (0 = all cores).
     #[arg(long, default_value_t = 0)]
@@ -225,7 +225,7 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         let Some(path) = &input else {
             bail!("movie --course needs --input FILE (the project's mesh)");
         };
-        let mesh = meshshot::io::read_mesh(path)?;
+        let mesh = meshshot_core::io::read_mesh(path)?;
         let edition = args.edition.unwrap_or_default();
         if project == CourseMovie::P1e && edition == Edition::E2016 && !args.quiet {
             eprintln!("note: the 2016 1E has no camera: every frame is the same image");

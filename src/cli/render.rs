@@ -3,9 +3,9 @@
 
 use super::stages::Stages;
 use anyhow::{bail, Context};
-use meshshot::framing::{general_options, CameraSpec, MapName, ViewSpec};
-use meshshot::io::image::PngCompression;
-use meshshot::scene::{build_scene, ShadingMode};
+use meshshot_core::framing::{general_options, CameraSpec, MapName, ViewSpec};
+use meshshot_core::io::image::PngCompression;
+use meshshot_core::scene::{build_scene, ShadingMode};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -20,13 +20,13 @@ pub struct ViewArgs {
     #[arg(long, default_value = "orbit:0/1000")]
     pub camera: String,
     /// Shading: per-pixel Phong, per-vertex Gouraud, flat (per face) or none.
-    #[arg(long, value_enum, default_value = "phong")]
+    #[arg(long, value_parser = super::named::<ShadingMode>(), default_value = "phong")]
     pub shading: ShadingMode,
     /// Point array to colour by (default: the first scalar, else a colour array).
     #[arg(long, value_name = "ARRAY")]
     pub color_by: Option<String>,
     /// Colour map (default: course when the data lies in [1, 6), else viridis).
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = super::named::<MapName>())]
     pub color_map: Option<MapName>,
     /// Scalar range mapped onto the colour map, `lo,hi` (default: the data's range).
     #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
@@ -90,14 +90,14 @@ impl ViewArgs {
     }
 
     /// The input mesh, or the demo isosurface when there is none.
-    pub fn load(&self, input: Option<&std::path::Path>) -> anyhow::Result<meshshot::Mesh> {
+    pub fn load(&self, input: Option<&std::path::Path>) -> anyhow::Result<meshshot_core::Mesh> {
         match input {
-            Some(p) => Ok(meshshot::io::read_mesh(p)?),
+            Some(p) => Ok(meshshot_core::io::read_mesh(p)?),
             None => {
                 if !(8..=2048).contains(&self.resolution) {
                     bail!("--resolution must be 8 to 2048");
                 }
-                Ok(meshshot::framing::demo_mesh(self.resolution))
+                Ok(meshshot_core::framing::demo_mesh(self.resolution))
             }
         }
     }
@@ -123,7 +123,7 @@ pub struct RenderArgs {
     #[arg(long)]
     pub plain: bool,
     /// PNG compression.
-    #[arg(long, value_enum, default_value = "fast")]
+    #[arg(long, value_parser = super::named::<PngCompression>(), default_value = "fast")]
     pub compression: PngCompression,
     /// Print the time of each stage and the triangle counts.
     #[arg(long)]

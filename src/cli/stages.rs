@@ -1,12 +1,12 @@
 //! Timed rendering for the CLI: a scene and the path in, the framebuffer and a `--stats` line
 //! (time per stage, triangles culled, fragments tested and kept) out.
 
-use meshshot::io::atomic::write_atomic;
-use meshshot::io::image::{encode_png, encode_pnm, ImageFormat, PngCompression, RgbImage};
-use meshshot::raster::fast::{render_fast_with_stats, FastConfig, FastStats};
-use meshshot::render::{render_plain, RenderOptions};
-use meshshot::scene::Scene;
-use meshshot::Framebuffer;
+use meshshot_core::io::atomic::write_atomic;
+use meshshot_core::io::image::{encode_png, encode_pnm, ImageFormat, PngCompression, RgbImage};
+use meshshot_core::raster::fast::{render_fast_with_stats, FastConfig, FastStats};
+use meshshot_core::render::{render_plain, RenderOptions};
+use meshshot_core::scene::Scene;
+use meshshot_core::Framebuffer;
 use std::path::Path;
 use std::time::{Duration, Instant};
 

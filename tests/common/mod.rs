@@ -2,9 +2,9 @@
 //! comparison with a report and, on failure, the actual and diff images under target/.
 #![allow(dead_code)]
 
-use meshshot::diff::{diff_image, diff_images, DiffReport};
-use meshshot::io::image::{read_image, write_image, PngCompression, RgbImage};
-use meshshot::Framebuffer;
+use meshshot_core::diff::{diff_image, diff_images, DiffReport};
+use meshshot_core::io::image::{read_image, write_image, PngCompression, RgbImage};
+use meshshot_core::Framebuffer;
 use std::path::PathBuf;
 
 /// The reference file `rel` under `$MESHSHOT_REFDATA`, or `None` (with a printed note) when the

@@ -1,0 +1,323 @@
+//! Geometry: [`DataSet`]s as the file holds them in, the drawable [`Mesh`] out — triangles, line
+//! segments and points, each with the input cell it came from. The one place that knows cell types.
+//!
+//! # The rules (what is drawn, in which order)
+//! Primitives are emitted in input cell order (cell order decides depth ties), block after block.
+//! - `TRIANGLE`: itself. `POLYGON` and `QUAD`: a fan `(p0,p1,p2), (p0,p2,p3), ...` (the course's
+//!   order, so the course's files are unchanged). `PIXEL`: the quad `p0 p1 p3 p2` as a fan.
+//!   `TRIANGLE_STRIP`: triangle `k` is `(p_k, p_k+1, p_k+2)`, with the first two swapped for odd
+//!   `k` (VTK's alternating winding).
+//! - `LINE` / `POLY_LINE`: the segments between consecutive points. `VERTEX` / `POLY_VERTEX`:
+//!   each point.
+//! - Polygons and strips with fewer than three corners, and lines with fewer than two points,
+//!   draw nothing and are counted in [`ReadStats::degenerate_cells`]; cells of types this stage
+//!   does not draw are counted in [`ReadStats::ignored_cells`].
+//! - A triangle with a NaN or infinite corner coordinate is dropped and counted in
+//!   [`ReadStats::nonfinite_triangles`].
+
+use crate::dataset::{CellType, DataSet};
+use crate::io::error::ReadError;
+use crate::mesh::{DataArray, ReadStats};
+use crate::Mesh;
+
+/// The drawable primitives of one data set, with their source cells.
+#[derive(Debug, Default)]
+pub(crate) struct Primitives {
+    pub triangles: Vec<[u32; 3]>,
+    pub triangle_cells: Vec<u32>,
+    pub lines: Vec<[u32; 2]>,
+    pub line_cells: Vec<u32>,
+    pub vertices: Vec<u32>,
+    pub vertex_cells: Vec<u32>,
+    pub stats: ReadStats,
+}
+
+impl Primitives {
+    /// A fan over `pts` (a convex polygon's triangles in the course's order).
+    pub fn fan(&mut self, pts: &[u32], cell: u32) {
+        let a = pts[0];
+        for w in pts[1..].windows(2) {
+            self.triangles.push([a, w[0], w[1]]);
+            self.triangle_cells.push(cell);
+        }
+    }
+
+    fn polygon(&mut self, pts: &[u32], cell: u32) {
+        let n = pts.len();
+        if n < 3 {
+            self.stats.degenerate_cells += 1;
+            return;
+        }
+        if n > 3 {
+            self.stats.polygons_split += 1;
+            self.stats.triangles_from_splits += n - 3;
+        }
+        self.fan(pts, cell);
+    }
+
+    fn strip(&mut self, pts: &[u32], cell: u32) {
+        self.stats.strips += 1;
+        let n = pts.len();
+        if n < 3 {
+            self.stats.degenerate_cells += 1;
+            return;
+        }
+        self.stats.triangles_from_splits += n - 3;
+        for k in 0..n - 2 {
+            let t = if k % 2 == 0 {
+                [pts[k], pts[k + 1], pts[k + 2]]
+            } else {
+                [pts[k + 1], pts[k], pts[k + 2]]
+            };
+            self.triangles.push(t);
+            self.triangle_cells.push(cell);
+        }
+    }
+
+    fn polyline(&mut self, pts: &[u32], cell: u32) {
+        if pts.len() < 2 {
+            self.stats.degenerate_cells += 1;
+            return;
+        }
+        for w in pts.windows(2) {
+            self.lines.push([w[0], w[1]]);
+            self.line_cells.push(cell);
+        }
+    }
+
+    fn points(&mut self, pts: &[u32], cell: u32) {
+        for &p in pts {
+            self.vertices.push(p);
+            self.vertex_cells.push(cell);
+        }
+    }
+}
+
+/// Turns one data set's cells into primitives (cell order).
+pub(crate) fn primitives_of(set: &DataSet) -> Primitives {
+    let mut out = Primitives::default();
+    if set.kind.is_structured() {
+        return out;
+    }
+    let cells = &set.cells;
+    let n_points = set.points.len();
+    for c in 0..cells.len() {
+        let pts = cells.cell(c);
+        if pts.iter().any(|&p| p as usize >= n_points) {
+            // Readers check indices; a set built by hand may not have.
+            out.stats.ignored_cells += 1;
+            continue;
+        }
+        let cell = c as u32;
+        match cells.types[c] {
+            CellType::TRIANGLE | CellType::POLYGON | CellType::QUAD => out.polygon(pts, cell),
+            CellType::PIXEL if pts.len() == 4 => {
+                out.polygon(&[pts[0], pts[1], pts[3], pts[2]], cell)
+            }
+            CellType::PIXEL => out.polygon(pts, cell),
+            CellType::TRIANGLE_STRIP => out.strip(pts, cell),
+            CellType::LINE | CellType::POLY_LINE => out.polyline(pts, cell),
+            CellType::VERTEX | CellType::POLY_VERTEX => out.points(pts, cell),
+            _ => out.stats.ignored_cells += 1,
+        }
+    }
+    out
+}
+
+/// Drops triangles with a non-finite corner, counting them.
+fn drop_nonfinite(points: &[[f64; 3]], prims: &mut Primitives) {
+    let finite = |i: u32| points[i as usize].iter().all(|v| v.is_finite());
+    if points.iter().all(|p| p.iter().all(|v| v.is_finite())) {
+        return;
+    }
+    let mut kept = 0;
+    for k in 0..prims.triangles.len() {
+        let t = prims.triangles[k];
+        if t.iter().all(|&i| finite(i)) {
+            prims.triangles[kept] = t;
+            prims.triangle_cells[kept] = prims.triangle_cells[k];
+            kept += 1;
+        } else {
+            prims.stats.nonfinite_triangles += 1;
+        }
+    }
+    prims.triangles.truncate(kept);
+    prims.triangle_cells.truncate(kept);
+}
+
+/// The drawable mesh of one data set.
+pub fn mesh_of(set: DataSet) -> Mesh {
+    let mut prims = primitives_of(&set);
+    drop_nonfinite(&set.points, &mut prims);
+    let mut stats = prims.stats;
+    stats.cell_types = set.cells.count_by_type();
+    stats.dataset_kind = set.kind;
+    stats.blocks = 1;
+    Mesh {
+        format: set.format,
+        positions: set.points,
+        triangles: prims.triangles,
+        point_arrays: set.point_arrays,
+        cell_arrays: set.cell_arrays,
+        field_arrays: set.field_arrays,
+        triangle_cells: prims.triangle_cells,
+        lines: prims.lines,
+        line_cells: prims.line_cells,
+        vertices: prims.vertices,
+        vertex_cells: prims.vertex_cells,
+        stats,
+    }
+}
+
+/// The drawable mesh of a file's data sets (blocks or pieces, appended in order); an error naming
+/// `file` when nothing in them can be drawn.
+pub fn mesh_from_datasets(sets: Vec<DataSet>, file: &str) -> Result<Mesh, ReadError> {
+    let n_sets = sets.len();
+    let mut meshes: Vec<Mesh> = sets.into_iter().map(mesh_of).collect();
+    let mut mesh = if meshes.len() == 1 {
+        meshes.pop().unwrap_or_default()
+    } else {
+        append_meshes(meshes)
+    };
+    mesh.stats.blocks = n_sets;
+    if mesh.triangles.is_empty() && mesh.lines.is_empty() && mesh.vertices.is_empty() {
+        return Err(ReadError::no_geometry(file, holds(&mesh)));
+    }
+    Ok(mesh)
+}
+
+/// What a mesh with nothing to draw holds, for the error ("16 points, no cells").
+fn holds(mesh: &Mesh) -> String {
+    let cells: usize = mesh.stats.cell_types.iter().map(|(_, n)| n).sum();
+    let mut s = format!("{} points, ", mesh.positions.len());
+    if cells == 0 {
+        s.push_str("no cells");
+    } else {
+        let types: Vec<String> = mesh
+            .stats
+            .cell_types
+            .iter()
+            .map(|(t, n)| format!("{n} {}", t.name()))
+            .collect();
+        s.push_str(&format!(
+            "{cells} cells ({}) that draw nothing",
+            types.join(", ")
+        ));
+    }
+    if mesh.stats.nonfinite_triangles > 0 {
+        s.push_str(&format!(
+            ", {} triangles with a non-finite corner",
+            mesh.stats.nonfinite_triangles
+        ));
+    }
+    s
+}
+
+/// Appends meshes (blocks): indices and cell ids are offset; an array is kept when every block
+/// has it with the same components (others are dropped, since their tuples would not line up).
+fn append_meshes(meshes: Vec<Mesh>) -> Mesh {
+    let mut out = Mesh {
+        format: meshes
+            .first()
+            .map(|m| format!("{} ({} blocks)", m.format, meshes.len()))
+            .unwrap_or_default(),
+        ..Mesh::default()
+    };
+    let common = |get: fn(&Mesh) -> &Vec<DataArray>| -> Vec<(String, usize)> {
+        let Some(first) = meshes.first() else {
+            return Vec::new();
+        };
+        get(first)
+            .iter()
+            .filter(|a| {
+                meshes.iter().all(|m| {
+                    get(m)
+                        .iter()
+                        .any(|b| b.name == a.name && b.components == a.components)
+                })
+            })
+            .map(|a| (a.name.clone(), a.components))
+            .collect()
+    };
+    let point_names = common(|m| &m.point_arrays);
+    let cell_names = common(|m| &m.cell_arrays);
+    let mut point_off = 0u32;
+    let mut cell_off = 0u32;
+    let mut types: std::collections::BTreeMap<CellType, usize> = Default::default();
+    for (bi, m) in meshes.into_iter().enumerate() {
+        let n_cells = m
+            .stats
+            .cell_types
+            .iter()
+            .map(|(_, n)| n)
+            .sum::<usize>()
+            .max(
+                m.triangle_cells
+                    .iter()
+                    .map(|&c| c as usize + 1)
+                    .max()
+                    .unwrap_or(0),
+            );
+        out.triangles.extend(
+            m.triangles
+                .iter()
+                .map(|t| [t[0] + point_off, t[1] + point_off, t[2] + point_off]),
+        );
+        out.triangle_cells
+            .extend(m.triangle_cells.iter().map(|c| c + cell_off));
+        out.lines
+            .extend(m.lines.iter().map(|l| [l[0] + point_off, l[1] + point_off]));
+        out.line_cells
+            .extend(m.line_cells.iter().map(|c| c + cell_off));
+        out.vertices
+            .extend(m.vertices.iter().map(|v| v + point_off));
+        out.vertex_cells
+            .extend(m.vertex_cells.iter().map(|c| c + cell_off));
+        merge_arrays(&mut out.point_arrays, m.point_arrays, &point_names, bi == 0);
+        merge_arrays(&mut out.cell_arrays, m.cell_arrays, &cell_names, bi == 0);
+        if bi == 0 {
+            out.field_arrays = m.field_arrays;
+        }
+        for (t, n) in &m.stats.cell_types {
+            *types.entry(*t).or_default() += n;
+        }
+        let s = &m.stats;
+        out.stats.polygons_split += s.polygons_split;
+        out.stats.triangles_from_splits += s.triangles_from_splits;
+        out.stats.strips += s.strips;
+        out.stats.degenerate_cells += s.degenerate_cells;
+        out.stats.nonfinite_triangles += s.nonfinite_triangles;
+        out.stats.ignored_cells += s.ignored_cells;
+        out.stats.polygons_ear_clipped += s.polygons_ear_clipped;
+        out.stats.exterior_faces += s.exterior_faces;
+        out.stats.interior_faces += s.interior_faces;
+        out.stats.dataset_kind = s.dataset_kind;
+        point_off += m.positions.len() as u32;
+        cell_off += n_cells as u32;
+        out.positions.extend(m.positions);
+    }
+    out.stats.cell_types = types.into_iter().collect();
+    out
+}
+
+/// Appends the arrays named in `keep` from `from` to `into` (the first block creates them).
+fn merge_arrays(
+    into: &mut Vec<DataArray>,
+    from: Vec<DataArray>,
+    keep: &[(String, usize)],
+    first: bool,
+) {
+    for a in from {
+        if !keep.iter().any(|(n, c)| *n == a.name && *c == a.components) {
+            continue;
+        }
+        if first {
+            into.push(a);
+        } else if let Some(dst) = into
+            .iter_mut()
+            .find(|d| d.name == a.name && d.components == a.components)
+        {
+            dst.values.extend(a.values);
+        }
+    }
+}

@@ -1,0 +1,311 @@
+//! Images in and out: a [`Framebuffer`] (row 0 at the bottom) to PNG / binary PNM (top row
+//! first), and PNG / PNM files back to RGB8 pixels.
+
+use crate::io::atomic::write_atomic;
+use crate::Framebuffer;
+use std::io::Write;
+use std::path::Path;
+
+/// An RGB8 image in file order: row 0 is the **top** row.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RgbImage {
+    pub width: usize,
+    pub height: usize,
+    pub rgb: Vec<u8>,
+}
+
+impl RgbImage {
+    /// The framebuffer's pixels with the rows flipped (its row 0 is the bottom).
+    pub fn from_framebuffer(fb: &Framebuffer) -> RgbImage {
+        RgbImage {
+            width: fb.width,
+            height: fb.height,
+            rgb: flip_rows(&fb.rgb, fb.width, fb.height),
+        }
+    }
+
+    #[inline]
+    pub fn get(&self, col: usize, row: usize) -> [u8; 3] {
+        let i = 3 * (row * self.width + col);
+        [self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]]
+    }
+}
+
+/// Rows of an RGB8 buffer in the opposite order.
+pub fn flip_rows(rgb: &[u8], width: usize, height: usize) -> Vec<u8> {
+    let stride = width * 3;
+    let mut out = Vec::with_capacity(rgb.len());
+    for row in (0..height).rev() {
+        out.extend_from_slice(&rgb[row * stride..(row + 1) * stride]);
+    }
+    out
+}
+
+/// Errors reading or writing an image file.
+#[derive(Debug, thiserror::Error)]
+pub enum ImageError {
+    #[error("{file}: {source}")]
+    Io {
+        file: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{file}: PNG: {message}")]
+    Png { file: String, message: String },
+    #[error("{file}: PNM header: {message}")]
+    Pnm { file: String, message: String },
+    #[error("{file}: unknown image format (expected .png or .pnm/.ppm)")]
+    UnknownFormat { file: String },
+}
+
+/// The image file formats meshshot writes and reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ImageFormat {
+    Png,
+    Pnm,
+}
+
+impl ImageFormat {
+    /// From the file's extension: `.png`, or `.pnm` / `.ppm`.
+    pub fn from_path(path: &Path) -> Option<ImageFormat> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "png" => Some(ImageFormat::Png),
+            "pnm" | "ppm" => Some(ImageFormat::Pnm),
+            _ => None,
+        }
+    }
+}
+
+/// PNG compression effort. `Fast` is the default everywhere: on a 1000x1000 render it encodes in
+/// ~10 ms against ~150 ms for `Default` (files about twice as large), so encoding never dominates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PngCompression {
+    /// The png crate's fastest setting (its fdeflate path).
+    #[default]
+    Fast,
+    /// zlib level 6 with the Paeth filter: about half the size, ~15x slower.
+    Default,
+    Best,
+}
+
+/// Encodes an image (top row first) as PNG bytes into `w`.
+pub fn encode_png(
+    img: &RgbImage,
+    compression: PngCompression,
+    w: &mut dyn Write,
+) -> Result<(), png::EncodingError> {
+    let mut enc = png::Encoder::new(w, img.width as u32, img.height as u32);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    let (level, filter) = match compression {
+        PngCompression::Fast => (png::Compression::Fast, png::FilterType::Sub),
+        PngCompression::Default => (png::Compression::Default, png::FilterType::Paeth),
+        PngCompression::Best => (png::Compression::Best, png::FilterType::Paeth),
+    };
+    enc.set_compression(level);
+    enc.set_filter(filter);
+    enc.set_adaptive_filter(png::AdaptiveFilterType::NonAdaptive);
+    let mut writer = enc.write_header()?;
+    writer.write_image_data(&img.rgb)?;
+    writer.finish()
+}
+
+/// Encodes an image as binary PNM (P6, the 2023 course's `P6\n W H\n255\n` header).
+pub fn encode_pnm(img: &RgbImage, w: &mut dyn Write) -> std::io::Result<()> {
+    write!(w, "P6\n{} {}\n255\n", img.width, img.height)?;
+    w.write_all(&img.rgb)
+}
+
+/// Writes a framebuffer to `path` atomically, PNG or PNM by extension.
+pub fn write_framebuffer(
+    fb: &Framebuffer,
+    path: &Path,
+    compression: PngCompression,
+) -> Result<(), ImageError> {
+    write_image(&RgbImage::from_framebuffer(fb), path, compression)
+}
+
+/// Writes an image to `path` atomically (temporary file in the same folder, then rename).
+pub fn write_image(
+    img: &RgbImage,
+    path: &Path,
+    compression: PngCompression,
+) -> Result<(), ImageError> {
+    let file = path.display().to_string();
+    let format = ImageFormat::from_path(path)
+        .ok_or_else(|| ImageError::UnknownFormat { file: file.clone() })?;
+    write_atomic(path, |w| match format {
+        ImageFormat::Png => encode_png(img, compression, w).map_err(std::io::Error::other),
+        ImageFormat::Pnm => encode_pnm(img, w),
+    })
+    .map_err(|source| ImageError::Io { file, source })
+}
+
+/// Reads a PNG or PNM file (by content, not extension) into RGB8, top row first.
+/// Grey, palette, 16-bit and alpha PNGs are converted to RGB8 (alpha dropped).
+pub fn read_image(path: &Path) -> Result<RgbImage, ImageError> {
+    let file = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|source| ImageError::Io {
+        file: file.clone(),
+        source,
+    })?;
+    decode_image(&bytes, &file)
+}
+
+/// Decodes PNG or binary PNM bytes; `file` names the source in errors.
+pub fn decode_image(bytes: &[u8], file: &str) -> Result<RgbImage, ImageError> {
+    if bytes.starts_with(b"\x89PNG") {
+        decode_png(bytes, file)
+    } else if bytes.starts_with(b"P6") {
+        decode_pnm(bytes, file)
+    } else {
+        Err(ImageError::UnknownFormat { file: file.into() })
+    }
+}
+
+fn decode_png(bytes: &[u8], file: &str) -> Result<RgbImage, ImageError> {
+    let err = |e: png::DecodingError| ImageError::Png {
+        file: file.into(),
+        message: e.to_string(),
+    };
+    let mut dec = png::Decoder::new(bytes);
+    dec.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
+    let mut reader = dec.read_info().map_err(err)?;
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).map_err(err)?;
+    let (w, h) = (info.width as usize, info.height as usize);
+    let channels = match info.color_type {
+        png::ColorType::Grayscale => 1,
+        png::ColorType::GrayscaleAlpha => 2,
+        png::ColorType::Rgb => 3,
+        png::ColorType::Rgba => 4,
+        png::ColorType::Indexed => {
+            return Err(ImageError::Png {
+                file: file.into(),
+                message: "palette not expanded".into(),
+            })
+        }
+    };
+    let mut rgb = Vec::with_capacity(w * h * 3);
+    for px in buf[..info.buffer_size()].chunks_exact(channels) {
+        match channels {
+            1 | 2 => rgb.extend_from_slice(&[px[0], px[0], px[0]]),
+            _ => rgb.extend_from_slice(&px[..3]),
+        }
+    }
+    Ok(RgbImage {
+        width: w,
+        height: h,
+        rgb,
+    })
+}
+
+fn decode_pnm(bytes: &[u8], file: &str) -> Result<RgbImage, ImageError> {
+    let bad = |m: &str| ImageError::Pnm {
+        file: file.into(),
+        message: m.into(),
+    };
+    // Header: "P6", width, height, maxval, separated by whitespace (and # comments), then one
+    // whitespace byte before the pixels.
+    let mut pos = 2;
+    let mut fields = [0usize; 3];
+    for field in &mut fields {
+        loop {
+            match bytes.get(pos) {
+                Some(b'#') => {
+                    while pos < bytes.len() && bytes[pos] != b'\n' {
+                        pos += 1;
+                    }
+                }
+                Some(c) if c.is_ascii_whitespace() => pos += 1,
+                Some(_) => break,
+                None => return Err(bad("truncated header")),
+            }
+        }
+        let start = pos;
+        while pos < bytes.len() && bytes[pos].is_ascii_digit() {
+            pos += 1;
+        }
+        if start == pos || pos - start > 9 {
+            return Err(bad(&format!("expected a number at byte {start}")));
+        }
+        *field = std::str::from_utf8(&bytes[start..pos])
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .ok_or_else(|| bad(&format!("bad number at byte {start}")))?;
+    }
+    let [w, h, maxval] = fields;
+    if maxval != 255 {
+        return Err(bad(&format!("maxval {maxval} is not supported (only 255)")));
+    }
+    pos += 1; // the single whitespace byte after maxval
+    let need = w
+        .checked_mul(h)
+        .and_then(|n| n.checked_mul(3))
+        .ok_or_else(|| bad("size overflows"))?;
+    if bytes.len() < pos || bytes.len() - pos < need {
+        return Err(bad(&format!(
+            "{w}x{h} needs {need} bytes of pixels, the file has {}",
+            bytes.len().saturating_sub(pos)
+        )));
+    }
+    Ok(RgbImage {
+        width: w,
+        height: h,
+        rgb: bytes[pos..pos + need].to_vec(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> RgbImage {
+        RgbImage {
+            width: 3,
+            height: 2,
+            rgb: (0..18).map(|i| (i * 13) as u8).collect(),
+        }
+    }
+
+    #[test]
+    fn png_and_pnm_round_trip() {
+        let img = sample();
+        for c in [
+            PngCompression::Fast,
+            PngCompression::Default,
+            PngCompression::Best,
+        ] {
+            let mut bytes = Vec::new();
+            encode_png(&img, c, &mut bytes).unwrap();
+            assert_eq!(decode_image(&bytes, "t").unwrap(), img);
+        }
+        let mut bytes = Vec::new();
+        encode_pnm(&img, &mut bytes).unwrap();
+        assert!(bytes.starts_with(b"P6\n3 2\n255\n"));
+        assert_eq!(decode_image(&bytes, "t").unwrap(), img);
+    }
+
+    #[test]
+    fn framebuffer_row_zero_is_the_bottom() {
+        let mut fb = Framebuffer::new(2, 2);
+        fb.set(0, 0, [255, 0, 0]);
+        let img = RgbImage::from_framebuffer(&fb);
+        assert_eq!(img.get(0, 1), [255, 0, 0]);
+        assert_eq!(img.get(0, 0), [0, 0, 0]);
+    }
+
+    #[test]
+    fn truncated_pnm_is_an_error() {
+        assert!(decode_image(b"P6\n1000 1000\n255\n\x00\x00", "t").is_err());
+        assert!(decode_image(b"P6\n99999999999 1\n255\n", "t").is_err());
+        assert!(decode_image(b"P6\n", "t").is_err());
+    }
+}
+
+crate::named::named_enum!(PngCompression, "PNG compression", {
+    Fast => "fast",
+    Default => "default",
+    Best => "best",
+});

@@ -1,0 +1,108 @@
+//! File formats in and out: a table of mesh readers chosen by content (then extension), mesh
+//! writers, and images (PNG / PNM).
+
+pub mod atomic;
+pub mod error;
+pub mod image;
+pub mod pfm;
+pub mod tris_txt;
+pub mod vtk;
+pub mod vtk_write;
+
+pub use error::{Location, ReadError, ReadErrorKind};
+
+use crate::dataset::DataSet;
+use crate::Mesh;
+use std::path::Path;
+
+/// One mesh file format: how to recognise it and how to decode it.
+pub struct Format {
+    /// A short name (`legacy VTK`, `STL`, ...), for messages and `meshshot info`.
+    pub name: &'static str,
+    /// File name endings, lower case, without the dot.
+    pub extensions: &'static [&'static str],
+    /// True when the first bytes of a file (up to [`SNIFF_LEN`]) are this format's.
+    pub sniff: fn(head: &[u8]) -> bool,
+    /// Decodes a whole file. `path` names it in errors and locates the files a summary file
+    /// (`.pvtu`, `.vtm`) refers to. Returns the file's data sets (blocks, pieces) in order.
+    pub read: fn(bytes: &[u8], path: &Path) -> Result<Vec<DataSet>, ReadError>,
+}
+
+/// How many leading bytes [`Format::sniff`] sees.
+pub const SNIFF_LEN: usize = 1024;
+
+/// Every mesh format, in the order they are tried: content first (the first whose `sniff`
+/// accepts the head), then extension.
+pub static FORMATS: &[Format] = &[
+    Format {
+        name: "legacy VTK",
+        extensions: &["vtk"],
+        sniff: vtk::sniff,
+        read: vtk::read_datasets,
+    },
+    Format {
+        name: "triangle text",
+        extensions: &["txt"],
+        sniff: tris_txt::sniff,
+        read: tris_txt::read_datasets,
+    },
+];
+
+/// The format of a file: by its first bytes, else by its extension.
+pub fn detect(head: &[u8], path: &Path) -> Option<&'static Format> {
+    FORMATS.iter().find(|f| (f.sniff)(head)).or_else(|| {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        FORMATS
+            .iter()
+            .find(|f| f.extensions.contains(&ext.as_str()))
+    })
+}
+
+/// Reads a file's bytes: refuses what is not a regular file (a FIFO, a device, a folder).
+pub fn read_file_bytes(path: &Path) -> Result<Vec<u8>, ReadError> {
+    let name = path.display().to_string();
+    let meta = std::fs::metadata(path).map_err(|e| ReadError::io(&name, e))?;
+    if !meta.is_file() {
+        let what = if meta.is_dir() {
+            "a folder"
+        } else {
+            "not a regular file (a pipe, socket or device)"
+        };
+        return Err(ReadError::invalid(
+            &name,
+            "file",
+            Location::File,
+            format!("cannot read it: {what}; meshshot reads regular files only"),
+        ));
+    }
+    std::fs::read(path).map_err(|e| ReadError::io(&name, e))
+}
+
+/// Reads a file's data sets with the reader [`detect`] picks.
+pub fn read_datasets(path: &Path) -> Result<Vec<DataSet>, ReadError> {
+    let bytes = read_file_bytes(path)?;
+    let head = &bytes[..bytes.len().min(SNIFF_LEN)];
+    let Some(format) = detect(head, path) else {
+        let names: Vec<String> = FORMATS
+            .iter()
+            .map(|f| format!("{} (.{})", f.name, f.extensions.join(", .")))
+            .collect();
+        return Err(ReadError::invalid(
+            &path.display().to_string(),
+            "header",
+            Location::Byte(0),
+            format!(
+                "not a mesh file meshshot reads (neither its first bytes nor its extension are \
+                 those of: {})",
+                names.join("; ")
+            ),
+        ));
+    };
+    (format.read)(&bytes, path)
+}
+
+/// Reads a mesh file: the reader [`detect`] picks, then the geometry stage.
+pub fn read_mesh(path: &Path) -> Result<Mesh, ReadError> {
+    let sets = read_datasets(path)?;
+    crate::geometry::mesh_from_datasets(sets, &path.display().to_string())
+}

@@ -1,0 +1,1677 @@
+//! Legacy VTK reader: the bytes of a `.vtk` file (ASCII or BINARY, versions 2.0–5.1, POLYDATA or
+//! UNSTRUCTURED_GRID) in, a triangle [`Mesh`] out, or one [`VtkError`] naming file, section and place.
+//!
+//! # What is read
+//! - The header (`# vtk DataFile Version x.y`), the title line, `ASCII` / `BINARY` (big-endian),
+//!   `DATASET POLYDATA` or `DATASET UNSTRUCTURED_GRID`. Keywords are case-insensitive.
+//! - `POINTS n type` of any numeric type.
+//! - `POLYGONS` and `TRIANGLE_STRIPS` (polygons split as fans `(a,b,c),(a,c,d),...`, strips the
+//!   VTK way with alternating winding); `VERTICES` and `LINES` are read and counted in
+//!   [`ReadStats::ignored_cells`]. Both cell layouts: classic `n size` + `count i j k ...`, and
+//!   the 5.x `n_offsets n_conn` + `OFFSETS type` + `CONNECTIVITY type` arrays.
+//! - `UNSTRUCTURED_GRID`: `CELLS` (either layout) + `CELL_TYPES`; triangles (5), strips (6),
+//!   polygons (7), pixels (8) and quads (9) become triangles, other cell types are ignored and
+//!   counted.
+//! - `FIELD` blocks at dataset level ([`Mesh::field_arrays`]) and inside `POINT_DATA` /
+//!   `CELL_DATA`; `SCALARS` (optional component count, optional `LOOKUP_TABLE name`),
+//!   `COLOR_SCALARS`, `NORMALS`, `VECTORS`, `TEXTURE_COORDINATES`, `TENSORS`, `TENSORS6`,
+//!   `GLOBAL_IDS`, `PEDIGREE_IDS`; `LOOKUP_TABLE name n` sections are read and dropped;
+//!   `METADATA` blocks (wherever they appear) are skipped through the next blank line.
+//!
+//! # Choices (where the format is loose)
+//! - Types: `bit` (ASCII 0/1 tokens; BINARY packed MSB-first, `ceil(n/8)` bytes),
+//!   `char`/`signed_char`, `unsigned_char`, `short`, `unsigned_short`, `int`, `unsigned_int`,
+//!   `long`, `unsigned_long`, `vtktypeint8` ... `vtktypeuint64`, `float`, `double`, `vtkIdType`.
+//!   In BINARY files `long` / `unsigned_long` are 8 bytes (what VTK on LP64 systems writes) and
+//!   `vtkIdType` is 4 bytes: VTK's legacy writer writes `vtkIdType` arrays as `int`, and its
+//!   reader reads them as `int`. String arrays are not supported (an error).
+//! - ASCII values take their declared type: a `float` token is parsed as `f32` (as VTK does) and
+//!   widened, a `double` as `f64`, integers must be integers in the type's range.
+//!   `COLOR_SCALARS` are floats in ASCII (kept as parsed, `f64`) and bytes / 255 in BINARY.
+//! - In BINARY files a block starts after the end of its header line (spaces, `\r` and one
+//!   `\n` are skipped; a missing `\n` is tolerated) and anything blank after it is skipped.
+//! - Polygon / strip cells with fewer than three corners are counted in
+//!   [`ReadStats::degenerate_cells`] and ignored. A triangle with a NaN or infinite corner
+//!   coordinate is dropped and counted in [`ReadStats::nonfinite_triangles`]; it is not an error.
+//! - Counts are checked against the bytes left before anything is allocated.
+//!
+//! Errors are one line: `file: SECTION at byte N: what` (BINARY) or `file: SECTION at line N:
+//! what` (ASCII and the header of any file).
+
+use crate::mesh::{ArrayKind, DataArray, ReadStats, ScalarType};
+use crate::Mesh;
+use std::fmt;
+use std::path::Path;
+
+/// Where in the file an error was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Location {
+    /// 1-based line (ASCII files, and the text header of any file).
+    Line(usize),
+    /// 0-based byte offset (BINARY files).
+    Byte(usize),
+    /// The file as a whole (it could not be read).
+    File,
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Location::Line(n) => write!(f, " at line {n}"),
+            Location::Byte(n) => write!(f, " at byte {n}"),
+            Location::File => Ok(()),
+        }
+    }
+}
+
+/// A VTK file that could not be read: which file, which section (keyword), where, and what.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{file}: {section}{location}: {message}")]
+pub struct VtkError {
+    pub file: String,
+    /// The section keyword being read (`POINTS`, `POLYGONS`, `SCALARS hardyglobal`, `header`, ...).
+    pub section: String,
+    pub location: Location,
+    pub message: String,
+}
+
+/// Reads and parses a legacy VTK file (one `std::fs::read`).
+pub fn read_vtk_file(path: &Path) -> Result<Mesh, VtkError> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| VtkError {
+        file: name.clone(),
+        section: "file".into(),
+        location: Location::File,
+        message: format!("cannot read it: {e}"),
+    })?;
+    parse_vtk(&bytes, &name)
+}
+
+/// Parses the bytes of a legacy VTK file; `name` is used in error messages.
+pub fn parse_vtk(bytes: &[u8], name: &str) -> Result<Mesh, VtkError> {
+    Parser {
+        b: bytes,
+        pos: 0,
+        file: name,
+        binary: false,
+    }
+    .parse()
+}
+
+// ---------------------------------------------------------------------------------------------
+// Data types
+
+/// A legacy VTK data type, as named in a file (the one name table; the writer uses it too).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum DType {
+    Bit,
+    I8,
+    U8,
+    I16,
+    U16,
+    I32,
+    U32,
+    I64,
+    U64,
+    /// `vtkIdType`: 4 bytes in BINARY files (VTK writes and reads it as `int`).
+    IdType,
+    F32,
+    F64,
+}
+
+impl DType {
+    pub(crate) fn from_name(tok: &[u8]) -> Option<DType> {
+        const NAMES: &[(&str, DType)] = &[
+            ("bit", DType::Bit),
+            ("char", DType::I8),
+            ("signed_char", DType::I8),
+            ("vtktypeint8", DType::I8),
+            ("unsigned_char", DType::U8),
+            ("vtktypeuint8", DType::U8),
+            ("short", DType::I16),
+            ("vtktypeint16", DType::I16),
+            ("unsigned_short", DType::U16),
+            ("vtktypeuint16", DType::U16),
+            ("int", DType::I32),
+            ("vtktypeint32", DType::I32),
+            ("unsigned_int", DType::U32),
+            ("vtktypeuint32", DType::U32),
+            ("long", DType::I64),
+            ("long_long", DType::I64),
+            ("vtktypeint64", DType::I64),
+            ("unsigned_long", DType::U64),
+            ("unsigned_long_long", DType::U64),
+            ("vtktypeuint64", DType::U64),
+            ("vtkidtype", DType::IdType),
+            ("float", DType::F32),
+            ("vtktypefloat32", DType::F32),
+            ("double", DType::F64),
+            ("vtktypefloat64", DType::F64),
+        ];
+        NAMES
+            .iter()
+            .find(|(n, _)| tok.eq_ignore_ascii_case(n.as_bytes()))
+            .map(|&(_, t)| t)
+    }
+
+    /// Bytes per value in a BINARY file (`Bit` is packed, see [`DType::binary_len`]).
+    fn size(self) -> usize {
+        match self {
+            DType::Bit | DType::I8 | DType::U8 => 1,
+            DType::I16 | DType::U16 => 2,
+            DType::I32 | DType::U32 | DType::IdType | DType::F32 => 4,
+            DType::I64 | DType::U64 | DType::F64 => 8,
+        }
+    }
+
+    fn binary_len(self, count: usize) -> Option<usize> {
+        match self {
+            DType::Bit => Some(count.div_ceil(8)),
+            _ => count.checked_mul(self.size()),
+        }
+    }
+
+    fn is_float(self) -> bool {
+        matches!(self, DType::F32 | DType::F64)
+    }
+
+    /// The library's type for values of this type (`vtkIdType` values may be 64-bit in ASCII).
+    pub(crate) fn scalar_type(self) -> ScalarType {
+        match self {
+            DType::Bit => ScalarType::Bit,
+            DType::I8 => ScalarType::I8,
+            DType::U8 => ScalarType::U8,
+            DType::I16 => ScalarType::I16,
+            DType::U16 => ScalarType::U16,
+            DType::I32 => ScalarType::I32,
+            DType::U32 => ScalarType::U32,
+            DType::I64 | DType::IdType => ScalarType::I64,
+            DType::U64 => ScalarType::U64,
+            DType::F32 => ScalarType::F32,
+            DType::F64 => ScalarType::F64,
+        }
+    }
+
+    /// `(bits, signed)` of an integer type.
+    fn int_bits(self) -> (u32, bool) {
+        match self {
+            DType::Bit => (1, false),
+            DType::I8 => (8, true),
+            DType::U8 => (8, false),
+            DType::I16 => (16, true),
+            DType::U16 => (16, false),
+            DType::I32 => (32, true),
+            DType::U32 => (32, false),
+            DType::I64 | DType::IdType => (64, true),
+            DType::U64 => (64, false),
+            DType::F32 | DType::F64 => (0, false),
+        }
+    }
+}
+
+/// Decodes `count` big-endian values (`data.len() == dt.binary_len(count)`).
+fn decode_be(dt: DType, data: &[u8], count: usize) -> Vec<f64> {
+    macro_rules! conv {
+        ($t:ty, $n:literal) => {
+            data.chunks_exact($n)
+                .map(|c| {
+                    let mut a = [0u8; $n];
+                    a.copy_from_slice(c);
+                    <$t>::from_be_bytes(a) as f64
+                })
+                .collect()
+        };
+    }
+    match dt {
+        DType::Bit => (0..count)
+            .map(|i| f64::from((data[i / 8] >> (7 - i % 8)) & 1))
+            .collect(),
+        DType::I8 => data.iter().map(|&b| f64::from(b as i8)).collect(),
+        DType::U8 => data.iter().map(|&b| f64::from(b)).collect(),
+        DType::I16 => conv!(i16, 2),
+        DType::U16 => conv!(u16, 2),
+        DType::I32 | DType::IdType => conv!(i32, 4),
+        DType::U32 => conv!(u32, 4),
+        DType::I64 => conv!(i64, 8),
+        DType::U64 => conv!(u64, 8),
+        DType::F32 => conv!(f32, 4),
+        DType::F64 => conv!(f64, 8),
+    }
+}
+
+/// Decodes BINARY points straight into triples.
+fn decode_points(dt: DType, data: &[u8], count: usize) -> Vec<[f64; 3]> {
+    let f4 = |c: &[u8]| f64::from(f32::from_be_bytes([c[0], c[1], c[2], c[3]]));
+    let f8 = |c: &[u8]| {
+        let mut a = [0u8; 8];
+        a.copy_from_slice(c);
+        f64::from_be_bytes(a)
+    };
+    match dt {
+        DType::F32 => data
+            .chunks_exact(12)
+            .map(|c| [f4(&c[0..4]), f4(&c[4..8]), f4(&c[8..12])])
+            .collect(),
+        DType::F64 => data
+            .chunks_exact(24)
+            .map(|c| [f8(&c[0..8]), f8(&c[8..16]), f8(&c[16..24])])
+            .collect(),
+        _ => decode_be(dt, data, count)
+            .chunks_exact(3)
+            .map(|c| [c[0], c[1], c[2]])
+            .collect(),
+    }
+}
+
+/// An ASCII integer token: `(negative, magnitude)`.
+fn parse_int(tok: &[u8]) -> Option<(bool, u64)> {
+    let (neg, digits) = match tok.first()? {
+        b'-' => (true, &tok[1..]),
+        b'+' => (false, &tok[1..]),
+        _ => (false, tok),
+    };
+    if digits.is_empty() {
+        return None;
+    }
+    let mut v: u64 = 0;
+    for &c in digits {
+        let d = c.wrapping_sub(b'0');
+        if d > 9 {
+            return None;
+        }
+        v = v.checked_mul(10)?.checked_add(u64::from(d))?;
+    }
+    Some((neg, v))
+}
+
+/// An ASCII token as a value of type `dt` (`None` when it is not one).
+fn parse_ascii(dt: DType, tok: &[u8]) -> Option<f64> {
+    match dt {
+        DType::F32 => std::str::from_utf8(tok)
+            .ok()?
+            .parse::<f32>()
+            .ok()
+            .map(f64::from),
+        DType::F64 => std::str::from_utf8(tok).ok()?.parse::<f64>().ok(),
+        DType::Bit => {
+            // VTK reads a bit as an integer and stores "nonzero".
+            let (_, mag) = parse_int(tok)?;
+            Some(if mag != 0 { 1.0 } else { 0.0 })
+        }
+        _ => {
+            let (neg, mag) = parse_int(tok)?;
+            let (bits, signed) = dt.int_bits();
+            let ok = if neg {
+                mag == 0 || (signed && mag <= 1u64 << (bits - 1))
+            } else if signed {
+                mag < 1u64 << (bits - 1)
+            } else {
+                bits == 64 || mag < 1u64 << bits
+            };
+            if !ok {
+                return None;
+            }
+            Some(if neg { -(mag as f64) } else { mag as f64 })
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The parser
+
+#[inline]
+fn is_ws(c: u8) -> bool {
+    matches!(c, b' ' | b'\t' | b'\n' | b'\r' | 0x0b | 0x0c)
+}
+
+/// A token for an error message: quoted, lossy, at most 40 characters.
+fn show(tok: &[u8]) -> String {
+    let s = String::from_utf8_lossy(tok);
+    let mut out: String = s.chars().take(40).collect();
+    if s.chars().count() > 40 {
+        out.push_str("...");
+    }
+    format!("'{}'", out.escape_debug())
+}
+
+/// A name as VTK writes it: `%XX` escapes decoded.
+fn decode_name(tok: &[u8]) -> String {
+    let hex = |c: u8| (c as char).to_digit(16).map(|d| d as u8);
+    let mut out = Vec::with_capacity(tok.len());
+    let mut i = 0;
+    while i < tok.len() {
+        if tok[i] == b'%' && i + 2 < tok.len() {
+            if let (Some(h), Some(l)) = (hex(tok[i + 1]), hex(tok[i + 2])) {
+                out.push(h * 16 + l);
+                i += 3;
+                continue;
+            }
+        }
+        out.push(tok[i]);
+        i += 1;
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// Where a block of values starts, so that value `i` can be located in an error.
+#[derive(Debug, Clone, Copy)]
+struct Block {
+    start: usize,
+    /// Bytes per value (BINARY).
+    elem: usize,
+}
+
+/// The values of a cell list: decoded, or (classic BINARY lists) the raw big-endian `int` bytes,
+/// walked in place.
+enum Conn<'a> {
+    Decoded(Vec<u32>),
+    RawI32(&'a [u8]),
+}
+
+/// A cell list in either layout.
+struct Cells<'a> {
+    cells: usize,
+    /// 5.x layout: `cells + 1` offsets into `conn` (checked). `None`: classic `count ids...`.
+    offsets: Option<Vec<u32>>,
+    conn: Conn<'a>,
+    block: Block,
+    /// The list is `int` (negative values wrap to >= 2^31: shown signed in messages).
+    signed32: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Shape {
+    Ignore,
+    Polygon,
+    Strip,
+    Pixel,
+}
+
+/// What the cells have produced so far.
+#[derive(Default)]
+struct Builder {
+    triangles: Vec<[u32; 3]>,
+    stats: ReadStats,
+    /// Cells of every kind (what CELL_DATA counts).
+    total_cells: usize,
+    /// Largest index of cells read before POINTS: (value, section, block), checked at the end.
+    deferred: Option<(u32, &'static str, Block, bool)>,
+}
+
+impl Builder {
+    fn polygon(&mut self, pts: &[u32]) {
+        let n = pts.len();
+        if n < 3 {
+            self.stats.degenerate_cells += 1;
+            return;
+        }
+        if n > 3 {
+            self.stats.polygons_split += 1;
+            self.stats.triangles_from_splits += n - 3;
+        }
+        let a = pts[0];
+        for w in pts[1..].windows(2) {
+            self.triangles.push([a, w[0], w[1]]);
+        }
+    }
+
+    fn strip(&mut self, pts: &[u32]) {
+        self.stats.strips += 1;
+        let n = pts.len();
+        if n < 3 {
+            self.stats.degenerate_cells += 1;
+            return;
+        }
+        self.stats.triangles_from_splits += n - 3;
+        for k in 0..n - 2 {
+            if k % 2 == 0 {
+                self.triangles.push([pts[k], pts[k + 1], pts[k + 2]]);
+            } else {
+                self.triangles.push([pts[k + 1], pts[k], pts[k + 2]]);
+            }
+        }
+    }
+
+    /// Adds one cell; `Err(k)` when corner `k` is not below `limit`. Returns the largest index.
+    fn add(&mut self, shape: Shape, pts: &[u32], limit: u32) -> Result<u32, usize> {
+        if shape == Shape::Ignore {
+            self.stats.ignored_cells += 1;
+            return Ok(0);
+        }
+        if pts.len() >= 3 {
+            if let Some(k) = pts.iter().position(|&v| v >= limit) {
+                return Err(k);
+            }
+        }
+        match shape {
+            Shape::Polygon | Shape::Ignore => self.polygon(pts),
+            Shape::Strip => self.strip(pts),
+            Shape::Pixel if pts.len() == 4 => self.polygon(&[pts[0], pts[1], pts[3], pts[2]]),
+            Shape::Pixel => self.polygon(pts),
+        }
+        Ok(if pts.len() >= 3 {
+            pts.iter().copied().max().unwrap_or(0)
+        } else {
+            0
+        })
+    }
+}
+
+/// The shape of cell `c`: from its VTK cell type when there are types, else `shape`.
+fn shape_of(shape: Shape, types: Option<&[u32]>, c: usize) -> Shape {
+    match types {
+        None => shape,
+        Some(t) => match t[c] {
+            5 | 7 | 9 => Shape::Polygon,
+            6 => Shape::Strip,
+            8 => Shape::Pixel,
+            _ => Shape::Ignore,
+        },
+    }
+}
+
+/// The attribute section being read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Attr {
+    None,
+    Point { n: usize, at: usize },
+    Cell { n: usize, at: usize },
+}
+
+/// The UNSTRUCTURED_GRID cells, kept until their types are known.
+struct Grid<'a> {
+    cells: Cells<'a>,
+    types: Option<Vec<u32>>,
+}
+
+struct Parser<'a> {
+    b: &'a [u8],
+    pos: usize,
+    file: &'a str,
+    binary: bool,
+}
+
+type R<T> = Result<T, VtkError>;
+
+impl<'a> Parser<'a> {
+    // --- errors -------------------------------------------------------------------------------
+
+    fn err(&self, section: &str, at: usize, message: impl Into<String>) -> VtkError {
+        let at = at.min(self.b.len());
+        let location = if self.binary {
+            Location::Byte(at)
+        } else {
+            Location::Line(1 + self.b[..at].iter().filter(|&&c| c == b'\n').count())
+        };
+        VtkError {
+            file: self.file.to_string(),
+            section: section.to_string(),
+            location,
+            message: message.into(),
+        }
+    }
+
+    fn eof(&self, section: &str, what: &str) -> VtkError {
+        self.err(
+            section,
+            self.b.len(),
+            format!("unexpected end of file: expected {what}"),
+        )
+    }
+
+    /// Position of value `i` of a block (for ASCII, found again by counting tokens).
+    fn value_pos(&self, block: Block, i: usize) -> usize {
+        if self.binary {
+            return block.start.saturating_add(block.elem.saturating_mul(i));
+        }
+        let mut p = Parser {
+            b: self.b,
+            pos: block.start,
+            file: self.file,
+            binary: false,
+        };
+        let mut last = block.start;
+        for _ in 0..=i {
+            match p.next_token() {
+                Some((at, _)) => last = at,
+                None => return self.b.len(),
+            }
+        }
+        last
+    }
+
+    // --- tokens -------------------------------------------------------------------------------
+
+    fn skip_ws(&mut self) {
+        while self.pos < self.b.len() && is_ws(self.b[self.pos]) {
+            self.pos += 1;
+        }
+    }
+
+    fn next_token(&mut self) -> Option<(usize, &'a [u8])> {
+        self.skip_ws();
+        if self.pos >= self.b.len() {
+            return None;
+        }
+        let start = self.pos;
+        while self.pos < self.b.len() && !is_ws(self.b[self.pos]) {
+            self.pos += 1;
+        }
+        Some((start, &self.b[start..self.pos]))
+    }
+
+    fn peek_token(&self) -> Option<(usize, &'a [u8])> {
+        let mut p = Parser { ..*self };
+        p.next_token()
+    }
+
+    /// The next token if it is on the current line.
+    fn peek_token_on_line(&self) -> Option<(usize, &'a [u8])> {
+        let mut p = self.pos;
+        while p < self.b.len() && matches!(self.b[p], b' ' | b'\t' | b'\r' | 0x0b | 0x0c) {
+            p += 1;
+        }
+        if p >= self.b.len() || self.b[p] == b'\n' {
+            return None;
+        }
+        self.peek_token()
+    }
+
+    fn expect_token(&mut self, section: &str, what: &str) -> R<(usize, &'a [u8])> {
+        self.next_token().ok_or_else(|| self.eof(section, what))
+    }
+
+    fn expect_count(&mut self, section: &str, what: &str) -> R<usize> {
+        let (at, tok) = self.expect_token(section, what)?;
+        match parse_int(tok) {
+            Some((false, v)) => usize::try_from(v)
+                .map_err(|_| self.err(section, at, format!("{what} {} is too large", show(tok)))),
+            Some((true, 0)) => Ok(0),
+            Some((true, _)) => Err(self.err(
+                section,
+                at,
+                format!("{what} cannot be negative: {}", show(tok)),
+            )),
+            None => Err(self.err(
+                section,
+                at,
+                format!("expected {what} (a whole number), found {}", show(tok)),
+            )),
+        }
+    }
+
+    fn expect_dtype(&mut self, section: &str) -> R<(DType, String)> {
+        let (at, tok) = self.expect_token(section, "a data type")?;
+        match DType::from_name(tok) {
+            Some(dt) => Ok((dt, String::from_utf8_lossy(tok).into_owned())),
+            None => Err(self.err(section, at, format!("unsupported data type {}", show(tok)))),
+        }
+    }
+
+    fn expect_name(&mut self, section: &str) -> R<String> {
+        let (_, tok) = self.expect_token(section, "a name")?;
+        Ok(decode_name(tok))
+    }
+
+    /// Moves past the end of the current line.
+    fn skip_line(&mut self) {
+        while self.pos < self.b.len() {
+            let c = self.b[self.pos];
+            self.pos += 1;
+            if c == b'\n' {
+                break;
+            }
+        }
+    }
+
+    /// BINARY: moves to the first data byte (past blanks and one `\n` ending the header line).
+    fn begin_binary(&mut self) {
+        while self.pos < self.b.len() && matches!(self.b[self.pos], b' ' | b'\t' | b'\r') {
+            self.pos += 1;
+        }
+        if self.pos < self.b.len() && self.b[self.pos] == b'\n' {
+            self.pos += 1;
+        }
+    }
+
+    /// Skips a `METADATA` block if one comes next: through the first blank line after it.
+    fn skip_metadata(&mut self) {
+        match self.peek_token() {
+            Some((_, t)) if t.eq_ignore_ascii_case(b"metadata") => {}
+            _ => return,
+        }
+        let _ = self.next_token();
+        self.skip_line();
+        while self.pos < self.b.len() {
+            let start = self.pos;
+            self.skip_line();
+            if self.b[start..self.pos].iter().all(|&c| is_ws(c)) {
+                break;
+            }
+        }
+    }
+
+    // --- values -------------------------------------------------------------------------------
+
+    /// ASCII: refuses counts that cannot fit in the bytes left (before allocating).
+    fn check_room_ascii(&self, section: &str, count: usize) -> R<()> {
+        let rem = self.b.len() - self.pos;
+        if count > rem.div_ceil(2) {
+            return Err(self.err(
+                section,
+                self.pos,
+                format!("{count} values cannot fit in the {rem} bytes left"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// BINARY: the `need` bytes of a block, checked against what is left.
+    fn take_binary(&mut self, section: &str, dt: DType, count: usize) -> R<(usize, &'a [u8])> {
+        self.begin_binary();
+        let start = self.pos;
+        let rem = self.b.len() - start;
+        let need = match dt.binary_len(count) {
+            Some(n) if n <= rem => n,
+            Some(n) => {
+                return Err(self.err(
+                    section,
+                    start,
+                    format!("{count} values need {n} bytes, only {rem} are left"),
+                ))
+            }
+            None => {
+                return Err(self.err(
+                    section,
+                    start,
+                    format!("{count} values need more bytes than any file holds"),
+                ))
+            }
+        };
+        self.pos += need;
+        Ok((start, &self.b[start..start + need]))
+    }
+
+    /// Reads `count` values of type `dt` (COLOR_SCALARS aside).
+    fn read_values(&mut self, section: &str, dt: DType, count: usize) -> R<Vec<f64>> {
+        if self.binary {
+            let (_, data) = self.take_binary(section, dt, count)?;
+            return Ok(decode_be(dt, data, count));
+        }
+        self.check_room_ascii(section, count)?;
+        let mut out = Vec::with_capacity(count);
+        for i in 0..count {
+            let Some((at, tok)) = self.next_token() else {
+                return Err(self.err(
+                    section,
+                    self.b.len(),
+                    format!("unexpected end of file after {i} of {count} values"),
+                ));
+            };
+            match parse_ascii(dt, tok) {
+                Some(v) => out.push(v),
+                None => {
+                    let kind = if dt.is_float() {
+                        "number"
+                    } else {
+                        "integer of its type"
+                    };
+                    return Err(self.err(
+                        section,
+                        at,
+                        format!("value {i} of {count}: {} is not a valid {kind}", show(tok)),
+                    ));
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// Reads `count` non-negative integers (cell lists, cell types) as `u32`.
+    fn read_ints(&mut self, section: &str, dt: DType, count: usize) -> R<(Vec<u32>, Block)> {
+        if dt.is_float() || dt == DType::Bit {
+            return Err(self.err(section, self.pos, "cell lists must have an integer type"));
+        }
+        if self.binary {
+            let (start, data) = self.take_binary(section, dt, count)?;
+            let block = Block {
+                start,
+                elem: dt.size(),
+            };
+            let out: Vec<u32> = match dt {
+                // Negative values wrap to >= 2^31: out of range as counts and indices anyway.
+                DType::I32 | DType::IdType => data
+                    .chunks_exact(4)
+                    .map(|c| i32::from_be_bytes([c[0], c[1], c[2], c[3]]) as u32)
+                    .collect(),
+                DType::U32 => data
+                    .chunks_exact(4)
+                    .map(|c| u32::from_be_bytes([c[0], c[1], c[2], c[3]]))
+                    .collect(),
+                _ => {
+                    let vals = decode_be(dt, data, count);
+                    let mut out = Vec::with_capacity(count);
+                    for (i, v) in vals.into_iter().enumerate() {
+                        if !(0.0..=f64::from(u32::MAX)).contains(&v) {
+                            return Err(self.err(
+                                section,
+                                start + i * dt.size(),
+                                format!("value {v} is out of range for a cell list"),
+                            ));
+                        }
+                        out.push(v as u32);
+                    }
+                    out
+                }
+            };
+            return Ok((out, block));
+        }
+        self.check_room_ascii(section, count)?;
+        self.skip_ws();
+        let block = Block {
+            start: self.pos,
+            elem: 0,
+        };
+        let mut out = Vec::with_capacity(count);
+        for i in 0..count {
+            let Some((at, tok)) = self.next_token() else {
+                return Err(self.err(
+                    section,
+                    self.b.len(),
+                    format!("unexpected end of file after {i} of {count} values"),
+                ));
+            };
+            match parse_int(tok) {
+                Some((false, v)) if v <= u64::from(u32::MAX) => out.push(v as u32),
+                Some((true, 0)) => out.push(0),
+                _ => {
+                    return Err(self.err(
+                        section,
+                        at,
+                        format!(
+                            "value {i} of {count}: {} is not a non-negative integer below 2^32",
+                            show(tok)
+                        ),
+                    ))
+                }
+            }
+        }
+        Ok((out, block))
+    }
+
+    // --- sections -----------------------------------------------------------------------------
+
+    /// `KEYWORD n m` and its data, in the classic or the 5.x layout.
+    fn read_cells(&mut self, section: &'static str) -> R<Cells<'a>> {
+        let n = self.expect_count(section, "the number of cells")?;
+        let m = self.expect_count(section, "the size of the cell list")?;
+        let is_offsets =
+            matches!(self.peek_token(), Some((_, t)) if t.eq_ignore_ascii_case(b"offsets"));
+        if !is_offsets {
+            if n > m {
+                return Err(self.err(
+                    section,
+                    self.pos,
+                    format!("{n} cells cannot fit in a list of {m} values"),
+                ));
+            }
+            let (conn, block) = if self.binary {
+                let (start, data) = self.take_binary(section, DType::I32, m)?;
+                (Conn::RawI32(data), Block { start, elem: 4 })
+            } else {
+                let (v, block) = self.read_ints(section, DType::I32, m)?;
+                (Conn::Decoded(v), block)
+            };
+            self.skip_metadata();
+            return Ok(Cells {
+                cells: n,
+                offsets: None,
+                conn,
+                block,
+                signed32: true,
+            });
+        }
+        // 5.x: OFFSETS type (n values), CONNECTIVITY type (m values).
+        let _ = self.next_token();
+        let (dt, _) = self.expect_dtype(section)?;
+        let (offsets, oblock) = self.read_ints(section, dt, n)?;
+        self.skip_metadata();
+        let (at, tok) = self.expect_token(section, "CONNECTIVITY")?;
+        if !tok.eq_ignore_ascii_case(b"connectivity") {
+            return Err(self.err(
+                section,
+                at,
+                format!("expected CONNECTIVITY, found {}", show(tok)),
+            ));
+        }
+        let (dt, _) = self.expect_dtype(section)?;
+        let (conn, block) = self.read_ints(section, dt, m)?;
+        self.skip_metadata();
+        let signed32 = matches!(dt, DType::I32 | DType::IdType);
+        if n == 0 {
+            if m != 0 {
+                return Err(self.err(
+                    section,
+                    block.start,
+                    format!("no offsets but {m} connectivity values"),
+                ));
+            }
+        } else {
+            if offsets[0] != 0 {
+                return Err(self.err(
+                    section,
+                    self.value_pos(oblock, 0),
+                    format!("the first offset must be 0, found {}", offsets[0]),
+                ));
+            }
+            for i in 1..n {
+                if offsets[i] < offsets[i - 1] {
+                    return Err(self.err(
+                        section,
+                        self.value_pos(oblock, i),
+                        format!(
+                            "offset {i} ({}) is smaller than offset {} ({})",
+                            offsets[i],
+                            i - 1,
+                            offsets[i - 1]
+                        ),
+                    ));
+                }
+            }
+            if offsets[n - 1] as usize != m {
+                return Err(self.err(
+                    section,
+                    self.value_pos(oblock, n - 1),
+                    format!(
+                        "the last offset ({}) must equal the connectivity size ({m})",
+                        offsets[n - 1]
+                    ),
+                ));
+            }
+        }
+        Ok(Cells {
+            cells: n.saturating_sub(1),
+            offsets: Some(offsets),
+            conn: Conn::Decoded(conn),
+            block,
+            signed32,
+        })
+    }
+
+    /// The error for point index `v` (value `i` of `block`) out of range.
+    fn index_err(
+        &self,
+        section: &str,
+        block: Block,
+        i: usize,
+        v: u32,
+        signed32: bool,
+        npts: Option<usize>,
+    ) -> VtkError {
+        let shown = if signed32 && v > i32::MAX as u32 {
+            (v as i32).to_string()
+        } else {
+            v.to_string()
+        };
+        let why = match npts {
+            Some(n) => format!("the file has {n} points"),
+            None => "it cannot be a point index".into(),
+        };
+        self.err(
+            section,
+            self.value_pos(block, i),
+            format!("point index {shown} is out of range ({why})"),
+        )
+    }
+
+    /// Turns cells into triangles (`types` gives each cell's VTK type; `None`: all `shape`).
+    /// `npts`: the number of points, when POINTS has been read (indices are checked here then,
+    /// at the end otherwise).
+    fn emit(
+        &self,
+        cells: &Cells,
+        section: &'static str,
+        shape: Shape,
+        types: Option<&[u32]>,
+        npts: Option<usize>,
+        out: &mut Builder,
+    ) -> R<()> {
+        out.total_cells += cells.cells;
+        let limit = npts.map_or(u32::MAX, |n| u32::try_from(n).unwrap_or(u32::MAX));
+        let max = match (&cells.offsets, &cells.conn) {
+            (Some(off), Conn::Decoded(conn)) => {
+                let mut max = 0;
+                for c in 0..cells.cells {
+                    let (s, e) = (off[c] as usize, off[c + 1] as usize);
+                    let pts = &conn[s..e];
+                    match out.add(shape_of(shape, types, c), pts, limit) {
+                        Ok(m) => max = max.max(m),
+                        Err(k) => {
+                            let (b, sg) = (cells.block, cells.signed32);
+                            return Err(self.index_err(section, b, s + k, pts[k], sg, npts));
+                        }
+                    }
+                }
+                max
+            }
+            (Some(_), Conn::RawI32(_)) => 0, // not produced by read_cells
+            (None, Conn::Decoded(conn)) => self.walk_classic(
+                cells,
+                section,
+                shape,
+                types,
+                npts,
+                limit,
+                conn.len(),
+                |i| conn[i],
+                out,
+            )?,
+            (None, Conn::RawI32(data)) => self.walk_classic(
+                cells,
+                section,
+                shape,
+                types,
+                npts,
+                limit,
+                data.len() / 4,
+                |i| {
+                    let b = &data[4 * i..4 * i + 4];
+                    u32::from_be_bytes([b[0], b[1], b[2], b[3]])
+                },
+                out,
+            )?,
+        };
+        if npts.is_none() && out.deferred.is_none_or(|d| max > d.0) {
+            out.deferred = Some((max, section, cells.block, cells.signed32));
+        }
+        Ok(())
+    }
+
+    /// Walks a classic `count ids...` list of `len` values (`get(i)` is value `i`). Returns the
+    /// largest point index used.
+    #[allow(clippy::too_many_arguments)]
+    fn walk_classic(
+        &self,
+        cells: &Cells,
+        section: &'static str,
+        shape: Shape,
+        types: Option<&[u32]>,
+        npts: Option<usize>,
+        limit: u32,
+        len: usize,
+        get: impl Fn(usize) -> u32,
+        out: &mut Builder,
+    ) -> R<u32> {
+        let fast = shape == Shape::Polygon && types.is_none();
+        if fast {
+            out.triangles.reserve(cells.cells);
+        }
+        let mut buf: Vec<u32> = Vec::new();
+        let mut max = 0u32;
+        let mut i = 0usize;
+        for c in 0..cells.cells {
+            if i >= len {
+                return Err(self.err(
+                    section,
+                    self.value_pos(cells.block, len),
+                    format!("the cell list ends after {c} of {} cells", cells.cells),
+                ));
+            }
+            let k = get(i) as usize;
+            if k > len - i - 1 {
+                let shown = if cells.signed32 {
+                    (get(i) as i32).to_string()
+                } else {
+                    k.to_string()
+                };
+                return Err(self.err(
+                    section,
+                    self.value_pos(cells.block, i),
+                    format!(
+                        "cell {c} has {shown} corners but only {} values are left in the list",
+                        len - i - 1
+                    ),
+                ));
+            }
+            if fast && k == 3 {
+                let t = [get(i + 1), get(i + 2), get(i + 3)];
+                let m = t[0].max(t[1]).max(t[2]);
+                if m >= limit {
+                    let j = t.iter().position(|&v| v >= limit).unwrap_or(0);
+                    return Err(self.index_err(
+                        section,
+                        cells.block,
+                        i + 1 + j,
+                        t[j],
+                        cells.signed32,
+                        npts,
+                    ));
+                }
+                max = max.max(m);
+                out.triangles.push(t);
+            } else {
+                buf.clear();
+                buf.extend((i + 1..i + 1 + k).map(&get));
+                match out.add(shape_of(shape, types, c), &buf, limit) {
+                    Ok(m) => max = max.max(m),
+                    Err(j) => {
+                        return Err(self.index_err(
+                            section,
+                            cells.block,
+                            i + 1 + j,
+                            buf[j],
+                            cells.signed32,
+                            npts,
+                        ))
+                    }
+                }
+            }
+            i += 1 + k;
+        }
+        if i != len {
+            return Err(self.err(
+                section,
+                self.value_pos(cells.block, i),
+                format!(
+                    "the {} cells use {i} values but the list has {len}",
+                    cells.cells
+                ),
+            ));
+        }
+        Ok(max)
+    }
+
+    /// `FIELD name n` and its arrays.
+    fn read_field(&mut self, kind_section: &str) -> R<Vec<DataArray>> {
+        let section = format!("{kind_section}FIELD");
+        let _name = self.expect_name(&section)?;
+        let n = self.expect_count(&section, "the number of arrays")?;
+        let mut arrays = Vec::new();
+        for _ in 0..n {
+            let (_, tok) = self.expect_token(&section, "an array name")?;
+            if tok == b"NULL_ARRAY" {
+                continue;
+            }
+            let name = decode_name(tok);
+            let sec = format!("{section} array {}", name.escape_debug());
+            let ncomp = self.expect_count(&sec, "the number of components")?;
+            let ntuples = self.expect_count(&sec, "the number of tuples")?;
+            let (dt, _) = self.expect_dtype(&sec)?;
+            let count = ncomp
+                .checked_mul(ntuples)
+                .ok_or_else(|| self.err(&sec, self.pos, "the array size overflows"))?;
+            let values = self.read_values(&sec, dt, count)?;
+            self.skip_metadata();
+            arrays.push(DataArray {
+                name,
+                kind: ArrayKind::Field,
+                data_type: dt.scalar_type(),
+                components: ncomp,
+                values,
+            });
+        }
+        Ok(arrays)
+    }
+
+    /// One attribute of POINT_DATA / CELL_DATA (`kw` already read, lower case), `n` tuples.
+    fn read_attribute(&mut self, kw: &str, n: usize) -> R<Option<DataArray>> {
+        let upper = kw.to_ascii_uppercase();
+        if kw == "lookup_table" {
+            let name = self.expect_name(&upper)?;
+            let sec = format!("LOOKUP_TABLE {}", name.escape_debug());
+            let size = self.expect_count(&sec, "the table size")?;
+            let count = size
+                .checked_mul(4)
+                .ok_or_else(|| self.err(&sec, self.pos, "the table size overflows"))?;
+            let dt = if self.binary { DType::U8 } else { DType::F32 };
+            self.read_values(&sec, dt, count)?;
+            return Ok(None);
+        }
+        let name = self.expect_name(&upper)?;
+        let sec = format!("{upper} {}", name.escape_debug());
+        let (kind, dt, _, ncomp) = match kw {
+            "scalars" => {
+                let (dt, tn) = self.expect_dtype(&sec)?;
+                let mut ncomp = 1;
+                if let Some((at, tok)) = self.peek_token_on_line() {
+                    if !tok.eq_ignore_ascii_case(b"lookup_table") {
+                        match parse_int(tok) {
+                            Some((false, v)) if v >= 1 => {
+                                let _ = self.next_token();
+                                ncomp = usize::try_from(v)
+                                    .map_err(|_| self.err(&sec, at, "too many components"))?;
+                            }
+                            _ => {
+                                return Err(self.err(
+                                    &sec,
+                                    at,
+                                    format!(
+                                        "expected a component count or LOOKUP_TABLE, found {}",
+                                        show(tok)
+                                    ),
+                                ))
+                            }
+                        }
+                    }
+                }
+                if matches!(self.peek_token(), Some((_, t)) if t.eq_ignore_ascii_case(b"lookup_table"))
+                {
+                    let _ = self.next_token();
+                    self.expect_name(&sec)?;
+                }
+                (ArrayKind::Scalars, dt, tn, ncomp)
+            }
+            "color_scalars" => {
+                let ncomp = self.expect_count(&sec, "the number of components")?;
+                if self.binary {
+                    (
+                        ArrayKind::ColorScalars,
+                        DType::U8,
+                        "unsigned_char".into(),
+                        ncomp,
+                    )
+                } else {
+                    (ArrayKind::ColorScalars, DType::F64, "float".into(), ncomp)
+                }
+            }
+            "normals" | "vectors" => {
+                let (dt, tn) = self.expect_dtype(&sec)?;
+                let kind = if kw == "normals" {
+                    ArrayKind::Normals
+                } else {
+                    ArrayKind::Vectors
+                };
+                (kind, dt, tn, 3)
+            }
+            "texture_coordinates" => {
+                let (at, _) = self.peek_token().unwrap_or((self.pos, b""));
+                let dim = self.expect_count(&sec, "the dimension")?;
+                if !(1..=3).contains(&dim) {
+                    return Err(self.err(
+                        &sec,
+                        at,
+                        format!("texture coordinates have 1 to 3 components, not {dim}"),
+                    ));
+                }
+                let (dt, tn) = self.expect_dtype(&sec)?;
+                (ArrayKind::Other, dt, tn, dim)
+            }
+            "tensors" | "tensors6" => {
+                let (dt, tn) = self.expect_dtype(&sec)?;
+                (
+                    ArrayKind::Other,
+                    dt,
+                    tn,
+                    if kw == "tensors" { 9 } else { 6 },
+                )
+            }
+            _ => {
+                // global_ids, pedigree_ids
+                let (dt, tn) = self.expect_dtype(&sec)?;
+                (ArrayKind::Other, dt, tn, 1)
+            }
+        };
+        let count = n
+            .checked_mul(ncomp)
+            .ok_or_else(|| self.err(&sec, self.pos, "the array size overflows"))?;
+        let mut values = self.read_values(&sec, dt, count)?;
+        if kind == ArrayKind::ColorScalars && self.binary {
+            for v in &mut values {
+                *v /= 255.0;
+            }
+        }
+        self.skip_metadata();
+        Ok(Some(DataArray {
+            name,
+            kind,
+            data_type: dt.scalar_type(),
+            components: ncomp,
+            values,
+        }))
+    }
+
+    /// The header: version line, title, ASCII/BINARY, DATASET type. Returns (version, type).
+    fn header(&mut self) -> R<(String, String)> {
+        const WANT: &str = "the first line must be `# vtk DataFile Version x.y`";
+        if self.b.is_empty() {
+            return Err(self.err("header", 0, format!("empty file: {WANT}")));
+        }
+        let end = self
+            .b
+            .iter()
+            .position(|&c| c == b'\n')
+            .unwrap_or(self.b.len());
+        let line = &self.b[..end];
+        let words: Vec<&[u8]> = line
+            .split(|&c| is_ws(c))
+            .filter(|w| !w.is_empty())
+            .take(6)
+            .collect();
+        let ok = words.len() >= 5
+            && words[0] == b"#"
+            && words[1].eq_ignore_ascii_case(b"vtk")
+            && words[2].eq_ignore_ascii_case(b"datafile")
+            && words[3].eq_ignore_ascii_case(b"version");
+        if !ok {
+            return Err(self.err(
+                "header",
+                0,
+                format!("not a legacy VTK file: {WANT}, found {}", show(line)),
+            ));
+        }
+        let version = String::from_utf8_lossy(words[4]).into_owned();
+        let major = version
+            .split('.')
+            .next()
+            .and_then(|m| m.parse::<u32>().ok());
+        match major {
+            Some(1..=5) => {}
+            _ => {
+                return Err(self.err(
+                    "header",
+                    0,
+                    format!(
+                        "unsupported file version {} (2.0 to 5.1 are read)",
+                        show(words[4])
+                    ),
+                ))
+            }
+        }
+        self.pos = end;
+        self.skip_line(); // the version line
+        if self.pos >= self.b.len() {
+            return Err(self.eof("header", "a title line"));
+        }
+        self.skip_line(); // the title
+        let (at, tok) = self.expect_token("header", "ASCII or BINARY")?;
+        if tok.eq_ignore_ascii_case(b"binary") {
+            self.binary = true;
+        } else if !tok.eq_ignore_ascii_case(b"ascii") {
+            return Err(self.err(
+                "header",
+                at,
+                format!("expected ASCII or BINARY, found {}", show(tok)),
+            ));
+        }
+        let (at, tok) = self.expect_token("DATASET", "DATASET")?;
+        if !tok.eq_ignore_ascii_case(b"dataset") {
+            return Err(self.err(
+                "DATASET",
+                at,
+                format!("expected DATASET, found {}", show(tok)),
+            ));
+        }
+        let (at, tok) = self.expect_token("DATASET", "a dataset type")?;
+        let ty = if tok.eq_ignore_ascii_case(b"polydata") {
+            "POLYDATA"
+        } else if tok.eq_ignore_ascii_case(b"unstructured_grid") {
+            "UNSTRUCTURED_GRID"
+        } else {
+            return Err(self.err(
+                "DATASET",
+                at,
+                format!(
+                    "unsupported dataset type {} (POLYDATA and UNSTRUCTURED_GRID are read)",
+                    show(tok)
+                ),
+            ));
+        };
+        Ok((version, ty.to_string()))
+    }
+
+    fn parse(mut self) -> R<Mesh> {
+        let (version, dataset) = self.header()?;
+        let polydata = dataset == "POLYDATA";
+        let mut mesh = Mesh {
+            format: format!(
+                "legacy VTK {version}, {}, {dataset}",
+                if self.binary { "BINARY" } else { "ASCII" }
+            ),
+            ..Mesh::default()
+        };
+        let mut out = Builder::default();
+        let mut points_at: Option<usize> = None;
+        let mut grid: Option<Grid> = None;
+        let mut attr = Attr::None;
+        let mut point_data_at: Option<(usize, usize)> = None;
+        let mut cell_data_at: Option<(usize, usize)> = None;
+
+        while let Some((at, tok)) = self.next_token() {
+            let mut buf = [0u8; 24];
+            let kw: &str = if tok.len() <= buf.len() {
+                buf[..tok.len()].copy_from_slice(tok);
+                buf[..tok.len()].make_ascii_lowercase();
+                std::str::from_utf8(&buf[..tok.len()]).unwrap_or("")
+            } else {
+                ""
+            };
+            match kw {
+                "points" => {
+                    attr = Attr::None;
+                    if points_at.is_some() {
+                        return Err(self.err("POINTS", at, "a second POINTS section"));
+                    }
+                    points_at = Some(at);
+                    let n = self.expect_count("POINTS", "the number of points")?;
+                    if u32::try_from(n).is_err() {
+                        return Err(self.err("POINTS", at, format!("{n} points are too many")));
+                    }
+                    let (dt, _) = self.expect_dtype("POINTS")?;
+                    let count = n
+                        .checked_mul(3)
+                        .ok_or_else(|| self.err("POINTS", at, "the size overflows"))?;
+                    mesh.positions = if self.binary {
+                        let (_, data) = self.take_binary("POINTS", dt, count)?;
+                        decode_points(dt, data, count)
+                    } else {
+                        let v = self.read_values("POINTS", dt, count)?;
+                        v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+                    };
+                    self.skip_metadata();
+                }
+                "polygons" | "triangle_strips" | "vertices" | "lines" if polydata => {
+                    attr = Attr::None;
+                    let (section, shape) = match kw {
+                        "polygons" => ("POLYGONS", Shape::Polygon),
+                        "triangle_strips" => ("TRIANGLE_STRIPS", Shape::Strip),
+                        "vertices" => ("VERTICES", Shape::Ignore),
+                        _ => ("LINES", Shape::Ignore),
+                    };
+                    let cells = self.read_cells(section)?;
+                    let npts = points_at.map(|_| mesh.positions.len());
+                    self.emit(&cells, section, shape, None, npts, &mut out)?;
+                }
+                "cells" if !polydata => {
+                    attr = Attr::None;
+                    if grid.is_some() {
+                        return Err(self.err("CELLS", at, "a second CELLS section"));
+                    }
+                    let cells = self.read_cells("CELLS")?;
+                    grid = Some(Grid { cells, types: None });
+                }
+                "cell_types" if !polydata => {
+                    attr = Attr::None;
+                    let n = self.expect_count("CELL_TYPES", "the number of cells")?;
+                    let Some(g) = grid.as_mut() else {
+                        return Err(self.err("CELL_TYPES", at, "CELL_TYPES before CELLS"));
+                    };
+                    if g.types.is_some() {
+                        return Err(self.err("CELL_TYPES", at, "a second CELL_TYPES section"));
+                    }
+                    if n != g.cells.cells {
+                        return Err(self.err(
+                            "CELL_TYPES",
+                            at,
+                            format!("{n} cell types for {} cells", g.cells.cells),
+                        ));
+                    }
+                    let (types, _) = self.read_ints("CELL_TYPES", DType::I32, n)?;
+                    g.types = Some(types);
+                    self.skip_metadata();
+                }
+                "point_data" | "cell_data" => {
+                    let point = kw == "point_data";
+                    let section = if point { "POINT_DATA" } else { "CELL_DATA" };
+                    let n = self.expect_count(section, "the number of tuples")?;
+                    let slot = if point {
+                        &mut point_data_at
+                    } else {
+                        &mut cell_data_at
+                    };
+                    match *slot {
+                        Some((m, _)) if m != n => {
+                            return Err(self.err(
+                                section,
+                                at,
+                                format!("{section} {n} after {section} {m}"),
+                            ))
+                        }
+                        _ => *slot = Some((n, at)),
+                    }
+                    attr = if point {
+                        Attr::Point { n, at }
+                    } else {
+                        Attr::Cell { n, at }
+                    };
+                }
+                "field" => {
+                    let (prefix, n_expected) = match attr {
+                        Attr::None => ("", None),
+                        Attr::Point { n, .. } => ("POINT_DATA/", Some(n)),
+                        Attr::Cell { n, .. } => ("CELL_DATA/", Some(n)),
+                    };
+                    let arrays = self.read_field(prefix)?;
+                    if let Some(n) = n_expected {
+                        if let Some(a) = arrays.iter().find(|a| a.components > 0 && a.tuples() != n)
+                        {
+                            return Err(self.err(
+                                &format!("{prefix}FIELD"),
+                                at,
+                                format!(
+                                    "array {} has {} tuples, the section has {n}",
+                                    a.name.escape_debug(),
+                                    a.tuples()
+                                ),
+                            ));
+                        }
+                    }
+                    match attr {
+                        Attr::None => mesh.field_arrays.extend(arrays),
+                        Attr::Point { .. } => mesh.point_arrays.extend(arrays),
+                        Attr::Cell { .. } => mesh.cell_arrays.extend(arrays),
+                    }
+                }
+                "metadata" => {
+                    self.pos = at;
+                    self.skip_metadata();
+                }
+                "scalars"
+                | "color_scalars"
+                | "normals"
+                | "vectors"
+                | "texture_coordinates"
+                | "tensors"
+                | "tensors6"
+                | "lookup_table"
+                | "global_ids"
+                | "pedigree_ids" => {
+                    let n = match attr {
+                        Attr::Point { n, .. } | Attr::Cell { n, .. } => n,
+                        Attr::None => {
+                            return Err(self.err(
+                                &kw.to_ascii_uppercase(),
+                                at,
+                                "attribute data outside POINT_DATA / CELL_DATA",
+                            ))
+                        }
+                    };
+                    if let Some(a) = self.read_attribute(kw, n)? {
+                        match attr {
+                            Attr::Point { .. } => mesh.point_arrays.push(a),
+                            _ => mesh.cell_arrays.push(a),
+                        }
+                    }
+                }
+                _ => {
+                    let section = match attr {
+                        Attr::None => dataset.as_str(),
+                        Attr::Point { .. } => "POINT_DATA",
+                        Attr::Cell { .. } => "CELL_DATA",
+                    };
+                    let known = [
+                        "polygons",
+                        "triangle_strips",
+                        "vertices",
+                        "lines",
+                        "cells",
+                        "cell_types",
+                    ];
+                    let msg = if known.contains(&kw) {
+                        format!("{} is not valid in {dataset}", show(tok))
+                    } else {
+                        format!("unknown keyword {}", show(tok))
+                    };
+                    return Err(self.err(section, at, msg));
+                }
+            }
+        }
+
+        if let Some(g) = grid {
+            let Some(types) = g.types.as_deref() else {
+                return Err(self.err("CELLS", g.cells.block.start, "CELLS without CELL_TYPES"));
+            };
+            let npts = points_at.map(|_| mesh.positions.len());
+            self.emit(
+                &g.cells,
+                "CELLS",
+                Shape::Ignore,
+                Some(types),
+                npts,
+                &mut out,
+            )?;
+        }
+
+        let npts = mesh.positions.len();
+        if let Some((v, section, block, signed32)) = out.deferred {
+            if v as usize >= npts {
+                // Cells came before POINTS: located at the start of their list.
+                let shown = if signed32 && v > i32::MAX as u32 {
+                    (v as i32).to_string()
+                } else {
+                    v.to_string()
+                };
+                return Err(self.err(
+                    section,
+                    block.start,
+                    format!("point index {shown} is out of range (the file has {npts} points)"),
+                ));
+            }
+        }
+        if let Some((n, at)) = point_data_at {
+            if n != npts {
+                return Err(self.err(
+                    "POINT_DATA",
+                    at,
+                    format!("POINT_DATA {n} but the file has {npts} points"),
+                ));
+            }
+        }
+        if let Some((n, at)) = cell_data_at {
+            if n != out.total_cells {
+                return Err(self.err(
+                    "CELL_DATA",
+                    at,
+                    format!("CELL_DATA {n} but the file has {} cells", out.total_cells),
+                ));
+            }
+        }
+
+        let finite = |p: &[f64; 3]| p[0].is_finite() && p[1].is_finite() && p[2].is_finite();
+        if !mesh.positions.iter().all(finite) {
+            let ok: Vec<bool> = mesh.positions.iter().map(finite).collect();
+            let before = out.triangles.len();
+            out.triangles
+                .retain(|t| ok[t[0] as usize] && ok[t[1] as usize] && ok[t[2] as usize]);
+            out.stats.nonfinite_triangles = before - out.triangles.len();
+        }
+        mesh.triangles = out.triangles;
+        mesh.stats = out.stats;
+        Ok(mesh)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ints_parse_with_ranges() {
+        assert_eq!(parse_ascii(DType::U8, b"255"), Some(255.0));
+        assert_eq!(parse_ascii(DType::U8, b"256"), None);
+        assert_eq!(parse_ascii(DType::I8, b"-128"), Some(-128.0));
+        assert_eq!(parse_ascii(DType::I8, b"-129"), None);
+        assert_eq!(parse_ascii(DType::U32, b"-1"), None);
+        assert_eq!(
+            parse_ascii(DType::U64, b"18446744073709551615"),
+            Some(u64::MAX as f64)
+        );
+        assert_eq!(
+            parse_ascii(DType::I64, b"-9223372036854775808"),
+            Some(i64::MIN as f64)
+        );
+        assert_eq!(parse_ascii(DType::Bit, b"7"), Some(1.0));
+        assert_eq!(parse_ascii(DType::I32, b"3.0"), None);
+        assert_eq!(parse_ascii(DType::F32, b"0.1"), Some(f64::from(0.1f32)));
+        assert_eq!(parse_ascii(DType::F64, b"0.1"), Some(0.1));
+        assert!(parse_ascii(DType::F64, b"nan").unwrap().is_nan());
+    }
+
+    #[test]
+    fn names_decode() {
+        assert_eq!(decode_name(b"a%20b"), "a b");
+        assert_eq!(decode_name(b"100%"), "100%");
+        assert_eq!(decode_name(b"%4"), "%4");
+        assert_eq!(decode_name(b"x%zz"), "x%zz");
+    }
+
+    #[test]
+    fn bits_unpack_msb_first() {
+        assert_eq!(
+            decode_be(DType::Bit, &[0b1010_0000], 3),
+            vec![1.0, 0.0, 1.0]
+        );
+    }
+}
+
+/// True when the head of a file is a legacy VTK header (`# vtk DataFile Version`).
+pub fn sniff(head: &[u8]) -> bool {
+    let h = head.strip_prefix(b"\xef\xbb\xbf").unwrap_or(head);
+    let h = &h[h
+        .iter()
+        .position(|c| !c.is_ascii_whitespace())
+        .unwrap_or(h.len())..];
+    h.len() >= 5 && h[0] == b'#' && {
+        let rest: Vec<u8> = h[1..h.len().min(40)]
+            .iter()
+            .filter(|c| !c.is_ascii_whitespace())
+            .map(|c| c.to_ascii_lowercase())
+            .collect();
+        rest.starts_with(b"vtk")
+    }
+}
+
+/// The format table's entry: the file's one data set.
+pub fn read_datasets(bytes: &[u8], path: &Path) -> Result<Vec<crate::dataset::DataSet>, ReadError> {
+    Ok(vec![parse_dataset(bytes, &path.display().to_string())?])
+}
+
+use crate::io::error::ReadError;
+
+impl From<VtkError> for ReadError {
+    fn from(e: VtkError) -> ReadError {
+        let loc = match e.location {
+            Location::Line(n) => crate::io::Location::Line(n),
+            Location::Byte(n) => crate::io::Location::Byte(n),
+            Location::File => crate::io::Location::File,
+        };
+        ReadError::invalid(&e.file, e.section, loc, e.message)
+    }
+}
+
+/// Parses a legacy VTK file into its data set (cells as the file gives them).
+pub fn parse_dataset(bytes: &[u8], name: &str) -> Result<crate::dataset::DataSet, ReadError> {
+    let mesh = parse_vtk(bytes, name)?;
+    let mut cells = crate::dataset::Cells::new();
+    for t in &mesh.triangles {
+        cells.push(crate::dataset::CellType::TRIANGLE, t);
+    }
+    Ok(crate::dataset::DataSet {
+        format: mesh.format,
+        points: mesh.positions,
+        cells,
+        point_arrays: mesh.point_arrays,
+        cell_arrays: mesh.cell_arrays,
+        field_arrays: mesh.field_arrays,
+        ..Default::default()
+    })
+}

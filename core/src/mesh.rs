@@ -1,0 +1,235 @@
+//! Mesh: what a mesh file holds (positions, triangles, named point/cell/field arrays), nothing more.
+//!
+//! Readers (`io::vtk`, `io::tris_txt`, `generate`) produce a [`Mesh`]; nothing downstream knows
+//! the file format. Values are stored as `f64` whatever their type on disk (every integer type up
+//! to 32 bits and every `f32` converts to `f64` exactly); the on-disk type is kept as a name so
+//! that `meshshot info` can report it and the course's `f32` cast of scalars can be applied.
+
+/// What role a data array plays, as its VTK keyword says.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ArrayKind {
+    /// `SCALARS name type [ncomp]` (optionally with a `LOOKUP_TABLE`).
+    Scalars,
+    /// `COLOR_SCALARS name ncomp`: colours in [0, 1] (or bytes / 255 in binary files).
+    ColorScalars,
+    /// `NORMALS name type`: three components.
+    Normals,
+    /// `VECTORS name type`: three components.
+    Vectors,
+    /// `TEXTURE_COORDINATES`, `TENSORS`: read, kept, not used for rendering.
+    Other,
+    /// An array of a `FIELD` block.
+    Field,
+}
+
+/// The type of an array's values on disk (every reader maps its own names onto these).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum ScalarType {
+    /// One bit per value (legacy VTK `bit`).
+    Bit,
+    I8,
+    U8,
+    I16,
+    U16,
+    I32,
+    U32,
+    I64,
+    U64,
+    F32,
+    #[default]
+    F64,
+}
+
+impl ScalarType {
+    /// The legacy VTK name (`float`, `double`, `unsigned_char`, `int`, `long`, ...).
+    pub fn legacy_name(self) -> &'static str {
+        match self {
+            ScalarType::Bit => "bit",
+            ScalarType::I8 => "char",
+            ScalarType::U8 => "unsigned_char",
+            ScalarType::I16 => "short",
+            ScalarType::U16 => "unsigned_short",
+            ScalarType::I32 => "int",
+            ScalarType::U32 => "unsigned_int",
+            ScalarType::I64 => "long",
+            ScalarType::U64 => "unsigned_long",
+            ScalarType::F32 => "float",
+            ScalarType::F64 => "double",
+        }
+    }
+
+    /// The VTK XML name (`Float32`, `UInt8`, `Int64`, ...; `bit` is `Bit`).
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            ScalarType::Bit => "Bit",
+            ScalarType::I8 => "Int8",
+            ScalarType::U8 => "UInt8",
+            ScalarType::I16 => "Int16",
+            ScalarType::U16 => "UInt16",
+            ScalarType::I32 => "Int32",
+            ScalarType::U32 => "UInt32",
+            ScalarType::I64 => "Int64",
+            ScalarType::U64 => "UInt64",
+            ScalarType::F32 => "Float32",
+            ScalarType::F64 => "Float64",
+        }
+    }
+
+    /// Bytes per value (`Bit`: 0, packed).
+    pub fn size(self) -> usize {
+        match self {
+            ScalarType::Bit => 0,
+            ScalarType::I8 | ScalarType::U8 => 1,
+            ScalarType::I16 | ScalarType::U16 => 2,
+            ScalarType::I32 | ScalarType::U32 | ScalarType::F32 => 4,
+            ScalarType::I64 | ScalarType::U64 | ScalarType::F64 => 8,
+        }
+    }
+
+    /// True for `F32` and `F64`.
+    pub fn is_float(self) -> bool {
+        matches!(self, ScalarType::F32 | ScalarType::F64)
+    }
+}
+
+impl std::fmt::Display for ScalarType {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.legacy_name())
+    }
+}
+
+/// One named array: `values.len() == tuples * components`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DataArray {
+    pub name: String,
+    pub kind: ArrayKind,
+    /// The value type on disk (`f32` for a `float` / `Float32` array, ...).
+    pub data_type: ScalarType,
+    pub components: usize,
+    pub values: Vec<f64>,
+}
+
+impl DataArray {
+    /// Number of tuples (`values.len() / components`).
+    pub fn tuples(&self) -> usize {
+        self.values.len().checked_div(self.components).unwrap_or(0)
+    }
+
+    /// Tuple `i` as a slice of `components` values.
+    pub fn tuple(&self, i: usize) -> &[f64] {
+        &self.values[i * self.components..(i + 1) * self.components]
+    }
+
+    /// Smallest and largest finite value of component `c` (`None` when there is none).
+    pub fn range(&self, c: usize) -> Option<(f64, f64)> {
+        let mut out: Option<(f64, f64)> = None;
+        for t in 0..self.tuples() {
+            let v = self.values[t * self.components + c];
+            if v.is_finite() {
+                out = Some(match out {
+                    None => (v, v),
+                    Some((lo, hi)) => (lo.min(v), hi.max(v)),
+                });
+            }
+        }
+        out
+    }
+}
+
+/// Counters a reader fills in so that `meshshot info` can say what it did to the cells.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ReadStats {
+    /// Polygons with more than three corners, split as fans.
+    pub polygons_split: usize,
+    /// Triangles produced by splitting polygons and strips (beyond the first of each cell).
+    pub triangles_from_splits: usize,
+    /// Triangle strips read.
+    pub strips: usize,
+    /// Polygons or strips with fewer than three corners (ignored).
+    pub degenerate_cells: usize,
+    /// Triangles skipped because a corner has a NaN or infinite coordinate.
+    pub nonfinite_triangles: usize,
+    /// Cells that draw nothing (unknown types, empty cells), counted by the geometry stage.
+    pub ignored_cells: usize,
+    /// The input's cells by type (what `meshshot info` lists).
+    pub cell_types: Vec<(crate::dataset::CellType, usize)>,
+    /// The input's data set kind and, for multiblock / parallel files, how many blocks or pieces.
+    pub dataset_kind: crate::dataset::DataSetKind,
+    pub blocks: usize,
+    /// Concave polygons triangulated by ear clipping (not as fans).
+    pub polygons_ear_clipped: usize,
+    /// Faces of volume cells kept as the exterior surface, and faces hidden (shared by two cells).
+    pub exterior_faces: usize,
+    pub interior_faces: usize,
+}
+
+/// A triangle mesh as read from a file.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Mesh {
+    /// Where it came from, e.g. `legacy VTK 3.0, BINARY, POLYDATA` (for `meshshot info`).
+    pub format: String,
+    pub positions: Vec<[f64; 3]>,
+    /// Indices into `positions`, in input order (the order decides depth ties).
+    pub triangles: Vec<[u32; 3]>,
+    /// POINT_DATA arrays, one tuple per position.
+    pub point_arrays: Vec<DataArray>,
+    /// CELL_DATA arrays, one tuple per input cell (not per triangle after splitting).
+    pub cell_arrays: Vec<DataArray>,
+    /// Dataset-level FIELD arrays (e.g. the course's `avtOriginalBounds`).
+    pub field_arrays: Vec<DataArray>,
+    /// The input cell each triangle came from (index into `cell_arrays`' tuples), or empty when
+    /// the mesh has no cells of its own (generated meshes, the triangle text format).
+    pub triangle_cells: Vec<u32>,
+    /// Line segments to draw (from lines, poly-lines, 1-D structured data), in input order.
+    pub lines: Vec<[u32; 2]>,
+    /// The input cell of each segment.
+    pub line_cells: Vec<u32>,
+    /// Points to draw (from vertex and poly-vertex cells), in input order.
+    pub vertices: Vec<u32>,
+    /// The input cell of each drawn point.
+    pub vertex_cells: Vec<u32>,
+    pub stats: ReadStats,
+}
+
+impl Mesh {
+    /// The first point array with this name.
+    pub fn point_array(&self, name: &str) -> Option<&DataArray> {
+        self.point_arrays.iter().find(|a| a.name == name)
+    }
+
+    /// The first point array of this kind.
+    pub fn point_array_of_kind(&self, kind: ArrayKind) -> Option<&DataArray> {
+        self.point_arrays.iter().find(|a| a.kind == kind)
+    }
+
+    /// Point normals: the first `NORMALS` point array, if it has three components.
+    pub fn point_normals(&self) -> Option<&DataArray> {
+        self.point_array_of_kind(ArrayKind::Normals)
+            .filter(|a| a.components == 3)
+    }
+
+    /// The scalar used for colour by default: the first one-component `SCALARS` point array.
+    pub fn default_scalar(&self) -> Option<&DataArray> {
+        self.point_arrays
+            .iter()
+            .find(|a| a.kind == ArrayKind::Scalars && a.components == 1)
+    }
+
+    /// Axis-aligned bounds of the finite positions, `None` for an empty mesh.
+    pub fn bounds(&self) -> Option<([f64; 3], [f64; 3])> {
+        let mut out: Option<([f64; 3], [f64; 3])> = None;
+        for p in &self.positions {
+            if !p.iter().all(|v| v.is_finite()) {
+                continue;
+            }
+            out = Some(match out {
+                None => (*p, *p),
+                Some((lo, hi)) => (
+                    [lo[0].min(p[0]), lo[1].min(p[1]), lo[2].min(p[2])],
+                    [hi[0].max(p[0]), hi[1].max(p[1]), hi[2].max(p[2])],
+                ),
+            });
+        }
+        out
+    }
+}

@@ -1,0 +1,678 @@
+//! The fast path against the plain path: random scenes in, identical colour bytes and depth bits
+//! required out, at several thread counts and band heights.
+
+use meshshot_core::camera::get_camera;
+use meshshot_core::color_map::ColorMap;
+use meshshot_core::mesh::{ArrayKind, DataArray, Mesh};
+use meshshot_core::raster::fast::{
+    render_fast, render_fast_into, render_fast_with, render_fast_with_stats, render_shade_map_fast,
+    use_portable_code, FastConfig,
+};
+use meshshot_core::raster::plain::{rasterize_triangle, FragmentSink};
+use meshshot_core::raster::Attrs;
+use meshshot_core::render::{render_plain, render_shade_map, RenderOptions};
+use meshshot_core::scene::{
+    build_scene, ColorSource, LightDirection, Projection, Scene, SceneOptions, ShadingMode,
+    ViewDirection,
+};
+use meshshot_core::shade::{LightingParameters, ShadeTerm, Sidedness};
+use meshshot_core::Framebuffer;
+use proptest::prelude::*;
+
+/// The first difference between two framebuffers, for the failure message.
+fn first_difference(a: &Framebuffer, b: &Framebuffer) -> Option<String> {
+    if (a.width, a.height) != (b.width, b.height) {
+        return Some(format!(
+            "sizes {}x{} vs {}x{}",
+            a.width, a.height, b.width, b.height
+        ));
+    }
+    for i in 0..a.width * a.height {
+        let (ca, cb) = (&a.rgb[3 * i..3 * i + 3], &b.rgb[3 * i..3 * i + 3]);
+        if ca != cb || a.depth[i].to_bits() != b.depth[i].to_bits() {
+            return Some(format!(
+                "pixel (col {}, row {}): plain rgb {ca:?} depth {:e}, fast rgb {cb:?} depth {:e}",
+                i % a.width,
+                i / a.width,
+                a.depth[i],
+                b.depth[i]
+            ));
+        }
+    }
+    None
+}
+
+/// Renders on both paths at each (threads, band height) and requires identical bytes.
+fn check_scene(scene: &Scene, opts: &RenderOptions, configs: &[(usize, usize)]) {
+    let plain = render_plain(scene, opts);
+    for &(threads, band_height) in configs {
+        let fast = render_fast_with(
+            scene,
+            opts,
+            FastConfig {
+                threads,
+                band_height,
+            },
+        );
+        if let Some(d) = first_difference(&plain, &fast) {
+            panic!(
+                "fast path differs at threads {threads}, band height {band_height}, depth test {}: {d}",
+                opts.depth_test
+            );
+        }
+    }
+}
+
+/// A coordinate along one axis of an image `size` pixels long: mostly on screen, often exactly
+/// on or within a hair of a pixel centre, sometimes far off screen or huge.
+fn coord(size: usize) -> impl Strategy<Value = f64> {
+    let s = size as f64;
+    let k = 0..=(size as i64 + 1);
+    prop_oneof![
+        4 => -0.3 * s..1.3 * s,
+        2 => k.clone().prop_map(|k| k as f64),
+        2 => (k.clone(), prop_oneof![Just(1e-6), Just(-1e-6), Just(1e-5), Just(-1e-5),
+                Just(9.999e-6), Just(-9.999e-6), Just(1.0001e-5), Just(-1.0001e-5), Just(0.5)])
+            .prop_map(|(k, e)| k as f64 + e),
+        1 => prop_oneof![Just(-1e6), Just(1e6), Just(-3e7), Just(1e300), Just(-1e300),
+                Just(1.5e308), Just(-1.7e308)],
+    ]
+}
+
+/// A depth: often one of a few equal values (ties), sometimes anything, a few beyond [-1, 1].
+fn depth_value() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        3 => prop_oneof![Just(-0.5), Just(0.0), Just(-0.0), Just(0.5), Just(-1.0)],
+        2 => -1.2..1.0f64,
+        1 => prop_oneof![Just(-3.0), Just(2.0), Just(1e300), Just(-1e300)],
+    ]
+}
+
+/// Triangles as corner indices into a point list built alongside: each new triangle either
+/// reuses earlier points (shared edges, repeated corners) or adds its own, some of them tiny
+/// (sub-pixel), collinear, or with horizontal or vertical edges.
+#[derive(Debug, Clone)]
+struct RandomMesh {
+    width: usize,
+    height: usize,
+    positions: Vec<[f64; 3]>,
+    triangles: Vec<[u32; 3]>,
+    normals: Vec<f64>,
+    colors: Vec<f64>,
+    scalars: Vec<f64>,
+}
+
+fn random_mesh(max_tris: usize) -> impl Strategy<Value = RandomMesh> {
+    (1usize..=48, 1usize..=40).prop_flat_map(move |(w, h)| {
+        let point = move || (coord(w), coord(h), depth_value());
+        let tri_shape = prop_oneof![
+            // Three free corners.
+            4 => (point(), point(), point())
+                .prop_map(|(a, b, c)| vec![a, b, c]),
+            // Sub-pixel: a corner and two small offsets.
+            3 => (point(), -0.9..0.9f64, -0.9..0.9f64, -0.9..0.9f64, -0.9..0.9f64,
+                  depth_value(), depth_value())
+                .prop_map(|(a, dx1, dy1, dx2, dy2, z1, z2)| vec![
+                    a, (a.0 + dx1, a.1 + dy1, z1), (a.0 + dx2, a.1 + dy2, z2)]),
+            // Horizontal or vertical edge, collinear, repeated corner.
+            2 => (point(), point(), 0..4usize, -3.0..3.0f64)
+                .prop_map(|(a, b, kind, s)| match kind {
+                    0 => vec![a, (b.0, a.1, b.2), b],
+                    1 => vec![a, (a.0, b.1, b.2), b],
+                    2 => vec![a, b, (a.0 + s * (b.0 - a.0), a.1 + s * (b.1 - a.1), a.2)],
+                    _ => vec![a, a, b],
+                }),
+        ];
+        let reuse = prop::collection::vec((0usize..1000, 0usize..1000, 0usize..1000), 0..4);
+        (
+            Just((w, h)),
+            prop::collection::vec((tri_shape, any::<bool>()), 0..max_tris),
+            reuse,
+            prop::collection::vec(-1.5..1.5f64, 3),
+        )
+            .prop_map(|((w, h), shapes, reuse, nseed)| {
+                let mut positions: Vec<[f64; 3]> = Vec::new();
+                let mut triangles = Vec::new();
+                for (corners, share) in shapes {
+                    let base = positions.len() as u32;
+                    let mut idx = [base, base + 1, base + 2];
+                    for c in &corners {
+                        positions.push([c.0, c.1, c.2]);
+                    }
+                    // Share a corner with the previous triangle (a shared edge).
+                    if share && base >= 3 {
+                        idx[0] = base - 1;
+                    }
+                    triangles.push(idx);
+                }
+                let n = positions.len() as u32;
+                if n > 0 {
+                    for (a, b, c) in reuse {
+                        triangles.push([a as u32 % n, b as u32 % n, c as u32 % n]);
+                    }
+                }
+                let np = positions.len();
+                let mut normals = Vec::with_capacity(3 * np);
+                let mut colors = Vec::with_capacity(3 * np);
+                let mut scalars = Vec::with_capacity(np);
+                for i in 0..np {
+                    let f = i as f64;
+                    let nrm = [
+                        (f * 0.37 + nseed[0]).sin(),
+                        (f * 0.11 + nseed[1]).cos(),
+                        (f * 0.23 + nseed[2]).sin() - 0.5,
+                    ];
+                    // Every seventh normal is zero (a degenerate corner).
+                    if i % 7 == 3 {
+                        normals.extend_from_slice(&[0.0; 3]);
+                    } else {
+                        normals.extend_from_slice(&nrm);
+                    }
+                    colors.extend_from_slice(&[
+                        (f * 0.31).sin().abs(),
+                        (f * 0.17).cos().abs(),
+                        ((f * 0.05).sin() * 1.2).abs(),
+                    ]);
+                    scalars.push(0.5 + 6.0 * ((f * 0.13).sin().abs()));
+                }
+                RandomMesh {
+                    width: w,
+                    height: h,
+                    positions,
+                    triangles,
+                    normals,
+                    colors,
+                    scalars,
+                }
+            })
+    })
+}
+
+fn array(name: &str, kind: ArrayKind, components: usize, values: Vec<f64>) -> DataArray {
+    DataArray {
+        name: name.into(),
+        kind,
+        data_type: meshshot_core::mesh::ScalarType::F64,
+        components,
+        values,
+    }
+}
+
+fn to_mesh(m: &RandomMesh, with_normals: bool) -> Mesh {
+    let mut point_arrays = vec![
+        array("rgb", ArrayKind::ColorScalars, 3, m.colors.clone()),
+        array("s", ArrayKind::Scalars, 1, m.scalars.clone()),
+    ];
+    if with_normals {
+        point_arrays.push(array("Normals", ArrayKind::Normals, 3, m.normals.clone()));
+    }
+    Mesh {
+        positions: m.positions.clone(),
+        triangles: m.triangles.clone(),
+        point_arrays,
+        ..Mesh::default()
+    }
+}
+
+/// Everything `build_scene` can be asked, drawn at random.
+#[derive(Debug, Clone)]
+struct RandomOptions {
+    projection: u8,
+    frame: i64,
+    colors: u8,
+    flat_color: bool,
+    shading: ShadingMode,
+    term: ShadeTerm,
+    renormalize: bool,
+    one_sided: bool,
+    normalize_reflection: bool,
+    ks_alpha: (f64, f64),
+    light_from_camera: bool,
+    view_toward_eye: bool,
+    with_normals: bool,
+    depth_test: bool,
+}
+
+fn random_options() -> impl Strategy<Value = RandomOptions> {
+    (
+        (
+            prop_oneof![6 => Just(0u8), 1 => Just(1u8), 1 => Just(2u8)],
+            0i64..1000,
+            0u8..3,
+            any::<bool>(),
+        ),
+        (
+            prop_oneof![
+                Just(ShadingMode::None),
+                Just(ShadingMode::Flat),
+                Just(ShadingMode::Gouraud),
+                Just(ShadingMode::Phong)
+            ],
+            prop_oneof![
+                4 => Just(ShadeTerm::Total),
+                1 => Just(ShadeTerm::Ambient),
+                1 => Just(ShadeTerm::Diffuse),
+                1 => Just(ShadeTerm::Specular)
+            ],
+            any::<bool>(),
+            any::<bool>(),
+            any::<bool>(),
+            prop_oneof![Just((5.3, 7.5)), Just((2.8, 50.5)), Just((2.3, 2.5))],
+        ),
+        (
+            any::<bool>(),
+            any::<bool>(),
+            any::<bool>(),
+            prop::bool::weighted(0.75),
+        ),
+    )
+        .prop_map(
+            |(
+                (projection, frame, colors, flat_color),
+                (shading, term, renormalize, one_sided, normalize_reflection, ks_alpha),
+                (light_from_camera, view_toward_eye, with_normals, depth_test),
+            )| RandomOptions {
+                projection,
+                frame,
+                colors,
+                flat_color,
+                shading,
+                term,
+                renormalize,
+                one_sided,
+                normalize_reflection,
+                ks_alpha,
+                light_from_camera,
+                view_toward_eye,
+                with_normals,
+                depth_test,
+            },
+        )
+}
+
+fn scene_options(m: &RandomMesh, o: &RandomOptions) -> SceneOptions {
+    let projection = match o.projection {
+        0 => Projection::Identity,
+        1 => Projection::Course1E,
+        _ => Projection::Camera(get_camera(o.frame, 1000)),
+    };
+    let colors = match o.colors {
+        0 => ColorSource::PointColors { name: "rgb".into() },
+        1 => ColorSource::Scalar {
+            name: Some("s".into()),
+            map: ColorMap::course(),
+            course: false,
+        },
+        _ => ColorSource::Constant([0.8, 0.5, 0.25]),
+    };
+    SceneOptions {
+        width: m.width,
+        height: m.height,
+        projection,
+        colors,
+        flat_color: o.flat_color,
+        shading: o.shading,
+        lighting: LightingParameters {
+            ks: o.ks_alpha.0,
+            alpha: o.ks_alpha.1,
+            diffuse: if o.one_sided {
+                Sidedness::OneSided
+            } else {
+                Sidedness::TwoSided
+            },
+            normalize_reflection: o.normalize_reflection,
+            ..LightingParameters::default()
+        },
+        light: if o.light_from_camera {
+            LightDirection::FromCamera
+        } else {
+            LightDirection::Fixed
+        },
+        view: if o.view_toward_eye {
+            ViewDirection::TowardEye
+        } else {
+            ViewDirection::Constant([0.0, 0.0, -1.0])
+        },
+        term: o.term,
+        renormalize: o.renormalize,
+        keep_vertex_shading: false,
+    }
+}
+
+/// Positions for the fixed 1E mapping and the camera: device-like coordinates mapped back to
+/// the course's world cube, so that the triangles land on (and around) the small image.
+fn to_world(m: &RandomMesh, o: &RandomOptions) -> RandomMesh {
+    let mut m = m.clone();
+    match o.projection {
+        1 => {
+            for p in &mut m.positions {
+                *p = [p[0] / 50.0 - 10.0, p[1] / 50.0 - 10.0, p[2] / 0.05 + 10.0];
+            }
+        }
+        2 => {
+            let (w, h) = (m.width as f64, m.height as f64);
+            for p in &mut m.positions {
+                *p = [
+                    20.0 * p[0] / w - 10.0,
+                    20.0 * p[1] / h - 10.0,
+                    10.0 * p[2].clamp(-1.0, 1.0),
+                ];
+            }
+        }
+        _ => {}
+    }
+    m
+}
+
+const CONFIGS: [(usize, usize); 6] = [(1, 0), (2, 1), (3, 3), (8, 5), (2, 16), (3, 64)];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// Random meshes through the real front end (`build_scene`) with random options.
+    #[test]
+    fn fast_matches_plain_on_random_meshes(m in random_mesh(300), o in random_options()) {
+        let m = to_world(&m, &o);
+        let mesh = to_mesh(&m, o.with_normals);
+        let Ok(scene) = build_scene(&mesh, &scene_options(&m, &o)) else {
+            return Ok(());
+        };
+        let opts = RenderOptions { depth_test: o.depth_test, background: [3, 7, 11] };
+        check_scene(&scene, &opts, &CONFIGS);
+    }
+
+    /// Scenes `build_scene` never makes: non-finite coordinates and attributes injected after
+    /// the fact (the fast path must skip exactly the triangles the plain path skips).
+    #[test]
+    fn fast_matches_plain_with_non_finite_values(
+        m in random_mesh(120),
+        o in random_options(),
+        poison in prop::collection::vec((0usize..10_000, 0usize..10, 0usize..3), 0..12),
+    ) {
+        let mut o = o;
+        o.projection = 0;
+        let mesh = to_mesh(&m, o.with_normals);
+        let Ok(mut scene) = build_scene(&mesh, &scene_options(&m, &o)) else {
+            return Ok(());
+        };
+        let n = scene.points.len();
+        if n > 0 {
+            for (p, slot, kind) in poison {
+                let v = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][kind];
+                let pt = &mut scene.points[p % n];
+                match slot {
+                    0 => pt.x = v,
+                    1 => pt.y = v,
+                    s => pt.attrs[s - 2] = v,
+                }
+            }
+        }
+        if let Some(face) = scene.face_shade.as_mut() {
+            if let Some(f) = face.first_mut() {
+                *f = f64::NAN;
+            }
+        }
+        let opts = RenderOptions { depth_test: o.depth_test, background: [0, 0, 0] };
+        check_scene(&scene, &opts, &CONFIGS);
+    }
+
+    /// The shade map (the lecture's per-pixel shading values) on both paths.
+    #[test]
+    fn shade_map_matches_plain(m in random_mesh(150), o in random_options()) {
+        let m = to_world(&m, &o);
+        let mesh = to_mesh(&m, o.with_normals);
+        let Ok(scene) = build_scene(&mesh, &scene_options(&m, &o)) else {
+            return Ok(());
+        };
+        let opts = RenderOptions { depth_test: o.depth_test, background: [0, 0, 0] };
+        let plain = render_shade_map(&scene, &opts);
+        for threads in [1, 2] {
+            let fast = render_shade_map_fast(&scene, &opts, threads);
+            let same = plain.len() == fast.len()
+                && plain.iter().zip(&fast).all(|(a, b)| a.to_bits() == b.to_bits());
+            prop_assert!(same, "shade map differs at {threads} threads");
+        }
+    }
+}
+
+/// Counts the plain path's fragments.
+struct Count(u64);
+impl FragmentSink for Count {
+    fn fragment(&mut self, _col: usize, _row: usize, _attrs: &Attrs) {
+        self.0 += 1;
+    }
+}
+
+/// A small deterministic generator (the test must not depend on proptest's seed).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// A few thousand random triangles of every size on an odd-sized image, Phong-shaded.
+fn odd_size_scene(shading: ShadingMode) -> Scene {
+    let (w, h) = (257usize, 131usize);
+    let mut rng = Lcg(0x5eed);
+    let mut positions = Vec::new();
+    let mut triangles = Vec::new();
+    for t in 0..4000u32 {
+        let size = match t % 4 {
+            0 => 0.8,
+            1 => 4.0,
+            2 => 30.0,
+            _ => 300.0,
+        };
+        let (cx, cy) = (
+            rng.next() * 1.2 * w as f64 - 10.0,
+            rng.next() * 1.2 * h as f64 - 10.0,
+        );
+        for _ in 0..3 {
+            let z = if t % 3 == 0 {
+                [-0.5, 0.0, 0.5][(rng.next() * 3.0) as usize % 3]
+            } else {
+                rng.next() * 2.0 - 1.0
+            };
+            positions.push([
+                cx + (rng.next() - 0.5) * size,
+                cy + (rng.next() - 0.5) * size,
+                z,
+            ]);
+        }
+        triangles.push([3 * t, 3 * t + 1, 3 * t + 2]);
+    }
+    let np = positions.len();
+    let normals: Vec<f64> = (0..3 * np).map(|_| rng.next() * 2.0 - 1.0).collect();
+    let colors: Vec<f64> = (0..3 * np).map(|_| rng.next()).collect();
+    let mesh = Mesh {
+        positions,
+        triangles,
+        point_arrays: vec![
+            array("rgb", ArrayKind::ColorScalars, 3, colors),
+            array("Normals", ArrayKind::Normals, 3, normals),
+        ],
+        ..Mesh::default()
+    };
+    let so = SceneOptions {
+        width: w,
+        height: h,
+        projection: Projection::Identity,
+        colors: ColorSource::PointColors { name: "rgb".into() },
+        shading,
+        ..SceneOptions::course_1d()
+    };
+    build_scene(&mesh, &so).unwrap()
+}
+
+#[test]
+fn odd_size_image_with_thousands_of_triangles() {
+    for shading in [ShadingMode::Phong, ShadingMode::Gouraud] {
+        let scene = odd_size_scene(shading);
+        for depth_test in [true, false] {
+            let opts = RenderOptions {
+                depth_test,
+                background: [0, 0, 0],
+            };
+            check_scene(
+                &scene,
+                &opts,
+                &[(1, 0), (2, 0), (3, 7), (8, 1), (2, 32), (2, 200)],
+            );
+        }
+    }
+}
+
+/// The portable code (what runs without AVX2) against the plain path. Other tests may run at the
+/// same time with either code: both must give the same bytes, so the switch cannot make them
+/// fail.
+#[test]
+fn portable_code_matches_plain() {
+    use_portable_code(true);
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
+        cases: 64,
+        ..ProptestConfig::default()
+    });
+    let result = runner.run(&(random_mesh(200), random_options()), |(m, o)| {
+        let m = to_world(&m, &o);
+        let mesh = to_mesh(&m, o.with_normals);
+        if let Ok(scene) = build_scene(&mesh, &scene_options(&m, &o)) {
+            let opts = RenderOptions {
+                depth_test: o.depth_test,
+                background: [1, 2, 3],
+            };
+            check_scene(&scene, &opts, &[(1, 0), (2, 3)]);
+        }
+        Ok(())
+    });
+    for shading in [ShadingMode::Phong, ShadingMode::Flat] {
+        check_scene(
+            &odd_size_scene(shading),
+            &RenderOptions::default(),
+            &[(1, 0), (3, 5)],
+        );
+    }
+    use_portable_code(false);
+    result.unwrap();
+}
+
+/// Rendering into a used framebuffer of another size overwrites all of it.
+#[test]
+fn render_into_a_used_framebuffer() {
+    let scene = odd_size_scene(ShadingMode::Phong);
+    let opts = RenderOptions::default();
+    let plain = render_plain(&scene, &opts);
+    for (w, h) in [(1000, 7), (3, 2), (257, 131)] {
+        let mut fb = Framebuffer::new(w, h);
+        fb.rgb.fill(200);
+        fb.depth.fill(7.0);
+        let cfg = FastConfig {
+            threads: 2,
+            band_height: 0,
+        };
+        render_fast_into(&scene, &opts, cfg, &mut fb);
+        assert_eq!(first_difference(&plain, &fb), None);
+    }
+}
+
+#[test]
+fn stats_add_up() {
+    let scene = odd_size_scene(ShadingMode::Phong);
+    let opts = RenderOptions::default();
+    let (fb, st) = render_fast_with_stats(
+        &scene,
+        &opts,
+        FastConfig {
+            threads: 2,
+            band_height: 8,
+        },
+    );
+    assert_eq!(st.triangles_input, scene.triangles.len());
+    assert_eq!(
+        st.triangles_culled + st.triangles_rasterized,
+        st.triangles_input
+    );
+    let mut count = Count(0);
+    let mut drawn = 0;
+    for i in 0..scene.triangles.len() {
+        let before = count.0;
+        rasterize_triangle(&scene.triangle(i), scene.width, scene.height, &mut count);
+        drawn += usize::from(count.0 > before);
+    }
+    assert_eq!(st.fragments_tested, count.0);
+    assert_eq!(st.triangles_rasterized, drawn);
+    let covered = fb
+        .depth
+        .iter()
+        .zip(fb.rgb.chunks(3))
+        .filter(|(d, _)| **d != -1.0)
+        .count();
+    assert!(st.fragments_kept as usize >= covered);
+    assert!(st.total >= st.setup);
+}
+
+/// Images at and beyond the sizes the front end's 16-bit bounds cover (wider ones take the exact
+/// path), with triangles across the whole image and beyond it.
+#[test]
+fn very_wide_and_very_tall_images() {
+    for (w, h) in [(32766usize, 3usize), (32768, 2), (3, 32768)] {
+        let (fw, fh) = (w as f64, h as f64);
+        let mesh = Mesh {
+            positions: vec![
+                [-5.0, -1.0, 0.0],
+                [fw + 5.0, 0.5, 0.2],
+                [fw * 0.5, fh + 1.0, -0.3],
+                [fw - 1.5, fh - 1.0, 0.5],
+                [fw - 0.5, fh - 1.0, 0.5],
+                [fw - 1.0, fh - 0.2, 0.5],
+                [1.0, 1.0, 0.9],
+                [fw * 0.25, 2.0, 0.9],
+                [1.0, fh * 0.75, 0.9],
+            ],
+            triangles: vec![[0, 1, 2], [3, 4, 5], [6, 7, 8]],
+            ..Mesh::default()
+        };
+        let so = SceneOptions {
+            width: w,
+            height: h,
+            colors: ColorSource::Constant([0.25, 0.5, 1.0]),
+            projection: Projection::Identity,
+            ..SceneOptions::course_1d()
+        };
+        let scene = build_scene(&mesh, &so).unwrap();
+        check_scene(&scene, &RenderOptions::default(), &[(1, 0), (2, 7)]);
+    }
+}
+
+#[test]
+fn empty_and_one_pixel_scenes() {
+    let mesh = Mesh {
+        positions: vec![[0.0, 0.0, 0.0], [0.2, 0.0, 0.0], [0.0, 0.3, 0.0]],
+        triangles: vec![[0, 1, 2]],
+        ..Mesh::default()
+    };
+    for (w, h, tris) in [(1, 1, 1), (1, 1, 0), (5, 1, 1), (1, 5, 1)] {
+        let mut m = mesh.clone();
+        m.triangles.truncate(tris);
+        let so = SceneOptions {
+            width: w,
+            height: h,
+            colors: ColorSource::Constant([0.5, 0.25, 1.0]),
+            projection: Projection::Identity,
+            ..SceneOptions::course_1d()
+        };
+        let scene = build_scene(&m, &so).unwrap();
+        let opts = RenderOptions::default();
+        let plain = render_plain(&scene, &opts);
+        for threads in [0, 1, 2, 3] {
+            assert_eq!(
+                first_difference(&plain, &render_fast(&scene, &opts, threads)),
+                None
+            );
+        }
+    }
+}

@@ -1,0 +1,553 @@
+//! Bad VTK input in (truncated and bit-flipped course files, each kind of malformed file),
+//! one clear error or a valid mesh out: never a panic, a hang or a huge allocation.
+
+mod common;
+use common::refdata;
+
+use meshshot_core::io::vtk::{parse_vtk, read_vtk_file, Location, VtkError};
+use meshshot_core::Mesh;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::path::Path;
+
+// --- the largest allocation made by this thread -----------------------------------------------
+
+struct Counting;
+
+thread_local! {
+    static LARGEST: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = LARGEST.try_with(|l| l.set(l.get().max(layout.size())));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = LARGEST.try_with(|l| l.set(l.get().max(new_size)));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static ALLOC: Counting = Counting;
+
+/// Runs `f` and returns its result with the largest allocation it made on this thread.
+fn largest_alloc<T>(f: impl FnOnce() -> T) -> (T, usize) {
+    LARGEST.with(|l| l.set(0));
+    let r = f();
+    (r, LARGEST.with(|l| l.get()))
+}
+
+// --- helpers ------------------------------------------------------------------------------------
+
+/// xorshift64*: a fixed-seed generator, no dependency.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// A mesh is valid: indices in range, arrays of consistent lengths.
+fn check_valid(m: &Mesh) -> Result<(), String> {
+    let n = m.positions.len();
+    if let Some(t) = m
+        .triangles
+        .iter()
+        .find(|t| t.iter().any(|&i| i as usize >= n))
+    {
+        return Err(format!("triangle {t:?} with {n} points"));
+    }
+    for a in &m.point_arrays {
+        if a.values.len() != n * a.components {
+            return Err(format!(
+                "point array {} has {} values",
+                a.name,
+                a.values.len()
+            ));
+        }
+    }
+    let cells = m.cell_arrays.first().map(|a| a.tuples());
+    for a in m.cell_arrays.iter().chain(&m.field_arrays) {
+        if a.components > 0 && a.values.len() % a.components != 0 {
+            return Err(format!("array {} has {} values", a.name, a.values.len()));
+        }
+    }
+    if m.cell_arrays.iter().any(|a| Some(a.tuples()) != cells) {
+        return Err("cell arrays of different lengths".into());
+    }
+    Ok(())
+}
+
+/// Parses `bytes` (case `label`), failing the test on a panic or an invalid mesh.
+fn parse_case(bytes: &[u8], label: &str) -> Result<Mesh, VtkError> {
+    let r = std::panic::catch_unwind(|| parse_vtk(bytes, "case.vtk"));
+    match r {
+        Err(_) => panic!("{label}: the reader panicked"),
+        Ok(Ok(m)) => {
+            if let Err(e) = check_valid(&m) {
+                panic!("{label}: invalid mesh: {e}");
+            }
+            Ok(m)
+        }
+        Ok(Err(e)) => {
+            let s = e.to_string();
+            assert!(!s.contains('\n'), "{label}: a multi-line message: {s}");
+            assert!(s.starts_with("case.vtk: "), "{label}: {s}");
+            Err(e)
+        }
+    }
+}
+
+fn corrupt_file(rel: &str, seed: u64) {
+    let Some(path) = refdata(rel) else {
+        return;
+    };
+    let data = std::fs::read(&path).unwrap();
+    let mut rng = Rng(seed);
+    let (mut errs, mut oks) = (0, 0);
+    for case in 0..200 {
+        let cut = rng.below(data.len());
+        let (r, big) = largest_alloc(|| {
+            parse_case(&data[..cut], &format!("{rel} cut at {cut} (case {case})"))
+        });
+        assert!(
+            big <= 4 * data.len() + (1 << 20),
+            "cut at {cut}: allocated {big} bytes"
+        );
+        match r {
+            Ok(_) => oks += 1,
+            Err(e) => {
+                errs += 1;
+                assert!(
+                    !matches!(e.location, Location::File),
+                    "cut at {cut}: error without a place: {e}"
+                );
+            }
+        }
+    }
+    for case in 0..200 {
+        let mut d = data.clone();
+        let flips = 1 + rng.below(8);
+        let mut what = Vec::new();
+        for _ in 0..flips {
+            let at = rng.below(d.len());
+            let v = rng.next() as u8;
+            d[at] = v;
+            what.push((at, v));
+        }
+        let (r, big) =
+            largest_alloc(|| parse_case(&d, &format!("{rel} flips {what:?} (case {case})")));
+        assert!(
+            big <= 4 * data.len() + (1 << 20),
+            "flips {what:?}: allocated {big} bytes"
+        );
+        match r {
+            Ok(_) => oks += 1,
+            Err(_) => errs += 1,
+        }
+    }
+    println!("{rel}: {errs} errors, {oks} valid meshes");
+}
+
+#[test]
+fn truncated_and_flipped_1d_file() {
+    corrupt_file("2016/1d/proj1d_geometry.vtk", 0x9E37_79B9_7F4A_7C15);
+}
+
+#[test]
+fn truncated_and_flipped_2021_file() {
+    corrupt_file("2021/proj1f_geometry.vtk", 0x0123_4567_89AB_CDEF);
+}
+
+// --- each kind of bad input -------------------------------------------------------------------
+
+fn err_of(bytes: &[u8]) -> VtkError {
+    match parse_case(bytes, "error case") {
+        Ok(m) => panic!(
+            "expected an error, got a mesh of {} triangles",
+            m.triangles.len()
+        ),
+        Err(e) => e,
+    }
+}
+
+/// Asserts the message names `section` and `place` (`at line N` / `at byte N`).
+fn assert_err(bytes: &[u8], section: &str, place: &str, words: &str) {
+    let e = err_of(bytes);
+    let s = e.to_string();
+    assert!(
+        s.starts_with(&format!("case.vtk: {section} {place}: ")),
+        "expected `{section} {place}`, got: {s}"
+    );
+    assert!(s.contains(words), "expected `{words}` in: {s}");
+}
+
+const HEAD: &str = "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\n";
+const BHEAD: &str = "# vtk DataFile Version 3.0\nt\nBINARY\nDATASET POLYDATA\n";
+
+fn be_f32(v: &[f32]) -> Vec<u8> {
+    v.iter().flat_map(|x| x.to_be_bytes()).collect()
+}
+fn be_i32(v: &[i32]) -> Vec<u8> {
+    v.iter().flat_map(|x| x.to_be_bytes()).collect()
+}
+fn cat(parts: &[&[u8]]) -> Vec<u8> {
+    parts.concat()
+}
+
+#[test]
+fn empty_file_missing_header_and_dataset_type() {
+    assert_err(b"", "header", "at line 1", "empty file");
+    assert_err(
+        b"hello\nworld\n",
+        "header",
+        "at line 1",
+        "not a legacy VTK file",
+    );
+    assert_err(
+        b"# vtk DataFile Version 3.0\n",
+        "header",
+        "at line 2",
+        "title",
+    );
+    assert_err(
+        b"# vtk DataFile Version 3.0\nt\nTEXT\n",
+        "header",
+        "at line 3",
+        "expected ASCII or BINARY, found 'TEXT'",
+    );
+    assert_err(
+        b"# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\n",
+        "DATASET",
+        "at line 4",
+        "unsupported dataset type 'STRUCTURED_POINTS'",
+    );
+    assert_err(
+        b"# vtk DataFile Version 9.0\nt\nASCII\n",
+        "header",
+        "at line 1",
+        "unsupported file version",
+    );
+}
+
+#[test]
+fn missing_file_and_directory() {
+    let e = read_vtk_file(Path::new("/definitely/not/here.vtk")).unwrap_err();
+    let s = e.to_string();
+    assert!(
+        s.starts_with("/definitely/not/here.vtk: file: cannot read it"),
+        "{s}"
+    );
+    let dir = std::env::temp_dir();
+    let e = read_vtk_file(&dir).unwrap_err();
+    assert!(e.to_string().contains("cannot read it"), "{e}");
+}
+
+#[test]
+fn counts_larger_than_the_file_fail_fast_without_allocating() {
+    let ascii = format!("{HEAD}POINTS 4000000000 float\n0 0 0\n");
+    let (e, big) = largest_alloc(|| err_of(ascii.as_bytes()));
+    assert!(big < 4096, "allocated {big} bytes");
+    let s = e.to_string();
+    assert!(s.starts_with("case.vtk: POINTS at line 5: "), "{s}");
+    assert!(s.contains("cannot fit"), "{s}");
+
+    let bin = cat(&[
+        BHEAD.as_bytes(),
+        b"POINTS 4000000000 float\n",
+        &be_f32(&[0.0; 9]),
+    ]);
+    let (e, big) = largest_alloc(|| err_of(&bin));
+    assert!(big < 4096, "allocated {big} bytes");
+    assert!(
+        e.to_string().starts_with("case.vtk: POINTS at byte 77: "),
+        "{e}"
+    );
+
+    let huge = format!("{HEAD}POINTS 18446744073709551615 double\n");
+    let (_, big) = largest_alloc(|| err_of(huge.as_bytes()));
+    assert!(big < 4096);
+    let cells =
+        format!("{HEAD}POINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 1000000 4000000\n3 0 1 2\n");
+    assert_err(cells.as_bytes(), "POLYGONS", "at line 7", "cannot fit");
+    let field = format!("{HEAD}FIELD f 1\na 3000000 3000000 double\n1\n");
+    let (_, big) = largest_alloc(|| err_of(field.as_bytes()));
+    assert!(big < 4096);
+    let lut =
+        format!("{HEAD}POINTS 1 float\n0 0 0\nPOINT_DATA 1\nLOOKUP_TABLE t 999999999\n0 0 0 0\n");
+    assert_err(lut.as_bytes(), "LOOKUP_TABLE t", "at line 8", "cannot fit");
+}
+
+#[test]
+fn truncated_data() {
+    let ascii = format!("{HEAD}POINTS 3 float\n0 0 0 1 0 0 0 1\n");
+    assert_err(
+        ascii.as_bytes(),
+        "POINTS",
+        "at line 7",
+        "after 8 of 9 values",
+    );
+    let bin = cat(&[
+        BHEAD.as_bytes(),
+        b"POINTS 3 float\n",
+        &be_f32(&[0.0; 9]),
+        b"\nPOLYGONS 1 4\n",
+        &be_i32(&[3, 0, 1]),
+    ]);
+    // The data of POLYGONS starts right after its header line.
+    let at = bin.len() - 12;
+    assert_err(
+        &bin,
+        "POLYGONS",
+        &format!("at byte {at}"),
+        "4 values need 16 bytes, only 12 are left",
+    );
+    let scal = format!(
+        "{HEAD}POINTS 2 float\n0 0 0 1 1 1\nPOINT_DATA 2\nSCALARS s float 1\nLOOKUP_TABLE default\n1\n"
+    );
+    assert_err(
+        scal.as_bytes(),
+        "SCALARS s",
+        "at line 11",
+        "after 1 of 2 values",
+    );
+}
+
+#[test]
+fn indices_out_of_range() {
+    let ascii =
+        format!("{HEAD}POINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 2 8\n3 0 1 2\n3 0 3 2\n");
+    assert_err(
+        ascii.as_bytes(),
+        "POLYGONS",
+        "at line 9",
+        "point index 3 is out of range (the file has 3 points)",
+    );
+    let bin = cat(&[
+        BHEAD.as_bytes(),
+        b"POINTS 3 float\n",
+        &be_f32(&[0.0; 9]),
+        b"\nPOLYGONS 1 4\n",
+        &be_i32(&[3, 0, -1, 2]),
+        b"\n",
+    ]);
+    let at = bin.len() - 1 - 8;
+    assert_err(
+        &bin,
+        "POLYGONS",
+        &format!("at byte {at}"),
+        "point index -1 is out of range",
+    );
+    // A cell claiming more corners than the list holds.
+    let over = format!("{HEAD}POINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 1 4\n7 0 1 2\n");
+    assert_err(over.as_bytes(), "POLYGONS", "at line 8", "has 7 corners");
+    // Cells before POINTS: checked at the end, located at the start of their list.
+    let late = format!("{HEAD}POLYGONS 1 4\n3 0 1 2\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n");
+    assert_eq!(
+        parse_case(late.as_bytes(), "late").unwrap().triangles,
+        vec![[0, 1, 2]]
+    );
+    let late = format!("{HEAD}POLYGONS 1 4\n3 0 1 5\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n");
+    assert_err(
+        late.as_bytes(),
+        "POLYGONS",
+        "at line 6",
+        "point index 5 is out of range",
+    );
+    // 5.x offsets that go backwards.
+    let v5 = "# vtk DataFile Version 5.1\nt\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n\
+        POLYGONS 3 3\nOFFSETS vtktypeint64\n0 3 2\nCONNECTIVITY vtktypeint64\n0 1 2\n";
+    assert_err(
+        v5.as_bytes(),
+        "POLYGONS",
+        "at line 9",
+        "smaller than offset 1",
+    );
+}
+
+#[test]
+fn unknown_keywords_and_bad_tokens() {
+    let kw = format!("{HEAD}POINTS 1 float\n0 0 0\nSPLINES 3\n");
+    assert_err(
+        kw.as_bytes(),
+        "POLYDATA",
+        "at line 7",
+        "unknown keyword 'SPLINES'",
+    );
+    let kw = format!("{HEAD}POINTS 1 float\n0 0 0\nPOINT_DATA 1\nCOLOURS c 3\n");
+    assert_err(
+        kw.as_bytes(),
+        "POINT_DATA",
+        "at line 8",
+        "unknown keyword 'COLOURS'",
+    );
+    let wrong = format!("{HEAD}POINTS 1 float\n0 0 0\nCELLS 1 2\n1 0\n");
+    assert_err(
+        wrong.as_bytes(),
+        "POLYDATA",
+        "at line 7",
+        "not valid in POLYDATA",
+    );
+    let num = format!("{HEAD}POINTS 2 float\n0 0 0\n1 zero 0\n");
+    assert_err(
+        num.as_bytes(),
+        "POINTS",
+        "at line 7",
+        "'zero' is not a valid number",
+    );
+    let int = format!("{HEAD}POINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 1 4\n3 0 1.5 2\n");
+    assert_err(
+        int.as_bytes(),
+        "POLYGONS",
+        "at line 8",
+        "'1.5' is not a non-negative integer",
+    );
+    let count = format!("{HEAD}POINTS many float\n");
+    assert_err(
+        count.as_bytes(),
+        "POINTS",
+        "at line 5",
+        "expected the number of points",
+    );
+    let ty = format!("{HEAD}POINTS 1 quad\n0 0 0\n");
+    assert_err(
+        ty.as_bytes(),
+        "POINTS",
+        "at line 5",
+        "unsupported data type 'quad'",
+    );
+    let range = format!("{HEAD}POINTS 1 unsigned_char\n0 0 300\n");
+    assert_err(
+        range.as_bytes(),
+        "POINTS",
+        "at line 6",
+        "'300' is not a valid integer",
+    );
+    let outside = format!("{HEAD}POINTS 1 float\n0 0 0\nNORMALS n float\n0 0 1\n");
+    assert_err(
+        outside.as_bytes(),
+        "NORMALS",
+        "at line 7",
+        "outside POINT_DATA",
+    );
+    let pd = format!("{HEAD}POINTS 2 float\n0 0 0 1 1 1\nPOINT_DATA 3\n");
+    assert_err(
+        pd.as_bytes(),
+        "POINT_DATA",
+        "at line 7",
+        "POINT_DATA 3 but the file has 2 points",
+    );
+    let bin = cat(&[
+        BHEAD.as_bytes(),
+        b"POINTS 1 float\n",
+        &be_f32(&[0.0; 3]),
+        b"\nGARBAGE\n",
+    ]);
+    assert_err(&bin, "POLYDATA", "at byte 81", "unknown keyword 'GARBAGE'");
+}
+
+#[test]
+fn nonfinite_coordinates_are_not_errors() {
+    let bin = cat(&[
+        BHEAD.as_bytes(),
+        b"POINTS 4 float\n",
+        &be_f32(&[0., 0., 0., 1., 0., 0., 0., 1., 0., f32::NAN, 0., 0.]),
+        b"\nPOLYGONS 2 8\n",
+        &be_i32(&[3, 0, 1, 2, 3, 0, 1, 3]),
+        b"\n",
+    ]);
+    let m = parse_case(&bin, "nan").unwrap();
+    assert_eq!(m.triangles, vec![[0, 1, 2]]);
+    assert_eq!(m.stats.nonfinite_triangles, 1);
+}
+
+mod random_small_inputs {
+    use super::*;
+    use proptest::prelude::*;
+
+    const WORDS: &[&str] = &[
+        "POINTS",
+        "POLYGONS",
+        "TRIANGLE_STRIPS",
+        "VERTICES",
+        "LINES",
+        "POINT_DATA",
+        "CELL_DATA",
+        "SCALARS",
+        "LOOKUP_TABLE",
+        "default",
+        "COLOR_SCALARS",
+        "NORMALS",
+        "VECTORS",
+        "FIELD",
+        "METADATA",
+        "INFORMATION",
+        "OFFSETS",
+        "CONNECTIVITY",
+        "vtktypeint64",
+        "float",
+        "double",
+        "int",
+        "bit",
+        "unsigned_char",
+        "0",
+        "1",
+        "2",
+        "3",
+        "4",
+        "-1",
+        "nan",
+        "1e9",
+        "x",
+        "\n",
+        "\n\n",
+        "9999999999",
+    ];
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+        #[test]
+        fn never_panics(words in prop::collection::vec(0..WORDS.len(), 0..60), binary in any::<bool>()) {
+            let mut text = String::from(if binary { BHEAD } else { HEAD });
+            for w in words {
+                text.push_str(WORDS[w]);
+                text.push(' ');
+            }
+            let _ = parse_case(text.as_bytes(), &format!("{text:?}"));
+        }
+
+        #[test]
+        fn random_bytes_after_a_header_never_panic(tail in prop::collection::vec(any::<u8>(), 0..200), binary in any::<bool>()) {
+            let mut bytes = Vec::from(if binary { BHEAD } else { HEAD });
+            bytes.extend_from_slice(b"POINTS 3 float\n");
+            bytes.extend_from_slice(&tail);
+            let _ = parse_case(&bytes, "random tail");
+        }
+    }
+}
+
+#[test]
+fn names_cannot_break_the_one_line_message() {
+    let t = format!(
+        "{HEAD}POINTS 1 float\n0 0 0\nPOINT_DATA 1\nSCALARS a%0Ab float\nLOOKUP_TABLE default\nx\n"
+    );
+    let e = err_of(t.as_bytes());
+    assert!(
+        e.to_string()
+            .starts_with("case.vtk: SCALARS a\\nb at line 10: "),
+        "{e}"
+    );
+}
