@@ -229,10 +229,10 @@ fn empty_file_missing_header_and_dataset_type() {
         "expected ASCII or BINARY, found 'TEXT'",
     );
     assert_err(
-        b"# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\n",
+        b"# vtk DataFile Version 3.0\nt\nASCII\nDATASET GRAPH\nDIMENSIONS 2 2 2\n",
         "DATASET",
         "at line 4",
-        "unsupported dataset type 'STRUCTURED_POINTS'",
+        "unsupported dataset type 'GRAPH'",
     );
     assert_err(
         b"# vtk DataFile Version 9.0\nt\nASCII\n",

@@ -39,7 +39,7 @@ pub enum ReadErrorKind {
 /// A mesh file that could not be read.
 ///
 /// Displayed as one line, `file: SECTION at byte N: what` (or `at line N`); for an OS error the
-/// line ends at `cannot read it` and the OS's words are the error's source, so that a chain
+/// line ends at `file: cannot read it` and the OS's words are the error's source, so that a chain
 /// printer says them once.
 #[derive(Debug)]
 pub struct ReadError {
@@ -107,7 +107,7 @@ impl ReadError {
 impl fmt::Display for ReadError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match &self.kind {
-            ReadErrorKind::Io(_) => write!(f, "{}: cannot read it", self.file),
+            ReadErrorKind::Io(_) => write!(f, "{}: {}: cannot read it", self.file, self.section),
             _ => write!(
                 f,
                 "{}: {}{}: {}",

@@ -38,57 +38,30 @@
 //! Errors are one line: `file: SECTION at byte N: what` (BINARY) or `file: SECTION at line N:
 //! what` (ASCII and the header of any file).
 
-use crate::mesh::{ArrayKind, DataArray, ReadStats, ScalarType};
+use crate::dataset::{CellType, DataSet, DataSetKind};
+use crate::mesh::{ArrayKind, DataArray, ScalarType};
 use crate::Mesh;
-use std::fmt;
 use std::path::Path;
 
-/// Where in the file an error was found.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Location {
-    /// 1-based line (ASCII files, and the text header of any file).
-    Line(usize),
-    /// 0-based byte offset (BINARY files).
-    Byte(usize),
-    /// The file as a whole (it could not be read).
-    File,
+pub use crate::io::error::{Location, ReadError};
+
+/// The legacy reader's errors are the library's one [`ReadError`].
+pub type VtkError = ReadError;
+
+/// Reads a legacy VTK file and draws it through the geometry stage (no check that anything is
+/// drawn: [`crate::io::read_mesh`] adds that).
+pub fn read_vtk_file(path: &Path) -> Result<Mesh, ReadError> {
+    let bytes = crate::io::read_file_bytes(path)?;
+    parse_vtk(&bytes, &path.display().to_string())
 }
 
-impl fmt::Display for Location {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Location::Line(n) => write!(f, " at line {n}"),
-            Location::Byte(n) => write!(f, " at byte {n}"),
-            Location::File => Ok(()),
-        }
-    }
+/// Parses the bytes of a legacy VTK file into its drawn mesh; `name` is used in error messages.
+pub fn parse_vtk(bytes: &[u8], name: &str) -> Result<Mesh, ReadError> {
+    Ok(crate::geometry::mesh_of(parse_dataset(bytes, name)?))
 }
 
-/// A VTK file that could not be read: which file, which section (keyword), where, and what.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{file}: {section}{location}: {message}")]
-pub struct VtkError {
-    pub file: String,
-    /// The section keyword being read (`POINTS`, `POLYGONS`, `SCALARS hardyglobal`, `header`, ...).
-    pub section: String,
-    pub location: Location,
-    pub message: String,
-}
-
-/// Reads and parses a legacy VTK file (one `std::fs::read`).
-pub fn read_vtk_file(path: &Path) -> Result<Mesh, VtkError> {
-    let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| VtkError {
-        file: name.clone(),
-        section: "file".into(),
-        location: Location::File,
-        message: format!("cannot read it: {e}"),
-    })?;
-    parse_vtk(&bytes, &name)
-}
-
-/// Parses the bytes of a legacy VTK file; `name` is used in error messages.
-pub fn parse_vtk(bytes: &[u8], name: &str) -> Result<Mesh, VtkError> {
+/// Parses the bytes of a legacy VTK file into its data set, cells as the file gives them.
+pub fn parse_dataset(bytes: &[u8], name: &str) -> Result<DataSet, ReadError> {
     Parser {
         b: bytes,
         pos: 0,
@@ -96,6 +69,27 @@ pub fn parse_vtk(bytes: &[u8], name: &str) -> Result<Mesh, VtkError> {
         binary: false,
     }
     .parse()
+}
+
+/// True when the head of a file is a legacy VTK header (`# vtk DataFile Version`).
+pub fn sniff(head: &[u8]) -> bool {
+    let h = head.strip_prefix(&[0xef, 0xbb, 0xbf]).unwrap_or(head);
+    let start = h
+        .iter()
+        .position(|c| !c.is_ascii_whitespace())
+        .unwrap_or(h.len());
+    let words: Vec<Vec<u8>> = h[start..h.len().min(start + 64)]
+        .split(|&c| is_ws(c))
+        .filter(|w| !w.is_empty())
+        .take(3)
+        .map(|w| w.to_ascii_lowercase())
+        .collect();
+    words.len() >= 2 && words[0] == b"#" && words[1] == b"vtk"
+}
+
+/// The format table's entry: the file's one data set.
+pub fn read_datasets(bytes: &[u8], path: &Path) -> Result<Vec<DataSet>, ReadError> {
+    Ok(vec![parse_dataset(bytes, &path.display().to_string())?])
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -379,19 +373,26 @@ struct Cells<'a> {
     signed32: bool,
 }
 
+/// Which section a cell list comes from (POLYDATA's four lists, or CELLS with its types).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Shape {
-    Ignore,
-    Polygon,
-    Strip,
-    Pixel,
+    Vertices,
+    Lines,
+    Polygons,
+    Strips,
+    /// UNSTRUCTURED_GRID: the type of each cell comes from CELL_TYPES.
+    Typed,
 }
 
-/// What the cells have produced so far.
+/// The cells read so far, kept as the file gives them: POLYDATA's four lists separately (VTK
+/// orders its cells, and CELL_DATA, as vertices, lines, polygons, strips), a grid's in one list.
 #[derive(Default)]
 struct Builder {
-    triangles: Vec<[u32; 3]>,
-    stats: ReadStats,
+    verts: crate::dataset::Cells,
+    lines: crate::dataset::Cells,
+    polys: crate::dataset::Cells,
+    strips: crate::dataset::Cells,
+    grid: crate::dataset::Cells,
     /// Cells of every kind (what CELL_DATA counts).
     total_cells: usize,
     /// Largest index of cells read before POINTS: (value, section, block), checked at the end.
@@ -399,74 +400,77 @@ struct Builder {
 }
 
 impl Builder {
-    fn polygon(&mut self, pts: &[u32]) {
-        let n = pts.len();
-        if n < 3 {
-            self.stats.degenerate_cells += 1;
-            return;
-        }
-        if n > 3 {
-            self.stats.polygons_split += 1;
-            self.stats.triangles_from_splits += n - 3;
-        }
-        let a = pts[0];
-        for w in pts[1..].windows(2) {
-            self.triangles.push([a, w[0], w[1]]);
-        }
-    }
-
-    fn strip(&mut self, pts: &[u32]) {
-        self.stats.strips += 1;
-        let n = pts.len();
-        if n < 3 {
-            self.stats.degenerate_cells += 1;
-            return;
-        }
-        self.stats.triangles_from_splits += n - 3;
-        for k in 0..n - 2 {
-            if k % 2 == 0 {
-                self.triangles.push([pts[k], pts[k + 1], pts[k + 2]]);
-            } else {
-                self.triangles.push([pts[k + 1], pts[k], pts[k + 2]]);
-            }
-        }
-    }
-
     /// Adds one cell; `Err(k)` when corner `k` is not below `limit`. Returns the largest index.
-    fn add(&mut self, shape: Shape, pts: &[u32], limit: u32) -> Result<u32, usize> {
-        if shape == Shape::Ignore {
-            self.stats.ignored_cells += 1;
-            return Ok(0);
+    fn add(&mut self, shape: Shape, ty: u32, pts: &[u32], limit: u32) -> Result<u32, usize> {
+        let ct = match shape {
+            Shape::Vertices if pts.len() == 1 => CellType::VERTEX,
+            Shape::Vertices => CellType::POLY_VERTEX,
+            Shape::Lines if pts.len() == 2 => CellType::LINE,
+            Shape::Lines => CellType::POLY_LINE,
+            Shape::Polygons if pts.len() == 3 => CellType::TRIANGLE,
+            Shape::Polygons => CellType::POLYGON,
+            Shape::Strips => CellType::TRIANGLE_STRIP,
+            Shape::Typed => CellType(u8::try_from(ty).unwrap_or(0)),
+        };
+        if ct == CellType::POLYHEDRON {
+            return self.polyhedron(pts, limit);
         }
-        if pts.len() >= 3 {
-            if let Some(k) = pts.iter().position(|&v| v >= limit) {
-                return Err(k);
+        if let Some(k) = pts.iter().position(|&v| v >= limit) {
+            return Err(k);
+        }
+        let list = match shape {
+            Shape::Vertices => &mut self.verts,
+            Shape::Lines => &mut self.lines,
+            Shape::Polygons => &mut self.polys,
+            Shape::Strips => &mut self.strips,
+            Shape::Typed => &mut self.grid,
+        };
+        list.push(ct, pts);
+        Ok(pts.iter().copied().max().unwrap_or(0))
+    }
+
+    /// A POLYHEDRON cell: its list is a face stream `nfaces, n0, ids.., n1, ids..`; the cell's
+    /// points are the distinct ids in order of first use. A malformed stream is `Err(0)`-like:
+    /// the position of the bad value.
+    fn polyhedron(&mut self, stream: &[u32], limit: u32) -> Result<u32, usize> {
+        let nfaces = *stream.first().ok_or(0usize)? as usize;
+        let mut faces = Vec::new();
+        let mut i = 1;
+        for _ in 0..nfaces {
+            let n = *stream.get(i).ok_or(i.min(stream.len().saturating_sub(1)))? as usize;
+            let ids = stream.get(i + 1..i + 1 + n).ok_or(i)?;
+            if let Some(k) = ids.iter().position(|&v| v >= limit) {
+                return Err(i + 1 + k);
+            }
+            faces.push(ids.to_vec());
+            i += 1 + n;
+        }
+        if i != stream.len() {
+            return Err(i.min(stream.len().saturating_sub(1)));
+        }
+        let mut pts: Vec<u32> = Vec::new();
+        for f in &faces {
+            for &p in f {
+                if !pts.contains(&p) {
+                    pts.push(p);
+                }
             }
         }
-        match shape {
-            Shape::Polygon | Shape::Ignore => self.polygon(pts),
-            Shape::Strip => self.strip(pts),
-            Shape::Pixel if pts.len() == 4 => self.polygon(&[pts[0], pts[1], pts[3], pts[2]]),
-            Shape::Pixel => self.polygon(pts),
-        }
-        Ok(if pts.len() >= 3 {
-            pts.iter().copied().max().unwrap_or(0)
-        } else {
-            0
-        })
+        let c = self.grid.len();
+        self.grid.push(CellType::POLYHEDRON, &pts);
+        self.grid.polyhedron_faces.insert(c, faces);
+        Ok(pts.iter().copied().max().unwrap_or(0))
     }
-}
 
-/// The shape of cell `c`: from its VTK cell type when there are types, else `shape`.
-fn shape_of(shape: Shape, types: Option<&[u32]>, c: usize) -> Shape {
-    match types {
-        None => shape,
-        Some(t) => match t[c] {
-            5 | 7 | 9 => Shape::Polygon,
-            6 => Shape::Strip,
-            8 => Shape::Pixel,
-            _ => Shape::Ignore,
-        },
+    /// Every cell in VTK's order.
+    fn into_cells(self) -> crate::dataset::Cells {
+        let mut out = self.grid;
+        for list in [self.verts, self.lines, self.polys, self.strips] {
+            for c in 0..list.len() {
+                out.push(list.types[c], list.cell(c));
+            }
+        }
+        out
     }
 }
 
@@ -503,12 +507,7 @@ impl<'a> Parser<'a> {
         } else {
             Location::Line(1 + self.b[..at].iter().filter(|&&c| c == b'\n').count())
         };
-        VtkError {
-            file: self.file.to_string(),
-            section: section.to_string(),
-            location,
-            message: message.into(),
-        }
+        ReadError::invalid(self.file, section, location, message)
     }
 
     fn eof(&self, section: &str, what: &str) -> VtkError {
@@ -598,6 +597,15 @@ impl<'a> Parser<'a> {
                 format!("expected {what} (a whole number), found {}", show(tok)),
             )),
         }
+    }
+
+    /// A number written as text (ORIGIN, SPACING: text even in BINARY files).
+    fn expect_f64(&mut self, section: &str, what: &str) -> R<f64> {
+        let (at, tok) = self.expect_token(section, what)?;
+        std::str::from_utf8(tok)
+            .ok()
+            .and_then(|t| t.parse::<f64>().ok())
+            .ok_or_else(|| self.err(section, at, format!("expected {what}, found {}", show(tok))))
     }
 
     fn expect_dtype(&mut self, section: &str) -> R<(DType, String)> {
@@ -944,7 +952,7 @@ impl<'a> Parser<'a> {
                 for c in 0..cells.cells {
                     let (s, e) = (off[c] as usize, off[c + 1] as usize);
                     let pts = &conn[s..e];
-                    match out.add(shape_of(shape, types, c), pts, limit) {
+                    match out.add(shape, types.map_or(0, |t| t[c]), pts, limit) {
                         Ok(m) => max = max.max(m),
                         Err(k) => {
                             let (b, sg) = (cells.block, cells.signed32);
@@ -1002,9 +1010,11 @@ impl<'a> Parser<'a> {
         get: impl Fn(usize) -> u32,
         out: &mut Builder,
     ) -> R<u32> {
-        let fast = shape == Shape::Polygon && types.is_none();
+        let fast = shape == Shape::Polygons && types.is_none();
         if fast {
-            out.triangles.reserve(cells.cells);
+            out.polys.types.reserve(cells.cells);
+            out.polys.offsets.reserve(cells.cells);
+            out.polys.connectivity.reserve(3 * cells.cells);
         }
         let mut buf: Vec<u32> = Vec::new();
         let mut max = 0u32;
@@ -1048,11 +1058,11 @@ impl<'a> Parser<'a> {
                     ));
                 }
                 max = max.max(m);
-                out.triangles.push(t);
+                out.polys.push(CellType::TRIANGLE, &t);
             } else {
                 buf.clear();
                 buf.extend((i + 1..i + 1 + k).map(&get));
-                match out.add(shape_of(shape, types, c), &buf, limit) {
+                match out.add(shape, types.map_or(0, |t| t[c]), &buf, limit) {
                     Ok(m) => max = max.max(m),
                     Err(j) => {
                         return Err(self.index_err(
@@ -1294,6 +1304,12 @@ impl<'a> Parser<'a> {
             ));
         }
         let (at, tok) = self.expect_token("DATASET", "DATASET")?;
+        if tok.eq_ignore_ascii_case(b"field") {
+            return Err(ReadError::no_geometry(
+                self.file,
+                "only FIELD data (no DATASET section, so no points or cells)",
+            ));
+        }
         if !tok.eq_ignore_ascii_case(b"dataset") {
             return Err(self.err(
                 "DATASET",
@@ -1302,16 +1318,25 @@ impl<'a> Parser<'a> {
             ));
         }
         let (at, tok) = self.expect_token("DATASET", "a dataset type")?;
-        let ty = if tok.eq_ignore_ascii_case(b"polydata") {
-            "POLYDATA"
-        } else if tok.eq_ignore_ascii_case(b"unstructured_grid") {
-            "UNSTRUCTURED_GRID"
+        let known = [
+            "POLYDATA",
+            "UNSTRUCTURED_GRID",
+            "STRUCTURED_POINTS",
+            "STRUCTURED_GRID",
+            "RECTILINEAR_GRID",
+        ];
+        let ty = if let Some(k) = known
+            .iter()
+            .find(|k| tok.eq_ignore_ascii_case(k.as_bytes()))
+        {
+            *k
         } else {
             return Err(self.err(
                 "DATASET",
                 at,
                 format!(
-                    "unsupported dataset type {} (POLYDATA and UNSTRUCTURED_GRID are read)",
+                    "unsupported dataset type {} (POLYDATA, UNSTRUCTURED_GRID, STRUCTURED_POINTS, \
+                     STRUCTURED_GRID and RECTILINEAR_GRID are read)",
                     show(tok)
                 ),
             ));
@@ -1319,17 +1344,103 @@ impl<'a> Parser<'a> {
         Ok((version, ty.to_string()))
     }
 
-    fn parse(mut self) -> R<Mesh> {
+    /// The points of a structured data set, checked against DIMENSIONS: expanded from ORIGIN
+    /// and SPACING, from the coordinate arrays, or (STRUCTURED_GRID) as read.
+    fn structured_points(
+        &self,
+        set: &mut DataSet,
+        dims_at: Option<usize>,
+        origin: [f64; 3],
+        spacing: [f64; 3],
+        coords: [Vec<f64>; 3],
+    ) -> R<()> {
+        let section = set.kind.name();
+        let Some(at) = dims_at else {
+            return Err(self.err(section, self.b.len(), "no DIMENSIONS section"));
+        };
+        let [nx, ny, nz] = set.dims;
+        let n = nx * ny * nz;
+        match set.kind {
+            DataSetKind::ImageData => {
+                let mut pts = Vec::new();
+                pts.try_reserve_exact(n).map_err(|_| {
+                    self.err("DIMENSIONS", at, format!("{n} points do not fit in memory"))
+                })?;
+                for k in 0..nz {
+                    for j in 0..ny {
+                        for i in 0..nx {
+                            pts.push([
+                                origin[0] + i as f64 * spacing[0],
+                                origin[1] + j as f64 * spacing[1],
+                                origin[2] + k as f64 * spacing[2],
+                            ]);
+                        }
+                    }
+                }
+                set.points = pts;
+            }
+            DataSetKind::RectilinearGrid => {
+                for (axis, c) in coords.iter().enumerate() {
+                    if c.len() != set.dims[axis] {
+                        return Err(self.err(
+                            ["X_COORDINATES", "Y_COORDINATES", "Z_COORDINATES"][axis],
+                            at,
+                            format!("{} coordinates for dimension {}", c.len(), set.dims[axis]),
+                        ));
+                    }
+                }
+                let mut pts = Vec::new();
+                pts.try_reserve_exact(n).map_err(|_| {
+                    self.err("DIMENSIONS", at, format!("{n} points do not fit in memory"))
+                })?;
+                for &z in &coords[2] {
+                    for &y in &coords[1] {
+                        for &x in &coords[0] {
+                            pts.push([x, y, z]);
+                        }
+                    }
+                }
+                set.points = pts;
+            }
+            _ => {
+                if set.points.len() != n {
+                    return Err(self.err(
+                        "POINTS",
+                        at,
+                        format!(
+                            "{} points for DIMENSIONS {nx} {ny} {nz} ({n} points)",
+                            set.points.len()
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn parse(mut self) -> R<DataSet> {
         let (version, dataset) = self.header()?;
         let polydata = dataset == "POLYDATA";
-        let mut mesh = Mesh {
+        let mut set = DataSet {
             format: format!(
                 "legacy VTK {version}, {}, {dataset}",
                 if self.binary { "BINARY" } else { "ASCII" }
             ),
-            ..Mesh::default()
+            kind: match dataset.as_str() {
+                "POLYDATA" => DataSetKind::PolyData,
+                "UNSTRUCTURED_GRID" => DataSetKind::UnstructuredGrid,
+                "STRUCTURED_POINTS" => DataSetKind::ImageData,
+                "STRUCTURED_GRID" => DataSetKind::StructuredGrid,
+                _ => DataSetKind::RectilinearGrid,
+            },
+            cells: crate::dataset::Cells::new(),
+            ..DataSet::default()
         };
         let mut out = Builder::default();
+        let mut dims_at: Option<usize> = None;
+        let mut origin = [0.0f64; 3];
+        let mut spacing = [1.0f64; 3];
+        let mut coords: [Vec<f64>; 3] = Default::default();
         let mut points_at: Option<usize> = None;
         let mut grid: Option<Grid> = None;
         let mut attr = Attr::None;
@@ -1346,6 +1457,55 @@ impl<'a> Parser<'a> {
                 ""
             };
             match kw {
+                "dimensions" if set.kind.is_structured() => {
+                    attr = Attr::None;
+                    let mut d = [0usize; 3];
+                    for v in &mut d {
+                        *v = self.expect_count("DIMENSIONS", "a dimension")?;
+                    }
+                    if d.iter()
+                        .try_fold(1usize, |a, &n| a.checked_mul(n))
+                        .is_none_or(|n| n > u32::MAX as usize)
+                    {
+                        return Err(self.err(
+                            "DIMENSIONS",
+                            at,
+                            format!("{d:?} points are too many"),
+                        ));
+                    }
+                    dims_at = Some(at);
+                    set.dims = d;
+                }
+                "origin" if set.kind == DataSetKind::ImageData => {
+                    attr = Attr::None;
+                    for v in &mut origin {
+                        *v = self.expect_f64("ORIGIN", "a coordinate")?;
+                    }
+                }
+                "spacing" | "aspect_ratio" if set.kind == DataSetKind::ImageData => {
+                    attr = Attr::None;
+                    for v in &mut spacing {
+                        *v = self.expect_f64("SPACING", "a spacing")?;
+                    }
+                }
+                "x_coordinates" | "y_coordinates" | "z_coordinates"
+                    if set.kind == DataSetKind::RectilinearGrid =>
+                {
+                    attr = Attr::None;
+                    let axis = (kw.as_bytes()[0] - b'x') as usize;
+                    let section = ["X_COORDINATES", "Y_COORDINATES", "Z_COORDINATES"][axis];
+                    let n = self.expect_count(section, "the number of coordinates")?;
+                    let (dt, _) = self.expect_dtype(section)?;
+                    coords[axis] = self.read_values(section, dt, n)?;
+                    self.skip_metadata();
+                }
+                "points" if set.kind.is_structured() && set.kind != DataSetKind::StructuredGrid => {
+                    return Err(self.err(
+                        set.kind.name(),
+                        at,
+                        format!("POINTS is not valid in {dataset}"),
+                    ));
+                }
                 "points" => {
                     attr = Attr::None;
                     if points_at.is_some() {
@@ -1360,7 +1520,7 @@ impl<'a> Parser<'a> {
                     let count = n
                         .checked_mul(3)
                         .ok_or_else(|| self.err("POINTS", at, "the size overflows"))?;
-                    mesh.positions = if self.binary {
+                    set.points = if self.binary {
                         let (_, data) = self.take_binary("POINTS", dt, count)?;
                         decode_points(dt, data, count)
                     } else {
@@ -1372,16 +1532,16 @@ impl<'a> Parser<'a> {
                 "polygons" | "triangle_strips" | "vertices" | "lines" if polydata => {
                     attr = Attr::None;
                     let (section, shape) = match kw {
-                        "polygons" => ("POLYGONS", Shape::Polygon),
-                        "triangle_strips" => ("TRIANGLE_STRIPS", Shape::Strip),
-                        "vertices" => ("VERTICES", Shape::Ignore),
-                        _ => ("LINES", Shape::Ignore),
+                        "polygons" => ("POLYGONS", Shape::Polygons),
+                        "triangle_strips" => ("TRIANGLE_STRIPS", Shape::Strips),
+                        "vertices" => ("VERTICES", Shape::Vertices),
+                        _ => ("LINES", Shape::Lines),
                     };
                     let cells = self.read_cells(section)?;
-                    let npts = points_at.map(|_| mesh.positions.len());
+                    let npts = points_at.map(|_| set.points.len());
                     self.emit(&cells, section, shape, None, npts, &mut out)?;
                 }
-                "cells" if !polydata => {
+                "cells" if set.kind == DataSetKind::UnstructuredGrid => {
                     attr = Attr::None;
                     if grid.is_some() {
                         return Err(self.err("CELLS", at, "a second CELLS section"));
@@ -1389,7 +1549,7 @@ impl<'a> Parser<'a> {
                     let cells = self.read_cells("CELLS")?;
                     grid = Some(Grid { cells, types: None });
                 }
-                "cell_types" if !polydata => {
+                "cell_types" if set.kind == DataSetKind::UnstructuredGrid => {
                     attr = Attr::None;
                     let n = self.expect_count("CELL_TYPES", "the number of cells")?;
                     let Some(g) = grid.as_mut() else {
@@ -1456,9 +1616,9 @@ impl<'a> Parser<'a> {
                         }
                     }
                     match attr {
-                        Attr::None => mesh.field_arrays.extend(arrays),
-                        Attr::Point { .. } => mesh.point_arrays.extend(arrays),
-                        Attr::Cell { .. } => mesh.cell_arrays.extend(arrays),
+                        Attr::None => set.field_arrays.extend(arrays),
+                        Attr::Point { .. } => set.point_arrays.extend(arrays),
+                        Attr::Cell { .. } => set.cell_arrays.extend(arrays),
                     }
                 }
                 "metadata" => {
@@ -1487,8 +1647,8 @@ impl<'a> Parser<'a> {
                     };
                     if let Some(a) = self.read_attribute(kw, n)? {
                         match attr {
-                            Attr::Point { .. } => mesh.point_arrays.push(a),
-                            _ => mesh.cell_arrays.push(a),
+                            Attr::Point { .. } => set.point_arrays.push(a),
+                            _ => set.cell_arrays.push(a),
                         }
                     }
                 }
@@ -1520,18 +1680,15 @@ impl<'a> Parser<'a> {
             let Some(types) = g.types.as_deref() else {
                 return Err(self.err("CELLS", g.cells.block.start, "CELLS without CELL_TYPES"));
             };
-            let npts = points_at.map(|_| mesh.positions.len());
-            self.emit(
-                &g.cells,
-                "CELLS",
-                Shape::Ignore,
-                Some(types),
-                npts,
-                &mut out,
-            )?;
+            let npts = points_at.map(|_| set.points.len());
+            self.emit(&g.cells, "CELLS", Shape::Typed, Some(types), npts, &mut out)?;
         }
 
-        let npts = mesh.positions.len();
+        if set.kind.is_structured() {
+            self.structured_points(&mut set, dims_at, origin, spacing, coords)?;
+            out.total_cells = set.cell_count();
+        }
+        let npts = set.points.len();
         if let Some((v, section, block, signed32)) = out.deferred {
             if v as usize >= npts {
                 // Cells came before POINTS: located at the start of their list.
@@ -1566,17 +1723,8 @@ impl<'a> Parser<'a> {
             }
         }
 
-        let finite = |p: &[f64; 3]| p[0].is_finite() && p[1].is_finite() && p[2].is_finite();
-        if !mesh.positions.iter().all(finite) {
-            let ok: Vec<bool> = mesh.positions.iter().map(finite).collect();
-            let before = out.triangles.len();
-            out.triangles
-                .retain(|t| ok[t[0] as usize] && ok[t[1] as usize] && ok[t[2] as usize]);
-            out.stats.nonfinite_triangles = before - out.triangles.len();
-        }
-        mesh.triangles = out.triangles;
-        mesh.stats = out.stats;
-        Ok(mesh)
+        set.cells = out.into_cells();
+        Ok(set)
     }
 }
 
@@ -1621,57 +1769,4 @@ mod tests {
             vec![1.0, 0.0, 1.0]
         );
     }
-}
-
-/// True when the head of a file is a legacy VTK header (`# vtk DataFile Version`).
-pub fn sniff(head: &[u8]) -> bool {
-    let h = head.strip_prefix(b"\xef\xbb\xbf").unwrap_or(head);
-    let h = &h[h
-        .iter()
-        .position(|c| !c.is_ascii_whitespace())
-        .unwrap_or(h.len())..];
-    h.len() >= 5 && h[0] == b'#' && {
-        let rest: Vec<u8> = h[1..h.len().min(40)]
-            .iter()
-            .filter(|c| !c.is_ascii_whitespace())
-            .map(|c| c.to_ascii_lowercase())
-            .collect();
-        rest.starts_with(b"vtk")
-    }
-}
-
-/// The format table's entry: the file's one data set.
-pub fn read_datasets(bytes: &[u8], path: &Path) -> Result<Vec<crate::dataset::DataSet>, ReadError> {
-    Ok(vec![parse_dataset(bytes, &path.display().to_string())?])
-}
-
-use crate::io::error::ReadError;
-
-impl From<VtkError> for ReadError {
-    fn from(e: VtkError) -> ReadError {
-        let loc = match e.location {
-            Location::Line(n) => crate::io::Location::Line(n),
-            Location::Byte(n) => crate::io::Location::Byte(n),
-            Location::File => crate::io::Location::File,
-        };
-        ReadError::invalid(&e.file, e.section, loc, e.message)
-    }
-}
-
-/// Parses a legacy VTK file into its data set (cells as the file gives them).
-pub fn parse_dataset(bytes: &[u8], name: &str) -> Result<crate::dataset::DataSet, ReadError> {
-    let mesh = parse_vtk(bytes, name)?;
-    let mut cells = crate::dataset::Cells::new();
-    for t in &mesh.triangles {
-        cells.push(crate::dataset::CellType::TRIANGLE, t);
-    }
-    Ok(crate::dataset::DataSet {
-        format: mesh.format,
-        points: mesh.positions,
-        cells,
-        point_arrays: mesh.point_arrays,
-        cell_arrays: mesh.cell_arrays,
-        field_arrays: mesh.field_arrays,
-        ..Default::default()
-    })
 }
