@@ -10,7 +10,32 @@ pub fn describe(mesh: &Mesh) -> String {
     let mut s = String::new();
     let st = &mesh.stats;
     let _ = writeln!(s, "format:     {}", mesh.format);
+    let blocks = if mesh.source.blocks > 1 {
+        format!(" ({} blocks or pieces)", mesh.source.blocks)
+    } else {
+        String::new()
+    };
+    let _ = writeln!(s, "data set:   {}{blocks}", mesh.source.dataset_kind.name());
     let _ = writeln!(s, "points:     {}", mesh.positions.len());
+    let n_cells: usize = mesh.source.cell_types.iter().map(|(_, n)| n).sum();
+    let by_type: Vec<String> = mesh
+        .source
+        .cell_types
+        .iter()
+        .map(|(t, n)| format!("{n} {}", t.name()))
+        .collect();
+    if by_type.is_empty() {
+        let _ = writeln!(s, "cells:      {n_cells}");
+    } else {
+        let _ = writeln!(s, "cells:      {n_cells} ({})", by_type.join(", "));
+    }
+    let _ = writeln!(
+        s,
+        "drawn:      {} triangles, {} line segments, {} points",
+        mesh.triangles.len(),
+        mesh.lines.len(),
+        mesh.vertices.len()
+    );
     let _ = writeln!(s, "triangles:  {}", mesh.triangles.len());
     let _ = writeln!(
         s,
@@ -18,6 +43,20 @@ pub fn describe(mesh: &Mesh) -> String {
         st.polygons_split, st.triangles_from_splits
     );
     let _ = writeln!(s, "  triangle strips:              {}", st.strips);
+    if st.polygons_ear_clipped > 0 {
+        let _ = writeln!(
+            s,
+            "  concave polygons ear-clipped: {}",
+            st.polygons_ear_clipped
+        );
+    }
+    if st.exterior_faces + st.interior_faces > 0 {
+        let _ = writeln!(
+            s,
+            "  volume cell faces:            {} exterior (drawn), {} shared by two cells (hidden)",
+            st.exterior_faces, st.interior_faces
+        );
+    }
     let _ = writeln!(
         s,
         "  degenerate cells ignored:     {} (fewer than 3 corners)",
@@ -25,7 +64,7 @@ pub fn describe(mesh: &Mesh) -> String {
     );
     let _ = writeln!(
         s,
-        "  other cells ignored:          {} (vertices, lines, ...)",
+        "  other cells ignored:          {} (types not drawn)",
         st.ignored_cells
     );
     let _ = writeln!(

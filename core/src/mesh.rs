@@ -151,16 +151,22 @@ pub struct ReadStats {
     pub nonfinite_triangles: usize,
     /// Cells that draw nothing (unknown types, empty cells), counted by the geometry stage.
     pub ignored_cells: usize,
-    /// The input's cells by type (what `meshshot info` lists).
-    pub cell_types: Vec<(crate::dataset::CellType, usize)>,
-    /// The input's data set kind and, for multiblock / parallel files, how many blocks or pieces.
-    pub dataset_kind: crate::dataset::DataSetKind,
-    pub blocks: usize,
     /// Concave polygons triangulated by ear clipping (not as fans).
     pub polygons_ear_clipped: usize,
     /// Faces of volume cells kept as the exterior surface, and faces hidden (shared by two cells).
     pub exterior_faces: usize,
     pub interior_faces: usize,
+}
+
+/// What the input held, as `meshshot info` reports it (the data set before the geometry stage).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct SourceSummary {
+    /// The input's data set kind (of its first block).
+    pub dataset_kind: crate::dataset::DataSetKind,
+    /// Blocks or pieces (1 for a plain file; 0 for a mesh made in memory).
+    pub blocks: usize,
+    /// The input's cells by type.
+    pub cell_types: Vec<(crate::dataset::CellType, usize)>,
 }
 
 /// A triangle mesh as read from a file.
@@ -189,6 +195,8 @@ pub struct Mesh {
     /// The input cell of each drawn point.
     pub vertex_cells: Vec<u32>,
     pub stats: ReadStats,
+    /// What the input held.
+    pub source: SourceSummary,
 }
 
 impl Mesh {

@@ -259,7 +259,10 @@ fn hand_made_ascii() {
     assert_eq!(s.triangles_from_splits, 1 + 2);
     assert_eq!(s.strips, 1);
     assert_eq!(s.degenerate_cells, 2);
-    assert_eq!(s.ignored_cells, 2);
+    // The vertex and the line are drawn (they were ignored before lines and points were drawn).
+    assert_eq!(s.ignored_cells, 0);
+    assert_eq!(m.vertices, vec![0]);
+    assert_eq!(m.lines, vec![[0, 1]]);
     assert_eq!(s.nonfinite_triangles, 0);
 
     let f = arr(&m.field_arrays, "when made");

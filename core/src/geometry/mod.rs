@@ -17,7 +17,7 @@
 
 use crate::dataset::{CellType, DataSet};
 use crate::io::error::ReadError;
-use crate::mesh::{DataArray, ReadStats};
+use crate::mesh::{DataArray, ReadStats, SourceSummary};
 use crate::Mesh;
 
 /// The drawable primitives of one data set, with their source cells.
@@ -149,10 +149,11 @@ fn drop_nonfinite(points: &[[f64; 3]], prims: &mut Primitives) {
 pub fn mesh_of(set: DataSet) -> Mesh {
     let mut prims = primitives_of(&set);
     drop_nonfinite(&set.points, &mut prims);
-    let mut stats = prims.stats;
-    stats.cell_types = set.cells.count_by_type();
-    stats.dataset_kind = set.kind;
-    stats.blocks = 1;
+    let source = SourceSummary {
+        dataset_kind: set.kind,
+        blocks: 1,
+        cell_types: set.cells.count_by_type(),
+    };
     Mesh {
         format: set.format,
         positions: set.points,
@@ -165,7 +166,8 @@ pub fn mesh_of(set: DataSet) -> Mesh {
         line_cells: prims.line_cells,
         vertices: prims.vertices,
         vertex_cells: prims.vertex_cells,
-        stats,
+        stats: prims.stats,
+        source,
     }
 }
 
@@ -179,7 +181,7 @@ pub fn mesh_from_datasets(sets: Vec<DataSet>, file: &str) -> Result<Mesh, ReadEr
     } else {
         append_meshes(meshes)
     };
-    mesh.stats.blocks = n_sets;
+    mesh.source.blocks = n_sets;
     if mesh.triangles.is_empty() && mesh.lines.is_empty() && mesh.vertices.is_empty() {
         return Err(ReadError::no_geometry(file, holds(&mesh)));
     }
@@ -188,13 +190,13 @@ pub fn mesh_from_datasets(sets: Vec<DataSet>, file: &str) -> Result<Mesh, ReadEr
 
 /// What a mesh with nothing to draw holds, for the error ("16 points, no cells").
 fn holds(mesh: &Mesh) -> String {
-    let cells: usize = mesh.stats.cell_types.iter().map(|(_, n)| n).sum();
+    let cells: usize = mesh.source.cell_types.iter().map(|(_, n)| n).sum();
     let mut s = format!("{} points, ", mesh.positions.len());
     if cells == 0 {
         s.push_str("no cells");
     } else {
         let types: Vec<String> = mesh
-            .stats
+            .source
             .cell_types
             .iter()
             .map(|(t, n)| format!("{n} {}", t.name()))
@@ -246,7 +248,7 @@ fn append_meshes(meshes: Vec<Mesh>) -> Mesh {
     let mut types: std::collections::BTreeMap<CellType, usize> = Default::default();
     for (bi, m) in meshes.into_iter().enumerate() {
         let n_cells = m
-            .stats
+            .source
             .cell_types
             .iter()
             .map(|(_, n)| n)
@@ -278,7 +280,7 @@ fn append_meshes(meshes: Vec<Mesh>) -> Mesh {
         if bi == 0 {
             out.field_arrays = m.field_arrays;
         }
-        for (t, n) in &m.stats.cell_types {
+        for (t, n) in &m.source.cell_types {
             *types.entry(*t).or_default() += n;
         }
         let s = &m.stats;
@@ -291,12 +293,12 @@ fn append_meshes(meshes: Vec<Mesh>) -> Mesh {
         out.stats.polygons_ear_clipped += s.polygons_ear_clipped;
         out.stats.exterior_faces += s.exterior_faces;
         out.stats.interior_faces += s.interior_faces;
-        out.stats.dataset_kind = s.dataset_kind;
+        out.source.dataset_kind = m.source.dataset_kind;
         point_off += m.positions.len() as u32;
         cell_off += n_cells as u32;
         out.positions.extend(m.positions);
     }
-    out.stats.cell_types = types.into_iter().collect();
+    out.source.cell_types = types.into_iter().collect();
     out
 }
 

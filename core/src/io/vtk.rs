@@ -1139,7 +1139,7 @@ impl<'a> Parser<'a> {
         }
         let name = self.expect_name(&upper)?;
         let sec = format!("{upper} {}", name.escape_debug());
-        let (kind, dt, _, ncomp) = match kw {
+        let (kind, dt, type_name, ncomp) = match kw {
             "scalars" => {
                 let (dt, tn) = self.expect_dtype(&sec)?;
                 let mut ncomp = 1;
@@ -1234,7 +1234,8 @@ impl<'a> Parser<'a> {
         Ok(Some(DataArray {
             name,
             kind,
-            data_type: dt.scalar_type(),
+            data_type: DType::from_name(type_name.as_bytes())
+                .map_or(dt.scalar_type(), DType::scalar_type),
             components: ncomp,
             values,
         }))
