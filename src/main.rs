@@ -24,6 +24,8 @@ enum Command {
     Diff(cli::diff::DiffArgs),
     /// Describe a mesh file: format, points, triangles, arrays, bounds.
     Info(cli::info::InfoArgs),
+    /// Convert a mesh file: what meshshot draws from it, written in the format of OUT's extension.
+    Convert(cli::convert::ConvertArgs),
     /// Write a procedural mesh (isosurface, torus, height field, sphere) as VTK.
     Generate(cli::generate::GenerateArgs),
     /// Render a movie: every frame of the camera path, sharded, resumable, to PNGs, APNG or ffmpeg.
@@ -63,6 +65,7 @@ fn main() {
         Command::Diff(a) => cli::diff::run(a),
         Command::Info(a) => cli::info::run(a),
         Command::Generate(a) => cli::generate::run(a),
+        Command::Convert(a) => cli::convert::run(a),
         Command::Movie(a) => cli::movie::run(a),
         Command::Bench(a) => cli::bench::run(a),
     };

@@ -1,6 +1,7 @@
 //! One module per subcommand: parsed arguments in, an exit code (or an error) out.
 
 pub mod bench;
+pub mod convert;
 pub mod course;
 pub mod diff;
 pub mod generate;

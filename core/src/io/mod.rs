@@ -106,3 +106,47 @@ pub fn read_mesh(path: &Path) -> Result<Mesh, ReadError> {
     let sets = read_datasets(path)?;
     crate::geometry::mesh_from_datasets(sets, &path.display().to_string())
 }
+
+/// The mesh's cell arrays with one tuple per drawn primitive, in the order a POLYDATA writer
+/// lists them (points, then segments, then triangles: VTK's vertices, lines, polygons), each
+/// primitive taking its input cell's tuple. A mesh without cell ids (generated, triangle text)
+/// keeps the arrays whose tuples already match its triangles.
+pub fn drawn_cell_arrays(mesh: &Mesh) -> Vec<crate::mesh::DataArray> {
+    let n_prims = mesh.vertices.len() + mesh.lines.len() + mesh.triangles.len();
+    let has_ids = mesh.triangle_cells.len() == mesh.triangles.len()
+        && mesh.line_cells.len() == mesh.lines.len()
+        && mesh.vertex_cells.len() == mesh.vertices.len()
+        && (!mesh.triangle_cells.is_empty()
+            || !mesh.line_cells.is_empty()
+            || !mesh.vertex_cells.is_empty());
+    let mut out = Vec::new();
+    for a in &mesh.cell_arrays {
+        let k = a.components;
+        if k == 0 || a.values.len() != a.tuples() * k {
+            continue;
+        }
+        if !has_ids {
+            if mesh.vertices.is_empty() && mesh.lines.is_empty() && a.tuples() == n_prims {
+                out.push(a.clone());
+            }
+            continue;
+        }
+        let ids = mesh
+            .vertex_cells
+            .iter()
+            .chain(&mesh.line_cells)
+            .chain(&mesh.triangle_cells);
+        if ids.clone().any(|&c| c as usize >= a.tuples()) {
+            continue;
+        }
+        let mut values = Vec::with_capacity(n_prims * k);
+        for &c in ids {
+            values.extend_from_slice(a.tuple(c as usize));
+        }
+        out.push(crate::mesh::DataArray {
+            values,
+            ..a.clone()
+        });
+    }
+    out
+}

@@ -53,6 +53,10 @@ pub fn vtk_bytes(mesh: &Mesh, binary: bool) -> Vec<u8> {
     w.text(&format!("POINTS {n} {}\n", type_name(ty)));
     w.values(ty, &flat, 3);
 
+    let verts: Vec<Vec<u32>> = mesh.vertices.iter().map(|&v| vec![v]).collect();
+    let lines: Vec<Vec<u32>> = mesh.lines.iter().map(|l| l.to_vec()).collect();
+    w.cell_section("VERTICES", &verts);
+    w.cell_section("LINES", &lines);
     if !mesh.triangles.is_empty() {
         let t = mesh.triangles.len();
         w.text(&format!("POLYGONS {t} {}\n", 4 * t));
@@ -81,12 +85,9 @@ pub fn vtk_bytes(mesh: &Mesh, binary: bool) -> Vec<u8> {
         w.text(&format!("POINT_DATA {n}\n"));
         w.attributes(&points);
     }
-    let t = mesh.triangles.len();
-    let cells: Vec<&DataArray> = mesh
-        .cell_arrays
-        .iter()
-        .filter(|a| a.components > 0 && a.tuples() == t && a.values.len() == t * a.components)
-        .collect();
+    let t = mesh.vertices.len() + mesh.lines.len() + mesh.triangles.len();
+    let drawn = super::drawn_cell_arrays(mesh);
+    let cells: Vec<&DataArray> = drawn.iter().collect();
     if !cells.is_empty() {
         w.text(&format!("CELL_DATA {t}\n"));
         w.attributes(&cells);
@@ -194,6 +195,29 @@ struct Writer {
 }
 
 impl Writer {
+    /// A classic `KEYWORD n size` cell list (nothing when there are no cells).
+    fn cell_section(&mut self, keyword: &str, cells: &[Vec<u32>]) {
+        if cells.is_empty() {
+            return;
+        }
+        let size: usize = cells.iter().map(|c| c.len() + 1).sum();
+        self.text(&format!("{keyword} {} {size}\n", cells.len()));
+        for c in cells {
+            if self.binary {
+                self.out.extend_from_slice(&(c.len() as i32).to_be_bytes());
+                for &i in c {
+                    self.out.extend_from_slice(&(i as i32).to_be_bytes());
+                }
+            } else {
+                let ids: Vec<String> = c.iter().map(|i| i.to_string()).collect();
+                self.text(&format!("{} {}\n", c.len(), ids.join(" ")));
+            }
+        }
+        if self.binary {
+            self.out.push(b'\n');
+        }
+    }
+
     fn text(&mut self, s: &str) {
         self.out.extend_from_slice(s.as_bytes());
     }
