@@ -309,8 +309,12 @@ fn hand_made_ascii() {
         assert_eq!(back.positions, m.positions);
         assert_eq!(back.triangles, m.triangles);
         assert_eq!(back.field_arrays, m.field_arrays);
-        // Cell arrays have one tuple per cell, not per triangle: not written.
-        assert!(back.cell_arrays.is_empty());
+        assert_eq!((&back.vertices, &back.lines), (&m.vertices, &m.lines));
+        // Cell arrays are written with one tuple per drawn primitive (vertex, line, triangles),
+        // each its input cell's: cells 0 (vertex), 1 (line), 2 (triangle), 3 (a quad: two
+        // triangles) and 6 (the strip: three); the degenerate cells 4 and 5 draw nothing.
+        let c = arr(&back.cell_arrays, "cellid");
+        assert_eq!(c.values, vec![0.0, 1.0, 2.0, 3.0, 3.0, 6.0, 6.0, 6.0]);
         for a in &m.point_arrays {
             let b = arr(&back.point_arrays, &a.name);
             assert_eq!(b.kind, a.kind, "{}", a.name);

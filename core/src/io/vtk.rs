@@ -488,6 +488,25 @@ struct Grid<'a> {
     types: Option<Vec<u32>>,
 }
 
+/// What [`Parser::parse`] has gathered so far.
+struct ParseState<'a> {
+    /// The DATASET keyword (`POLYDATA`, ...), for messages.
+    dataset: String,
+    set: DataSet,
+    out: Builder,
+    /// Where DIMENSIONS was (structured kinds).
+    dims_at: Option<usize>,
+    origin: [f64; 3],
+    spacing: [f64; 3],
+    /// RECTILINEAR_GRID's X/Y/Z_COORDINATES.
+    coords: [Vec<f64>; 3],
+    points_at: Option<usize>,
+    grid: Option<Grid<'a>>,
+    attr: Attr,
+    point_data_at: Option<(usize, usize)>,
+    cell_data_at: Option<(usize, usize)>,
+}
+
 struct Parser<'a> {
     b: &'a [u8],
     pos: usize,
@@ -1419,278 +1438,244 @@ impl<'a> Parser<'a> {
         Ok(())
     }
 
-    fn parse(mut self) -> R<DataSet> {
-        let (version, dataset) = self.header()?;
-        let polydata = dataset == "POLYDATA";
-        let mut set = DataSet {
-            format: format!(
-                "legacy VTK {version}, {}, {dataset}",
-                if self.binary { "BINARY" } else { "ASCII" }
-            ),
-            kind: match dataset.as_str() {
-                "POLYDATA" => DataSetKind::PolyData,
-                "UNSTRUCTURED_GRID" => DataSetKind::UnstructuredGrid,
-                "STRUCTURED_POINTS" => DataSetKind::ImageData,
-                "STRUCTURED_GRID" => DataSetKind::StructuredGrid,
-                _ => DataSetKind::RectilinearGrid,
-            },
-            cells: crate::dataset::Cells::new(),
-            ..DataSet::default()
-        };
-        let mut out = Builder::default();
-        let mut dims_at: Option<usize> = None;
-        let mut origin = [0.0f64; 3];
-        let mut spacing = [1.0f64; 3];
-        let mut coords: [Vec<f64>; 3] = Default::default();
-        let mut points_at: Option<usize> = None;
-        let mut grid: Option<Grid> = None;
-        let mut attr = Attr::None;
-        let mut point_data_at: Option<(usize, usize)> = None;
-        let mut cell_data_at: Option<(usize, usize)> = None;
-
-        while let Some((at, tok)) = self.next_token() {
-            let mut buf = [0u8; 24];
-            let kw: &str = if tok.len() <= buf.len() {
-                buf[..tok.len()].copy_from_slice(tok);
-                buf[..tok.len()].make_ascii_lowercase();
-                std::str::from_utf8(&buf[..tok.len()]).unwrap_or("")
-            } else {
-                ""
-            };
-            match kw {
-                "dimensions" if set.kind.is_structured() => {
-                    attr = Attr::None;
-                    let mut d = [0usize; 3];
-                    for v in &mut d {
-                        *v = self.expect_count("DIMENSIONS", "a dimension")?;
-                    }
-                    if d.iter()
-                        .try_fold(1usize, |a, &n| a.checked_mul(n))
-                        .is_none_or(|n| n > u32::MAX as usize)
-                    {
-                        return Err(self.err(
-                            "DIMENSIONS",
-                            at,
-                            format!("{d:?} points are too many"),
-                        ));
-                    }
-                    dims_at = Some(at);
-                    set.dims = d;
+    /// DIMENSIONS, ORIGIN, SPACING and the coordinate arrays of the structured kinds.
+    fn structured_section(&mut self, st: &mut ParseState<'a>, at: usize, kw: &str) -> R<()> {
+        match kw {
+            "dimensions" => {
+                st.attr = Attr::None;
+                let mut d = [0usize; 3];
+                for v in &mut d {
+                    *v = self.expect_count("DIMENSIONS", "a dimension")?;
                 }
-                "origin" if set.kind == DataSetKind::ImageData => {
-                    attr = Attr::None;
-                    for v in &mut origin {
-                        *v = self.expect_f64("ORIGIN", "a coordinate")?;
-                    }
-                }
-                "spacing" | "aspect_ratio" if set.kind == DataSetKind::ImageData => {
-                    attr = Attr::None;
-                    for v in &mut spacing {
-                        *v = self.expect_f64("SPACING", "a spacing")?;
-                    }
-                }
-                "x_coordinates" | "y_coordinates" | "z_coordinates"
-                    if set.kind == DataSetKind::RectilinearGrid =>
+                if d.iter()
+                    .try_fold(1usize, |a, &n| a.checked_mul(n))
+                    .is_none_or(|n| n > u32::MAX as usize)
                 {
-                    attr = Attr::None;
-                    let axis = (kw.as_bytes()[0] - b'x') as usize;
-                    let section = ["X_COORDINATES", "Y_COORDINATES", "Z_COORDINATES"][axis];
-                    let n = self.expect_count(section, "the number of coordinates")?;
-                    let (dt, _) = self.expect_dtype(section)?;
-                    coords[axis] = self.read_values(section, dt, n)?;
-                    self.skip_metadata();
+                    return Err(self.err("DIMENSIONS", at, format!("{d:?} points are too many")));
                 }
-                "points" if set.kind.is_structured() && set.kind != DataSetKind::StructuredGrid => {
-                    return Err(self.err(
-                        set.kind.name(),
-                        at,
-                        format!("POINTS is not valid in {dataset}"),
-                    ));
-                }
-                "points" => {
-                    attr = Attr::None;
-                    if points_at.is_some() {
-                        return Err(self.err("POINTS", at, "a second POINTS section"));
-                    }
-                    points_at = Some(at);
-                    let n = self.expect_count("POINTS", "the number of points")?;
-                    if u32::try_from(n).is_err() {
-                        return Err(self.err("POINTS", at, format!("{n} points are too many")));
-                    }
-                    let (dt, _) = self.expect_dtype("POINTS")?;
-                    let count = n
-                        .checked_mul(3)
-                        .ok_or_else(|| self.err("POINTS", at, "the size overflows"))?;
-                    set.points = if self.binary {
-                        let (_, data) = self.take_binary("POINTS", dt, count)?;
-                        decode_points(dt, data, count)
-                    } else {
-                        let v = self.read_values("POINTS", dt, count)?;
-                        v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
-                    };
-                    self.skip_metadata();
-                }
-                "polygons" | "triangle_strips" | "vertices" | "lines" if polydata => {
-                    attr = Attr::None;
-                    let (section, shape) = match kw {
-                        "polygons" => ("POLYGONS", Shape::Polygons),
-                        "triangle_strips" => ("TRIANGLE_STRIPS", Shape::Strips),
-                        "vertices" => ("VERTICES", Shape::Vertices),
-                        _ => ("LINES", Shape::Lines),
-                    };
-                    let cells = self.read_cells(section)?;
-                    let npts = points_at.map(|_| set.points.len());
-                    self.emit(&cells, section, shape, None, npts, &mut out)?;
-                }
-                "cells" if set.kind == DataSetKind::UnstructuredGrid => {
-                    attr = Attr::None;
-                    if grid.is_some() {
-                        return Err(self.err("CELLS", at, "a second CELLS section"));
-                    }
-                    let cells = self.read_cells("CELLS")?;
-                    grid = Some(Grid { cells, types: None });
-                }
-                "cell_types" if set.kind == DataSetKind::UnstructuredGrid => {
-                    attr = Attr::None;
-                    let n = self.expect_count("CELL_TYPES", "the number of cells")?;
-                    let Some(g) = grid.as_mut() else {
-                        return Err(self.err("CELL_TYPES", at, "CELL_TYPES before CELLS"));
-                    };
-                    if g.types.is_some() {
-                        return Err(self.err("CELL_TYPES", at, "a second CELL_TYPES section"));
-                    }
-                    if n != g.cells.cells {
-                        return Err(self.err(
-                            "CELL_TYPES",
-                            at,
-                            format!("{n} cell types for {} cells", g.cells.cells),
-                        ));
-                    }
-                    let (types, _) = self.read_ints("CELL_TYPES", DType::I32, n)?;
-                    g.types = Some(types);
-                    self.skip_metadata();
-                }
-                "point_data" | "cell_data" => {
-                    let point = kw == "point_data";
-                    let section = if point { "POINT_DATA" } else { "CELL_DATA" };
-                    let n = self.expect_count(section, "the number of tuples")?;
-                    let slot = if point {
-                        &mut point_data_at
-                    } else {
-                        &mut cell_data_at
-                    };
-                    match *slot {
-                        Some((m, _)) if m != n => {
-                            return Err(self.err(
-                                section,
-                                at,
-                                format!("{section} {n} after {section} {m}"),
-                            ))
-                        }
-                        _ => *slot = Some((n, at)),
-                    }
-                    attr = if point {
-                        Attr::Point { n, at }
-                    } else {
-                        Attr::Cell { n, at }
-                    };
-                }
-                "field" => {
-                    let (prefix, n_expected) = match attr {
-                        Attr::None => ("", None),
-                        Attr::Point { n, .. } => ("POINT_DATA/", Some(n)),
-                        Attr::Cell { n, .. } => ("CELL_DATA/", Some(n)),
-                    };
-                    let arrays = self.read_field(prefix)?;
-                    if let Some(n) = n_expected {
-                        if let Some(a) = arrays.iter().find(|a| a.components > 0 && a.tuples() != n)
-                        {
-                            return Err(self.err(
-                                &format!("{prefix}FIELD"),
-                                at,
-                                format!(
-                                    "array {} has {} tuples, the section has {n}",
-                                    a.name.escape_debug(),
-                                    a.tuples()
-                                ),
-                            ));
-                        }
-                    }
-                    match attr {
-                        Attr::None => set.field_arrays.extend(arrays),
-                        Attr::Point { .. } => set.point_arrays.extend(arrays),
-                        Attr::Cell { .. } => set.cell_arrays.extend(arrays),
-                    }
-                }
-                "metadata" => {
-                    self.pos = at;
-                    self.skip_metadata();
-                }
-                "scalars"
-                | "color_scalars"
-                | "normals"
-                | "vectors"
-                | "texture_coordinates"
-                | "tensors"
-                | "tensors6"
-                | "lookup_table"
-                | "global_ids"
-                | "pedigree_ids" => {
-                    let n = match attr {
-                        Attr::Point { n, .. } | Attr::Cell { n, .. } => n,
-                        Attr::None => {
-                            return Err(self.err(
-                                &kw.to_ascii_uppercase(),
-                                at,
-                                "attribute data outside POINT_DATA / CELL_DATA",
-                            ))
-                        }
-                    };
-                    if let Some(a) = self.read_attribute(kw, n)? {
-                        match attr {
-                            Attr::Point { .. } => set.point_arrays.push(a),
-                            _ => set.cell_arrays.push(a),
-                        }
-                    }
-                }
-                _ => {
-                    let section = match attr {
-                        Attr::None => dataset.as_str(),
-                        Attr::Point { .. } => "POINT_DATA",
-                        Attr::Cell { .. } => "CELL_DATA",
-                    };
-                    let known = [
-                        "polygons",
-                        "triangle_strips",
-                        "vertices",
-                        "lines",
-                        "cells",
-                        "cell_types",
-                    ];
-                    let msg = if known.contains(&kw) {
-                        format!("{} is not valid in {dataset}", show(tok))
-                    } else {
-                        format!("unknown keyword {}", show(tok))
-                    };
-                    return Err(self.err(section, at, msg));
+                st.dims_at = Some(at);
+                st.set.dims = d;
+            }
+            "origin" => {
+                st.attr = Attr::None;
+                for v in &mut st.origin {
+                    *v = self.expect_f64("ORIGIN", "a coordinate")?;
                 }
             }
+            "spacing" | "aspect_ratio" => {
+                st.attr = Attr::None;
+                for v in &mut st.spacing {
+                    *v = self.expect_f64("SPACING", "a spacing")?;
+                }
+            }
+            _ => {
+                st.attr = Attr::None;
+                let axis = (kw.as_bytes()[0] - b'x') as usize;
+                let section = ["X_COORDINATES", "Y_COORDINATES", "Z_COORDINATES"][axis];
+                let n = self.expect_count(section, "the number of coordinates")?;
+                let (dt, _) = self.expect_dtype(section)?;
+                st.coords[axis] = self.read_values(section, dt, n)?;
+                self.skip_metadata();
+            }
         }
+        Ok(())
+    }
 
-        if let Some(g) = grid {
+    /// POINTS n type and its values.
+    fn points_section(&mut self, st: &mut ParseState<'a>, at: usize) -> R<()> {
+        st.attr = Attr::None;
+        if st.points_at.is_some() {
+            return Err(self.err("POINTS", at, "a second POINTS section"));
+        }
+        st.points_at = Some(at);
+        let n = self.expect_count("POINTS", "the number of points")?;
+        if u32::try_from(n).is_err() {
+            return Err(self.err("POINTS", at, format!("{n} points are too many")));
+        }
+        let (dt, _) = self.expect_dtype("POINTS")?;
+        let count = n
+            .checked_mul(3)
+            .ok_or_else(|| self.err("POINTS", at, "the size overflows"))?;
+        st.set.points = if self.binary {
+            let (_, data) = self.take_binary("POINTS", dt, count)?;
+            decode_points(dt, data, count)
+        } else {
+            let v = self.read_values("POINTS", dt, count)?;
+            v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+        };
+        self.skip_metadata();
+        Ok(())
+    }
+
+    /// A POLYDATA cell list (VERTICES, LINES, POLYGONS, TRIANGLE_STRIPS).
+    fn polydata_cells(&mut self, st: &mut ParseState<'a>, _at: usize, kw: &str) -> R<()> {
+        st.attr = Attr::None;
+        let (section, shape) = match kw {
+            "polygons" => ("POLYGONS", Shape::Polygons),
+            "triangle_strips" => ("TRIANGLE_STRIPS", Shape::Strips),
+            "vertices" => ("VERTICES", Shape::Vertices),
+            _ => ("LINES", Shape::Lines),
+        };
+        let cells = self.read_cells(section)?;
+        let npts = st.points_at.map(|_| st.set.points.len());
+        self.emit(&cells, section, shape, None, npts, &mut st.out)?;
+        Ok(())
+    }
+
+    /// An UNSTRUCTURED_GRID's CELLS (kept until CELL_TYPES gives their types).
+    fn grid_cells(&mut self, st: &mut ParseState<'a>, at: usize) -> R<()> {
+        st.attr = Attr::None;
+        if st.grid.is_some() {
+            return Err(self.err("CELLS", at, "a second CELLS section"));
+        }
+        let cells = self.read_cells("CELLS")?;
+        st.grid = Some(Grid { cells, types: None });
+        Ok(())
+    }
+
+    /// An UNSTRUCTURED_GRID's CELL_TYPES.
+    fn grid_types(&mut self, st: &mut ParseState<'a>, at: usize) -> R<()> {
+        st.attr = Attr::None;
+        let n = self.expect_count("CELL_TYPES", "the number of cells")?;
+        let Some(g) = st.grid.as_mut() else {
+            return Err(self.err("CELL_TYPES", at, "CELL_TYPES before CELLS"));
+        };
+        if g.types.is_some() {
+            return Err(self.err("CELL_TYPES", at, "a second CELL_TYPES section"));
+        }
+        if n != g.cells.cells {
+            return Err(self.err(
+                "CELL_TYPES",
+                at,
+                format!("{n} cell types for {} cells", g.cells.cells),
+            ));
+        }
+        let (types, _) = self.read_ints("CELL_TYPES", DType::I32, n)?;
+        g.types = Some(types);
+        self.skip_metadata();
+        Ok(())
+    }
+
+    /// POINT_DATA n / CELL_DATA n: the attribute section that follows.
+    fn data_header(&mut self, st: &mut ParseState<'a>, at: usize, kw: &str) -> R<()> {
+        let point = kw == "point_data";
+        let section = if point { "POINT_DATA" } else { "CELL_DATA" };
+        let n = self.expect_count(section, "the number of tuples")?;
+        let slot = if point {
+            &mut st.point_data_at
+        } else {
+            &mut st.cell_data_at
+        };
+        match *slot {
+            Some((m, _)) if m != n => {
+                return Err(self.err(section, at, format!("{section} {n} after {section} {m}")))
+            }
+            _ => *slot = Some((n, at)),
+        }
+        st.attr = if point {
+            Attr::Point { n, at }
+        } else {
+            Attr::Cell { n, at }
+        };
+        Ok(())
+    }
+
+    /// A FIELD block: at data set level, or inside POINT_DATA / CELL_DATA.
+    fn field_section(&mut self, st: &mut ParseState<'a>, at: usize) -> R<()> {
+        let (prefix, n_expected) = match st.attr {
+            Attr::None => ("", None),
+            Attr::Point { n, .. } => ("POINT_DATA/", Some(n)),
+            Attr::Cell { n, .. } => ("CELL_DATA/", Some(n)),
+        };
+        let arrays = self.read_field(prefix)?;
+        if let Some(n) = n_expected {
+            if let Some(a) = arrays.iter().find(|a| a.components > 0 && a.tuples() != n) {
+                return Err(self.err(
+                    &format!("{prefix}FIELD"),
+                    at,
+                    format!(
+                        "array {} has {} tuples, the section has {n}",
+                        a.name.escape_debug(),
+                        a.tuples()
+                    ),
+                ));
+            }
+        }
+        match st.attr {
+            Attr::None => st.set.field_arrays.extend(arrays),
+            Attr::Point { .. } => st.set.point_arrays.extend(arrays),
+            Attr::Cell { .. } => st.set.cell_arrays.extend(arrays),
+        }
+        Ok(())
+    }
+
+    /// One attribute (SCALARS, NORMALS, ...) of the current POINT_DATA / CELL_DATA.
+    fn attribute_section(&mut self, st: &mut ParseState<'a>, at: usize, kw: &str) -> R<()> {
+        let n = match st.attr {
+            Attr::Point { n, .. } | Attr::Cell { n, .. } => n,
+            Attr::None => {
+                return Err(self.err(
+                    &kw.to_ascii_uppercase(),
+                    at,
+                    "attribute data outside POINT_DATA / CELL_DATA",
+                ))
+            }
+        };
+        if let Some(a) = self.read_attribute(kw, n)? {
+            match st.attr {
+                Attr::Point { .. } => st.set.point_arrays.push(a),
+                _ => st.set.cell_arrays.push(a),
+            }
+        }
+        Ok(())
+    }
+
+    /// The error for a keyword that is unknown or not valid here.
+    fn unknown_keyword(&self, st: &ParseState<'a>, at: usize, kw: &str, tok: &[u8]) -> ReadError {
+        let section = match st.attr {
+            Attr::None => st.dataset.as_str(),
+            Attr::Point { .. } => "POINT_DATA",
+            Attr::Cell { .. } => "CELL_DATA",
+        };
+        let known = [
+            "polygons",
+            "triangle_strips",
+            "vertices",
+            "lines",
+            "cells",
+            "cell_types",
+        ];
+        let msg = if known.contains(&kw) {
+            format!("{} is not valid in {}", show(tok), st.dataset)
+        } else {
+            format!("unknown keyword {}", show(tok))
+        };
+        self.err(section, at, msg)
+    }
+
+    /// The checks that need the whole file: cell types, structured points, counts.
+    fn finish(&mut self, mut st: ParseState<'a>) -> R<DataSet> {
+        if let Some(g) = st.grid {
             let Some(types) = g.types.as_deref() else {
                 return Err(self.err("CELLS", g.cells.block.start, "CELLS without CELL_TYPES"));
             };
-            let npts = points_at.map(|_| set.points.len());
-            self.emit(&g.cells, "CELLS", Shape::Typed, Some(types), npts, &mut out)?;
+            let npts = st.points_at.map(|_| st.set.points.len());
+            self.emit(
+                &g.cells,
+                "CELLS",
+                Shape::Typed,
+                Some(types),
+                npts,
+                &mut st.out,
+            )?;
         }
 
-        if set.kind.is_structured() {
-            self.structured_points(&mut set, dims_at, origin, spacing, coords)?;
-            out.total_cells = set.cell_count();
+        if st.set.kind.is_structured() {
+            self.structured_points(&mut st.set, st.dims_at, st.origin, st.spacing, st.coords)?;
+            st.out.total_cells = st.set.cell_count();
         }
-        let npts = set.points.len();
-        if let Some((v, section, block, signed32)) = out.deferred {
+        let npts = st.set.points.len();
+        if let Some((v, section, block, signed32)) = st.out.deferred {
             if v as usize >= npts {
                 // Cells came before POINTS: located at the start of their list.
                 let shown = if signed32 && v > i32::MAX as u32 {
@@ -1705,7 +1690,7 @@ impl<'a> Parser<'a> {
                 ));
             }
         }
-        if let Some((n, at)) = point_data_at {
+        if let Some((n, at)) = st.point_data_at {
             if n != npts {
                 return Err(self.err(
                     "POINT_DATA",
@@ -1714,18 +1699,112 @@ impl<'a> Parser<'a> {
                 ));
             }
         }
-        if let Some((n, at)) = cell_data_at {
-            if n != out.total_cells {
+        if let Some((n, at)) = st.cell_data_at {
+            if n != st.out.total_cells {
                 return Err(self.err(
                     "CELL_DATA",
                     at,
-                    format!("CELL_DATA {n} but the file has {} cells", out.total_cells),
+                    format!(
+                        "CELL_DATA {n} but the file has {} cells",
+                        st.out.total_cells
+                    ),
                 ));
             }
         }
 
-        set.cells = out.into_cells();
-        Ok(set)
+        st.set.cells = st.out.into_cells();
+        Ok(st.set)
+    }
+
+    /// The whole file: the header, then one section at a time, then the checks of the whole.
+    fn parse(mut self) -> R<DataSet> {
+        let (version, dataset) = self.header()?;
+        let set = DataSet {
+            format: format!(
+                "legacy VTK {version}, {}, {dataset}",
+                if self.binary { "BINARY" } else { "ASCII" }
+            ),
+            kind: match dataset.as_str() {
+                "POLYDATA" => DataSetKind::PolyData,
+                "UNSTRUCTURED_GRID" => DataSetKind::UnstructuredGrid,
+                "STRUCTURED_POINTS" => DataSetKind::ImageData,
+                "STRUCTURED_GRID" => DataSetKind::StructuredGrid,
+                _ => DataSetKind::RectilinearGrid,
+            },
+            cells: crate::dataset::Cells::new(),
+            ..DataSet::default()
+        };
+        let mut st = ParseState {
+            dataset,
+            set,
+            out: Builder::default(),
+            dims_at: None,
+            origin: [0.0; 3],
+            spacing: [1.0; 3],
+            coords: Default::default(),
+            points_at: None,
+            grid: None,
+            attr: Attr::None,
+            point_data_at: None,
+            cell_data_at: None,
+        };
+        while let Some((at, tok)) = self.next_token() {
+            let mut buf = [0u8; 24];
+            let kw: &str = if tok.len() <= buf.len() {
+                buf[..tok.len()].copy_from_slice(tok);
+                buf[..tok.len()].make_ascii_lowercase();
+                std::str::from_utf8(&buf[..tok.len()]).unwrap_or("")
+            } else {
+                ""
+            };
+            let kind = st.set.kind;
+            let structured_keyword = match kw {
+                "dimensions" => kind.is_structured(),
+                "origin" | "spacing" | "aspect_ratio" => kind == DataSetKind::ImageData,
+                "x_coordinates" | "y_coordinates" | "z_coordinates" => {
+                    kind == DataSetKind::RectilinearGrid
+                }
+                _ => false,
+            };
+            match kw {
+                _ if structured_keyword => self.structured_section(&mut st, at, kw)?,
+                "points" if kind.is_structured() && kind != DataSetKind::StructuredGrid => {
+                    return Err(self.err(
+                        kind.name(),
+                        at,
+                        format!("POINTS is not valid in {}", st.dataset),
+                    ));
+                }
+                "points" => self.points_section(&mut st, at)?,
+                "polygons" | "triangle_strips" | "vertices" | "lines"
+                    if kind == DataSetKind::PolyData =>
+                {
+                    self.polydata_cells(&mut st, at, kw)?
+                }
+                "cells" if kind == DataSetKind::UnstructuredGrid => self.grid_cells(&mut st, at)?,
+                "cell_types" if kind == DataSetKind::UnstructuredGrid => {
+                    self.grid_types(&mut st, at)?
+                }
+                "point_data" | "cell_data" => self.data_header(&mut st, at, kw)?,
+                "field" => self.field_section(&mut st, at)?,
+                "metadata" => {
+                    self.pos = at;
+                    self.skip_metadata();
+                }
+                "scalars"
+                | "color_scalars"
+                | "normals"
+                | "vectors"
+                | "texture_coordinates"
+                | "tensors"
+                | "tensors6"
+                | "lookup_table"
+                | "global_ids"
+                | "pedigree_ids" => self.attribute_section(&mut st, at, kw)?,
+                _ => return Err(self.unknown_keyword(&st, at, kw, tok)),
+            }
+        }
+        self.finish(st)
     }
 }
 
