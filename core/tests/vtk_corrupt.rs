@@ -551,3 +551,31 @@ fn names_cannot_break_the_one_line_message() {
         "{e}"
     );
 }
+
+#[test]
+fn binary_scalars_without_a_lookup_table_line_are_refused() {
+    // What VTK's vtkDataReader refuses ("Lookup table must be specified with scalar"): a
+    // BINARY SCALARS header followed directly by the values.
+    let mut f = BHEAD.as_bytes().to_vec();
+    f.extend_from_slice(b"POINTS 3 float\n");
+    f.extend_from_slice(&be_f32(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]));
+    f.extend_from_slice(b"\nPOLYGONS 1 4\n");
+    for v in [3i32, 0, 1, 2] {
+        f.extend_from_slice(&v.to_be_bytes());
+    }
+    f.extend_from_slice(b"\nPOINT_DATA 3\nSCALARS s float 1\n");
+    let values_at = f.len();
+    f.extend_from_slice(&be_f32(&[1.0, 2.0, 3.0]));
+    let e = err_of(&f).to_string();
+    assert!(
+        e.starts_with(&format!(
+            "case.vtk: SCALARS s at byte {values_at}: expected a LOOKUP_TABLE line"
+        )),
+        "{e}"
+    );
+    // With the line it reads.
+    let mut ok = f[..values_at].to_vec();
+    ok.extend_from_slice(b"LOOKUP_TABLE default\n");
+    ok.extend_from_slice(&be_f32(&[1.0, 2.0, 3.0]));
+    assert!(parse_case(&ok, "with table").is_ok());
+}

@@ -1187,6 +1187,16 @@ impl<'a> Parser<'a> {
                 {
                     let _ = self.next_token();
                     self.expect_name(&sec)?;
+                } else if self.binary {
+                    // VTK's reader requires the line; in a BINARY file without it the values'
+                    // bytes would be taken for a keyword, so refuse rather than guess.
+                    let at = self.peek_token().map_or(self.b.len(), |(at, _)| at);
+                    return Err(self.err(
+                        &sec,
+                        at,
+                        "expected a LOOKUP_TABLE line after SCALARS (VTK requires it; write \
+                         `LOOKUP_TABLE default`)",
+                    ));
                 }
                 (ArrayKind::Scalars, dt, tn, ncomp)
             }
