@@ -74,16 +74,29 @@ pub const TORUS_100K: MeshSpec = MeshSpec::Torus(158);
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum WorkloadKind {
     /// Scene setup + render of one frame, the mesh in memory.
-    Frame { mesh: MeshSpec, size: usize },
+    Frame {
+        /// The mesh, made (and scaled with [`scale_for_size`]) before timing.
+        mesh: MeshSpec,
+        /// Image width and height in pixels (square).
+        size: usize,
+    },
     /// Read a binary VTK file (written to a temporary folder first, untimed), build the scene,
     /// render, encode and write the PNG: each stage timed.
-    WholeProcess { mesh: MeshSpec, size: usize },
+    WholeProcess {
+        /// The mesh written to the VTK file (scaled with [`scale_for_size`] first).
+        mesh: MeshSpec,
+        /// Image width and height in pixels (square).
+        size: usize,
+    },
     /// `frames` frames of 1F (2021 edition) of the mesh at `path`, frame `i` at camera step
     /// `i * 1000 / frames` of 1000, rendered in parallel, one frame per worker; with `encode`,
     /// each frame is also encoded (fast PNG) and written to a temporary folder.
     Movie {
+        /// The mesh file (the course's `proj1f_geometry.vtk`), read before timing.
         path: PathBuf,
+        /// Frames per run, spread evenly over the 1000-step camera path.
         frames: usize,
+        /// Also encode each frame as PNG and write it (timed).
         encode: bool,
     },
 }
@@ -91,9 +104,11 @@ pub enum WorkloadKind {
 /// A named benchmark.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Workload {
+    /// The row's label (`torus 1M`), matched by [`matches_filter`].
     pub name: String,
     /// Its key in scripts/bench_peer.sh's figures file (`<key>.frame_s`, `<key>.process_s`).
     pub peer_key: Option<&'static str>,
+    /// What it runs.
     pub kind: WorkloadKind,
 }
 
@@ -195,10 +210,15 @@ pub struct BenchOptions {
 /// One workload's figures.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BenchResult {
+    /// The workload's name.
     pub name: String,
+    /// The workload's key in the peer's figures file, if it has one.
     pub peer_key: Option<&'static str>,
+    /// Triangles in the mesh (per frame).
     pub triangles: usize,
+    /// Image width in pixels.
     pub width: usize,
+    /// Image height in pixels (every workload is square: equal to `width`).
     pub height: usize,
     /// Frames per run (1, or the movie's frame count).
     pub frames: usize,
@@ -509,6 +529,8 @@ fn movie_run(
 /// llvmpipe's figures: scripts/bench_peer.sh's `key=value` lines (`#` starts a comment).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PeerFigures {
+    /// Each `key=value` line, both sides trimmed, the value not yet parsed (a repeated key keeps
+    /// its last value).
     pub values: BTreeMap<String, String>,
 }
 

@@ -7,21 +7,32 @@ use std::f64::consts::PI;
 /// The course's `Camera` struct.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
+    /// Distance from the eye to the near plane (world units; 5 on the course's path): depths
+    /// from `near` to `far` map onto view-space z in [-1, 1].
     pub near: f64,
+    /// Distance from the eye to the far plane (world units; 200 on the course's path).
     pub far: f64,
     /// Vertical field of view in radians.
     pub angle: f64,
+    /// The eye, in world coordinates.
     pub position: Vec3,
+    /// The point looked at, in world coordinates; the view direction is `focus - position`.
     pub focus: Vec3,
+    /// The up hint (need not be unit or orthogonal to the view direction; [`Camera::frame`]
+    /// orthonormalizes it).
     pub up: Vec3,
 }
 
 /// The camera's orthonormal frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CameraFrame {
+    /// Unit screen-right axis, `norm(up x (O - F))`.
     pub u: Vec3,
+    /// Unit screen-up axis, `norm((O - F) x U)`.
     pub v: Vec3,
+    /// Unit axis from the focus towards the eye, `norm(O - F)` (the camera looks along `-w`).
     pub w: Vec3,
+    /// The origin of the frame: the eye position `O`.
     pub o: Vec3,
 }
 

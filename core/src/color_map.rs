@@ -20,6 +20,7 @@ pub enum Lookup {
 }
 
 impl Lookup {
+    /// The RGB colour in [0, 1], whether it was inside the range or clamped.
     pub fn color(self) -> [f64; 3] {
         match self {
             Lookup::Inside(c) | Lookup::Clamped(c) => c,

@@ -12,6 +12,7 @@ use std::collections::BTreeMap;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct CellType(pub u8);
 
+#[allow(missing_docs)] // VTK's own names (vtkCellType.h)
 impl CellType {
     pub const EMPTY: CellType = CellType(0);
     pub const VERTEX: CellType = CellType(1);
@@ -62,7 +63,9 @@ impl CellType {
     pub const BEZIER_HEXAHEDRON: CellType = CellType(79);
     pub const BEZIER_WEDGE: CellType = CellType(80);
     pub const BEZIER_PYRAMID: CellType = CellType(81);
+}
 
+impl CellType {
     /// VTK's name for the type (`vtkCellTypes::GetClassNameFromTypeId` without the `vtk`).
     pub fn name(self) -> &'static str {
         match self.0 {
@@ -124,8 +127,13 @@ impl CellType {
 /// `connectivity[offsets[c]..offsets[c + 1]]` (so `offsets.len() == types.len() + 1`, `offsets[0] == 0`).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Cells {
+    /// The type of each cell, in file order.
     pub types: Vec<CellType>,
+    /// Where each cell's point ids start in `connectivity`, plus one final entry for the end
+    /// (non-decreasing, last == `connectivity.len()`).
     pub offsets: Vec<usize>,
+    /// Every cell's point ids (indices into [`DataSet::points`]; readers check the range, a set
+    /// built by hand may not), cell after cell.
     pub connectivity: Vec<u32>,
     /// The faces of each `POLYHEDRON` cell, by cell index: each face a list of point ids.
     pub polyhedron_faces: BTreeMap<usize, Vec<Vec<u32>>>,
@@ -217,6 +225,7 @@ impl DataSetKind {
 pub struct DataSet {
     /// Where it came from, e.g. `VTK XML 1.0 UnstructuredGrid, appended, zlib` (for `meshshot info`).
     pub format: String,
+    /// The VTK data set kind; a structured kind means [`DataSet::dims`] describes the cells.
     pub kind: DataSetKind,
     /// Every point; for structured kinds, `dims[0] * dims[1] * dims[2]` of them with `i` fastest,
     /// then `j`, then `k` (readers expand origin/spacing and coordinate arrays into points).

@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! meshshot: a fast, byte-exact CPU renderer for triangle meshes.
 //!
 //! It reproduces the CIS 441 "Project 1" software rasterizer (scanline conversion with

@@ -3,28 +3,34 @@
 //! Every operation is written out in the course's order (no `mul_add`, no reassociation), since
 //! these values decide pixels.
 
+/// A point or direction `[x, y, z]`.
 pub type Vec3 = [f64; 3];
 
+/// `a + b`, component by component.
 #[inline]
 pub fn add(a: Vec3, b: Vec3) -> Vec3 {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 
+/// `a - b`, component by component.
 #[inline]
 pub fn sub(a: Vec3, b: Vec3) -> Vec3 {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
+/// `a * s`, each component times the scalar.
 #[inline]
 pub fn scale(a: Vec3, s: f64) -> Vec3 {
     [a[0] * s, a[1] * s, a[2] * s]
 }
 
+/// `a · b`, summed x, then y, then z.
 #[inline]
 pub fn dot(a: Vec3, b: Vec3) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
+/// `a x b` (right-handed).
 #[inline]
 pub fn cross(a: Vec3, b: Vec3) -> Vec3 {
     [
@@ -34,6 +40,7 @@ pub fn cross(a: Vec3, b: Vec3) -> Vec3 {
     ]
 }
 
+/// `|a| = sqrt(x² + y² + z²)`, summed x, then y, then z.
 #[inline]
 pub fn length(a: Vec3) -> f64 {
     (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
@@ -54,6 +61,7 @@ pub fn normalize(a: Vec3) -> Vec3 {
 pub struct Mat4(pub [[f64; 4]; 4]);
 
 impl Mat4 {
+    /// The identity: `p · IDENTITY == p`.
     pub const IDENTITY: Mat4 = Mat4([
         [1.0, 0.0, 0.0, 0.0],
         [0.0, 1.0, 0.0, 0.0],

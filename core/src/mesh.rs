@@ -27,15 +27,27 @@ pub enum ArrayKind {
 pub enum ScalarType {
     /// One bit per value (legacy VTK `bit`).
     Bit,
+    /// Signed 8-bit integer (legacy `char`, XML `Int8`).
     I8,
+    /// Unsigned 8-bit integer (legacy `unsigned_char`, XML `UInt8`).
     U8,
+    /// Signed 16-bit integer (legacy `short`, XML `Int16`).
     I16,
+    /// Unsigned 16-bit integer (legacy `unsigned_short`, XML `UInt16`).
     U16,
+    /// Signed 32-bit integer (legacy `int`, XML `Int32`).
     I32,
+    /// Unsigned 32-bit integer (legacy `unsigned_int`, XML `UInt32`).
     U32,
+    /// Signed 64-bit integer (legacy `long`, XML `Int64`); beyond 2^53 the `f64` value rounds.
     I64,
+    /// Unsigned 64-bit integer (legacy `unsigned_long`, XML `UInt64`); beyond 2^53 the `f64`
+    /// value rounds.
     U64,
+    /// IEEE single precision (legacy `float`, XML `Float32`); converts to `f64` exactly.
     F32,
+    /// IEEE double precision (legacy `double`, XML `Float64`); the default for arrays made in
+    /// memory.
     #[default]
     F64,
 }
@@ -101,11 +113,17 @@ impl std::fmt::Display for ScalarType {
 /// One named array: `values.len() == tuples * components`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DataArray {
+    /// The array's name as the file gives it, with legacy VTK's `%xx` escapes decoded
+    /// (e.g. `hardyglobal`); arrays are looked up by it.
     pub name: String,
+    /// The role the file's keyword gives the array (scalars, normals, colours, ...).
     pub kind: ArrayKind,
     /// The value type on disk (`f32` for a `float` / `Float32` array, ...).
     pub data_type: ScalarType,
+    /// Values per tuple (1 for a plain scalar, 3 for normals and vectors).
     pub components: usize,
+    /// Every value as `f64`, tuple after tuple (`values[t * components + c]` is component `c`
+    /// of tuple `t`).
     pub values: Vec<f64>,
 }
 
@@ -153,8 +171,9 @@ pub struct ReadStats {
     pub ignored_cells: usize,
     /// Concave polygons triangulated by ear clipping (not as fans).
     pub polygons_ear_clipped: usize,
-    /// Faces of volume cells kept as the exterior surface, and faces hidden (shared by two cells).
+    /// Faces of volume cells kept as the exterior surface (drawn).
     pub exterior_faces: usize,
+    /// Faces of volume cells hidden because two cells share them (not drawn).
     pub interior_faces: usize,
 }
 
@@ -174,6 +193,8 @@ pub struct SourceSummary {
 pub struct Mesh {
     /// Where it came from, e.g. `legacy VTK 3.0, BINARY, POLYDATA` (for `meshshot info`).
     pub format: String,
+    /// Every point of the input (world coordinates, as read, non-finite ones included); the
+    /// primitives index into it, and points no primitive uses are kept for the point arrays.
     pub positions: Vec<[f64; 3]>,
     /// Indices into `positions`, in input order (the order decides depth ties).
     pub triangles: Vec<[u32; 3]>,
@@ -194,6 +215,7 @@ pub struct Mesh {
     pub vertices: Vec<u32>,
     /// The input cell of each drawn point.
     pub vertex_cells: Vec<u32>,
+    /// What the reader and the geometry stage did to the cells (splits, drops), for `meshshot info`.
     pub stats: ReadStats,
     /// What the input held.
     pub source: SourceSummary,

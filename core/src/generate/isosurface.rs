@@ -22,8 +22,12 @@ use rayon::prelude::*;
 /// One Gaussian: centre, width σ, weight.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Blob {
+    /// The centre `c_b`, in world coordinates.
     pub center: [f64; 3],
+    /// The width `σ_b` (world units): the term falls to `1/e` of its peak at distance `σ_b`
+    /// along an axis.
     pub sigma: f64,
+    /// The peak value `w_b` (at the centre) of the term.
     pub weight: f64,
 }
 
@@ -38,8 +42,9 @@ pub const MAX_RESOLUTION: usize = 2048;
 /// Measured: triangles / r² is 3.92-3.97 from r = 32 to r = 512 (3.78 at r = 16).
 pub const TRIANGLES_PER_RES2: f64 = 3.96;
 
-/// The grid: [-10, 10]³.
+/// The grid: [-10, 10]³. Its lower bound on every axis.
 pub const LO: f64 = -10.0;
+/// The grid's upper bound on every axis.
 pub const HI: f64 = 10.0;
 
 /// The blobs, body first, then the arms, then the ring.

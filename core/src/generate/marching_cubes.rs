@@ -348,8 +348,11 @@ pub const TRI_TABLE: [[i8; 16]; 256] = [
 /// A regular grid of `res` cells (`res + 1` samples) per axis over `[lo, hi]³`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Grid {
+    /// Cells per axis (at least 1 for [`marching_cubes`]).
     pub res: usize,
+    /// The lower bound of every axis (the coordinate of sample 0).
     pub lo: f64,
+    /// The upper bound of every axis (the coordinate of sample `res`).
     pub hi: f64,
 }
 
@@ -370,7 +373,9 @@ impl Grid {
 /// What [`marching_cubes`] returns.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Surface {
+    /// One vertex per crossed grid edge, at the interpolated crossing, in creation order.
     pub positions: Vec<[f64; 3]>,
+    /// Indices into `positions`, counter-clockwise seen from outside, in cell order.
     pub triangles: Vec<[u32; 3]>,
 }
 

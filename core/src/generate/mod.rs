@@ -47,27 +47,44 @@ pub const MAX_TRIANGLES: u64 = 100_000_000;
 /// Why a mesh could not be generated.
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
 pub enum GenerateError {
+    /// The name is none of [`Kind::parse`]'s; holds the name as given.
     #[error("unknown mesh kind '{0}' (expected isosurface, torus, height-field or sphere)")]
     UnknownKind(String),
+    /// A triangle count of 0 was asked for.
     #[error("--triangles must be at least 1")]
     ZeroTriangles,
+    /// The resolution is outside [`Kind::resolution_range`].
     #[error("{kind} resolution {resolution} is out of range (expected {min}..={max})")]
     BadResolution {
+        /// The kind's canonical name ([`Kind::name`]).
         kind: &'static str,
+        /// The resolution asked for.
         resolution: usize,
+        /// The smallest accepted resolution.
         min: usize,
+        /// The largest accepted resolution.
         max: usize,
     },
+    /// The resolution would make more than [`MAX_TRIANGLES`] triangles.
     #[error("{kind} with {triangles} triangles is too large (at most {max})", max = MAX_TRIANGLES)]
-    TooLarge { kind: &'static str, triangles: u64 },
+    TooLarge {
+        /// The kind's canonical name ([`Kind::name`]).
+        kind: &'static str,
+        /// The triangle count the resolution would give (an estimate for the isosurface).
+        triangles: u64,
+    },
 }
 
 /// The shapes `meshshot generate` knows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
+    /// Marching-cubes surface of a sum of Gaussians ([`isosurface`]); resolution: cells per axis.
     Isosurface,
+    /// gen_mesh.py's tilted torus ([`torus`]); resolution: tube segments `nv`.
     Torus,
+    /// gen_mesh.py's height field ([`height_field`]); resolution: grid points per side.
     HeightField,
+    /// A UV sphere ([`sphere`]); resolution: stacks (with twice as many slices).
     Sphere,
 }
 

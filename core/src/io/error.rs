@@ -43,10 +43,14 @@ pub enum ReadErrorKind {
 /// printer says them once.
 #[derive(Debug)]
 pub struct ReadError {
+    /// The file as the caller named it (the readers use the path's `display()`; in-memory
+    /// parsers take any name), the first word of the message.
     pub file: String,
     /// The part of the file being read (`POINTS`, `DataArray "Points"`, `facet 12`, `header`).
     pub section: String,
+    /// Where in the file: a line, a byte offset, or the whole file.
     pub location: Location,
+    /// What went wrong (an OS error, bad bytes, or nothing to draw).
     pub kind: ReadErrorKind,
 }
 

@@ -16,9 +16,12 @@ use std::path::Path;
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("{file}: {}{message}", line_prefix(.line))]
 pub struct TrisTxtError {
+    /// The file as the caller named it (the path's `display()` for [`read_tris_txt_file`], the
+    /// `name` given to [`parse_tris_txt`]).
     pub file: String,
     /// 1-based line of the problem; 0 when it is about the file as a whole.
     pub line: usize,
+    /// What was expected or found, without file or line.
     pub message: String,
 }
 
