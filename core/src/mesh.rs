@@ -215,7 +215,8 @@ pub struct Mesh {
     pub vertices: Vec<u32>,
     /// The input cell of each drawn point.
     pub vertex_cells: Vec<u32>,
-    /// What the reader and the geometry stage did to the cells (splits, drops), for `meshshot info`.
+    /// What the reader and the geometry stage did to the cells (splits, drops), for
+    /// `meshshot info`.
     pub stats: ReadStats,
     /// What the input held.
     pub source: SourceSummary,

@@ -78,13 +78,15 @@ pub enum GenerateError {
 /// The shapes `meshshot generate` knows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
-    /// Marching-cubes surface of a sum of Gaussians ([`isosurface`]); resolution: cells per axis.
+    /// Marching-cubes surface of a sum of Gaussians ([`isosurface`](mod@isosurface));
+    /// resolution: cells per axis.
     Isosurface,
-    /// gen_mesh.py's tilted torus ([`torus`]); resolution: tube segments `nv`.
+    /// gen_mesh.py's tilted torus ([`torus`](mod@torus)); resolution: tube segments `nv`.
     Torus,
-    /// gen_mesh.py's height field ([`height_field`]); resolution: grid points per side.
+    /// gen_mesh.py's height field ([`height_field`](mod@height_field)); resolution: grid points
+    /// per side.
     HeightField,
-    /// A UV sphere ([`sphere`]); resolution: stacks (with twice as many slices).
+    /// A UV sphere ([`sphere`](mod@sphere)); resolution: stacks (with twice as many slices).
     Sphere,
 }
 

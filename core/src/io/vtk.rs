@@ -1,17 +1,22 @@
-//! Legacy VTK reader: the bytes of a `.vtk` file (ASCII or BINARY, versions 2.0–5.1, POLYDATA or
-//! UNSTRUCTURED_GRID) in, a triangle [`Mesh`] out, or one [`VtkError`] naming file, section and place.
+//! Legacy VTK reader: the bytes of a `.vtk` file (ASCII or BINARY, versions 2.0–5.1, any of the
+//! five DATASET kinds) in, its [`DataSet`] ([`parse_dataset`]) or, through [`crate::geometry`],
+//! its [`Mesh`] ([`parse_vtk`]) out, or one [`ReadError`] naming file, section and place.
 //!
 //! # What is read
 //! - The header (`# vtk DataFile Version x.y`), the title line, `ASCII` / `BINARY` (big-endian),
-//!   `DATASET POLYDATA` or `DATASET UNSTRUCTURED_GRID`. Keywords are case-insensitive.
+//!   `DATASET` `POLYDATA`, `UNSTRUCTURED_GRID`, `STRUCTURED_POINTS`, `STRUCTURED_GRID` or
+//!   `RECTILINEAR_GRID`. Keywords are case-insensitive.
 //! - `POINTS n type` of any numeric type.
-//! - `POLYGONS` and `TRIANGLE_STRIPS` (polygons split as fans `(a,b,c),(a,c,d),...`, strips the
-//!   VTK way with alternating winding); `VERTICES` and `LINES` are read and counted in
-//!   [`ReadStats::ignored_cells`]. Both cell layouts: classic `n size` + `count i j k ...`, and
-//!   the 5.x `n_offsets n_conn` + `OFFSETS type` + `CONNECTIVITY type` arrays.
-//! - `UNSTRUCTURED_GRID`: `CELLS` (either layout) + `CELL_TYPES`; triangles (5), strips (6),
-//!   polygons (7), pixels (8) and quads (9) become triangles, other cell types are ignored and
-//!   counted.
+//! - POLYDATA: `VERTICES`, `LINES`, `POLYGONS` and `TRIANGLE_STRIPS`, kept as cells (VTK's
+//!   order: vertices, lines, polygons, strips; one-point vertices are `VERTEX`, two-point lines
+//!   `LINE`, three-corner polygons `TRIANGLE`). Both cell layouts: classic `n size` +
+//!   `count i j k ...`, and the 5.x `n_offsets n_conn` + `OFFSETS type` + `CONNECTIVITY type`
+//!   arrays.
+//! - `UNSTRUCTURED_GRID`: `CELLS` (either layout) + `CELL_TYPES`; every cell is kept with its
+//!   type code, a `POLYHEDRON`'s face stream in [`crate::dataset::Cells::polyhedron_faces`].
+//!   What is drawn is [`crate::geometry`]'s decision.
+//! - Structured kinds: `DIMENSIONS` with `ORIGIN` + `SPACING`, the `X/Y/Z_COORDINATES` arrays, or
+//!   `POINTS`, expanded into [`DataSet::points`].
 //! - `FIELD` blocks at dataset level ([`Mesh::field_arrays`]) and inside `POINT_DATA` /
 //!   `CELL_DATA`; `SCALARS` (optional component count, optional `LOOKUP_TABLE name`),
 //!   `COLOR_SCALARS`, `NORMALS`, `VECTORS`, `TEXTURE_COORDINATES`, `TENSORS`, `TENSORS6`,
@@ -30,9 +35,10 @@
 //!   `COLOR_SCALARS` are floats in ASCII (kept as parsed, `f64`) and bytes / 255 in BINARY.
 //! - In BINARY files a block starts after the end of its header line (spaces, `\r` and one
 //!   `\n` are skipped; a missing `\n` is tolerated) and anything blank after it is skipped.
-//! - Polygon / strip cells with fewer than three corners are counted in
-//!   [`ReadStats::degenerate_cells`] and ignored. A triangle with a NaN or infinite corner
-//!   coordinate is dropped and counted in [`ReadStats::nonfinite_triangles`]; it is not an error.
+//! - Cells are not judged here: polygon / strip cells with fewer than three corners, and
+//!   triangles with a NaN or infinite corner coordinate, are the geometry stage's to count
+//!   ([`crate::mesh::ReadStats::degenerate_cells`],
+//!   [`crate::mesh::ReadStats::nonfinite_triangles`]); they are not errors.
 //! - Counts are checked against the bytes left before anything is allocated.
 //!
 //! Errors are one line: `file: SECTION at byte N: what` (BINARY) or `file: SECTION at line N:
