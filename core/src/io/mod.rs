@@ -4,7 +4,10 @@
 pub mod atomic;
 pub mod error;
 pub mod image;
+pub mod obj;
 pub mod pfm;
+pub mod ply;
+pub mod stl;
 pub mod tris_txt;
 pub mod vtk;
 pub mod vtk_write;
@@ -45,6 +48,24 @@ pub static FORMATS: &[Format] = &[
         extensions: &["txt"],
         sniff: tris_txt::sniff,
         read: tris_txt::read_datasets,
+    },
+    Format {
+        name: "STL",
+        extensions: &["stl"],
+        sniff: stl::sniff,
+        read: stl::read_datasets,
+    },
+    Format {
+        name: "PLY",
+        extensions: &["ply"],
+        sniff: ply::sniff,
+        read: ply::read_datasets,
+    },
+    Format {
+        name: "Wavefront OBJ",
+        extensions: &["obj"],
+        sniff: obj::sniff,
+        read: obj::read_datasets,
     },
 ];
 
