@@ -158,6 +158,8 @@ pub struct ReadStats {
     pub blocks: usize,
     /// Concave polygons triangulated by ear clipping (not as fans).
     pub polygons_ear_clipped: usize,
+    /// Degenerate or self-intersecting polygons that ear clipping could not cut, drawn as fans.
+    pub polygons_fan_fallback: usize,
     /// Faces of volume cells kept as the exterior surface, and faces hidden (shared by two cells).
     pub exterior_faces: usize,
     pub interior_faces: usize,

@@ -1,24 +1,44 @@
 //! Geometry: [`DataSet`]s as the file holds them in, the drawable [`Mesh`] out — triangles, line
 //! segments and points, each with the input cell it came from. The one place that knows cell types.
 //!
-//! # The rules (what is drawn, in which order)
-//! Primitives are emitted in input cell order (cell order decides depth ties), block after block.
-//! - `TRIANGLE`: itself. `POLYGON` and `QUAD`: a fan `(p0,p1,p2), (p0,p2,p3), ...` (the course's
-//!   order, so the course's files are unchanged). `PIXEL`: the quad `p0 p1 p3 p2` as a fan.
+//! # The rules (what is drawn, in which order: what ParaView shows as "Surface")
+//! Primitives are emitted in input cell order (cell order decides depth ties), block after block;
+//! every triangle, segment and point records its cell (`triangle_cells`, ...) so cell data colours it.
+//! - `TRIANGLE`: itself. `POLYGON` and `QUAD`: a convex one as the fan `(p0,p1,p2), (p0,p2,p3),
+//!   ...` (the course's order, so the course's files are unchanged), a concave one ear-clipped
+//!   ([`polygon`] has the rule and the definition of convex). `PIXEL`: the quad `p0 p1 p3 p2`.
 //!   `TRIANGLE_STRIP`: triangle `k` is `(p_k, p_k+1, p_k+2)`, with the first two swapped for odd
 //!   `k` (VTK's alternating winding).
-//! - `LINE` / `POLY_LINE`: the segments between consecutive points. `VERTEX` / `POLY_VERTEX`:
-//!   each point.
-//! - Polygons and strips with fewer than three corners, and lines with fewer than two points,
-//!   draw nothing and are counted in [`ReadStats::degenerate_cells`]; cells of types this stage
-//!   does not draw are counted in [`ReadStats::ignored_cells`].
+//! - Higher-order 2-D cells by their corners (VTK lists them first): quadratic, bi-quadratic,
+//!   Lagrange and Bézier triangles (3 corners) and quadrilaterals (4), the quadratic polygon
+//!   (the first half of its points), each drawn as that polygon.
+//! - `LINE` / `POLY_LINE`: the segments between consecutive points; quadratic edge, cubic line,
+//!   Lagrange and Bézier curves: the segment between their end points (points 0 and 1).
+//!   `VERTEX` / `POLY_VERTEX`: each point.
+//! - 3-D cells (tetra, voxel, hexahedron, wedge, pyramid, pentagonal and hexagonal prism,
+//!   polyhedron, and every quadratic / Lagrange / Bézier one by its corners): only their exterior
+//!   faces, each face as a polygon (see [`volume`]).
+//! - Structured data (image, rectilinear and structured grids): see [`structured`].
+//! - Polygons and strips with fewer than three corners, lines with fewer than two points and
+//!   3-D cells with fewer points than corners draw nothing and are counted in
+//!   [`ReadStats::degenerate_cells`]; cells of types this stage does not draw (empty, unknown)
+//!   are counted in [`ReadStats::ignored_cells`].
 //! - A triangle with a NaN or infinite corner coordinate is dropped and counted in
 //!   [`ReadStats::nonfinite_triangles`].
+//!
+//! Isosurfaces of a point scalar are made by [`contour::contour`].
+
+pub mod contour;
+pub mod polygon;
+pub mod structured;
+pub mod volume;
 
 use crate::dataset::{CellType, DataSet};
 use crate::io::error::ReadError;
 use crate::mesh::{DataArray, ReadStats};
 use crate::Mesh;
+use polygon::PolygonPath;
+use volume::{CellFaces, Volume};
 
 /// The drawable primitives of one data set, with their source cells.
 #[derive(Debug, Default)]
@@ -33,16 +53,20 @@ pub(crate) struct Primitives {
 }
 
 impl Primitives {
-    /// A fan over `pts` (a convex polygon's triangles in the course's order).
-    pub fn fan(&mut self, pts: &[u32], cell: u32) {
-        let a = pts[0];
-        for w in pts[1..].windows(2) {
-            self.triangles.push([a, w[0], w[1]]);
-            self.triangle_cells.push(cell);
+    /// A polygon's triangles by [`polygon::triangulate`], counting the path it took.
+    fn triangulated(&mut self, points: &[[f64; 3]], pts: &[u32], cell: u32) {
+        let before = self.triangles.len();
+        match polygon::triangulate(points, pts, &mut self.triangles) {
+            PolygonPath::Fan => {}
+            PolygonPath::EarClipped => self.stats.polygons_ear_clipped += 1,
+            PolygonPath::FanFallback => self.stats.polygons_fan_fallback += 1,
         }
+        let added = self.triangles.len() - before;
+        self.triangle_cells.extend(std::iter::repeat_n(cell, added));
     }
 
-    fn polygon(&mut self, pts: &[u32], cell: u32) {
+    /// A polygon cell (at least three corners, or it is degenerate).
+    fn polygon(&mut self, points: &[[f64; 3]], pts: &[u32], cell: u32) {
         let n = pts.len();
         if n < 3 {
             self.stats.degenerate_cells += 1;
@@ -52,7 +76,14 @@ impl Primitives {
             self.stats.polygons_split += 1;
             self.stats.triangles_from_splits += n - 3;
         }
-        self.fan(pts, cell);
+        self.triangulated(points, pts, cell);
+    }
+
+    /// A face of a 3-D cell or of a lattice (three corners or more, already rotated).
+    pub(crate) fn face(&mut self, points: &[[f64; 3]], pts: &[u32], cell: u32) {
+        if pts.len() >= 3 {
+            self.triangulated(points, pts, cell);
+        }
     }
 
     fn strip(&mut self, pts: &[u32], cell: u32) {
@@ -91,16 +122,103 @@ impl Primitives {
             self.vertex_cells.push(cell);
         }
     }
+
+    /// The exterior faces of 3-D cell `c`.
+    fn volume_faces(
+        &mut self,
+        points: &[[f64; 3]],
+        faces: CellFaces,
+        classes: &volume::FaceClasses,
+        c: usize,
+        buf: &mut Vec<u32>,
+    ) {
+        for k in 0..faces.len() {
+            if !classes.is_exterior(c, k) {
+                continue;
+            }
+            buf.clear();
+            faces.face_into(k, buf);
+            volume::rotate_to_min(buf);
+            self.stats.exterior_faces += 1;
+            self.face(points, buf, c as u32);
+        }
+    }
+}
+
+/// How many leading points of a higher-order 2-D cell are its corners (`None`: not one).
+fn surface_corners(ty: CellType, n: usize) -> Option<usize> {
+    Some(match ty {
+        CellType::QUADRATIC_TRIANGLE
+        | CellType::BIQUADRATIC_TRIANGLE
+        | CellType::LAGRANGE_TRIANGLE
+        | CellType::BEZIER_TRIANGLE => 3,
+        CellType::QUADRATIC_QUAD
+        | CellType::BIQUADRATIC_QUAD
+        | CellType::QUADRATIC_LINEAR_QUAD
+        | CellType::LAGRANGE_QUADRILATERAL
+        | CellType::BEZIER_QUADRILATERAL => 4,
+        CellType::QUADRATIC_POLYGON => n / 2,
+        _ => return None,
+    })
+}
+
+/// True for the 1-D higher-order cells (drawn as the segment between points 0 and 1).
+fn is_curve(ty: CellType) -> bool {
+    matches!(
+        ty,
+        CellType::QUADRATIC_EDGE
+            | CellType::CUBIC_LINE
+            | CellType::LAGRANGE_CURVE
+            | CellType::BEZIER_CURVE
+    )
+}
+
+/// The primitives of one 0-, 1- or 2-D cell (point ids in range), appended to `out`; false
+/// (nothing appended) for 3-D cells and types this stage does not draw.
+pub(crate) fn cell_primitives(
+    points: &[[f64; 3]],
+    ty: CellType,
+    pts: &[u32],
+    cell: u32,
+    out: &mut Primitives,
+) -> bool {
+    match ty {
+        CellType::TRIANGLE | CellType::POLYGON | CellType::QUAD => out.polygon(points, pts, cell),
+        CellType::PIXEL if pts.len() == 4 => {
+            out.polygon(points, &[pts[0], pts[1], pts[3], pts[2]], cell)
+        }
+        CellType::PIXEL => out.polygon(points, pts, cell),
+        CellType::TRIANGLE_STRIP => out.strip(pts, cell),
+        CellType::LINE | CellType::POLY_LINE => out.polyline(pts, cell),
+        CellType::VERTEX | CellType::POLY_VERTEX => out.points(pts, cell),
+        t if is_curve(t) => out.polyline(&pts[..pts.len().min(2)], cell),
+        t => match surface_corners(t, pts.len()) {
+            Some(k) if k >= 3 && pts.len() >= k => out.polygon(points, &pts[..k], cell),
+            Some(_) => out.stats.degenerate_cells += 1,
+            None => return false,
+        },
+    }
+    true
 }
 
 /// Turns one data set's cells into primitives (cell order).
 pub(crate) fn primitives_of(set: &DataSet) -> Primitives {
     let mut out = Primitives::default();
     if set.kind.is_structured() {
+        structured::structured_primitives(set, &mut out);
         return out;
     }
     let cells = &set.cells;
-    let n_points = set.points.len();
+    let points = &set.points;
+    let n_points = points.len();
+    let has_volume = cells.types.iter().any(|&t| volume::is_volume(t));
+    let classes = if has_volume {
+        volume::classify_faces(set)
+    } else {
+        volume::FaceClasses::default()
+    };
+    out.stats.interior_faces = classes.interior_faces;
+    let mut buf: Vec<u32> = Vec::new();
     for c in 0..cells.len() {
         let pts = cells.cell(c);
         if pts.iter().any(|&p| p as usize >= n_points) {
@@ -109,16 +227,14 @@ pub(crate) fn primitives_of(set: &DataSet) -> Primitives {
             continue;
         }
         let cell = c as u32;
-        match cells.types[c] {
-            CellType::TRIANGLE | CellType::POLYGON | CellType::QUAD => out.polygon(pts, cell),
-            CellType::PIXEL if pts.len() == 4 => {
-                out.polygon(&[pts[0], pts[1], pts[3], pts[2]], cell)
-            }
-            CellType::PIXEL => out.polygon(pts, cell),
-            CellType::TRIANGLE_STRIP => out.strip(pts, cell),
-            CellType::LINE | CellType::POLY_LINE => out.polyline(pts, cell),
-            CellType::VERTEX | CellType::POLY_VERTEX => out.points(pts, cell),
-            _ => out.stats.ignored_cells += 1,
+        let ty = cells.types[c];
+        if cell_primitives(points, ty, pts, cell, &mut out) {
+            continue;
+        }
+        match volume::cell_faces(set, c) {
+            Volume::Faces(faces) => out.volume_faces(points, faces, &classes, c, &mut buf),
+            Volume::Invalid => out.stats.degenerate_cells += 1,
+            Volume::NotVolume => out.stats.ignored_cells += 1,
         }
     }
     out
@@ -215,7 +331,7 @@ fn holds(mesh: &Mesh) -> String {
 
 /// Appends meshes (blocks): indices and cell ids are offset; an array is kept when every block
 /// has it with the same components (others are dropped, since their tuples would not line up).
-fn append_meshes(meshes: Vec<Mesh>) -> Mesh {
+pub(crate) fn append_meshes(meshes: Vec<Mesh>) -> Mesh {
     let mut out = Mesh {
         format: meshes
             .first()
@@ -289,6 +405,7 @@ fn append_meshes(meshes: Vec<Mesh>) -> Mesh {
         out.stats.nonfinite_triangles += s.nonfinite_triangles;
         out.stats.ignored_cells += s.ignored_cells;
         out.stats.polygons_ear_clipped += s.polygons_ear_clipped;
+        out.stats.polygons_fan_fallback += s.polygons_fan_fallback;
         out.stats.exterior_faces += s.exterior_faces;
         out.stats.interior_faces += s.interior_faces;
         out.stats.dataset_kind = s.dataset_kind;
