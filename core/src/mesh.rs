@@ -171,6 +171,8 @@ pub struct ReadStats {
     pub ignored_cells: usize,
     /// Concave polygons triangulated by ear clipping (not as fans).
     pub polygons_ear_clipped: usize,
+    /// Degenerate or self-intersecting polygons that ear clipping could not cut, drawn as fans.
+    pub polygons_fan_fallback: usize,
     /// Faces of volume cells kept as the exterior surface (drawn).
     pub exterior_faces: usize,
     /// Faces of volume cells hidden because two cells share them (not drawn).
