@@ -45,3 +45,26 @@ impl Framebuffer {
         self.rgb.chunks_exact(3).filter(|p| p != &[0, 0, 0]).count()
     }
 }
+
+impl Framebuffer {
+    /// Bytes of one pixel: RGB8 colour and an f64 depth.
+    pub const BYTES_PER_PIXEL: usize = 3 + 8;
+
+    /// Like [`Framebuffer::new`], but a failed allocation is an error, not an abort: `Err` holds
+    /// the bytes asked for (`width * height * 11`).
+    pub fn try_new(width: usize, height: usize) -> Result<Framebuffer, usize> {
+        let pixels = width.checked_mul(height).ok_or(usize::MAX)?;
+        let bytes = pixels.checked_mul(Self::BYTES_PER_PIXEL).ok_or(usize::MAX)?;
+        let (mut rgb, mut depth) = (Vec::new(), Vec::new());
+        rgb.try_reserve_exact(pixels * 3).map_err(|_| bytes)?;
+        depth.try_reserve_exact(pixels).map_err(|_| bytes)?;
+        rgb.resize(pixels * 3, 0);
+        depth.resize(pixels, -1.0);
+        Ok(Framebuffer {
+            width,
+            height,
+            rgb,
+            depth,
+        })
+    }
+}

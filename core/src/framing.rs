@@ -6,7 +6,7 @@
 
 use crate::camera::{get_camera, Camera};
 use crate::color_map::ColorMap;
-use crate::math::{add, length, normalize, scale, sub, Vec3};
+use crate::math::{add, cross, length, normalize, scale, sub, Vec3};
 use crate::mesh::{ArrayKind, Mesh};
 use crate::render::RenderOptions;
 use crate::scene::{
@@ -26,6 +26,86 @@ pub enum CameraSpec {
         up: Vec3,
         angle: f64,
     },
+}
+
+impl std::str::FromStr for CameraSpec {
+    type Err = String;
+
+    /// `orbit:FRAME/N` (or `orbit`, frame 0 of 1000), or
+    /// `eye=x,y,z:focus=x,y,z:up=x,y,z:angle=deg` (keys in any order; up and angle optional:
+    /// (0,1,0) and 30).
+    fn from_str(s: &str) -> Result<CameraSpec, String> {
+        if let Some(rest) = s.strip_prefix("orbit") {
+            let rest = match rest.strip_prefix(':') {
+                Some(r) => r,
+                None if rest.is_empty() => "0/1000",
+                None => return Err(format!("expected orbit:FRAME/N, got {s:?}")),
+            };
+            let (f, n) = rest
+                .split_once('/')
+                .ok_or_else(|| format!("expected orbit:FRAME/N, got {s:?}"))?;
+            let frame: i64 = f
+                .trim()
+                .parse()
+                .map_err(|_| format!("bad frame in {s:?}"))?;
+            let frames: i64 = n
+                .trim()
+                .parse()
+                .map_err(|_| format!("bad frame count in {s:?}"))?;
+            if frames < 1 || frame < 0 || frame > frames {
+                return Err(format!("{s:?}: need 0 <= FRAME <= N and N >= 1"));
+            }
+            return Ok(CameraSpec::Orbit { frame, frames });
+        }
+        let (mut eye, mut focus, mut up, mut angle) = (None, None, [0.0, 1.0, 0.0], 30.0);
+        for part in s.split(':') {
+            let (k, v) = part
+                .split_once('=')
+                .ok_or_else(|| format!("expected orbit:FRAME/N or key=value parts (eye=x,y,z:focus=x,y,z), got {part:?}"))?;
+            match k.trim() {
+                "eye" => eye = Some(parse_vec3(v)?),
+                "focus" => focus = Some(parse_vec3(v)?),
+                "up" => up = parse_vec3(v)?,
+                "angle" => {
+                    angle = v
+                        .trim()
+                        .parse()
+                        .ok()
+                        .filter(|a: &f64| *a > 0.0 && *a < 180.0)
+                        .ok_or_else(|| format!("angle {v:?} must be in (0, 180) degrees"))?
+                }
+                other => {
+                    return Err(format!(
+                        "unknown camera key {other:?} (eye, focus, up, angle)"
+                    ))
+                }
+            }
+        }
+        Ok(CameraSpec::Explicit {
+            eye: eye.ok_or("the camera needs eye=x,y,z")?,
+            focus: focus.ok_or("the camera needs focus=x,y,z")?,
+            up,
+            angle,
+        })
+    }
+}
+
+/// `x,y,z`: three finite numbers.
+pub fn parse_vec3(s: &str) -> Result<Vec3, String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    if parts.len() != 3 {
+        return Err(format!("expected x,y,z (three comma-separated numbers), got {s:?}"));
+    }
+    let mut out = [0.0; 3];
+    for (o, p) in out.iter_mut().zip(parts) {
+        *o = p
+            .trim()
+            .parse()
+            .ok()
+            .filter(|v: &f64| v.is_finite())
+            .ok_or_else(|| format!("{p:?} is not a finite number"))?;
+    }
+    Ok(out)
 }
 
 /// Named colour maps.
@@ -87,15 +167,33 @@ impl Default for ViewSpec {
     }
 }
 
-/// Errors in a view specification.
+/// Errors in a view specification. The messages name the spec's fields (`ka`, `light`, ...),
+/// never a program's options: a command line adds its own hints.
 #[derive(Debug, thiserror::Error)]
 pub enum FramingError {
     #[error("the mesh has no point array named {0:?}")]
     NoSuchArray(String),
     #[error("the mesh has no finite points to frame")]
     Empty,
-    #[error("the camera's eye and focus coincide")]
+    #[error("the camera's eye and focus coincide (or are too close to tell apart)")]
     EyeAtFocus,
+    #[error("the camera's up vector {up:?} is zero or parallel to its view direction: the picture would have no vertical")]
+    UpParallel { up: Vec3 },
+    #[error("{name} = {value}: {why}")]
+    BadNumber {
+        /// The field: `ka`, `kd`, `ks`, `alpha`, `angle`.
+        name: &'static str,
+        value: f64,
+        why: &'static str,
+    },
+    #[error("the light direction {0:?} has no direction (zero length, or too small or large to normalise)")]
+    BadLight(Vec3),
+    #[error("the mesh's coordinates are out of the range meshshot can frame (bounding box {lo:?} to {hi:?}): {why}")]
+    OutOfRange {
+        lo: Vec3,
+        hi: Vec3,
+        why: &'static str,
+    },
 }
 
 /// The course's camera path, moved and scaled so that a sphere of `radius` around `center`
@@ -116,14 +214,30 @@ pub fn orbit_camera(center: Vec3, radius: f64, frame: i64, frames: i64) -> Camer
     }
 }
 
-/// The camera a spec asks for.
+/// The camera a spec asks for. Refuses a camera that cannot make a picture: an up vector
+/// parallel to the view, an eye on the focus, or a mesh too large (beyond about 1e154, where
+/// squares overflow) or too small (below about 1e-150, where they underflow) to frame.
 pub fn camera_for(mesh: &Mesh, spec: &ViewSpec) -> Result<Camera, FramingError> {
     match spec.camera {
         CameraSpec::Orbit { frame, frames } => {
             let (lo, hi) = mesh.bounds().ok_or(FramingError::Empty)?;
             let center = scale(add(lo, hi), 0.5);
             let radius = length(sub(hi, lo)) / 2.0;
-            Ok(orbit_camera(center, radius, frame, frames))
+            let out_of_range = |why| FramingError::OutOfRange { lo, hi, why };
+            if !radius.is_finite() {
+                return Err(out_of_range("its size overflows (coordinates beyond about 1e154)"));
+            }
+            let camera = orbit_camera(center, radius, frame, frames);
+            // A point-like mesh (radius 0) is framed at radius 1; a tiny one whose camera
+            // vectors underflow cannot be.
+            if !camera_is_sound(&camera) {
+                return Err(out_of_range(if radius < 1.0 {
+                    "it is too small to frame (coordinates and sizes below about 1e-150)"
+                } else {
+                    "it is too far out to frame (coordinates beyond about 1e154)"
+                }));
+            }
+            Ok(camera)
         }
         CameraSpec::Explicit {
             eye,
@@ -131,8 +245,11 @@ pub fn camera_for(mesh: &Mesh, spec: &ViewSpec) -> Result<Camera, FramingError> 
             up,
             angle,
         } => {
-            if eye == focus {
+            if eye == focus || normalize(sub(eye, focus)) == [0.0; 3] {
                 return Err(FramingError::EyeAtFocus);
+            }
+            if normalize(cross(up, sub(eye, focus))) == [0.0; 3] {
+                return Err(FramingError::UpParallel { up });
             }
             let dist = length(sub(eye, focus));
             let radius = mesh
@@ -141,15 +258,82 @@ pub fn camera_for(mesh: &Mesh, spec: &ViewSpec) -> Result<Camera, FramingError> 
                     length(sub(hi, lo)) / 2.0 + length(sub(scale(add(lo, hi), 0.5), focus))
                 })
                 .unwrap_or(dist);
-            Ok(Camera {
+            let camera = Camera {
                 near: (dist - radius * 1.5).max(dist * 1e-3),
                 far: dist + radius * 1.5,
                 angle: angle.to_radians(),
                 position: eye,
                 focus,
                 up,
-            })
+            };
+            if !camera_is_sound(&camera) {
+                let (lo, hi) = mesh.bounds().unwrap_or((eye, focus));
+                return Err(FramingError::OutOfRange {
+                    lo,
+                    hi,
+                    why: "the camera's distances overflow or underflow",
+                });
+            }
+            Ok(camera)
         }
+    }
+}
+
+/// A camera whose frame vectors are unit vectors and whose clip planes are finite and ordered.
+fn camera_is_sound(c: &Camera) -> bool {
+    let f = c.frame();
+    let unit = |v: Vec3| (length(v) - 1.0).abs() < 1e-6;
+    unit(f.u)
+        && unit(f.v)
+        && unit(f.w)
+        && c.near.is_finite()
+        && c.far.is_finite()
+        && c.near > 0.0
+        && c.near < c.far
+}
+
+impl ViewSpec {
+    /// Checks the numbers that no picture can come from: non-finite or negative material
+    /// coefficients, a light without direction, a field of view outside (0, 180) degrees.
+    pub fn validate(&self) -> Result<(), FramingError> {
+        for (name, value) in [("ka", self.ka), ("kd", self.kd), ("ks", self.ks)] {
+            if !value.is_finite() {
+                return Err(FramingError::BadNumber {
+                    name,
+                    value,
+                    why: "a lighting coefficient must be a finite number",
+                });
+            }
+            if value < 0.0 {
+                return Err(FramingError::BadNumber {
+                    name,
+                    value,
+                    why: "a lighting coefficient must not be negative (it would take light away: the image darkens to black)",
+                });
+            }
+        }
+        if !self.alpha.is_finite() || self.alpha < 0.0 {
+            return Err(FramingError::BadNumber {
+                name: "alpha",
+                value: self.alpha,
+                why: "the specular exponent must be a finite number >= 0",
+            });
+        }
+        if let Some(l) = self.light {
+            if !l.iter().all(|v| v.is_finite()) || normalize(l) == [0.0; 3] {
+                return Err(FramingError::BadLight(l));
+            }
+        }
+        if let CameraSpec::Explicit { angle, .. } = self.camera {
+            if !(angle > 0.0 && angle < 180.0) {
+                return Err(FramingError::BadNumber {
+                    name: "angle",
+                    value: angle,
+                    why: "the field of view must lie in (0, 180) degrees",
+                });
+            }
+        }
+        Ok(())
     }
 }
 
@@ -202,11 +386,32 @@ fn color_source(mesh: &Mesh, spec: &ViewSpec) -> Result<ColorSource, FramingErro
     })
 }
 
+/// How many of the colouring scalars lie outside the colour map's range (NaN included), and
+/// the range: the ones whose colour was clamped to an end of the map. A value equal to an end
+/// maps to that end's colour exactly and is not counted (the data's own range never clamps).
+pub fn clamped_scalars(mesh: &Mesh, spec: &ViewSpec) -> Result<Option<(usize, f64, f64)>, FramingError> {
+    let ColorSource::Scalar { name: Some(name), map, .. } = color_source(mesh, spec)? else {
+        return Ok(None);
+    };
+    let Some(array) = mesh.point_array(&name) else {
+        return Ok(None);
+    };
+    let (lo, hi) = map.range();
+    let n = array
+        .values
+        .iter()
+        .step_by(array.components.max(1))
+        .filter(|v| v.is_nan() || **v < lo || **v > hi)
+        .count();
+    Ok(Some((n, lo, hi)))
+}
+
 /// Scene and render options for a general render of `mesh`.
 pub fn general_options(
     mesh: &Mesh,
     spec: &ViewSpec,
 ) -> Result<(SceneOptions, RenderOptions), FramingError> {
+    spec.validate()?;
     let camera = camera_for(mesh, spec)?;
     let opts = SceneOptions {
         width: spec.width,

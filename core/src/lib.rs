@@ -35,6 +35,7 @@ pub mod raster;
 pub mod render;
 pub mod scene;
 pub mod shade;
+pub mod text;
 pub mod trace;
 
 pub use framebuffer::Framebuffer;

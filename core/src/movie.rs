@@ -3,21 +3,31 @@
 //!
 //! # How a movie runs
 //! The frames of the job (the range, minus other shards' frames, minus finished ones on
-//! `resume`) are handed out in order from one counter to `threads` workers of a local rayon
-//! pool. Each worker builds its frame's scene, renders it on one thread and encodes it, which
-//! overlaps with the other workers' rendering:
+//! `resume`) are handed out in order, one at a time, by a dispatcher to `threads` workers of a
+//! local rayon pool; the frame list is never built (a job of 10^12 frames starts at once). Each
+//! worker builds its frame's scene, renders it on one thread and encodes it, which overlaps with
+//! the other workers' rendering:
 //! - a **sequence** worker writes its frame file itself, atomically (a hidden temporary file in
 //!   the same folder, then a rename), so an existing frame file is always complete;
 //! - an **ordered** sink (APNG, ffmpeg) gets the encoded (APNG) or raw (ffmpeg) frames through a
 //!   bounded channel; a writer thread puts them back in order. Workers never run more than a
 //!   small window ahead of the writer, so the reorder buffer stays small.
+//!
+//! # Folders and temporary files
+//! A frame sequence's folder is created when missing, but its parent must exist; an APNG's or a
+//! video's folder must exist. At the start, leftover temporary files of *this job's* outputs are
+//! removed when the run that made them is gone (the pid in their name no longer runs, see
+//! [`crate::io::atomic`]); a live run's temporaries are left alone. Two runs writing the same
+//! frames of one folder at once both succeed: each frame file is renamed into place whole, and
+//! the last rename wins (the frames are the same bytes). Give concurrent runs disjoint shards.
 
+use crate::io::atomic::{temp_owner_is_gone, temp_target, TempFile};
 use crate::io::image::{
     encode_png, write_image, ImageError, ImageFormat, PngCompression, RgbImage,
 };
 use crate::render::{render, RenderOptions, RenderPath};
 use crate::scene::Scene;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashSet};
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
@@ -27,29 +37,48 @@ use std::time::{Duration, Instant};
 /// Any error a frame's scene function returns.
 pub type BoxError = Box<dyn std::error::Error + Send + Sync>;
 
-/// Errors of a movie; each names the frame and the file concerned.
+/// Errors of a movie; each names the frame and the file concerned. The messages name the job's
+/// fields, never a program's options: a command line adds its own hints.
 #[derive(Debug, thiserror::Error)]
 pub enum MovieError {
     #[error("frame pattern {pattern:?}: {message}")]
     BadPattern { pattern: String, message: String },
-    #[error("{0}")]
-    BadJob(String),
-    #[error("{file}: {source}")]
+    #[error("a movie needs at least 1 frame on its camera path (got {frames})")]
+    NoFrames { frames: i64 },
+    #[error(
+        "the range {first}..={last} must lie in 0..={} (the movie's {frames} frames) with first <= last",
+        frames - 1
+    )]
+    BadRange { first: i64, last: i64, frames: i64 },
+    #[error("shard {index}/{count}: need 0 <= index < count")]
+    BadShard { index: i64, count: i64 },
+    #[error("resuming works with frame sequences only (an APNG or a video is written whole, atomically)")]
+    ResumeNeedsSequence,
+    #[error("sharding works with frame sequences only: render the shards as frame files, then encode the sequence")]
+    ShardNeedsSequence,
+    #[error("an APNG holds at most {max} frames, and the job has {frames}", max = u32::MAX)]
+    TooManyFrames { frames: u64 },
+    #[error("{file}: an animated PNG is a PNG file: name it .png or .apng")]
+    ApngExtension { file: String },
+    #[error("{file}: the folder {folder} does not exist (create it first)")]
+    NoFolder { file: String, folder: String },
+    #[error("cannot start {threads} worker threads: {message}")]
+    Threads { threads: usize, message: String },
+    #[error("{file}")]
     Io {
         file: String,
         #[source]
         source: std::io::Error,
     },
-    #[error("frame {frame}: {source}")]
+    #[error("frame {frame}")]
     Scene {
         frame: i64,
         #[source]
         source: BoxError,
     },
-    #[error("frame {frame}: writing {file}: {source}")]
+    #[error("frame {frame}")]
     WriteFrame {
         frame: i64,
-        file: String,
         #[source]
         source: ImageError,
     },
@@ -59,7 +88,7 @@ pub enum MovieError {
         file: String,
         message: String,
     },
-    #[error("frame {frame}: writing {file}: {source}")]
+    #[error("frame {frame}: writing {file}")]
     WriteMovie {
         frame: i64,
         file: String,
@@ -75,9 +104,9 @@ pub enum MovieError {
         want_w: usize,
         want_h: usize,
     },
-    #[error("{}: install it (apt-get install ffmpeg), point --ffmpeg-bin at it, or write a PNG sequence", ffmpeg_missing(bin))]
+    #[error("{}: install it (apt-get install ffmpeg), name another ffmpeg program, or write a frame sequence", ffmpeg_missing(bin))]
     FfmpegNotFound { bin: PathBuf },
-    #[error("{file}: H.264 (yuv420p) needs an even width and height, and the frames are {width}x{height}: choose an even --size, or write a PNG sequence or --apng")]
+    #[error("{file}: H.264 (yuv420p) needs an even width and height, and the frames are {width}x{height}: choose an even size, or write a frame sequence or an APNG")]
     OddSize {
         file: String,
         width: usize,
@@ -88,8 +117,8 @@ pub enum MovieError {
     #[error("{file}: the writer stopped after {written} of {total} frames")]
     Incomplete {
         file: String,
-        written: usize,
-        total: usize,
+        written: u64,
+        total: u64,
     },
 }
 
@@ -98,6 +127,94 @@ fn ffmpeg_missing(bin: &Path) -> String {
         "ffmpeg not found on PATH".to_string()
     } else {
         format!("ffmpeg not found at {}", bin.display())
+    }
+}
+
+/// Frames per second of an APNG or a video, as a fraction `num / den` (`29.97` is 2997/100).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FrameRate {
+    pub num: u32,
+    pub den: u32,
+}
+
+impl FrameRate {
+    /// Whole frames per second.
+    pub const fn whole(fps: u32) -> FrameRate {
+        FrameRate { num: fps, den: 1 }
+    }
+
+    /// The rate as a number.
+    pub fn as_f64(self) -> f64 {
+        self.num as f64 / self.den as f64
+    }
+
+    /// The APNG frame delay `delay_num / delay_den` seconds (`den / num`, both 16-bit).
+    fn apng_delay(self) -> Option<(u16, u16)> {
+        Some((u16::try_from(self.den).ok()?, u16::try_from(self.num).ok()?))
+    }
+}
+
+impl std::fmt::Display for FrameRate {
+    /// `30`, or `2997/100` (the form ffmpeg's `-r` takes).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.den == 1 {
+            write!(f, "{}", self.num)
+        } else {
+            write!(f, "{}/{}", self.num, self.den)
+        }
+    }
+}
+
+fn gcd(a: u64, b: u64) -> u64 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
+
+impl std::str::FromStr for FrameRate {
+    type Err = String;
+
+    /// `30`, `29.97` (up to 4 decimals) or `30000/1001`; more than 0 and at most 1000 frames per
+    /// second, and exact as an APNG delay (numerator and denominator below 65536 once reduced).
+    fn from_str(s: &str) -> Result<FrameRate, String> {
+        let t = s.trim();
+        let bad = || format!("{s:?} is not a frame rate (e.g. 30, 29.97 or 30000/1001)");
+        let digits = |d: &str| !d.is_empty() && d.len() <= 9 && d.bytes().all(|b| b.is_ascii_digit());
+        let (num, den): (u64, u64) = if let Some((n, d)) = t.split_once('/') {
+            let (n, d) = (n.trim(), d.trim());
+            if !digits(n) || !digits(d) {
+                return Err(bad());
+            }
+            (n.parse().map_err(|_| bad())?, d.parse().map_err(|_| bad())?)
+        } else {
+            let (int, frac) = t.split_once('.').unwrap_or((t, ""));
+            let int = if int.is_empty() { "0" } else { int };
+            if !digits(int) || !(frac.is_empty() || digits(frac)) || frac.len() > 4 {
+                return Err(bad());
+            }
+            let scale = 10u64.pow(frac.len() as u32);
+            let frac_value: u64 = if frac.is_empty() { 0 } else { frac.parse().map_err(|_| bad())? };
+            let int_value: u64 = int.parse().map_err(|_| bad())?;
+            (int_value * scale + frac_value, scale)
+        };
+        if num == 0 || den == 0 || num > 1000 * den {
+            return Err(format!(
+                "frame rate {s:?}: must be more than 0 and at most 1000 frames per second"
+            ));
+        }
+        let g = gcd(num, den);
+        let (num, den) = (num / g, den / g);
+        if num > u16::MAX as u64 || den > u16::MAX as u64 {
+            return Err(format!(
+                "frame rate {s:?} is too fine for an APNG frame delay (at most 65535/65535): round it"
+            ));
+        }
+        Ok(FrameRate {
+            num: num as u32,
+            den: den as u32,
+        })
     }
 }
 
@@ -253,18 +370,28 @@ impl Shard {
 /// Where the frames go.
 #[derive(Debug, Clone)]
 pub enum Sink {
-    /// One image file per frame, `dir/pattern(frame)`.
+    /// One image file per frame, `dir/pattern(frame)`. `dir` is created when missing (its parent
+    /// must exist).
     Sequence { dir: PathBuf, pattern: FramePattern },
-    /// One animated PNG, frames in order, written atomically.
-    Apng { path: PathBuf, fps: u16 },
-    /// Raw RGB frames, in order, piped to `bin` (ffmpeg) encoding H.264 into `path`.
+    /// One animated PNG (`.png` or `.apng`), frames in order, written atomically; its folder
+    /// must exist.
+    Apng { path: PathBuf, fps: FrameRate },
+    /// Raw RGB frames, in order, piped to `bin` (ffmpeg) encoding H.264 into `path` (its folder
+    /// must exist).
     Ffmpeg {
         path: PathBuf,
         bin: PathBuf,
-        fps: u16,
+        fps: FrameRate,
     },
     /// Render and drop every frame (no encoding, no files): for measuring.
     Discard,
+}
+
+impl Sink {
+    /// APNG and ffmpeg: one file, frames in order.
+    fn is_ordered(&self) -> bool {
+        matches!(self, Sink::Apng { .. } | Sink::Ffmpeg { .. })
+    }
 }
 
 /// A movie to make.
@@ -299,46 +426,79 @@ impl MovieJob {
         }
     }
 
-    /// Checks the numbers and the sink's constraints.
+    /// Checks the numbers and the sink's constraints (before any file is touched).
     pub fn validate(&self) -> Result<(), MovieError> {
-        let bad = |m: String| Err(MovieError::BadJob(m));
         if self.frames < 1 {
-            return bad(format!("--frames must be at least 1 (got {})", self.frames));
+            return Err(MovieError::NoFrames {
+                frames: self.frames,
+            });
         }
         if self.first < 0 || self.last >= self.frames || self.first > self.last {
-            return bad(format!(
-                "the range {}..={} must lie in 0..={} (the movie's {} frames) with first <= last",
-                self.first,
-                self.last,
-                self.frames - 1,
-                self.frames
-            ));
+            return Err(MovieError::BadRange {
+                first: self.first,
+                last: self.last,
+                frames: self.frames,
+            });
         }
-        let ordered = matches!(self.sink, Sink::Apng { .. } | Sink::Ffmpeg { .. });
+        let ordered = self.sink.is_ordered();
         if ordered && self.resume {
-            return bad("--resume works with frame sequences only (an APNG or a video is written whole, atomically)".into());
+            return Err(MovieError::ResumeNeedsSequence);
         }
         if ordered && self.shard.is_some() {
-            return bad("--shard works with frame sequences only: render the shards as PNGs, then encode the sequence".into());
+            return Err(MovieError::ShardNeedsSequence);
         }
         if let Some(s) = self.shard {
             if s.count < 1 || s.index < 0 || s.index >= s.count {
-                return bad(format!("shard {}/{}: need 0 <= I < N", s.index, s.count));
+                return Err(MovieError::BadShard {
+                    index: s.index,
+                    count: s.count,
+                });
             }
         }
-        if let Sink::Apng { fps, .. } | Sink::Ffmpeg { fps, .. } = self.sink {
-            if fps == 0 {
-                return bad("--fps must be at least 1".into());
+        if let Sink::Apng { path, .. } = &self.sink {
+            let ext = path
+                .extension()
+                .and_then(|e| e.to_str())
+                .map(str::to_ascii_lowercase);
+            if !matches!(ext.as_deref(), Some("png" | "apng")) {
+                return Err(MovieError::ApngExtension {
+                    file: path.display().to_string(),
+                });
+            }
+            if self.planned_frames() > u32::MAX as u64 {
+                return Err(MovieError::TooManyFrames {
+                    frames: self.planned_frames(),
+                });
             }
         }
         Ok(())
     }
 
-    /// The frames of the range that belong to this job's shard, in order.
-    pub fn frame_list(&self) -> Vec<i64> {
-        (self.first.max(0)..=self.last)
-            .filter(|&f| self.shard.is_none_or(|s| s.contains(f)))
-            .collect()
+    /// How many frames of the range belong to this job's shard (counted, not listed).
+    pub fn planned_frames(&self) -> u64 {
+        if self.first > self.last {
+            return 0;
+        }
+        let (first, last) = (self.first.max(0), self.last);
+        match self.shard {
+            None => (last - first) as u64 + 1,
+            Some(s) => {
+                // Frames f in [first, last] with f = index (mod count).
+                let upto = |x: i64| (x - s.index).div_euclid(s.count);
+                (upto(last) - upto(first - 1)).max(0) as u64
+            }
+        }
+    }
+
+    /// The frames of the range that belong to this job's shard, in order, one at a time.
+    pub fn planned(&self) -> impl Iterator<Item = i64> + Send + 'static {
+        let (first, last) = (self.first.max(0), self.last);
+        let (start, step) = match self.shard {
+            None => (first, 1),
+            Some(s) => (first + (s.index - first).rem_euclid(s.count), s.count),
+        };
+        std::iter::successors(Some(start), move |&f| f.checked_add(step))
+            .take_while(move |&f| f <= last)
     }
 }
 
@@ -350,7 +510,7 @@ pub struct MovieReport {
     pub rendered: usize,
     /// Frames skipped because their file existed (`resume`).
     pub skipped: usize,
-    /// Stale temporary files of earlier, interrupted runs removed at the start.
+    /// Stale temporary files of earlier, interrupted (dead) runs removed at the start.
     pub removed_temps: usize,
     pub threads: usize,
     pub wall: Duration,
@@ -394,33 +554,14 @@ pub struct NoProgress;
 
 impl Progress for NoProgress {}
 
-/// Is `name` a temporary file `write_atomic` (or the ffmpeg sink) makes for `target`:
-/// `.target.tmp-<pid>-<n>` (optionally followed by `.ext`)?
+/// Is `name` a temporary file of ours (`write_atomic`'s or the ffmpeg sink's) for `target`:
+/// `.target.tmp-<pid>-<id>` (optionally followed by `.ext`)?
 pub fn is_temp_for(name: &str, target: &str) -> bool {
-    let Some(rest) = name
-        .strip_prefix('.')
-        .and_then(|n| n.strip_prefix(target))
-        .and_then(|n| n.strip_prefix(".tmp-"))
-    else {
-        return false;
-    };
-    let ids = rest.split_once('.').map_or(rest, |(ids, _ext)| ids);
-    let Some((pid, n)) = ids.split_once('-') else {
-        return false;
-    };
-    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
-    digits(pid) && digits(n)
+    crate::io::atomic::temp_owner(name, target).is_some()
 }
 
-/// The name a hidden temporary file of ours stands for (`.name.tmp-...` -> `name`).
-fn temp_target(name: &str) -> Option<&str> {
-    let inner = name.strip_prefix('.')?;
-    let at = inner.rfind(".tmp-")?;
-    let target = &inner[..at];
-    is_temp_for(name, target).then_some(target)
-}
-
-/// Removes the stale temporary files in `dir` whose target `wanted` accepts. Returns how many.
+/// Removes the temporary files in `dir` whose target `wanted` accepts and whose owner is gone
+/// (a live run's temporaries stay). Returns how many were removed.
 fn remove_stale_temps(dir: &Path, wanted: impl Fn(&str) -> bool) -> Result<usize, MovieError> {
     let entries = match std::fs::read_dir(dir) {
         Ok(e) => e,
@@ -436,17 +577,21 @@ fn remove_stale_temps(dir: &Path, wanted: impl Fn(&str) -> bool) -> Result<usize
     for entry in entries.flatten() {
         let name = entry.file_name();
         let Some(name) = name.to_str() else { continue };
-        if temp_target(name).is_some_and(&wanted) {
-            let path = entry.path();
-            match std::fs::remove_file(&path) {
-                Ok(()) => removed += 1,
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                Err(source) => {
-                    return Err(MovieError::Io {
-                        file: path.display().to_string(),
-                        source,
-                    })
-                }
+        let Some((target, pid)) = temp_target(name) else {
+            continue;
+        };
+        let path = entry.path();
+        if !wanted(target) || !temp_owner_is_gone(pid, &path) {
+            continue;
+        }
+        match std::fs::remove_file(&path) {
+            Ok(()) => removed += 1,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(source) => {
+                return Err(MovieError::Io {
+                    file: path.display().to_string(),
+                    source,
+                })
             }
         }
     }
@@ -466,27 +611,103 @@ fn file_name_of(path: &Path) -> String {
         .unwrap_or_default()
 }
 
-/// Hands out frame positions in order; for ordered sinks, never more than `window` ahead of
-/// the writer.
+/// The folder of an output file must exist.
+fn require_folder_of(path: &Path) -> Result<(), MovieError> {
+    let dir = parent_dir(path);
+    if dir.is_dir() {
+        Ok(())
+    } else {
+        Err(MovieError::NoFolder {
+            file: path.display().to_string(),
+            folder: dir.display().to_string(),
+        })
+    }
+}
+
+/// An output folder is created when missing; its parent must exist.
+fn create_output_folder(dir: &Path) -> Result<(), MovieError> {
+    if dir.is_dir() {
+        return Ok(());
+    }
+    require_folder_of(dir)?;
+    match std::fs::create_dir(dir) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && dir.is_dir() => Ok(()),
+        Err(source) => Err(MovieError::Io {
+            file: dir.display().to_string(),
+            source,
+        }),
+    }
+}
+
+/// The sink made ready: folders checked or created, dead runs' temporaries removed, and (on
+/// resume) the frames whose file exists.
+struct Prepared {
+    removed_temps: usize,
+    done: HashSet<i64>,
+}
+
+fn prepare_sink(job: &MovieJob) -> Result<Prepared, MovieError> {
+    let in_job = |f: i64| f >= job.first && f <= job.last && job.shard.is_none_or(|s| s.contains(f));
+    let mut done = HashSet::new();
+    let removed_temps = match &job.sink {
+        Sink::Sequence { dir, pattern } => {
+            create_output_folder(dir)?;
+            // Only our own frames' temporaries: another shard may be writing into `dir` now.
+            let removed =
+                remove_stale_temps(dir, |target| pattern.frame_of(target).is_some_and(in_job))?;
+            if job.resume {
+                // One pass over the folder (never one look-up per planned frame).
+                let entries = std::fs::read_dir(dir).map_err(|source| MovieError::Io {
+                    file: dir.display().to_string(),
+                    source,
+                })?;
+                for entry in entries.flatten() {
+                    let name = entry.file_name();
+                    let frame = name.to_str().and_then(|n| pattern.frame_of(n));
+                    if let Some(f) = frame.filter(|&f| in_job(f)) {
+                        if entry.path().is_file() {
+                            done.insert(f);
+                        }
+                    }
+                }
+            }
+            removed
+        }
+        Sink::Apng { path, .. } | Sink::Ffmpeg { path, .. } => {
+            require_folder_of(path)?;
+            let name = file_name_of(path);
+            remove_stale_temps(parent_dir(path), |t| t == name)?
+        }
+        Sink::Discard => 0,
+    };
+    Ok(Prepared {
+        removed_temps,
+        done,
+    })
+}
+
+/// Hands out the frames to make, in order, as (position, frame); for ordered sinks, never more
+/// than `window` positions ahead of the writer.
 struct Dispatcher {
-    total: usize,
     window: Option<usize>,
     state: Mutex<DispatchState>,
     cv: Condvar,
 }
 
 struct DispatchState {
+    frames: Box<dyn Iterator<Item = i64> + Send>,
     next_claim: usize,
     next_write: usize,
     failed: bool,
 }
 
 impl Dispatcher {
-    fn new(total: usize, window: Option<usize>) -> Dispatcher {
+    fn new(frames: Box<dyn Iterator<Item = i64> + Send>, window: Option<usize>) -> Dispatcher {
         Dispatcher {
-            total,
             window,
             state: Mutex::new(DispatchState {
+                frames,
                 next_claim: 0,
                 next_write: 0,
                 failed: false,
@@ -499,16 +720,18 @@ impl Dispatcher {
         self.state.lock().unwrap_or_else(|e| e.into_inner())
     }
 
-    /// The next frame position to make, or `None` when all are taken or the movie failed.
-    fn claim(&self) -> Option<usize> {
+    /// The next frame to make and its position, or `None` when all are taken or the movie
+    /// failed.
+    fn claim(&self) -> Option<(usize, i64)> {
         let mut s = self.lock();
         loop {
-            if s.failed || s.next_claim >= self.total {
+            if s.failed {
                 return None;
             }
             if self.window.is_none_or(|w| s.next_claim < s.next_write + w) {
+                let frame = s.frames.next()?;
                 s.next_claim += 1;
-                return Some(s.next_claim - 1);
+                return Some((s.next_claim - 1, frame));
             }
             s = self.cv.wait(s).unwrap_or_else(|e| e.into_inner());
         }
@@ -537,6 +760,8 @@ enum Payload {
     },
 }
 
+/// Time summed over the workers, and the last frame's size.
+#[derive(Default)]
 struct Timers {
     scene: AtomicU64,
     render: AtomicU64,
@@ -548,6 +773,73 @@ struct Timers {
 impl Timers {
     fn add(counter: &AtomicU64, d: Duration) {
         counter.fetch_add(d.as_nanos() as u64, Ordering::Relaxed);
+    }
+
+    fn fill(&self, report: &mut MovieReport) {
+        report.scene = Duration::from_nanos(self.scene.load(Ordering::Relaxed));
+        report.render = Duration::from_nanos(self.render.load(Ordering::Relaxed));
+        report.encode = Duration::from_nanos(self.encode.load(Ordering::Relaxed));
+        report.width = self.width.load(Ordering::Relaxed);
+        report.height = self.height.load(Ordering::Relaxed);
+    }
+}
+
+/// Builds, renders and (for sequences) writes one frame; for ordered sinks, returns its payload.
+struct FrameMaker<'a, F> {
+    job: &'a MovieJob,
+    frame_scene: &'a F,
+    timers: Timers,
+}
+
+impl<F, E> FrameMaker<'_, F>
+where
+    F: Fn(i64) -> Result<(Scene, RenderOptions), E> + Sync,
+    E: Into<BoxError>,
+{
+    fn make(&self, frame: i64) -> Result<Option<Payload>, MovieError> {
+        let t = Instant::now();
+        let (scene, render_opts) = (self.frame_scene)(frame).map_err(|e| MovieError::Scene {
+            frame,
+            source: e.into(),
+        })?;
+        let t_scene = t.elapsed();
+        let fb = render(&scene, &render_opts, RenderPath::Fast { threads: 1 });
+        let t_render = t.elapsed() - t_scene;
+        drop(scene);
+        self.timers.width.store(fb.width, Ordering::Relaxed);
+        self.timers.height.store(fb.height, Ordering::Relaxed);
+        let payload = match &self.job.sink {
+            Sink::Discard => None,
+            Sink::Sequence { dir, pattern } => {
+                let path = dir.join(pattern.name(frame));
+                let img = RgbImage::from_framebuffer(&fb);
+                write_image(&img, &path, self.job.compression)
+                    .map_err(|source| MovieError::WriteFrame { frame, source })?;
+                None
+            }
+            Sink::Apng { path, .. } => {
+                let img = RgbImage::from_framebuffer(&fb);
+                let mut png = Vec::with_capacity(img.rgb.len() / 4);
+                let encode_err = |message: String| MovieError::Encode {
+                    frame,
+                    file: path.display().to_string(),
+                    message,
+                };
+                encode_png(&img, self.job.compression, &mut png)
+                    .map_err(|e| encode_err(e.to_string()))?;
+                let (ihdr, idat) = png_ihdr_and_idat(&png).map_err(encode_err)?;
+                Some(Payload::Png { ihdr, idat })
+            }
+            Sink::Ffmpeg { .. } => Some(Payload::Raw {
+                width: fb.width,
+                height: fb.height,
+                rgb: RgbImage::from_framebuffer(&fb).rgb,
+            }),
+        };
+        Timers::add(&self.timers.scene, t_scene);
+        Timers::add(&self.timers.render, t_render);
+        Timers::add(&self.timers.encode, t.elapsed() - t_scene - t_render);
+        Ok(payload)
     }
 }
 
@@ -564,468 +856,453 @@ where
 {
     let t0 = Instant::now();
     job.validate()?;
-    let planned = job.frame_list();
+    let prepared = prepare_sink(job)?;
+    let planned = job.planned_frames() as usize;
+    let skipped = prepared.done.len();
+    let total = planned - skipped;
+    let threads = match job.threads {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    };
     let mut report = MovieReport {
-        planned: planned.len(),
+        planned,
+        skipped,
+        removed_temps: prepared.removed_temps,
+        threads,
         ..MovieReport::default()
     };
-
-    // Prepare the sink: folders, stale temporary files, frames already done.
-    let frames: Vec<i64> = match &job.sink {
-        Sink::Sequence { dir, pattern } => {
-            std::fs::create_dir_all(dir).map_err(|source| MovieError::Io {
-                file: dir.display().to_string(),
-                source,
-            })?;
-            // Only our own frames' temporaries: another shard may be writing into `dir` now.
-            report.removed_temps = remove_stale_temps(dir, |target| {
-                pattern.frame_of(target).is_some_and(|f| {
-                    f >= job.first && f <= job.last && job.shard.is_none_or(|s| s.contains(f))
-                })
-            })?;
-            if job.resume {
-                planned
-                    .iter()
-                    .copied()
-                    .filter(|&f| !dir.join(pattern.name(f)).is_file())
-                    .collect()
-            } else {
-                planned.clone()
-            }
-        }
-        Sink::Apng { path, .. } | Sink::Ffmpeg { path, .. } => {
-            let dir = parent_dir(path);
-            std::fs::create_dir_all(dir).map_err(|source| MovieError::Io {
-                file: dir.display().to_string(),
-                source,
-            })?;
-            let name = file_name_of(path);
-            report.removed_temps = remove_stale_temps(dir, |t| t == name)?;
-            planned.clone()
-        }
-        Sink::Discard => planned.clone(),
-    };
-    report.skipped = planned.len() - frames.len();
-    let threads = if job.threads == 0 {
-        std::thread::available_parallelism().map_or(1, |n| n.get())
-    } else {
-        job.threads
-    };
-    report.threads = threads;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .thread_name(|i| format!("movie-{i}"))
         .build()
-        .map_err(|e| MovieError::BadJob(format!("cannot start {threads} worker threads: {e}")))?;
+        .map_err(|e| MovieError::Threads {
+            threads,
+            message: e.to_string(),
+        })?;
     // Ordered sinks: set up the writer first, so a missing ffmpeg fails before any render.
-    let ordered = matches!(job.sink, Sink::Apng { .. } | Sink::Ffmpeg { .. });
-    let mut writer = match ordered && !frames.is_empty() {
-        true => Some(OrderedWriter::open(job, &frames, &frame_scene)?),
+    let mut writer = match job.sink.is_ordered() && total > 0 {
+        true => Some(OrderedWriter::open(job, total, &frame_scene)?),
         false => None,
     };
-    progress.start(frames.len(), report.skipped);
-    if frames.is_empty() {
-        report.wall = t0.elapsed();
-        progress.finish(&report);
-        return Ok(report);
+    progress.start(total, skipped);
+    if total > 0 {
+        let done = prepared.done;
+        let frames = Box::new(job.planned().filter(move |f| !done.contains(f)));
+        let maker = FrameMaker {
+            job,
+            frame_scene: &frame_scene,
+            timers: Timers::default(),
+        };
+        let work = Work {
+            maker: &maker,
+            progress,
+            done: AtomicUsize::new(0),
+            total,
+        };
+        report.write = match writer.as_mut() {
+            None => work.unordered(&pool, Dispatcher::new(frames, None))?,
+            Some(w) => work.ordered(&pool, w, Dispatcher::new(frames, Some(2 * threads + 2)))?,
+        };
+        report.rendered = work.done.load(Ordering::Relaxed);
+        maker.timers.fill(&mut report);
+    }
+    report.wall = t0.elapsed();
+    progress.finish(&report);
+    Ok(report)
+}
+
+/// The workers' shared state: the frame maker, the progress and the count of frames done.
+struct Work<'a, F> {
+    maker: &'a FrameMaker<'a, F>,
+    progress: &'a dyn Progress,
+    done: AtomicUsize,
+    total: usize,
+}
+
+impl<F, E> Work<'_, F>
+where
+    F: Fn(i64) -> Result<(Scene, RenderOptions), E> + Sync,
+    E: Into<BoxError>,
+{
+    /// Sequences and discard: each worker finishes its frames itself. No writer time.
+    fn unordered(
+        &self,
+        pool: &rayon::ThreadPool,
+        dispatcher: Dispatcher,
+    ) -> Result<Duration, MovieError> {
+        let results = pool.broadcast(|_| -> Result<(), MovieError> {
+            while let Some((_, frame)) = dispatcher.claim() {
+                if let Err(e) = self.maker.make(frame) {
+                    dispatcher.fail();
+                    return Err(e);
+                }
+                let n = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+                self.progress.frame_done(frame, n, self.total);
+            }
+            Ok(())
+        });
+        results.into_iter().collect::<Result<(), _>>()?;
+        Ok(Duration::ZERO)
     }
 
-    let timers = Timers {
-        scene: AtomicU64::new(0),
-        render: AtomicU64::new(0),
-        encode: AtomicU64::new(0),
-        width: AtomicUsize::new(0),
-        height: AtomicUsize::new(0),
-    };
-    let done = AtomicUsize::new(0);
-    let total = frames.len();
-
-    // Build, render and (for sequences) write frame `frames[k]`; for ordered sinks, return its
-    // payload.
-    let make_frame = |k: usize| -> Result<(i64, Option<Payload>), MovieError> {
-        let frame = frames[k];
-        let t = Instant::now();
-        let (scene, render_opts) = frame_scene(frame).map_err(|e| MovieError::Scene {
-            frame,
-            source: e.into(),
-        })?;
-        let t_scene = t.elapsed();
-        let fb = render(&scene, &render_opts, RenderPath::Fast { threads: 1 });
-        let t_render = t.elapsed() - t_scene;
-        drop(scene);
-        timers.width.store(fb.width, Ordering::Relaxed);
-        timers.height.store(fb.height, Ordering::Relaxed);
-        let payload = match &job.sink {
-            Sink::Discard => None,
-            Sink::Sequence { dir, pattern } => {
-                let path = dir.join(pattern.name(frame));
-                let img = RgbImage::from_framebuffer(&fb);
-                write_image(&img, &path, job.compression).map_err(|source| {
-                    MovieError::WriteFrame {
-                        frame,
-                        file: path.display().to_string(),
-                        source,
-                    }
-                })?;
-                None
-            }
-            Sink::Apng { path, .. } => {
-                let img = RgbImage::from_framebuffer(&fb);
-                let mut png = Vec::with_capacity(img.rgb.len() / 4);
-                let encode_err = |message: String| MovieError::Encode {
-                    frame,
-                    file: path.display().to_string(),
-                    message,
+    /// APNG and ffmpeg: workers send payloads to the writer thread, which puts them in order.
+    /// Returns the writer's busy time.
+    fn ordered(
+        &self,
+        pool: &rayon::ThreadPool,
+        writer: &mut OrderedWriter,
+        dispatcher: Dispatcher,
+    ) -> Result<Duration, MovieError> {
+        let window = dispatcher.window.unwrap_or(1);
+        let (tx, rx) = mpsc::sync_channel::<(usize, Payload)>(window);
+        let (worker_results, writer_result) = std::thread::scope(|scope| {
+            let writer_thread = scope.spawn(|| {
+                let t = Instant::now();
+                let mut frames = InOrder {
+                    rx,
+                    dispatcher: &dispatcher,
+                    work: self,
+                    waited: Duration::ZERO,
                 };
-                encode_png(&img, job.compression, &mut png)
-                    .map_err(|e| encode_err(e.to_string()))?;
-                let (ihdr, idat) = png_ihdr_and_idat(&png).map_err(encode_err)?;
-                Some(Payload::Png { ihdr, idat })
-            }
-            Sink::Ffmpeg { .. } => Some(Payload::Raw {
-                width: fb.width,
-                height: fb.height,
-                rgb: RgbImage::from_framebuffer(&fb).rgb,
-            }),
-        };
-        Timers::add(&timers.scene, t_scene);
-        Timers::add(&timers.render, t_render);
-        Timers::add(&timers.encode, t.elapsed() - t_scene - t_render);
-        Ok((frame, payload))
-    };
-
-    let window = 2 * threads + 2;
-    let dispatcher = Dispatcher::new(total, ordered.then_some(window));
-
-    let (worker_errors, writer_result) = match writer.as_mut() {
-        None => {
+                let result = writer.run(&mut frames);
+                if result.is_err() {
+                    dispatcher.fail();
+                }
+                // Busy time: the writer's life minus its waits for the next frame.
+                result.map(|()| t.elapsed().saturating_sub(frames.waited))
+            });
             let results = pool.broadcast(|_| -> Result<(), MovieError> {
-                while let Some(k) = dispatcher.claim() {
-                    match make_frame(k) {
-                        Ok((frame, _)) => {
-                            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                            progress.frame_done(frame, n, total);
-                        }
+                let tx = tx.clone();
+                while let Some((k, frame)) = dispatcher.claim() {
+                    let payload = match self.maker.make(frame) {
+                        Ok(p) => p.expect("ordered sinks get a payload"),
                         Err(e) => {
                             dispatcher.fail();
                             return Err(e);
                         }
+                    };
+                    if tx.send((k, payload)).is_err() {
+                        // The writer stopped; it reports why.
+                        dispatcher.fail();
+                        return Ok(());
                     }
                 }
                 Ok(())
             });
-            (results, Ok(Duration::ZERO))
-        }
-        Some(writer) => {
-            let (tx, rx) = mpsc::sync_channel::<(usize, Payload)>(window);
-            std::thread::scope(|scope| {
-                let writer_thread = scope.spawn(|| {
-                    let t = Instant::now();
-                    let result = writer.run(rx, &frames, &dispatcher, &done, progress);
-                    if result.is_err() {
-                        dispatcher.fail();
-                    }
-                    // Busy time: the writer's life minus its waits for the next frame.
-                    result.map(|waited| t.elapsed().saturating_sub(waited))
-                });
-                let results = pool.broadcast(|_| -> Result<(), MovieError> {
-                    let tx = tx.clone();
-                    while let Some(k) = dispatcher.claim() {
-                        match make_frame(k) {
-                            Ok((_, Some(payload))) => {
-                                if tx.send((k, payload)).is_err() {
-                                    // The writer stopped; it reports why.
-                                    dispatcher.fail();
-                                    return Ok(());
-                                }
-                            }
-                            Ok((_, None)) => unreachable!("ordered sinks get a payload"),
-                            Err(e) => {
-                                dispatcher.fail();
-                                return Err(e);
-                            }
-                        }
-                    }
-                    Ok(())
-                });
-                drop(tx);
-                let writer_result = writer_thread
-                    .join()
-                    .unwrap_or_else(|p| std::panic::resume_unwind(p));
-                (results, writer_result)
-            })
-        }
-    };
-    // A worker's error is the cause; the writer's "incomplete" follows from it.
-    if let Some(e) = worker_errors.into_iter().find_map(Result::err) {
-        return Err(e);
+            drop(tx);
+            let writer_result = writer_thread
+                .join()
+                .unwrap_or_else(|p| std::panic::resume_unwind(p));
+            (results, writer_result)
+        });
+        // A worker's error is the cause; the writer's "incomplete" follows from it.
+        worker_results.into_iter().collect::<Result<(), _>>()?;
+        writer_result
     }
-    report.write = writer_result?;
-    report.rendered = done.load(Ordering::Relaxed);
-    report.scene = Duration::from_nanos(timers.scene.load(Ordering::Relaxed));
-    report.render = Duration::from_nanos(timers.render.load(Ordering::Relaxed));
-    report.encode = Duration::from_nanos(timers.encode.load(Ordering::Relaxed));
-    report.width = timers.width.load(Ordering::Relaxed);
-    report.height = timers.height.load(Ordering::Relaxed);
-    report.wall = t0.elapsed();
-    progress.finish(&report);
-    Ok(report)
+}
+
+/// The ordered sinks' frames, back in order: from the channel through a small reorder buffer.
+struct InOrder<'a, F> {
+    rx: mpsc::Receiver<(usize, Payload)>,
+    dispatcher: &'a Dispatcher,
+    work: &'a Work<'a, F>,
+    /// Time spent waiting for the next frame.
+    waited: Duration,
+}
+
+/// What the writer sees of [`InOrder`] (object-safe, so the writer needs no type parameter).
+trait FrameStream {
+    /// Feeds every frame in order to `sink(position, payload)`; returns how many it fed (fewer
+    /// than the total when the workers stopped).
+    fn feed(
+        &mut self,
+        sink: &mut dyn FnMut(usize, Payload) -> Result<(), MovieError>,
+    ) -> Result<usize, MovieError>;
+    fn total(&self) -> usize;
+}
+
+impl<F> FrameStream for InOrder<'_, F> {
+    fn feed(
+        &mut self,
+        sink: &mut dyn FnMut(usize, Payload) -> Result<(), MovieError>,
+    ) -> Result<usize, MovieError> {
+        let mut pending = BTreeMap::new();
+        let mut next = 0;
+        loop {
+            let t = Instant::now();
+            let Ok((k, payload)) = self.rx.recv() else {
+                break;
+            };
+            self.waited += t.elapsed();
+            pending.insert(k, payload);
+            while let Some(p) = pending.remove(&next) {
+                sink(next, p)?;
+                next += 1;
+                self.dispatcher.written(next);
+                let n = self.work.done.fetch_add(1, Ordering::Relaxed) + 1;
+                // Ordered sinks have no shard and no resume: position k is frame first + k.
+                self.work.progress.frame_done(
+                    self.work.maker.job.first + next as i64 - 1,
+                    n,
+                    self.work.total,
+                );
+            }
+        }
+        Ok(next)
+    }
+
+    fn total(&self) -> usize {
+        self.work.total
+    }
 }
 
 /// The writer of an ordered sink: frames in, in any order; the file, in order, out.
 enum OrderedWriter {
     Apng {
         path: PathBuf,
-        fps: u16,
+        fps: FrameRate,
+        /// The frame number of position 0 (ordered sinks have no shard and no resume).
+        first: i64,
     },
-    Ffmpeg {
-        path: PathBuf,
-        tmp: PathBuf,
-        child: std::process::Child,
-        stderr: Option<std::thread::JoinHandle<String>>,
-        width: usize,
-        height: usize,
-    },
+    Ffmpeg(FfmpegWriter),
+}
+
+/// A running ffmpeg that encodes raw frames from its stdin into a temporary file of ours.
+struct FfmpegWriter {
+    path: PathBuf,
+    tmp: Option<TempFile>,
+    child: std::process::Child,
+    stderr: Option<std::thread::JoinHandle<String>>,
+    width: usize,
+    height: usize,
+    first: i64,
 }
 
 impl OrderedWriter {
-    fn open<F, E>(job: &MovieJob, frames: &[i64], frame_scene: &F) -> Result<Self, MovieError>
+    fn open<F, E>(job: &MovieJob, total: usize, frame_scene: &F) -> Result<Self, MovieError>
     where
         F: Fn(i64) -> Result<(Scene, RenderOptions), E> + Sync,
         E: Into<BoxError>,
     {
         match &job.sink {
-            Sink::Apng { path, fps } => Ok(OrderedWriter::Apng {
-                path: path.clone(),
-                fps: *fps,
-            }),
+            Sink::Apng { path, fps } => {
+                if fps.apng_delay().is_none() || u32::try_from(total).is_err() {
+                    return Err(MovieError::TooManyFrames {
+                        frames: total as u64,
+                    });
+                }
+                Ok(OrderedWriter::Apng {
+                    path: path.clone(),
+                    fps: *fps,
+                    first: job.first,
+                })
+            }
             Sink::Ffmpeg { path, bin, fps } => {
                 // The frame size, from the first frame's scene.
-                let (scene, _) = frame_scene(frames[0]).map_err(|e| MovieError::Scene {
-                    frame: frames[0],
+                let (scene, _) = frame_scene(job.first).map_err(|e| MovieError::Scene {
+                    frame: job.first,
                     source: e.into(),
                 })?;
                 let (width, height) = (scene.width, scene.height);
                 drop(scene);
-                let file = path.display().to_string();
-                if width % 2 == 1 || height % 2 == 1 {
-                    return Err(MovieError::OddSize {
-                        file,
-                        width,
-                        height,
-                    });
-                }
-                let name = file_name_of(path);
-                let ext = path
-                    .extension()
-                    .map(|e| format!(".{}", e.to_string_lossy()))
-                    .unwrap_or_default();
-                let tmp =
-                    parent_dir(path).join(format!(".{name}.tmp-{}-0{ext}", std::process::id()));
-                let mut child = std::process::Command::new(bin)
-                    .args(["-hide_banner", "-loglevel", "error", "-y"])
-                    .args(["-f", "rawvideo", "-pix_fmt", "rgb24"])
-                    .args(["-s", &format!("{width}x{height}")])
-                    .args(["-r", &fps.to_string()])
-                    .args(["-i", "-", "-c:v", "libx264", "-pix_fmt", "yuv420p"])
-                    .arg(&tmp)
-                    .stdin(std::process::Stdio::piped())
-                    .stdout(std::process::Stdio::null())
-                    .stderr(std::process::Stdio::piped())
-                    .spawn()
-                    .map_err(|e| match e.kind() {
-                        std::io::ErrorKind::NotFound => {
-                            MovieError::FfmpegNotFound { bin: bin.clone() }
-                        }
-                        _ => MovieError::Ffmpeg {
-                            file: file.clone(),
-                            message: format!("cannot run {}: {e}", bin.display()),
-                        },
-                    })?;
-                let stderr = child.stderr.take().map(|mut s| {
-                    std::thread::spawn(move || {
-                        let mut buf = Vec::new();
-                        let _ = s.read_to_end(&mut buf);
-                        String::from_utf8_lossy(&buf).into_owned()
-                    })
-                });
-                Ok(OrderedWriter::Ffmpeg {
-                    path: path.clone(),
-                    tmp,
-                    child,
-                    stderr,
-                    width,
-                    height,
-                })
+                FfmpegWriter::start(path, bin, *fps, width, height, job.first)
+                    .map(OrderedWriter::Ffmpeg)
             }
             Sink::Sequence { .. } | Sink::Discard => unreachable!("not an ordered sink"),
         }
     }
 
     /// Receives every frame, writes them in order, and finishes the file.
-    fn run(
-        &mut self,
-        rx: mpsc::Receiver<(usize, Payload)>,
-        frames: &[i64],
-        dispatcher: &Dispatcher,
-        done: &AtomicUsize,
-        progress: &dyn Progress,
-    ) -> Result<Duration, MovieError> {
-        let total = frames.len();
-        let waited = std::cell::Cell::new(Duration::ZERO);
-        // Frames in order: from the channel through a small reorder buffer.
-        let in_order = |sink: &mut dyn FnMut(usize, Payload) -> Result<(), MovieError>| {
-            let mut pending = BTreeMap::new();
-            let mut next = 0;
-            loop {
-                let t = Instant::now();
-                let Ok((k, payload)) = rx.recv() else { break };
-                waited.set(waited.get() + t.elapsed());
-                pending.insert(k, payload);
-                while let Some(p) = pending.remove(&next) {
-                    sink(next, p)?;
-                    next += 1;
-                    dispatcher.written(next);
-                    let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                    progress.frame_done(frames[next - 1], n, total);
-                }
-            }
-            Ok::<usize, MovieError>(next)
+    fn run(&mut self, frames: &mut dyn FrameStream) -> Result<(), MovieError> {
+        match self {
+            OrderedWriter::Apng { path, fps, first } => write_apng(path, *fps, *first, frames),
+            OrderedWriter::Ffmpeg(f) => f.run(frames),
+        }
+    }
+}
+
+/// Assembles the APNG from the frames' zlib streams, inside one atomic write.
+fn write_apng(
+    path: &Path,
+    fps: FrameRate,
+    first: i64,
+    frames: &mut dyn FrameStream,
+) -> Result<(), MovieError> {
+    let file = path.display().to_string();
+    let total = frames.total();
+    let mut failure = None;
+    let result = crate::io::atomic::write_atomic(path, |w| {
+        let mut apng = ApngWriter::new(w, total as u32, fps);
+        let fed = frames.feed(&mut |k, p| {
+            let Payload::Png { ihdr, idat } = p else {
+                unreachable!("APNG frames are PNG payloads")
+            };
+            apng.frame(&ihdr, &idat)
+                .map_err(|source| MovieError::WriteMovie {
+                    frame: first + k as i64,
+                    file: file.clone(),
+                    source,
+                })
+        });
+        let problem = match fed {
+            Ok(n) if n == total => return apng.finish(),
+            Ok(written) => MovieError::Incomplete {
+                file: file.clone(),
+                written: written as u64,
+                total: total as u64,
+            },
+            Err(e) => e,
         };
-        let result = match self {
-            OrderedWriter::Apng { path, fps } => {
-                let file = path.display().to_string();
-                let (fps, path) = (*fps, path.clone());
-                let mut failure = None;
-                let result = crate::io::atomic::write_atomic(&path, |w| {
-                    let mut apng = ApngWriter::new(w, total as u32, fps);
-                    let n = in_order(&mut |k, p| {
-                        let Payload::Png { ihdr, idat } = p else {
-                            unreachable!("APNG frames are PNG payloads")
-                        };
-                        apng.frame(&ihdr, &idat)
-                            .map_err(|source| MovieError::WriteMovie {
-                                frame: frames[k],
-                                file: file.clone(),
-                                source,
-                            })
-                    });
-                    match n {
-                        Ok(n) if n == total => apng.finish(),
-                        Ok(written) => {
-                            failure = Some(MovieError::Incomplete {
-                                file: file.clone(),
-                                written,
-                                total,
-                            });
-                            Err(std::io::Error::other("incomplete"))
-                        }
-                        Err(e) => {
-                            failure = Some(e);
-                            Err(std::io::Error::other("failed"))
-                        }
-                    }
-                });
-                result.map_err(|source| failure.unwrap_or(MovieError::Io { file, source }))
-            }
-            OrderedWriter::Ffmpeg {
-                path,
-                tmp,
-                child,
-                stderr,
+        failure = Some(problem);
+        Err(std::io::Error::other("the movie failed"))
+    });
+    result.map_err(|source| failure.unwrap_or(MovieError::Io { file, source }))
+}
+
+impl FfmpegWriter {
+    fn start(
+        path: &Path,
+        bin: &Path,
+        fps: FrameRate,
+        width: usize,
+        height: usize,
+        first: i64,
+    ) -> Result<FfmpegWriter, MovieError> {
+        let file = path.display().to_string();
+        if width % 2 == 1 || height % 2 == 1 {
+            return Err(MovieError::OddSize {
+                file,
                 width,
                 height,
-            } => {
-                let file = path.display().to_string();
-                let mut stdin = child.stdin.take();
-                let mut pipe_error = None;
-                let n = in_order(&mut |k, p| {
-                    let Payload::Raw {
-                        width: got_w,
-                        height: got_h,
-                        rgb,
-                    } = p
-                    else {
-                        unreachable!("ffmpeg frames are raw")
-                    };
-                    if (got_w, got_h) != (*width, *height) {
-                        return Err(MovieError::SizeChanged {
-                            frame: frames[k],
-                            file: file.clone(),
-                            got_w,
-                            got_h,
-                            want_w: *width,
-                            want_h: *height,
-                        });
-                    }
-                    let w = stdin.as_mut().expect("stdin is open while frames arrive");
-                    w.write_all(&rgb).map_err(|e| {
-                        let message = format!("frame {}: writing to ffmpeg: {e}", frames[k]);
-                        pipe_error = Some(message.clone());
-                        MovieError::Ffmpeg {
-                            file: file.clone(),
-                            message,
-                        }
-                    })
+            });
+        }
+        // ffmpeg picks the container by extension: keep it at the end of the temporary's name.
+        let ext = path
+            .extension()
+            .map(|e| format!(".{}", e.to_string_lossy()))
+            .unwrap_or_default();
+        let (tmp, handle) = TempFile::new_for(path, &ext).map_err(|source| MovieError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        drop(handle);
+        let mut child = std::process::Command::new(bin)
+            .args(["-hide_banner", "-loglevel", "error", "-y"])
+            .args(["-f", "rawvideo", "-pix_fmt", "rgb24"])
+            .args(["-s", &format!("{width}x{height}")])
+            .args(["-r", &fps.to_string()])
+            .args(["-i", "-", "-c:v", "libx264", "-pix_fmt", "yuv420p"])
+            .arg(tmp.path())
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .map_err(|e| match e.kind() {
+                std::io::ErrorKind::NotFound => MovieError::FfmpegNotFound {
+                    bin: bin.to_path_buf(),
+                },
+                _ => MovieError::Ffmpeg {
+                    file: file.clone(),
+                    message: format!("cannot run {}: {e}", bin.display()),
+                },
+            })?;
+        crate::io::atomic::register_child(child.id());
+        let stderr = child.stderr.take().map(|mut s| {
+            std::thread::spawn(move || {
+                let mut buf = Vec::new();
+                let _ = s.read_to_end(&mut buf);
+                String::from_utf8_lossy(&buf).into_owned()
+            })
+        });
+        Ok(FfmpegWriter {
+            path: path.to_path_buf(),
+            tmp: Some(tmp),
+            child,
+            stderr,
+            width,
+            height,
+            first,
+        })
+    }
+
+    /// Pipes every frame to ffmpeg, waits for it, and renames its output into place (the
+    /// temporary is removed on any failure).
+    fn run(&mut self, frames: &mut dyn FrameStream) -> Result<(), MovieError> {
+        let file = self.path.display().to_string();
+        let total = frames.total();
+        let (want_w, want_h, first) = (self.width, self.height, self.first);
+        let mut stdin = self.child.stdin.take();
+        let mut pipe_error = None;
+        let fed = frames.feed(&mut |k, p| {
+            let Payload::Raw {
+                width: got_w,
+                height: got_h,
+                rgb,
+            } = p
+            else {
+                unreachable!("ffmpeg frames are raw")
+            };
+            let frame = first + k as i64;
+            if (got_w, got_h) != (want_w, want_h) {
+                return Err(MovieError::SizeChanged {
+                    frame,
+                    file: file.clone(),
+                    got_w,
+                    got_h,
+                    want_w,
+                    want_h,
                 });
-                drop(stdin);
-                let complete = matches!(n, Ok(m) if m == total);
-                if !complete {
-                    let _ = child.kill();
+            }
+            let w = stdin.as_mut().expect("stdin is open while frames arrive");
+            w.write_all(&rgb).map_err(|e| {
+                let message = format!("frame {frame}: writing to ffmpeg: {e}");
+                pipe_error = Some(message.clone());
+                MovieError::Ffmpeg {
+                    file: file.clone(),
+                    message,
                 }
-                let status = child.wait();
-                let log = stderr
-                    .take()
-                    .and_then(|h| h.join().ok())
-                    .unwrap_or_default();
-                let log = log.trim();
-                let fail = |message: String| {
-                    let _ = std::fs::remove_file(&*tmp);
-                    MovieError::Ffmpeg {
-                        file: file.clone(),
-                        message,
-                    }
-                };
-                let with_log = |m: String| {
-                    if log.is_empty() {
-                        m
-                    } else {
-                        format!("{m}; ffmpeg said: {log}")
-                    }
-                };
-                match n {
-                    Err(e) => {
-                        let _ = std::fs::remove_file(&*tmp);
-                        if let Some(message) = pipe_error {
-                            return Err(fail(with_log(message)));
-                        }
-                        return Err(e);
-                    }
-                    Ok(m) if m < total => {
-                        let _ = std::fs::remove_file(&*tmp);
-                        return Err(MovieError::Incomplete {
-                            file,
-                            written: m,
-                            total,
-                        });
-                    }
-                    Ok(_) => {}
-                }
-                match status {
-                    Ok(s) if s.success() => {}
-                    Ok(s) => return Err(fail(with_log(format!("ffmpeg failed ({s})")))),
-                    Err(e) => return Err(fail(format!("waiting for ffmpeg: {e}"))),
-                }
-                std::fs::rename(&*tmp, &*path).map_err(|source| {
-                    let _ = std::fs::remove_file(&*tmp);
-                    MovieError::Io {
-                        file: file.clone(),
-                        source,
-                    }
+            })
+        });
+        drop(stdin);
+        if !matches!(fed, Ok(n) if n == total) {
+            let _ = self.child.kill();
+        }
+        let status = self.child.wait();
+        crate::io::atomic::unregister_child(self.child.id());
+        let log = self
+            .stderr
+            .take()
+            .and_then(|h| h.join().ok())
+            .unwrap_or_default();
+        let log = log.trim();
+        let with_log = |m: String| MovieError::Ffmpeg {
+            file: file.clone(),
+            message: if log.is_empty() {
+                m
+            } else {
+                format!("{m}; ffmpeg said: {log}")
+            },
+        };
+        // Dropping the temporary (on every early return) removes it.
+        let tmp = self.tmp.take().expect("one run per writer");
+        match fed {
+            Err(e) => return Err(pipe_error.map(with_log).unwrap_or(e)),
+            Ok(written) if written < total => {
+                return Err(MovieError::Incomplete {
+                    file,
+                    written: written as u64,
+                    total: total as u64,
                 })
             }
-        };
-        result.map(|()| waited.get())
+            Ok(_) => {}
+        }
+        match status {
+            Ok(s) if s.success() => {}
+            Ok(s) => return Err(with_log(format!("ffmpeg failed ({s})"))),
+            Err(e) => return Err(with_log(format!("waiting for ffmpeg: {e}"))),
+        }
+        tmp.persist(&self.path)
+            .map_err(|source| MovieError::Io { file, source })
     }
 }
 
@@ -1041,7 +1318,7 @@ fn png_ihdr_and_idat(png: &[u8]) -> Result<(Vec<u8>, Vec<u8>), String> {
         let len = u32::from_be_bytes(png[pos..pos + 4].try_into().unwrap()) as usize;
         let kind = &png[pos + 4..pos + 8];
         let data = png
-            .get(pos + 8..pos + 8 + len)
+            .get(pos + 8..pos.saturating_add(8).saturating_add(len))
             .ok_or("truncated PNG chunk")?;
         match kind {
             b"IHDR" => ihdr = Some(data.to_vec()),
@@ -1049,50 +1326,29 @@ fn png_ihdr_and_idat(png: &[u8]) -> Result<(Vec<u8>, Vec<u8>), String> {
             b"IEND" => break,
             _ => {}
         }
-        pos += 12 + len;
+        pos = pos.saturating_add(12).saturating_add(len);
     }
     Ok((ihdr.ok_or("PNG without IHDR")?, idat))
 }
 
-/// CRC-32 (ISO 3309, as PNG uses) of `parts` concatenated.
-fn crc32(parts: &[&[u8]]) -> u32 {
-    static TABLE: std::sync::OnceLock<[u32; 256]> = std::sync::OnceLock::new();
-    let table = TABLE.get_or_init(|| {
-        let mut t = [0u32; 256];
-        for (n, e) in t.iter_mut().enumerate() {
-            let mut c = n as u32;
-            for _ in 0..8 {
-                c = if c & 1 != 0 {
-                    0xEDB8_8320 ^ (c >> 1)
-                } else {
-                    c >> 1
-                };
-            }
-            *e = c;
-        }
-        t
-    });
-    let mut c = 0xFFFF_FFFFu32;
-    for part in parts {
-        for &b in *part {
-            c = table[((c ^ b as u32) & 0xFF) as usize] ^ (c >> 8);
-        }
-    }
-    c ^ 0xFFFF_FFFF
-}
-
 /// An animated PNG assembled from per-frame zlib streams: frame 0 is also the default image.
+///
+/// The frames arrive already compressed: each movie worker encodes its own frame to PNG
+/// (deflate is the costliest stage after rendering: ~10 ms for a 1000x1000 frame at `Fast`,
+/// ~150 ms at `Default`), and this writer only copies the zlib streams into `IDAT` / `fdAT`
+/// chunks. Compressing here, on the one writer thread, would make the whole movie run at one
+/// core's compression speed.
 struct ApngWriter<'a> {
     w: &'a mut dyn Write,
     frames: u32,
-    fps: u16,
+    fps: FrameRate,
     seq: u32,
     written: u32,
     ihdr: Option<Vec<u8>>,
 }
 
 impl<'a> ApngWriter<'a> {
-    fn new(w: &'a mut dyn Write, frames: u32, fps: u16) -> Self {
+    fn new(w: &'a mut dyn Write, frames: u32, fps: FrameRate) -> Self {
         ApngWriter {
             w,
             frames,
@@ -1103,6 +1359,7 @@ impl<'a> ApngWriter<'a> {
         }
     }
 
+    /// One chunk: length, type, data (given in parts), CRC-32 of type and data.
     fn chunk(&mut self, kind: &[u8; 4], data: &[&[u8]]) -> std::io::Result<()> {
         let len: usize = data.iter().map(|d| d.len()).sum();
         let len = u32::try_from(len)
@@ -1111,12 +1368,13 @@ impl<'a> ApngWriter<'a> {
             .ok_or_else(|| std::io::Error::other("PNG chunk too large"))?;
         self.w.write_all(&len.to_be_bytes())?;
         self.w.write_all(kind)?;
+        let mut crc = crc32fast::Hasher::new();
+        crc.update(kind);
         for d in data {
             self.w.write_all(d)?;
+            crc.update(d);
         }
-        let mut parts: Vec<&[u8]> = vec![kind];
-        parts.extend_from_slice(data);
-        self.w.write_all(&crc32(&parts).to_be_bytes())
+        self.w.write_all(&crc.finalize().to_be_bytes())
     }
 
     fn frame(&mut self, ihdr: &[u8], idat: &[u8]) -> std::io::Result<()> {
@@ -1137,13 +1395,17 @@ impl<'a> ApngWriter<'a> {
             }
             Some(_) => {}
         }
+        let (delay_num, delay_den) = self
+            .fps
+            .apng_delay()
+            .ok_or_else(|| std::io::Error::other("frame rate out of the APNG's range"))?;
         let mut fctl = Vec::with_capacity(26);
         fctl.extend_from_slice(&self.seq.to_be_bytes());
         fctl.extend_from_slice(&ihdr[0..8]); // width, height
         fctl.extend_from_slice(&0u32.to_be_bytes()); // x offset
         fctl.extend_from_slice(&0u32.to_be_bytes()); // y offset
-        fctl.extend_from_slice(&1u16.to_be_bytes()); // delay: 1 / fps s
-        fctl.extend_from_slice(&self.fps.to_be_bytes());
+        fctl.extend_from_slice(&delay_num.to_be_bytes()); // delay: num / den seconds
+        fctl.extend_from_slice(&delay_den.to_be_bytes());
         fctl.extend_from_slice(&[0, 0]); // dispose none, blend source
         self.chunk(b"fcTL", &[&fctl])?;
         self.seq += 1;
@@ -1175,16 +1437,39 @@ mod tests {
 
     #[test]
     fn crc_of_iend_is_the_known_value() {
-        assert_eq!(crc32(&[b"IEND"]), 0xAE42_6082);
+        // The IEND chunk of every PNG ends with AE 42 60 82 (the PNG specification's example).
+        let mut out = Vec::new();
+        let mut w = ApngWriter::new(&mut out, 0, FrameRate::whole(1));
+        w.chunk(b"IEND", &[]).unwrap();
+        assert_eq!(out, [0, 0, 0, 0, b'I', b'E', b'N', b'D', 0xAE, 0x42, 0x60, 0x82]);
     }
 
     #[test]
-    fn temp_names() {
-        assert!(is_temp_for(".frame0001.png.tmp-123-4", "frame0001.png"));
-        assert!(is_temp_for(".out.mp4.tmp-123-0.mp4", "out.mp4"));
-        assert!(!is_temp_for(".frame0001.png.tmp-x-4", "frame0001.png"));
-        assert!(!is_temp_for("frame0001.png.tmp-1-4", "frame0001.png"));
-        assert_eq!(temp_target(".frame0001.png.tmp-1-4"), Some("frame0001.png"));
-        assert_eq!(temp_target(".frame0001.png"), None);
+    fn frame_rates() {
+        let r = |s: &str| s.parse::<FrameRate>();
+        assert_eq!(r("30"), Ok(FrameRate { num: 30, den: 1 }));
+        assert_eq!(r("29.97"), Ok(FrameRate { num: 2997, den: 100 }));
+        assert_eq!(r("30000/1001"), Ok(FrameRate { num: 30000, den: 1001 }));
+        assert_eq!(r("0.5"), Ok(FrameRate { num: 1, den: 2 }));
+        assert_eq!(r("29.97").unwrap().to_string(), "2997/100");
+        for bad in ["0", "-1", "1001", "x", "1e3", "29.97001", "1/0", ""] {
+            assert!(r(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn planned_frames_are_counted_and_iterated_without_a_list() {
+        let mut job = MovieJob::new(1 << 62, Sink::Discard);
+        assert_eq!(job.planned_frames(), 1 << 62);
+        assert_eq!(job.planned().take(3).collect::<Vec<_>>(), [0, 1, 2]);
+        job.first = 5;
+        job.last = 20;
+        job.shard = Some(Shard { index: 1, count: 4 });
+        let brute: Vec<i64> = (5..=20).filter(|f| f % 4 == 1).collect();
+        assert_eq!(job.planned().collect::<Vec<_>>(), brute);
+        assert_eq!(job.planned_frames(), brute.len() as u64);
+        job.last = i64::MAX - 1;
+        job.frames = i64::MAX;
+        assert_eq!(job.planned().take(2).collect::<Vec<_>>(), [5, 9]);
     }
 }

@@ -4,7 +4,7 @@
 use meshshot_core::framing::{general_options, CameraSpec, ViewSpec};
 use meshshot_core::io::image::{read_image, PngCompression, RgbImage};
 use meshshot_core::movie::{
-    is_temp_for, run_movie, BoxError, FramePattern, MovieError, MovieJob, NoProgress, Shard, Sink,
+    is_temp_for, run_movie, BoxError, FramePattern, FrameRate, MovieError, MovieJob, NoProgress, Shard, Sink,
 };
 use meshshot_core::render::{render, RenderOptions, RenderPath};
 use meshshot_core::scene::{build_scene, Scene};
@@ -56,6 +56,17 @@ fn sequence(dir: &Path) -> Sink {
         dir: dir.to_path_buf(),
         pattern: FramePattern::parse("frame%04d.png").unwrap(),
     }
+}
+
+/// An error and its causes, `e: cause: cause` (as the command line prints them).
+fn chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        s.push_str(&format!(": {c}"));
+        cause = c.source();
+    }
+    s
 }
 
 fn names(dir: &Path) -> Vec<String> {
@@ -226,7 +237,7 @@ fn apng_decodes_to_the_same_frames_in_order() {
             frames,
             Sink::Apng {
                 path: path.clone(),
-                fps: 24,
+                fps: FrameRate::whole(24),
             },
         );
         job.first = 2;
@@ -256,7 +267,7 @@ fn an_error_names_the_frame_and_leaves_no_partial_output() {
     };
     let dir = tmp("error");
     let e = run_movie(&MovieJob::new(frames, sequence(&dir)), failing, &NoProgress).unwrap_err();
-    assert_eq!(e.to_string(), "frame 5: no scene here");
+    assert_eq!(chain(&e), "frame 5: no scene here");
     assert!(
         names(&dir).iter().all(|n| !n.starts_with('.')),
         "{:?}",
@@ -267,11 +278,11 @@ fn an_error_names_the_frame_and_leaves_no_partial_output() {
         frames,
         Sink::Apng {
             path: path.clone(),
-            fps: 30,
+            fps: FrameRate::whole(30),
         },
     );
     let e = run_movie(&job, failing, &NoProgress).unwrap_err();
-    assert_eq!(e.to_string(), "frame 5: no scene here");
+    assert_eq!(chain(&e), "frame 5: no scene here");
     assert!(!path.exists());
     assert!(
         names(&dir).iter().all(|n| !n.starts_with('.')),
@@ -285,7 +296,7 @@ fn bad_jobs_are_refused() {
     let dir = tmp("bad");
     let apng = Sink::Apng {
         path: dir.join("a.png"),
-        fps: 30,
+        fps: FrameRate::whole(30),
     };
     let cases: Vec<(MovieJob, &str)> = vec![
         (MovieJob::new(0, Sink::Discard), "at least 1"),
@@ -309,14 +320,14 @@ fn bad_jobs_are_refused() {
                 resume: true,
                 ..MovieJob::new(10, apng.clone())
             },
-            "--resume",
+            "resuming works with frame sequences only",
         ),
         (
             MovieJob {
                 shard: Some(Shard { index: 0, count: 2 }),
                 ..MovieJob::new(10, apng)
             },
-            "--shard",
+            "sharding works with frame sequences only",
         ),
     ];
     for (job, needle) in cases {
@@ -342,7 +353,7 @@ fn ffmpeg_missing_and_odd_sizes_are_clear_errors() {
         Sink::Ffmpeg {
             path: dir.join("m.mp4"),
             bin: "/nonexistent/ffmpeg".into(),
-            fps: 30,
+            fps: FrameRate::whole(30),
         },
     );
     let e = run_movie(&job, |i| scene_of(i, 4, W, H), &NoProgress).unwrap_err();
@@ -394,13 +405,14 @@ fn fake_ffmpeg(dir: &Path, exit: i32) -> PathBuf {
 fn ffmpeg_gets_raw_rgb_frames_in_order() {
     let frames = 12;
     let dir = tmp("ffmpeg");
+    std::fs::create_dir(dir.join("out")).unwrap();
     let out = dir.join("out").join("movie.mp4");
     let mut job = MovieJob::new(
         frames,
         Sink::Ffmpeg {
             path: out.clone(),
             bin: fake_ffmpeg(&dir, 0),
-            fps: 25,
+            fps: FrameRate::whole(25),
         },
     );
     job.threads = 3;
@@ -428,7 +440,7 @@ fn ffmpeg_gets_raw_rgb_frames_in_order() {
         Sink::Ffmpeg {
             path: out2.clone(),
             bin: fake_ffmpeg(&dir, 1),
-            fps: 25,
+            fps: FrameRate::whole(25),
         },
     );
     let e = run_movie(&job, |i| scene_of(i, frames, W, H), &NoProgress).unwrap_err();
@@ -440,10 +452,144 @@ fn ffmpeg_gets_raw_rgb_frames_in_order() {
         Sink::Ffmpeg {
             path: out2.clone(),
             bin: fake_ffmpeg(&dir, 3),
-            fps: 25,
+            fps: FrameRate::whole(25),
         },
     );
     let e = run_movie(&job, |i| scene_of(i, frames, W, H), &NoProgress).unwrap_err();
     assert!(e.to_string().contains("died at once"), "{e}");
     assert_eq!(names(&dir.join("out")), ["movie.mp4"]);
+}
+
+#[test]
+fn a_huge_frame_count_starts_at_once() {
+    // 10^12 frames: a list of them would be 8 TB. The scene function stops the job at frame 3.
+    let frames = 1_000_000_000_000i64;
+    let job = MovieJob {
+        threads: 1,
+        ..MovieJob::new(frames, Sink::Discard)
+    };
+    let t = std::time::Instant::now();
+    let e = run_movie(
+        &job,
+        |i| -> Result<(Scene, RenderOptions), BoxError> {
+            if i == 3 {
+                return Err("stop".into());
+            }
+            scene_of(0, 10, 8, 8)
+        },
+        &NoProgress,
+    )
+    .unwrap_err();
+    assert_eq!(chain(&e), "frame 3: stop");
+    assert!(t.elapsed() < std::time::Duration::from_secs(10));
+}
+
+#[test]
+fn stale_temporaries_of_live_runs_are_kept() {
+    let frames = 4;
+    let dir = tmp("live-temps");
+    // pid 1 always runs; 4194313 is above Linux's largest pid, so its owner is gone.
+    std::fs::write(dir.join(".frame0001.png.tmp-1-abc"), b"live").unwrap();
+    std::fs::write(dir.join(".frame0002.png.tmp-4194313-abc"), b"dead").unwrap();
+    let r = run_movie(
+        &MovieJob::new(frames, sequence(&dir)),
+        |i| scene_of(i, frames, W, H),
+        &NoProgress,
+    )
+    .unwrap();
+    assert_eq!(r.removed_temps, 1);
+    let left = names(&dir);
+    assert!(left.contains(&".frame0001.png.tmp-1-abc".to_string()), "{left:?}");
+    assert!(!left.contains(&".frame0002.png.tmp-4194313-abc".to_string()));
+}
+
+#[test]
+fn output_folders_follow_one_rule() {
+    let dir = tmp("folders");
+    // A sequence folder is created, but not its missing parent.
+    let job = MovieJob::new(2, sequence(&dir.join("new")));
+    run_movie(&job, |i| scene_of(i, 2, W, H), &NoProgress).unwrap();
+    assert_eq!(names(&dir.join("new")).len(), 2);
+    let job = MovieJob::new(2, sequence(&dir.join("missing").join("sub")));
+    let e = run_movie(&job, |i| scene_of(i, 2, W, H), &NoProgress).unwrap_err();
+    assert!(matches!(e, MovieError::NoFolder { .. }), "{e}");
+    assert!(!dir.join("missing").exists());
+    // A movie file's folder must exist.
+    let apng = |path: PathBuf| {
+        MovieJob::new(
+            2,
+            Sink::Apng {
+                path,
+                fps: FrameRate::whole(2),
+            },
+        )
+    };
+    let e = run_movie(
+        &apng(dir.join("nodir").join("a.png")),
+        |i| scene_of(i, 2, W, H),
+        &NoProgress,
+    )
+    .unwrap_err();
+    assert!(matches!(e, MovieError::NoFolder { .. }), "{e}");
+    assert!(e.to_string().contains("does not exist"), "{e}");
+    assert!(!dir.join("nodir").exists());
+    // An APNG is named .png or .apng.
+    let e = run_movie(&apng(dir.join("a.gif")), |i| scene_of(i, 2, W, H), &NoProgress)
+        .unwrap_err();
+    assert!(matches!(e, MovieError::ApngExtension { .. }), "{e}");
+    assert!(!dir.join("a.gif").exists());
+}
+
+#[test]
+fn fractional_frame_rates_reach_the_apng_delay() {
+    let dir = tmp("fps");
+    let path = dir.join("m.apng");
+    let job = MovieJob::new(
+        2,
+        Sink::Apng {
+            path: path.clone(),
+            fps: "29.97".parse().unwrap(),
+        },
+    );
+    run_movie(&job, |i| scene_of(i, 2, W, H), &NoProgress).unwrap();
+    let mut reader = png::Decoder::new(std::fs::File::open(&path).unwrap())
+        .read_info()
+        .unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    reader.next_frame(&mut buf).unwrap();
+    let fc = reader.info().frame_control.unwrap();
+    assert_eq!((fc.delay_num, fc.delay_den), (100, 2997));
+}
+
+#[test]
+fn messages_name_no_command_line_options() {
+    let dir = tmp("messages");
+    let apng = Sink::Apng {
+        path: dir.join("a.png"),
+        fps: FrameRate::whole(30),
+    };
+    let errors = [
+        MovieJob::new(0, Sink::Discard).validate().unwrap_err(),
+        MovieJob {
+            resume: true,
+            ..MovieJob::new(10, apng.clone())
+        }
+        .validate()
+        .unwrap_err(),
+        MovieJob {
+            shard: Some(Shard { index: 0, count: 2 }),
+            ..MovieJob::new(10, apng)
+        }
+        .validate()
+        .unwrap_err(),
+        MovieError::FfmpegNotFound { bin: "ffmpeg".into() },
+        MovieError::OddSize {
+            file: "m.mp4".into(),
+            width: 3,
+            height: 4,
+        },
+    ];
+    for e in errors {
+        assert!(!e.to_string().contains("--"), "{e}");
+    }
 }

@@ -1,5 +1,5 @@
 //! Images in and out: a [`Framebuffer`] (row 0 at the bottom) to PNG / binary PNM (top row
-//! first), and PNG / PNM files back to RGB8 pixels.
+//! first), and PNG / PNM (binary P6 and P5, ASCII P3 and P2) files back to RGB8 pixels.
 
 use crate::io::atomic::write_atomic;
 use crate::Framebuffer;
@@ -44,7 +44,7 @@ pub fn flip_rows(rgb: &[u8], width: usize, height: usize) -> Vec<u8> {
 /// Errors reading or writing an image file.
 #[derive(Debug, thiserror::Error)]
 pub enum ImageError {
-    #[error("{file}: {source}")]
+    #[error("{file}")]
     Io {
         file: String,
         #[source]
@@ -56,6 +56,13 @@ pub enum ImageError {
     Pnm { file: String, message: String },
     #[error("{file}: unknown image format (expected .png or .pnm/.ppm)")]
     UnknownFormat { file: String },
+    #[error("{file}: a {width}x{height} image needs {bytes} bytes, which cannot be allocated")]
+    TooLarge {
+        file: String,
+        width: usize,
+        height: usize,
+        bytes: usize,
+    },
 }
 
 /// The image file formats meshshot writes and reads.
@@ -153,15 +160,33 @@ pub fn read_image(path: &Path) -> Result<RgbImage, ImageError> {
     decode_image(&bytes, &file)
 }
 
-/// Decodes PNG or binary PNM bytes; `file` names the source in errors.
+/// Decodes PNG or PNM bytes (P6 and P5 binary, P3 and P2 ASCII; grey becomes RGB); `file`
+/// names the source in errors.
 pub fn decode_image(bytes: &[u8], file: &str) -> Result<RgbImage, ImageError> {
     if bytes.starts_with(b"\x89PNG") {
         decode_png(bytes, file)
-    } else if bytes.starts_with(b"P6") {
+    } else if bytes.len() >= 2 && bytes[0] == b'P' && matches!(bytes[1], b'2' | b'3' | b'5' | b'6') {
         decode_pnm(bytes, file)
     } else {
         Err(ImageError::UnknownFormat { file: file.into() })
     }
+}
+
+/// deflate's largest expansion: one compressed byte decodes to at most 1032 bytes (RFC 1951's
+/// longest match, 258 bytes, costs at least two bits), so a PNG whose header claims more pixels
+/// than its file could hold is refused before anything is allocated.
+const DEFLATE_MAX_RATIO: usize = 1032;
+
+/// An empty buffer of `bytes` capacity, or the error that names the image.
+fn try_buffer(bytes: usize, file: &str, width: usize, height: usize) -> Result<Vec<u8>, ImageError> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(bytes).map_err(|_| ImageError::TooLarge {
+        file: file.into(),
+        width,
+        height,
+        bytes,
+    })?;
+    Ok(v)
 }
 
 fn decode_png(bytes: &[u8], file: &str) -> Result<RgbImage, ImageError> {
@@ -172,7 +197,19 @@ fn decode_png(bytes: &[u8], file: &str) -> Result<RgbImage, ImageError> {
     let mut dec = png::Decoder::new(bytes);
     dec.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
     let mut reader = dec.read_info().map_err(err)?;
-    let mut buf = vec![0; reader.output_buffer_size()];
+    let (hw, hh) = (reader.info().width as usize, reader.info().height as usize);
+    let size = reader.output_buffer_size();
+    if size / DEFLATE_MAX_RATIO > bytes.len() {
+        return Err(ImageError::Png {
+            file: file.into(),
+            message: format!(
+                "the header claims {hw}x{hh} pixels ({size} bytes), more than its {} bytes of data can hold",
+                bytes.len()
+            ),
+        });
+    }
+    let mut buf = try_buffer(size, file, hw, hh)?;
+    buf.resize(size, 0);
     let info = reader.next_frame(&mut buf).map_err(err)?;
     let (w, h) = (info.width as usize, info.height as usize);
     let channels = match info.color_type {
@@ -187,7 +224,7 @@ fn decode_png(bytes: &[u8], file: &str) -> Result<RgbImage, ImageError> {
             })
         }
     };
-    let mut rgb = Vec::with_capacity(w * h * 3);
+    let mut rgb = try_buffer(w * h * 3, file, w, h)?;
     for px in buf[..info.buffer_size()].chunks_exact(channels) {
         match channels {
             1 | 2 => rgb.extend_from_slice(&[px[0], px[0], px[0]]),
@@ -206,55 +243,89 @@ fn decode_pnm(bytes: &[u8], file: &str) -> Result<RgbImage, ImageError> {
         file: file.into(),
         message: m.into(),
     };
-    // Header: "P6", width, height, maxval, separated by whitespace (and # comments), then one
-    // whitespace byte before the pixels.
+    let kind = bytes[1];
+    // Header: "Pn", width, height, maxval, separated by whitespace (and # comments), then (in
+    // binary files) one whitespace byte before the pixels.
     let mut pos = 2;
     let mut fields = [0usize; 3];
     for field in &mut fields {
-        loop {
-            match bytes.get(pos) {
-                Some(b'#') => {
-                    while pos < bytes.len() && bytes[pos] != b'\n' {
-                        pos += 1;
-                    }
-                }
-                Some(c) if c.is_ascii_whitespace() => pos += 1,
-                Some(_) => break,
-                None => return Err(bad("truncated header")),
-            }
-        }
-        let start = pos;
-        while pos < bytes.len() && bytes[pos].is_ascii_digit() {
-            pos += 1;
-        }
-        if start == pos || pos - start > 9 {
-            return Err(bad(&format!("expected a number at byte {start}")));
-        }
-        *field = std::str::from_utf8(&bytes[start..pos])
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .ok_or_else(|| bad(&format!("bad number at byte {start}")))?;
+        *field = pnm_number(bytes, &mut pos).map_err(|m| bad(&m))?;
     }
     let [w, h, maxval] = fields;
     if maxval != 255 {
         return Err(bad(&format!("maxval {maxval} is not supported (only 255)")));
     }
-    pos += 1; // the single whitespace byte after maxval
-    let need = w
+    let grey = matches!(kind, b'2' | b'5');
+    let samples = w
         .checked_mul(h)
-        .and_then(|n| n.checked_mul(3))
+        .and_then(|n| n.checked_mul(if grey { 1 } else { 3 }))
         .ok_or_else(|| bad("size overflows"))?;
-    if bytes.len() < pos || bytes.len() - pos < need {
+    let remaining = bytes.len().saturating_sub(pos + 1);
+    let ascii = matches!(kind, b'2' | b'3');
+    // A binary sample is one byte, an ASCII one at least two (a digit and a separator, the last
+    // one's separator aside): check against the bytes left before allocating anything.
+    let need = if ascii { samples.saturating_mul(2).saturating_sub(1) } else { samples };
+    if remaining < need {
         return Err(bad(&format!(
-            "{w}x{h} needs {need} bytes of pixels, the file has {}",
-            bytes.len().saturating_sub(pos)
+            "{w}x{h} needs {need} bytes of pixels, the file has {remaining}"
         )));
+    }
+    let mut rgb = try_buffer(w * h * 3, file, w, h)?;
+    if ascii {
+        for i in 0..samples {
+            let v = pnm_number(bytes, &mut pos)
+                .map_err(|m| bad(&format!("pixel data, sample {i}: {m}")))?;
+            let v = u8::try_from(v)
+                .map_err(|_| bad(&format!("sample {i} is {v}, above maxval 255")))?;
+            if grey {
+                rgb.extend_from_slice(&[v, v, v]);
+            } else {
+                rgb.push(v);
+            }
+        }
+    } else {
+        pos += 1; // the single whitespace byte after maxval
+        let data = &bytes[pos..pos + samples];
+        if grey {
+            for &v in data {
+                rgb.extend_from_slice(&[v, v, v]);
+            }
+        } else {
+            rgb.extend_from_slice(data);
+        }
     }
     Ok(RgbImage {
         width: w,
         height: h,
-        rgb: bytes[pos..pos + need].to_vec(),
+        rgb,
     })
+}
+
+/// The next decimal number of a PNM header or ASCII body, skipping whitespace and `#` comments.
+fn pnm_number(bytes: &[u8], pos: &mut usize) -> Result<usize, String> {
+    loop {
+        match bytes.get(*pos) {
+            Some(b'#') => {
+                while *pos < bytes.len() && bytes[*pos] != b'\n' {
+                    *pos += 1;
+                }
+            }
+            Some(c) if c.is_ascii_whitespace() => *pos += 1,
+            Some(_) => break,
+            None => return Err(format!("truncated at byte {}", *pos)),
+        }
+    }
+    let start = *pos;
+    while *pos < bytes.len() && bytes[*pos].is_ascii_digit() {
+        *pos += 1;
+    }
+    if start == *pos || *pos - start > 9 {
+        return Err(format!("expected a number at byte {start}"));
+    }
+    std::str::from_utf8(&bytes[start..*pos])
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .ok_or_else(|| format!("bad number at byte {start}"))
 }
 
 #[cfg(test)]
@@ -294,6 +365,35 @@ mod tests {
         let img = RgbImage::from_framebuffer(&fb);
         assert_eq!(img.get(0, 1), [255, 0, 0]);
         assert_eq!(img.get(0, 0), [0, 0, 0]);
+    }
+
+    #[test]
+    fn ascii_and_grey_pnm_read_as_rgb() {
+        // Worked by hand: row-major samples, comments skipped, any whitespace between numbers.
+        let p3 = b"P3\n# comment\n2 2\n255\n255 0 0  0 255 0\n0 0 255  7 8 9\n";
+        let img = decode_image(p3, "t").unwrap();
+        assert_eq!((img.width, img.height), (2, 2));
+        assert_eq!(img.rgb, [255, 0, 0, 0, 255, 0, 0, 0, 255, 7, 8, 9]);
+        let p2 = b"P2 2 1 255 3 200";
+        assert_eq!(decode_image(p2, "t").unwrap().rgb, [3, 3, 3, 200, 200, 200]);
+        let p5 = b"P5\n2 1\n255\n\x03\xc8";
+        assert_eq!(decode_image(p5, "t").unwrap().rgb, [3, 3, 3, 200, 200, 200]);
+        assert!(decode_image(b"P3 1 1 255 1 2", "t").is_err(), "a missing sample");
+        assert!(decode_image(b"P3 1 1 255 1 2 300", "t").is_err(), "above maxval");
+        assert!(decode_image(b"P3 100000 100000 255 1 2 3", "t").is_err(), "header lies");
+    }
+
+    #[test]
+    fn a_png_header_claiming_more_than_its_data_holds_is_refused_unallocated() {
+        let mut png = Vec::new();
+        encode_png(&sample(), PngCompression::Fast, &mut png).unwrap();
+        // IHDR's width and height (bytes 16..24) set to 60000x60000; fix the CRC.
+        png[16..20].copy_from_slice(&60000u32.to_be_bytes());
+        png[20..24].copy_from_slice(&60000u32.to_be_bytes());
+        let crc = crc32fast::hash(&png[12..29]);
+        png[29..33].copy_from_slice(&crc.to_be_bytes());
+        let e = decode_image(&png, "t").unwrap_err().to_string();
+        assert!(e.contains("60000x60000") && e.contains("more than"), "{e}");
     }
 
     #[test]

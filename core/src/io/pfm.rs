@@ -1,19 +1,29 @@
 //! PFM (portable float map) output: one f32 per pixel in, a greyscale `Pf` file out.
 
 use crate::io::atomic::write_atomic;
+use crate::io::image::ImageError;
 use std::path::Path;
 
-/// Writes a greyscale PFM. `values` has row 0 at the bottom, which is PFM's own row order;
-/// the negative scale in the header marks little-endian data.
-pub fn write_pfm(path: &Path, width: usize, height: usize, values: &[f32]) -> std::io::Result<()> {
+/// Writes a greyscale PFM atomically. `values` has row 0 at the bottom, which is PFM's own row
+/// order; the negative scale in the header marks little-endian data. Errors name the file.
+pub fn write_pfm(
+    path: &Path,
+    width: usize,
+    height: usize,
+    values: &[f32],
+) -> Result<(), ImageError> {
     assert_eq!(values.len(), width * height, "one value per pixel");
-    write_atomic(path, |w| {
+    let result = write_atomic(path, |w| {
         write!(w, "Pf\n{width} {height}\n-1.0\n")?;
         let mut bytes = Vec::with_capacity(values.len() * 4);
         for v in values {
             bytes.extend_from_slice(&v.to_le_bytes());
         }
         w.write_all(&bytes)
+    });
+    result.map_err(|source| ImageError::Io {
+        file: path.display().to_string(),
+        source,
     })
 }
 
