@@ -36,6 +36,7 @@ pub mod raster;
 pub mod render;
 pub mod scene;
 pub mod shade;
+pub mod text;
 pub mod trace;
 
 pub use framebuffer::Framebuffer;
