@@ -33,7 +33,7 @@ use super::volume::{self, CellFaces, Volume};
 use crate::dataset::{CellType, DataSet};
 use crate::generate::marching_cubes::{CORNERS, EDGES, TRI_TABLE};
 use crate::math::{cross, dot, sub, Vec3};
-use crate::mesh::{ArrayKind, DataArray, ReadStats};
+use crate::mesh::{ArrayKind, DataArray, ReadStats, SourceSummary};
 use crate::Mesh;
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
@@ -530,11 +530,10 @@ pub fn contour(set: &DataSet, array: &str, values: &[f64]) -> Result<Mesh, Conto
             a
         })
         .collect();
-    let stats = ReadStats {
-        cell_types: set.cells.count_by_type(),
+    let source = SourceSummary {
         dataset_kind: set.kind,
         blocks: 1,
-        ..ReadStats::default()
+        cell_types: set.cells.count_by_type(),
     };
     Ok(Mesh {
         format: format!("contour of {array} ({})", set.format),
@@ -548,7 +547,8 @@ pub fn contour(set: &DataSet, array: &str, values: &[f64]) -> Result<Mesh, Conto
         line_cells: b.line_cells,
         vertices: b.vertices,
         vertex_cells: b.vertex_cells,
-        stats,
+        stats: ReadStats::default(),
+        source,
     })
 }
 
@@ -569,7 +569,7 @@ pub fn contour_datasets(
     } else {
         super::append_meshes(meshes)
     };
-    mesh.stats.blocks = n;
+    mesh.source.blocks = n;
     Ok(mesh)
 }
 
