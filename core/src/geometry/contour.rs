@@ -253,7 +253,10 @@ impl<'a> Builder<'a> {
                 }
             }
         }
-        if corners.iter().any(|&p| !self.scalar[p as usize].is_finite()) {
+        if corners
+            .iter()
+            .any(|&p| !self.scalar[p as usize].is_finite())
+        {
             return;
         }
         let count = corners.len() as f64;
@@ -343,7 +346,9 @@ impl<'a> Builder<'a> {
                 }
                 Some((_, 8)) => {
                     let v: [u32; 8] = if ty == CellType::VOXEL {
-                        [pts[0], pts[1], pts[3], pts[2], pts[4], pts[5], pts[7], pts[6]]
+                        [
+                            pts[0], pts[1], pts[3], pts[2], pts[4], pts[5], pts[7], pts[6],
+                        ]
                     } else {
                         std::array::from_fn(|k| pts[k])
                     };
@@ -611,10 +616,7 @@ mod tests {
         assert_eq!(m.triangles.len(), 1);
         let mut pos = m.positions.clone();
         pos.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        assert_eq!(
-            pos,
-            vec![[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]
-        );
+        assert_eq!(pos, vec![[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]);
         let [a, b, c] = m.triangles[0].map(|i| m.positions[i as usize]);
         let n = cross(sub(b, a), sub(c, a));
         assert!(dot(n, [1.0, 1.0, 1.0]) > 0.0, "normal {n:?} points inward");

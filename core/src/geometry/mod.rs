@@ -410,7 +410,9 @@ pub(crate) fn append_meshes(meshes: Vec<Mesh>) -> Mesh {
         out.stats.polygons_fan_fallback += s.polygons_fan_fallback;
         out.stats.exterior_faces += s.exterior_faces;
         out.stats.interior_faces += s.interior_faces;
-        out.source.dataset_kind = m.source.dataset_kind;
+        if bi == 0 {
+            out.source.dataset_kind = m.source.dataset_kind;
+        }
         point_off += m.positions.len() as u32;
         cell_off += n_cells as u32;
         out.positions.extend(m.positions);

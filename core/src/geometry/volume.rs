@@ -49,7 +49,13 @@ const WEDGE: &[&[u8]] = &[
     &[1, 2, 5, 4],
     &[2, 0, 3, 5],
 ];
-const PYRAMID: &[&[u8]] = &[&[0, 3, 2, 1], &[0, 1, 4], &[1, 2, 4], &[2, 3, 4], &[3, 0, 4]];
+const PYRAMID: &[&[u8]] = &[
+    &[0, 3, 2, 1],
+    &[0, 1, 4],
+    &[1, 2, 4],
+    &[2, 3, 4],
+    &[3, 0, 4],
+];
 const PENTAGONAL_PRISM: &[&[u8]] = &[
     &[0, 4, 3, 2, 1],
     &[5, 6, 7, 8, 9],
@@ -136,7 +142,9 @@ impl CellFaces<'_> {
     /// Face `k`'s point ids, in the cell's order, appended to `out`.
     pub fn face_into(&self, k: usize, out: &mut Vec<u32>) {
         match self {
-            CellFaces::Table { pts, faces } => out.extend(faces[k].iter().map(|&i| pts[i as usize])),
+            CellFaces::Table { pts, faces } => {
+                out.extend(faces[k].iter().map(|&i| pts[i as usize]))
+            }
             CellFaces::Polyhedron(f) => out.extend_from_slice(&f[k]),
         }
     }
@@ -401,7 +409,10 @@ mod tests {
                     *edges.entry((a.min(b), a.max(b))).or_default() += if a < b { 1 } else { -1 };
                 }
             }
-            assert!(edges.values().all(|&v| v == 0), "{ty:?} is not consistently oriented");
+            assert!(
+                edges.values().all(|&v| v == 0),
+                "{ty:?} is not consistently oriented"
+            );
             // Euler: V - E + F = 2.
             let e = faces.iter().map(|f| f.len()).sum::<usize>() / 2;
             assert_eq!(corners + faces.len(), e + 2, "{ty:?}");

@@ -174,30 +174,6 @@ pub fn parse_tris_txt(text: &str, name: &str) -> Result<Mesh, TrisTxtError> {
     Ok(mesh)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn one_triangle() {
-        let m = parse_tris_txt(
-            "1\n0 0 0 / 1 0 0 / 0 0 1\n1 0 0 / 0 1 0 / 0 0 1\n0 1 0 / 0 0 1 / 0 0 1\n",
-            "t",
-        )
-        .unwrap();
-        assert_eq!(m.triangles, vec![[0, 1, 2]]);
-        assert_eq!(m.positions[1], [1.0, 0.0, 0.0]);
-        assert_eq!(m.point_array("color").unwrap().tuple(1), &[0.0, 1.0, 0.0]);
-    }
-
-    #[test]
-    fn count_too_large_fails_before_allocating() {
-        let e = parse_tris_txt("4000000000000\n1 2 3 / 4 5 6 / 7 8 9\n", "t").unwrap_err();
-        assert_eq!(e.line, 1);
-        assert!(e.to_string().starts_with("t: line 1: "), "{e}");
-    }
-}
-
 /// True when the head looks like the triangle text format: a bare count on the first non-blank
 /// line, then a line of nine numbers (optionally split by slashes).
 pub fn sniff(head: &[u8]) -> bool {
@@ -261,4 +237,28 @@ pub fn read_datasets(
         point_arrays: mesh.point_arrays,
         ..Default::default()
     }])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_triangle() {
+        let m = parse_tris_txt(
+            "1\n0 0 0 / 1 0 0 / 0 0 1\n1 0 0 / 0 1 0 / 0 0 1\n0 1 0 / 0 0 1 / 0 0 1\n",
+            "t",
+        )
+        .unwrap();
+        assert_eq!(m.triangles, vec![[0, 1, 2]]);
+        assert_eq!(m.positions[1], [1.0, 0.0, 0.0]);
+        assert_eq!(m.point_array("color").unwrap().tuple(1), &[0.0, 1.0, 0.0]);
+    }
+
+    #[test]
+    fn count_too_large_fails_before_allocating() {
+        let e = parse_tris_txt("4000000000000\n1 2 3 / 4 5 6 / 7 8 9\n", "t").unwrap_err();
+        assert_eq!(e.line, 1);
+        assert!(e.to_string().starts_with("t: line 1: "), "{e}");
+    }
 }

@@ -416,7 +416,7 @@ impl Builder {
             Shape::Polygons if pts.len() == 3 => CellType::TRIANGLE,
             Shape::Polygons => CellType::POLYGON,
             Shape::Strips => CellType::TRIANGLE_STRIP,
-            Shape::Typed => CellType(u8::try_from(ty).unwrap_or(0)),
+            Shape::Typed => CellType(u8::try_from(ty).unwrap_or(u8::MAX)),
         };
         if ct == CellType::POLYHEDRON {
             return self.polyhedron(pts, limit);
