@@ -503,11 +503,20 @@ fn unstructured_grid() {
         CELL_DATA 4\nSCALARS c float\nLOOKUP_TABLE default\n1 2 3 4\n";
     let m = parse(text.as_bytes());
     assert_eq!(m.format, "legacy VTK 3.0, ASCII, UNSTRUCTURED_GRID");
-    assert_eq!(
-        m.triangles,
-        vec![[0, 1, 2], [0, 1, 2], [0, 2, 3], [0, 1, 2], [0, 2, 3]]
-    );
-    assert_eq!(m.stats.ignored_cells, 1);
+    // The triangle, the quad's fan, the tetra's four faces (it is the only volume cell, so all
+    // are exterior; vtkTetra's faces are (0,1,3) (1,2,3) (2,0,3) (0,2,1) of its corners
+    // 0 1 2 4), then the pixel 0 1 3 2 as the quad 0 1 2 3.
+    let sorted = |t: [u32; 3]| {
+        let mut t = t;
+        t.sort();
+        t
+    };
+    assert_eq!(m.triangles.len(), 1 + 2 + 4 + 2);
+    assert_eq!(m.triangles[..3], [[0, 1, 2], [0, 1, 2], [0, 2, 3]]);
+    let tetra: Vec<[u32; 3]> = m.triangles[3..7].iter().map(|&t| sorted(t)).collect();
+    assert_eq!(tetra, vec![[0, 1, 4], [1, 2, 4], [0, 2, 4], [0, 1, 2]]);
+    assert_eq!(m.triangles[7..], [[0, 1, 2], [0, 2, 3]]);
+    assert_eq!(m.stats.ignored_cells, 0);
     assert_eq!(m.stats.polygons_split, 2);
     assert_eq!(arr(&m.cell_arrays, "c").values.len(), 4);
 }
