@@ -6,11 +6,13 @@
 //! Prints, per workload, `build_scene`'s median and the fast render's median (`MIN=1`: minimum)
 //! with its stages. `--check` also renders on the plain path and compares the bytes;
 //! `--mallopt` makes glibc keep freed large blocks (no page faults after the first frame);
-//! `--into` renders every frame into one reused framebuffer (`render_fast_into`).
+//! `--into` renders every frame into one reused framebuffer (otherwise each frame gets a new one);
+//! `--portable` runs the portable code instead of the AVX2 copies.
 
 use meshshot_core::course::{project_1e, Edition};
-use meshshot_core::raster::fast::{render_fast_into, render_fast_with_stats, FastConfig};
-use meshshot_core::render::{render_plain, RenderOptions};
+use meshshot_core::render::{
+    render_plain, FastStats, RenderOptions, Renderer, RendererConfig, Simd,
+};
 use meshshot_core::scene::build_scene;
 use std::time::Instant;
 
@@ -69,6 +71,11 @@ fn main() {
     let plain = flags.iter().any(|f| *f == "--plain");
     let check = flags.iter().any(|f| *f == "--check");
     let into = flags.iter().any(|f| *f == "--into");
+    let simd = if flags.iter().any(|f| *f == "--portable") {
+        Simd::Portable
+    } else {
+        Simd::Auto
+    };
     let names: Vec<&str> = if which == "all" {
         vec![
             "torus10k",
@@ -104,25 +111,27 @@ fn main() {
             builds.push(t.elapsed().as_secs_f64() * 1e3);
         }
         let build_ms = median(builds);
-        let cfg = FastConfig {
+        let renderer = Renderer::new(RendererConfig {
             threads,
             band_height: band,
-        };
+            simd,
+        })
+        .expect("starting the renderer");
         let mut times = Vec::new();
         let mut last = None;
         let mut reused = meshshot_core::Framebuffer::new(0, 0);
         for _ in 0..frames.max(1) {
             if into {
-                times.push(render_fast_into(&scene, &ropts, cfg, &mut reused));
+                times.push(renderer.render(&scene, &ropts, &mut reused));
             } else {
-                let (fb, st) = render_fast_with_stats(&scene, &ropts, cfg);
-                times.push(st);
+                let mut fb = meshshot_core::Framebuffer::new(0, 0);
+                times.push(renderer.render(&scene, &ropts, &mut fb));
                 last = Some(fb);
             }
         }
         let last = if into { Some(reused) } else { last };
         let fb = last.unwrap();
-        let ms = |f: &dyn Fn(&meshshot_core::raster::fast::FastStats) -> std::time::Duration| {
+        let ms = |f: &dyn Fn(&FastStats) -> std::time::Duration| {
             median(times.iter().map(|s| f(s).as_secs_f64() * 1e3).collect())
         };
         let s = &times[0];

@@ -3,9 +3,13 @@
 /// Colour and depth of one image. `rgb[3 * (row * width + col)..][..3]`; row 0 is the bottom.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Framebuffer {
+    /// Columns.
     pub width: usize,
+    /// Rows.
     pub height: usize,
+    /// RGB bytes, row by row from the bottom.
     pub rgb: Vec<u8>,
+    /// Depth per pixel (-1 where nothing is drawn).
     pub depth: Vec<f64>,
 }
 
@@ -28,12 +32,14 @@ impl Framebuffer {
         self.depth.fill(-1.0);
     }
 
+    /// Sets pixel `(col, row)`'s colour.
     #[inline]
     pub fn set(&mut self, col: usize, row: usize, c: [u8; 3]) {
         let i = 3 * (row * self.width + col);
         self.rgb[i..i + 3].copy_from_slice(&c);
     }
 
+    /// Pixel `(col, row)`'s colour.
     #[inline]
     pub fn get(&self, col: usize, row: usize) -> [u8; 3] {
         let i = 3 * (row * self.width + col);

@@ -7,10 +7,11 @@ use crate::camera::{to_device, Camera};
 use crate::color_map::{ColorMap, Lookup};
 use crate::math::{normalize, scale, sub, Mat4, Vec3};
 use crate::mesh::{ArrayKind, DataArray, Mesh};
-use crate::raster::{Attrs, RasterVertex, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS};
+use crate::raster::{DeviceScene, RasterVertex, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS};
 use crate::shade::{shade, LightingParameters, ShadeComponents, ShadeTerm};
 use rayon::prelude::*;
-use std::mem::MaybeUninit;
+
+pub use crate::raster::PixelShader;
 
 /// How world positions become pixel coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,7 +29,9 @@ pub enum Projection {
 pub enum ColorSource {
     /// A one-component point scalar through a colour map. `name: None` takes the first scalar.
     Scalar {
+        /// The array's name.
         name: Option<String>,
+        /// The colour map.
         map: ColorMap,
         /// Course mode: cast the scalar to `f32` first and treat a value outside the map's range
         /// as an error naming the point.
@@ -36,7 +39,10 @@ pub enum ColorSource {
     },
     /// A point array of colours in [0, 1] (3 or 4 components; the 4th is ignored). Byte-typed
     /// arrays (`unsigned_char`) are divided by 255.
-    PointColors { name: String },
+    PointColors {
+        /// The array's name.
+        name: String,
+    },
     /// One colour for every vertex.
     Constant([f64; 3]),
 }
@@ -77,15 +83,23 @@ pub enum LightDirection {
 /// Everything that turns a mesh into a scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneOptions {
+    /// Image width in pixels (1 to 32768).
     pub width: usize,
+    /// Image height in pixels (1 to 32768).
     pub height: usize,
+    /// How positions become pixel coordinates.
     pub projection: Projection,
+    /// Where each vertex's colour comes from.
     pub colors: ColorSource,
     /// Every triangle takes the colour of its first vertex (1C, 1D phases 1 and 2).
     pub flat_color: bool,
+    /// How shade is computed and where.
     pub shading: ShadingMode,
+    /// The material and light constants.
     pub lighting: LightingParameters,
+    /// Where `L` comes from.
     pub light: LightDirection,
+    /// Where `V` comes from.
     pub view: ViewDirection,
     /// Which term the image shows (full shade or one component).
     pub term: ShadeTerm,
@@ -119,96 +133,10 @@ impl SceneOptions {
     }
 }
 
-/// How each pixel's colour is computed from its interpolated attributes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum PixelShader {
-    /// `ceil441(255 c)`.
-    Unlit,
-    /// `ceil441(255 min(1, c * shade))` with the interpolated per-vertex (or per-face) shade.
-    Interpolated,
-    /// Phong at the pixel from the interpolated normal, then as `Interpolated`.
-    Phong {
-        params: LightingParameters,
-        light: Vec3,
-        view: Vec3,
-        term: ShadeTerm,
-        renormalize: bool,
-    },
-}
-
-impl PixelShader {
-    /// The shade of a fragment (1 when unlit): the value the pixel's colour is multiplied by.
-    #[inline(always)]
-    pub fn shade_of(&self, attrs: &Attrs) -> f64 {
-        match self {
-            PixelShader::Unlit => 1.0,
-            PixelShader::Interpolated => attrs[ATTR_SHADE],
-            PixelShader::Phong { .. } => self.components_of(attrs).map_or(1.0, |(c, t)| c.term(t)),
-        }
-    }
-
-    /// Phong's components at a fragment (`None` unless per-pixel shading).
-    #[inline(always)]
-    pub fn components_of(&self, attrs: &Attrs) -> Option<(ShadeComponents, ShadeTerm)> {
-        match self {
-            PixelShader::Phong {
-                params,
-                light,
-                view,
-                term,
-                renormalize,
-            } => {
-                let n = fragment_normal(attrs, *renormalize);
-                Some((shade(params, n, *light, *view), *term))
-            }
-            _ => None,
-        }
-    }
-
-    /// The pixel's bytes.
-    #[inline(always)]
-    pub fn color_of(&self, attrs: &Attrs) -> [u8; 3] {
-        use crate::shade::{color_byte, phong_pixel, shaded_byte};
-        let c = [attrs[ATTR_R], attrs[ATTR_R + 1], attrs[ATTR_R + 2]];
-        match self {
-            PixelShader::Unlit => [color_byte(c[0]), color_byte(c[1]), color_byte(c[2])],
-            PixelShader::Interpolated => {
-                let s = attrs[ATTR_SHADE];
-                [
-                    shaded_byte(c[0], s),
-                    shaded_byte(c[1], s),
-                    shaded_byte(c[2], s),
-                ]
-            }
-            PixelShader::Phong {
-                params,
-                light,
-                view,
-                term,
-                renormalize,
-            } => {
-                let n = fragment_normal(attrs, *renormalize);
-                // The same bytes as shading with `shade` (see `phong_pixel`), mostly without pow.
-                phong_pixel(params, n, *light, *view, *term, c)
-            }
-        }
-    }
-}
-
-/// The interpolated normal of a fragment, renormalised when asked (not the course's way).
-#[inline(always)]
-fn fragment_normal(attrs: &Attrs, renormalize: bool) -> Vec3 {
-    let n = [attrs[ATTR_NX], attrs[ATTR_NX + 1], attrs[ATTR_NX + 2]];
-    if renormalize {
-        normalize(n)
-    } else {
-        n
-    }
-}
-
 /// What building the scene dropped.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct SceneStats {
+    /// Triangles in the mesh.
     pub input_triangles: usize,
     /// Triangles with a corner at or behind the eye (w <= 0).
     pub behind_eye: usize,
@@ -220,78 +148,68 @@ pub struct SceneStats {
     pub computed_normals: bool,
 }
 
-/// Device-space triangles ready for the rasterizer, in input order.
+/// Device-space triangles ready for the rasterizer, in input order, and what building them
+/// dropped. Derefs to its [`DeviceScene`] (what the raster stage reads), so `scene.points`,
+/// `scene.triangle(i)` and `render(&scene, ..)` work on it directly.
 #[derive(Debug, Clone)]
 pub struct Scene {
-    pub width: usize,
-    pub height: usize,
-    /// Per point: device x, y and attributes (z, colour, normal, shade).
-    pub points: Vec<RasterVertex>,
-    /// Triangles that survived (indices into `points`), in input order.
-    pub triangles: Vec<[u32; 3]>,
+    /// What the rasterizer draws.
+    pub device: DeviceScene,
     /// For each surviving triangle, its index in the mesh (for traces).
     pub source_ids: Vec<u32>,
-    /// Per surviving triangle, its face shade (flat shading only).
-    pub face_shade: Option<Vec<f64>>,
-    /// Every triangle takes its first corner's colour.
-    pub flat_color: bool,
-    pub shader: PixelShader,
     /// Per point shading components, when asked for (traces).
     pub vertex_shading: Option<Vec<ShadeComponents>>,
+    /// What was dropped or computed.
     pub stats: SceneStats,
 }
 
-impl Scene {
-    /// Triangle `i`'s three corners, with the per-triangle rules (flat colour, face shade)
-    /// applied. Both raster paths read triangles through this one function.
-    #[inline]
-    pub fn triangle(&self, i: usize) -> [RasterVertex; 3] {
-        let [a, b, c] = self.triangles[i];
-        let mut tri = [
-            self.points[a as usize],
-            self.points[b as usize],
-            self.points[c as usize],
-        ];
-        if self.flat_color {
-            let c0 = [
-                tri[0].attrs[ATTR_R],
-                tri[0].attrs[ATTR_R + 1],
-                tri[0].attrs[ATTR_R + 2],
-            ];
-            for v in &mut tri[1..] {
-                v.attrs[ATTR_R..ATTR_R + 3].copy_from_slice(&c0);
-            }
-        }
-        if let Some(face) = &self.face_shade {
-            for v in &mut tri {
-                v.attrs[ATTR_SHADE] = face[i];
-            }
-        }
-        tri
+impl std::ops::Deref for Scene {
+    type Target = DeviceScene;
+    fn deref(&self) -> &DeviceScene {
+        &self.device
+    }
+}
+
+impl std::ops::DerefMut for Scene {
+    fn deref_mut(&mut self) -> &mut DeviceScene {
+        &mut self.device
     }
 }
 
 /// Errors building a scene: a missing array, or a course-mode scalar outside the map.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
+    /// No point scalar (of that name, with enough tuples).
     #[error("the mesh has no point scalar{}", .0.as_ref().map(|n| format!(" named {n:?}")).unwrap_or_default())]
     MissingScalar(Option<String>),
+    /// No point colour array of that name with 3 or 4 components.
     #[error("the mesh has no point colour array named {0:?} with 3 or 4 components")]
     MissingColors(String),
+    /// Course mode: a scalar outside the map's range.
     #[error("point {point}: scalar {name} = {value} is outside the course's colour map range [{lo}, {hi})")]
     ScalarOutOfRange {
+        /// The point's index.
         point: usize,
+        /// The scalar's name.
         name: String,
+        /// Its value (as the map sees it).
         value: f64,
+        /// The map's range.
         lo: f64,
+        /// The end of the map's range (excluded).
         hi: f64,
     },
+    /// A triangle with a corner index beyond the points.
     #[error("triangle {triangle} refers to point {index}, but the mesh has {points} points")]
     IndexOutOfRange {
+        /// The triangle's index in the mesh.
         triangle: usize,
+        /// The bad index.
         index: u32,
+        /// How many points there are.
         points: usize,
     },
+    /// Width or height 0 or beyond 32768.
     #[error("image size {0}x{1} is not usable (each side must be 1 to 32768 pixels)")]
     BadSize(usize, usize),
 }
@@ -438,7 +356,7 @@ impl DeviceMap {
     }
 }
 
-/// Per-point flags of the point pass.
+/// Per-point flags of the point pass: a clamped scalar.
 const PT_CLAMPED: u8 = 1;
 /// At or behind the eye, or a non-finite device position.
 const PT_NO_DEVICE: u8 = 2;
@@ -447,14 +365,271 @@ const PT_NONFINITE: u8 = 4;
 
 /// Below this many points or triangles the passes run on the calling thread.
 const PAR_MIN: usize = 1 << 14;
-/// Points or triangles per parallel task.
+/// Points or triangles per parallel task, at least.
 const CHUNK: usize = 1 << 13;
 
-/// The eye position and `norm(O - F)` of the projection (a default for the fixed mappings).
-fn eye_and_toward_eye(opts: &SceneOptions) -> (Option<Vec3>, Vec3) {
-    match opts.projection {
-        Projection::Camera(c) => (Some(c.position), normalize(sub(c.position, c.focus))),
-        _ => (None, [0.0, 0.0, 1.0]),
+/// The normals the shading reads, resolved once: the file's, computed ones, or none.
+enum Normals<'a> {
+    File(&'a DataArray),
+    Computed(Vec<Vec3>),
+    None,
+}
+
+impl<'a> Normals<'a> {
+    fn new(mesh: &'a Mesh, needed: bool) -> Normals<'a> {
+        let n = mesh.positions.len();
+        match mesh.point_normals().filter(|a| a.tuples() >= n) {
+            Some(a) => Normals::File(a),
+            None if needed => Normals::Computed(crate::normals::vertex_normals(
+                &mesh.positions,
+                &mesh.triangles,
+            )),
+            None => Normals::None,
+        }
+    }
+
+    #[inline]
+    fn at(&self, i: usize) -> Vec3 {
+        match self {
+            Normals::File(a) => {
+                let t = a.tuple(i);
+                [t[0], t[1], t[2]]
+            }
+            Normals::Computed(c) => c[i],
+            Normals::None => [0.0; 3],
+        }
+    }
+}
+
+/// The light and view directions of the formulas, resolved once for the projection.
+struct Lighting {
+    /// The eye of a camera projection.
+    eye: Option<Vec3>,
+    light: Vec3,
+    /// The view direction where one constant is used (and per pixel).
+    constant_view: Vec3,
+    toward_eye: bool,
+}
+
+impl Lighting {
+    fn new(opts: &SceneOptions) -> Lighting {
+        let (eye, toward_eye) = match opts.projection {
+            Projection::Camera(c) => (Some(c.position), normalize(sub(c.position, c.focus))),
+            _ => (None, [0.0, 0.0, 1.0]),
+        };
+        Lighting {
+            eye,
+            light: match opts.light {
+                LightDirection::Fixed => opts.lighting.light_dir,
+                LightDirection::FromCamera => toward_eye,
+            },
+            constant_view: match opts.view {
+                ViewDirection::Constant(v) => v,
+                ViewDirection::TowardEye => toward_eye,
+            },
+            toward_eye: opts.view == ViewDirection::TowardEye,
+        }
+    }
+
+    /// The view direction at world position `p`.
+    #[inline]
+    fn view_at(&self, p: Vec3) -> Vec3 {
+        match (self.toward_eye, self.eye) {
+            (true, Some(o)) => normalize(sub(o, p)),
+            _ => self.constant_view,
+        }
+    }
+}
+
+/// `f(i)` for every `i` in `0..n`, on the calling thread when `n` is small, else in parallel
+/// (rayon writes each result in place: no temporary, no unsafe).
+fn map_indices<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    if n < PAR_MIN {
+        (0..n).map(f).collect()
+    } else {
+        let mut out = Vec::new();
+        (0..n)
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .map(f)
+            .collect_into_vec(&mut out);
+        out
+    }
+}
+
+/// The point pass's result: every point and its flags, and the union of all flags.
+struct PointPass {
+    points: Vec<RasterVertex>,
+    flags: Vec<u8>,
+    all_flags: u8,
+}
+
+/// Every point's device position, colour, normal and (Gouraud) shade, and its flags.
+fn point_pass(
+    mesh: &Mesh,
+    opts: &SceneOptions,
+    colors: &PointColors,
+    normals: &Normals,
+    lighting: &Lighting,
+) -> PointPass {
+    let device = DeviceMap::new(opts);
+    let per_vertex = opts.shading == ShadingMode::Gouraud;
+    let point = |i: usize| -> (RasterVertex, u8) {
+        let d = device.map(mesh.positions[i]);
+        let (x, y, z) = match d {
+            Some(d) => (d[0], d[1], d[2]),
+            None => (f64::NAN, f64::NAN, f64::NAN),
+        };
+        let n = normals.at(i);
+        let (c, clamped) = colors.at(i);
+        let mut attrs = [0.0; N_ATTRS];
+        attrs[ATTR_Z] = z;
+        attrs[ATTR_R..ATTR_R + 3].copy_from_slice(&c);
+        attrs[ATTR_NX..ATTR_NX + 3].copy_from_slice(&n);
+        attrs[ATTR_SHADE] = 1.0;
+        if per_vertex {
+            let view = lighting.view_at(mesh.positions[i]);
+            attrs[ATTR_SHADE] = shade(&opts.lighting, n, lighting.light, view).term(opts.term);
+        }
+        let v = RasterVertex { x, y, attrs };
+        let flags = if clamped { PT_CLAMPED } else { 0 }
+            | if d.is_none() { PT_NO_DEVICE } else { 0 }
+            | if v.is_finite() { 0 } else { PT_NONFINITE };
+        (v, flags)
+    };
+    let n = mesh.positions.len();
+    let mut flags = vec![0u8; n];
+    let mut points = Vec::new();
+    let point_and_flag = |(i, f): (usize, &mut u8)| {
+        let (v, fl) = point(i);
+        *f = fl;
+        v
+    };
+    if n < PAR_MIN {
+        points = flags.iter_mut().enumerate().map(point_and_flag).collect();
+    } else {
+        // Each point written in place by rayon, its flags beside it (one pass, no temporary).
+        flags
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(CHUNK)
+            .map(point_and_flag)
+            .collect_into_vec(&mut points);
+    }
+    let all_flags = flags.iter().fold(0, |a, f| a | f);
+    PointPass {
+        points,
+        flags,
+        all_flags,
+    }
+}
+
+/// The triangles that can be drawn and their mesh indices; counts the others in `stats`.
+fn triangle_pass(
+    mesh: &Mesh,
+    opts: &SceneOptions,
+    pass: &PointPass,
+    stats: &mut SceneStats,
+) -> Result<(Vec<[u32; 3]>, Vec<u32>), SceneError> {
+    let n = mesh.positions.len();
+    let nt = mesh.triangles.len();
+    // Every point drawable (the common case): all triangles are kept, copied in parallel once
+    // their largest index is known to be in range (otherwise the loop below reports it).
+    if pass.all_flags & (PT_NO_DEVICE | PT_NONFINITE) == 0 {
+        let top = |t: &[u32; 3]| t[0].max(t[1]).max(t[2]);
+        let largest = if nt < PAR_MIN {
+            mesh.triangles.iter().map(top).max()
+        } else {
+            mesh.triangles.par_iter().with_min_len(CHUNK).map(top).max()
+        };
+        if largest.is_none_or(|k| (k as usize) < n) {
+            let ids = map_indices(nt, |i| i as u32);
+            let triangles = if nt < PAR_MIN {
+                mesh.triangles.clone()
+            } else {
+                let mut t = Vec::new();
+                mesh.triangles
+                    .par_iter()
+                    .with_min_len(CHUNK)
+                    .copied()
+                    .collect_into_vec(&mut t);
+                t
+            };
+            return Ok((triangles, ids));
+        }
+    }
+    let mut triangles = Vec::with_capacity(nt);
+    let mut source_ids = Vec::with_capacity(nt);
+    for (id, tri) in mesh.triangles.iter().enumerate() {
+        if let Some(&index) = tri.iter().find(|&&k| k as usize >= n) {
+            return Err(SceneError::IndexOutOfRange {
+                triangle: id,
+                index,
+                points: n,
+            });
+        }
+        let f = tri.map(|k| pass.flags[k as usize]);
+        if f.iter().any(|f| f & PT_NO_DEVICE != 0) {
+            // Behind the eye (camera) or not finite.
+            let behind = matches!(opts.projection, Projection::Camera(_))
+                && tri
+                    .iter()
+                    .all(|&k| mesh.positions[k as usize].iter().all(|v| v.is_finite()));
+            if behind {
+                stats.behind_eye += 1;
+            } else {
+                stats.nonfinite += 1;
+            }
+            continue;
+        }
+        if f.iter().any(|f| f & PT_NONFINITE != 0) {
+            stats.nonfinite += 1;
+            continue;
+        }
+        triangles.push(*tri);
+        source_ids.push(id as u32);
+    }
+    Ok((triangles, source_ids))
+}
+
+/// Flat shading: each triangle's shade from its face normal `(C-A) x (B-A)`, seen from its
+/// centroid.
+fn face_shades(
+    mesh: &Mesh,
+    opts: &SceneOptions,
+    lighting: &Lighting,
+    triangles: &[[u32; 3]],
+) -> Vec<f64> {
+    let face = |i: usize| {
+        let [a, b, c] = triangles[i].map(|k| mesh.positions[k as usize]);
+        let n = crate::normals::face_normal(a, b, c);
+        let centroid = scale(
+            [a[0] + b[0] + c[0], a[1] + b[1] + c[1], a[2] + b[2] + c[2]],
+            1.0 / 3.0,
+        );
+        shade(
+            &opts.lighting,
+            n,
+            lighting.light,
+            lighting.view_at(centroid),
+        )
+        .term(opts.term)
+    };
+    map_indices(triangles.len(), face)
+}
+
+/// How the scene's pixels are shaded.
+fn pixel_shader(opts: &SceneOptions, lighting: &Lighting) -> PixelShader {
+    match opts.shading {
+        ShadingMode::None => PixelShader::Unlit,
+        ShadingMode::Flat | ShadingMode::Gouraud => PixelShader::Interpolated,
+        ShadingMode::Phong => PixelShader::Phong {
+            params: opts.lighting,
+            light: lighting.light,
+            view: lighting.constant_view,
+            term: opts.term,
+            renormalize: opts.renormalize,
+        },
     }
 }
 
@@ -471,239 +646,39 @@ pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError
         input_triangles: mesh.triangles.len(),
         ..SceneStats::default()
     };
-    let n = mesh.positions.len();
     let colors = PointColors::new(mesh, &opts.colors)?;
-    let device = DeviceMap::new(opts);
+    let normals = Normals::new(mesh, opts.shading != ShadingMode::None);
+    stats.computed_normals = matches!(normals, Normals::Computed(_));
+    let lighting = Lighting::new(opts);
 
-    let needs_normals = opts.shading != ShadingMode::None;
-    let file_normals = mesh.point_normals().filter(|a| a.tuples() >= n);
-    let computed_normals: Option<Vec<Vec3>> = if file_normals.is_none() && needs_normals {
-        stats.computed_normals = true;
-        Some(crate::normals::vertex_normals(
-            &mesh.positions,
-            &mesh.triangles,
-        ))
-    } else {
-        None
-    };
-    let normal_of = |i: usize| -> Vec3 {
-        match (file_normals, &computed_normals) {
-            (Some(a), _) => {
-                let t = a.tuple(i);
-                [t[0], t[1], t[2]]
-            }
-            (None, Some(c)) => c[i],
-            (None, None) => [0.0; 3],
-        }
-    };
-
-    let (eye, toward_eye) = eye_and_toward_eye(opts);
-    let light = match opts.light {
-        LightDirection::Fixed => opts.lighting.light_dir,
-        LightDirection::FromCamera => toward_eye,
-    };
-    let constant_view = match opts.view {
-        ViewDirection::Constant(v) => v,
-        ViewDirection::TowardEye => toward_eye,
-    };
-    let vertex_view = |p: Vec3| -> Vec3 {
-        match (opts.view, eye) {
-            (ViewDirection::TowardEye, Some(o)) => normalize(sub(o, p)),
-            _ => constant_view,
-        }
-    };
-
-    let per_vertex = opts.shading == ShadingMode::Gouraud;
-    // One point: its device position, colour, normal and (Gouraud) shade, and its flags.
-    let point = |i: usize| -> (RasterVertex, u8) {
-        let d = device.map(mesh.positions[i]);
-        let (x, y, z) = match d {
-            Some(d) => (d[0], d[1], d[2]),
-            None => (f64::NAN, f64::NAN, f64::NAN),
-        };
-        let n = normal_of(i);
-        let (c, clamped) = colors.at(i);
-        let mut attrs = [0.0; N_ATTRS];
-        attrs[ATTR_Z] = z;
-        attrs[ATTR_R..ATTR_R + 3].copy_from_slice(&c);
-        attrs[ATTR_NX..ATTR_NX + 3].copy_from_slice(&n);
-        attrs[ATTR_SHADE] = 1.0;
-        if per_vertex {
-            let comps = shade(&opts.lighting, n, light, vertex_view(mesh.positions[i]));
-            attrs[ATTR_SHADE] = comps.term(opts.term);
-        }
-        let v = RasterVertex { x, y, attrs };
-        let flags = if clamped { PT_CLAMPED } else { 0 }
-            | if d.is_none() { PT_NO_DEVICE } else { 0 }
-            | if v.is_finite() { 0 } else { PT_NONFINITE };
-        (v, flags)
-    };
-    // Points and flags written in place, chunk by chunk; each chunk reports whether it has an
-    // undrawable point and its first clamped scalar.
-    let bad = PT_NO_DEVICE | PT_NONFINITE;
-    let mut points: Vec<RasterVertex> = Vec::with_capacity(n);
-    let mut flags = vec![0u8; n];
-    let fill = |base: usize, out: &mut [MaybeUninit<RasterVertex>], fl: &mut [u8]| {
-        let (mut any_bad, mut first_clamped) = (false, None);
-        for (k, (o, f)) in out.iter_mut().zip(fl.iter_mut()).enumerate() {
-            let (v, fv) = point(base + k);
-            o.write(v);
-            *f = fv;
-            any_bad |= fv & bad != 0;
-            if fv & PT_CLAMPED != 0 && first_clamped.is_none() {
-                first_clamped = Some(base + k);
-            }
-        }
-        (any_bad, first_clamped)
-    };
-    let spare = &mut points.spare_capacity_mut()[..n];
-    let (any_bad, first_clamped) = if n < PAR_MIN {
-        fill(0, spare, &mut flags)
-    } else {
-        spare
-            .par_chunks_mut(CHUNK)
-            .zip(flags.par_chunks_mut(CHUNK))
-            .enumerate()
-            .map(|(c, (o, f))| fill(c * CHUNK, o, f))
-            .reduce(|| (false, None), |a, b| (a.0 | b.0, a.1.or(b.1)))
-    };
-    // SAFETY: `fill` wrote every one of the `n` points.
-    unsafe { points.set_len(n) };
-    if let Some(i) = first_clamped {
-        if let Some(err) = colors.course_error(i) {
+    let pass = point_pass(mesh, opts, &colors, &normals, &lighting);
+    if pass.all_flags & PT_CLAMPED != 0 {
+        let first = pass.flags.iter().position(|f| f & PT_CLAMPED != 0);
+        if let Some(err) = first.and_then(|i| colors.course_error(i)) {
             return Err(err);
         }
-        stats.clamped_scalars = flags.iter().filter(|&&f| f & PT_CLAMPED != 0).count();
+        stats.clamped_scalars = pass.flags.iter().filter(|&&f| f & PT_CLAMPED != 0).count();
     }
     let vertex_shading = opts.keep_vertex_shading.then(|| {
-        let comps = |i: usize| {
-            shade(
-                &opts.lighting,
-                normal_of(i),
-                light,
-                vertex_view(mesh.positions[i]),
-            )
-        };
-        if n < PAR_MIN {
-            (0..n).map(comps).collect()
-        } else {
-            (0..n).into_par_iter().map(comps).collect()
-        }
-    });
-
-    let nt = mesh.triangles.len();
-    // Every point drawable (the common case): all triangles are kept, copied in parallel while
-    // their indices are checked (an invalid one sends us to the loop below, which reports it).
-    let copied = if any_bad {
-        None
-    } else {
-        let mut tris: Vec<[u32; 3]> = Vec::with_capacity(nt);
-        let mut ids: Vec<u32> = Vec::with_capacity(nt);
-        let copy = |base: usize, t: &mut [MaybeUninit<[u32; 3]>], d: &mut [MaybeUninit<u32>]| {
-            let mut valid = true;
-            for (k, (t, d)) in t.iter_mut().zip(d.iter_mut()).enumerate() {
-                let tri = mesh.triangles[base + k];
-                valid &= tri.iter().all(|&i| (i as usize) < n);
-                t.write(tri);
-                d.write((base + k) as u32);
-            }
-            valid
-        };
-        let (t, d) = (
-            &mut tris.spare_capacity_mut()[..nt],
-            &mut ids.spare_capacity_mut()[..nt],
-        );
-        let valid = if nt < PAR_MIN {
-            copy(0, t, d)
-        } else {
-            t.par_chunks_mut(CHUNK)
-                .zip(d.par_chunks_mut(CHUNK))
-                .enumerate()
-                .map(|(c, (t, d))| copy(c * CHUNK, t, d))
-                .reduce(|| true, |a, b| a & b)
-        };
-        valid.then(|| {
-            // SAFETY: `copy` wrote all `nt` triangles and ids.
-            unsafe {
-                tris.set_len(nt);
-                ids.set_len(nt);
-            }
-            (tris, ids)
+        map_indices(mesh.positions.len(), |i| {
+            let view = lighting.view_at(mesh.positions[i]);
+            shade(&opts.lighting, normals.at(i), lighting.light, view)
         })
-    };
-    let (triangles, source_ids) = if let Some(copied) = copied {
-        copied
-    } else {
-        let mut triangles = Vec::with_capacity(nt);
-        let mut source_ids = Vec::with_capacity(nt);
-        for (id, tri) in mesh.triangles.iter().enumerate() {
-            if let Some(&index) = tri.iter().find(|&&k| k as usize >= n) {
-                return Err(SceneError::IndexOutOfRange {
-                    triangle: id,
-                    index,
-                    points: n,
-                });
-            }
-            let f = tri.map(|k| flags[k as usize]);
-            if f.iter().any(|f| f & PT_NO_DEVICE != 0) {
-                // Behind the eye (camera) or not finite.
-                let behind = matches!(opts.projection, Projection::Camera(_))
-                    && tri
-                        .iter()
-                        .all(|&k| mesh.positions[k as usize].iter().all(|v| v.is_finite()));
-                if behind {
-                    stats.behind_eye += 1;
-                } else {
-                    stats.nonfinite += 1;
-                }
-                continue;
-            }
-            if f.iter().any(|f| f & PT_NONFINITE != 0) {
-                stats.nonfinite += 1;
-                continue;
-            }
-            triangles.push(*tri);
-            source_ids.push(id as u32);
-        }
-        (triangles, source_ids)
-    };
-    let face_shade = (opts.shading == ShadingMode::Flat).then(|| {
-        let face = |tri: &[u32; 3]| {
-            let [a, b, c] = tri.map(|k| mesh.positions[k as usize]);
-            let n = crate::normals::face_normal(a, b, c);
-            let centroid = scale(
-                [a[0] + b[0] + c[0], a[1] + b[1] + c[1], a[2] + b[2] + c[2]],
-                1.0 / 3.0,
-            );
-            shade(&opts.lighting, n, light, vertex_view(centroid)).term(opts.term)
-        };
-        if triangles.len() < PAR_MIN {
-            triangles.iter().map(face).collect()
-        } else {
-            triangles.par_iter().map(face).collect()
-        }
     });
-
-    let shader = match opts.shading {
-        ShadingMode::None => PixelShader::Unlit,
-        ShadingMode::Flat | ShadingMode::Gouraud => PixelShader::Interpolated,
-        ShadingMode::Phong => PixelShader::Phong {
-            params: opts.lighting,
-            light,
-            view: constant_view,
-            term: opts.term,
-            renormalize: opts.renormalize,
-        },
-    };
+    let (triangles, source_ids) = triangle_pass(mesh, opts, &pass, &mut stats)?;
+    let face_shade =
+        (opts.shading == ShadingMode::Flat).then(|| face_shades(mesh, opts, &lighting, &triangles));
     Ok(Scene {
-        width: opts.width,
-        height: opts.height,
-        points,
-        triangles,
+        device: DeviceScene {
+            width: opts.width,
+            height: opts.height,
+            points: pass.points,
+            triangles,
+            face_shade,
+            flat_color: opts.flat_color,
+            shader: pixel_shader(opts, &lighting),
+        },
         source_ids,
-        face_shade,
-        flat_color: opts.flat_color,
-        shader,
         vertex_shading,
         stats,
     })

@@ -17,10 +17,15 @@ pub enum Sidedness {
 pub struct LightingParameters {
     /// Direction *towards* which the light shines in the course's formulas (`L`).
     pub light_dir: Vec3,
+    /// Ambient weight `Ka`.
     pub ka: f64,
+    /// Diffuse weight `Kd`.
     pub kd: f64,
+    /// Specular weight `Ks`.
     pub ks: f64,
+    /// Specular exponent.
     pub alpha: f64,
+    /// How light from behind the surface counts.
     pub diffuse: Sidedness,
     /// Normalise `R = 2(L.N)N - L` before the dot with `V` (2021 edition).
     pub normalize_reflection: bool,
@@ -64,14 +69,19 @@ pub struct ShadeComponents {
 /// `ambient.png`, `diffuse.png`, `specular.png`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ShadeTerm {
+    /// `Ka + Kd * diffuse + specular`.
     #[default]
     Total,
+    /// `Ka` alone.
     Ambient,
+    /// `Kd * diffuse` alone.
     Diffuse,
+    /// The specular term alone.
     Specular,
 }
 
 impl ShadeComponents {
+    /// The value of one term.
     pub fn term(&self, term: ShadeTerm) -> f64 {
         match term {
             ShadeTerm::Total => self.total,

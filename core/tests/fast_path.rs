@@ -4,13 +4,11 @@
 use meshshot_core::camera::get_camera;
 use meshshot_core::color_map::ColorMap;
 use meshshot_core::mesh::{ArrayKind, DataArray, Mesh};
-use meshshot_core::raster::fast::{
-    render_fast, render_fast_into, render_fast_with, render_fast_with_stats, render_shade_map_fast,
-    use_portable_code, FastConfig,
-};
 use meshshot_core::raster::plain::{rasterize_triangle, FragmentSink};
 use meshshot_core::raster::Attrs;
-use meshshot_core::render::{render_plain, render_shade_map, RenderOptions};
+use meshshot_core::render::{
+    render_plain, render_shade_map, RenderOptions, Renderer, RendererConfig, Simd,
+};
 use meshshot_core::scene::{
     build_scene, ColorSource, LightDirection, Projection, Scene, SceneOptions, ShadingMode,
     ViewDirection,
@@ -18,6 +16,7 @@ use meshshot_core::scene::{
 use meshshot_core::shade::{LightingParameters, ShadeTerm, Sidedness};
 use meshshot_core::Framebuffer;
 use proptest::prelude::*;
+use std::sync::{Arc, Mutex};
 
 /// The first difference between two framebuffers, for the failure message.
 fn first_difference(a: &Framebuffer, b: &Framebuffer) -> Option<String> {
@@ -42,21 +41,37 @@ fn first_difference(a: &Framebuffer, b: &Framebuffer) -> Option<String> {
     None
 }
 
+/// The renderer for a configuration, made once and then reused by every test (each starts its
+/// own thread pool; reusing one also checks that its pooled memory carries nothing over).
+fn renderer(threads: usize, band_height: usize, simd: Simd) -> Arc<Renderer> {
+    static MADE: Mutex<Vec<(RendererConfig, Arc<Renderer>)>> = Mutex::new(Vec::new());
+    let config = RendererConfig {
+        threads,
+        band_height,
+        simd,
+    };
+    let mut made = MADE.lock().unwrap();
+    if let Some((_, r)) = made.iter().find(|(c, _)| *c == config) {
+        return r.clone();
+    }
+    let r = Arc::new(Renderer::new(config).unwrap());
+    made.push((config, r.clone()));
+    r
+}
+
 /// Renders on both paths at each (threads, band height) and requires identical bytes.
 fn check_scene(scene: &Scene, opts: &RenderOptions, configs: &[(usize, usize)]) {
+    check_scene_with(Simd::Auto, scene, opts, configs)
+}
+
+/// [`check_scene`] with the given SIMD choice.
+fn check_scene_with(simd: Simd, scene: &Scene, opts: &RenderOptions, configs: &[(usize, usize)]) {
     let plain = render_plain(scene, opts);
     for &(threads, band_height) in configs {
-        let fast = render_fast_with(
-            scene,
-            opts,
-            FastConfig {
-                threads,
-                band_height,
-            },
-        );
+        let fast = renderer(threads, band_height, simd).render_new(scene, opts);
         if let Some(d) = first_difference(&plain, &fast) {
             panic!(
-                "fast path differs at threads {threads}, band height {band_height}, depth test {}: {d}",
+                "fast path differs at threads {threads}, band height {band_height}, {simd:?} code, depth test {}: {d}",
                 opts.depth_test
             );
         }
@@ -427,7 +442,7 @@ proptest! {
         let opts = RenderOptions { depth_test: o.depth_test, background: [0, 0, 0] };
         let plain = render_shade_map(&scene, &opts);
         for threads in [1, 2] {
-            let fast = render_shade_map_fast(&scene, &opts, threads);
+            let fast = renderer(threads, 0, Simd::Auto).render_shade_map(&scene, &opts);
             let same = plain.len() == fast.len()
                 && plain.iter().zip(&fast).all(|(a, b)| a.to_bits() == b.to_bits());
             prop_assert!(same, "shade map differs at {threads} threads");
@@ -527,12 +542,10 @@ fn odd_size_image_with_thousands_of_triangles() {
     }
 }
 
-/// The portable code (what runs without AVX2) against the plain path. Other tests may run at the
-/// same time with either code: both must give the same bytes, so the switch cannot make them
-/// fail.
+/// The portable code (what runs without AVX2) against the plain path.
 #[test]
 fn portable_code_matches_plain() {
-    use_portable_code(true);
+    assert!(!renderer(1, 0, Simd::Portable).uses_avx2());
     let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
         cases: 64,
         ..ProptestConfig::default()
@@ -545,18 +558,18 @@ fn portable_code_matches_plain() {
                 depth_test: o.depth_test,
                 background: [1, 2, 3],
             };
-            check_scene(&scene, &opts, &[(1, 0), (2, 3)]);
+            check_scene_with(Simd::Portable, &scene, &opts, &[(1, 0), (2, 3)]);
         }
         Ok(())
     });
     for shading in [ShadingMode::Phong, ShadingMode::Flat] {
-        check_scene(
+        check_scene_with(
+            Simd::Portable,
             &odd_size_scene(shading),
             &RenderOptions::default(),
             &[(1, 0), (3, 5)],
         );
     }
-    use_portable_code(false);
     result.unwrap();
 }
 
@@ -570,11 +583,7 @@ fn render_into_a_used_framebuffer() {
         let mut fb = Framebuffer::new(w, h);
         fb.rgb.fill(200);
         fb.depth.fill(7.0);
-        let cfg = FastConfig {
-            threads: 2,
-            band_height: 0,
-        };
-        render_fast_into(&scene, &opts, cfg, &mut fb);
+        renderer(2, 0, Simd::Auto).render(&scene, &opts, &mut fb);
         assert_eq!(first_difference(&plain, &fb), None);
     }
 }
@@ -583,14 +592,8 @@ fn render_into_a_used_framebuffer() {
 fn stats_add_up() {
     let scene = odd_size_scene(ShadingMode::Phong);
     let opts = RenderOptions::default();
-    let (fb, st) = render_fast_with_stats(
-        &scene,
-        &opts,
-        FastConfig {
-            threads: 2,
-            band_height: 8,
-        },
-    );
+    let mut fb = Framebuffer::new(0, 0);
+    let st = renderer(2, 8, Simd::Auto).render(&scene, &opts, &mut fb);
     assert_eq!(st.triangles_input, scene.triangles.len());
     assert_eq!(
         st.triangles_culled + st.triangles_rasterized,
@@ -670,9 +673,48 @@ fn empty_and_one_pixel_scenes() {
         let plain = render_plain(&scene, &opts);
         for threads in [0, 1, 2, 3] {
             assert_eq!(
-                first_difference(&plain, &render_fast(&scene, &opts, threads)),
+                first_difference(
+                    &plain,
+                    &renderer(threads, 0, Simd::Auto).render_new(&scene, &opts)
+                ),
                 None
             );
         }
+    }
+}
+
+/// One renderer shared by several threads rendering different scenes at once: every image is
+/// the plain path's.
+#[test]
+fn one_renderer_serves_several_threads() {
+    let scenes: Vec<Scene> = [ShadingMode::Phong, ShadingMode::Gouraud, ShadingMode::Flat]
+        .into_iter()
+        .map(odd_size_scene)
+        .collect();
+    let opts = RenderOptions::default();
+    let plains: Vec<Framebuffer> = scenes.iter().map(|s| render_plain(s, &opts)).collect();
+    for threads in [1, 2] {
+        let shared = Renderer::new(RendererConfig {
+            threads,
+            band_height: 5,
+            simd: Simd::Auto,
+        })
+        .unwrap();
+        std::thread::scope(|scope| {
+            for (scene, plain) in scenes.iter().zip(&plains) {
+                let shared = &shared;
+                scope.spawn(move || {
+                    for _ in 0..3 {
+                        let fb = shared.render_new(scene, &opts);
+                        assert_eq!(first_difference(plain, &fb), None);
+                    }
+                });
+            }
+        });
+        shared.release_memory();
+        assert_eq!(
+            first_difference(&plains[0], &shared.render_new(&scenes[0], &opts)),
+            None
+        );
     }
 }

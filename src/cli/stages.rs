@@ -3,8 +3,9 @@
 
 use meshshot_core::io::atomic::write_atomic;
 use meshshot_core::io::image::{encode_png, encode_pnm, ImageFormat, PngCompression, RgbImage};
-use meshshot_core::raster::fast::{render_fast_with_stats, FastConfig, FastStats};
-use meshshot_core::render::{render_plain, RenderOptions};
+use meshshot_core::render::{
+    render_plain, FastStats, RenderOptions, Renderer, RendererConfig, Simd,
+};
 use meshshot_core::scene::Scene;
 use meshshot_core::Framebuffer;
 use std::path::Path;
@@ -38,15 +39,14 @@ impl Stages {
         let fb = if plain {
             render_plain(scene, opts)
         } else {
-            let (fb, st) = render_fast_with_stats(
-                scene,
-                opts,
-                FastConfig {
-                    threads,
-                    band_height: 0,
-                },
-            );
-            self.fast = Some(st);
+            // A pool that does not start renders on this thread (the same bytes).
+            let renderer = Renderer::new(RendererConfig {
+                threads,
+                ..RendererConfig::default()
+            })
+            .unwrap_or_else(|_| Renderer::single_threaded(Simd::Auto));
+            let mut fb = Framebuffer::new(0, 0);
+            self.fast = Some(renderer.render(scene, opts, &mut fb));
             fb
         };
         self.render = t.elapsed();

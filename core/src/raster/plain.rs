@@ -1,8 +1,10 @@
 //! The plain path: one device-space triangle in, its spans and fragments out, exactly as the
-//! course scan-converts (SPEC §2). Clear rather than fast; the fast path must match it bit for bit.
+//! course scan-converts (SPEC §2); and a whole [`DeviceScene`] in, its [`Framebuffer`] out, one
+//! triangle at a time in input order. Clear rather than fast; the fast path must match it bit
+//! for bit.
 
-use super::{Attrs, Intercept, RasterVertex, N_ATTRS};
-use crate::{ceil441, floor441};
+use super::{Attrs, DeviceScene, Intercept, RasterVertex, RenderOptions, ATTR_Z, N_ATTRS};
+use crate::{ceil441, floor441, Framebuffer};
 
 /// Receives what the scan conversion of one triangle produces, in order.
 pub trait FragmentSink {
@@ -141,6 +143,66 @@ pub fn rasterize_triangle(
             sink.fragment(col, row, &attrs);
         }
     }
+}
+
+/// The depth test and the pixel write, shared by every plain-path render.
+struct DepthTestSink<'a, F: FnMut(usize, &Attrs)> {
+    depth: &'a mut [f64],
+    width: usize,
+    depth_test: bool,
+    write: F,
+}
+
+impl<F: FnMut(usize, &Attrs)> FragmentSink for DepthTestSink<'_, F> {
+    #[inline]
+    fn fragment(&mut self, col: usize, row: usize, attrs: &Attrs) {
+        let idx = row * self.width + col;
+        let z = attrs[ATTR_Z];
+        // The later triangle wins a tie: `>=`.
+        if !self.depth_test || z >= self.depth[idx] {
+            self.depth[idx] = z;
+            (self.write)(idx, attrs);
+        }
+    }
+}
+
+/// The plain path: every triangle in input order, every fragment depth-tested and, when it
+/// passes, shaded and written. The executable specification of every image.
+pub fn render_plain(scene: &DeviceScene, opts: &RenderOptions) -> Framebuffer {
+    let mut fb = Framebuffer::new(scene.width, scene.height);
+    fb.clear(opts.background);
+    let shader = scene.shader;
+    let rgb = &mut fb.rgb;
+    let mut sink = DepthTestSink {
+        depth: &mut fb.depth,
+        width: scene.width,
+        depth_test: opts.depth_test,
+        write: |idx: usize, attrs: &Attrs| {
+            rgb[3 * idx..3 * idx + 3].copy_from_slice(&shader.color_of(attrs));
+        },
+    };
+    for i in 0..scene.triangles.len() {
+        rasterize_triangle(&scene.triangle(i), scene.width, scene.height, &mut sink);
+    }
+    fb
+}
+
+/// The total shade of the visible fragment at every pixel (NaN where nothing is drawn), row 0 at
+/// the bottom: the lecture's "shading value for each pixel", from the same function as the image.
+pub fn render_shade_map(scene: &DeviceScene, opts: &RenderOptions) -> Vec<f32> {
+    let mut depth = vec![-1.0; scene.width * scene.height];
+    let mut shade = vec![f32::NAN; scene.width * scene.height];
+    let shader = scene.shader;
+    let mut sink = DepthTestSink {
+        depth: &mut depth,
+        width: scene.width,
+        depth_test: opts.depth_test,
+        write: |idx: usize, attrs: &Attrs| shade[idx] = shader.shade_of(attrs) as f32,
+    };
+    for i in 0..scene.triangles.len() {
+        rasterize_triangle(&scene.triangle(i), scene.width, scene.height, &mut sink);
+    }
+    shade
 }
 
 #[cfg(test)]

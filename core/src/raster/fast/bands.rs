@@ -1,0 +1,507 @@
+//! The fast path's bands: the front end's records in, every pixel of each band written once
+//! out. Pass 1 depth-tests the band's fragments keeping the winning triangle's id; pass 2
+//! re-derives each covered pixel's attributes from its winner and shades it.
+
+use std::mem::MaybeUninit;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use rayon::prelude::*;
+
+use super::front::{Bins, Span};
+use super::kernels::{
+    avx2_or_portable, depth_test_set, depth_test_span, init_fill, lock, prefetch, row_span,
+};
+use super::{Exec, Geometry, Isa};
+use crate::raster::{
+    Attrs, DeviceScene, PixelShader, RasterVertex, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS,
+};
+
+/// Writes pixel `i` of a band's output: `Some(attrs)` for a covered pixel, `None` for the
+/// background. Inlined into the bands' code (a closure would not be, and would lose AVX2's
+/// `roundsd` for `ceil`).
+pub(super) trait PixelWriter<O>: Sync {
+    /// Pixel `i` is covered by a fragment with these attributes (`None`: background).
+    fn write(&self, out: &mut O, i: usize, attrs: Option<&Attrs>);
+
+    /// Pixels `i..i + n` are background.
+    #[inline(always)]
+    fn background(&self, out: &mut O, i: usize, n: usize) {
+        for k in i..i + n {
+            self.write(out, k, None);
+        }
+    }
+}
+
+/// Colour bytes: the shader's, or the background.
+pub(super) struct RgbWriter {
+    pub(super) shader: PixelShader,
+    pub(super) bg: [u8; 3],
+}
+
+impl PixelWriter<&mut [MaybeUninit<u8>]> for RgbWriter {
+    #[inline(always)]
+    fn write(&self, out: &mut &mut [MaybeUninit<u8>], i: usize, attrs: Option<&Attrs>) {
+        let c = match attrs {
+            Some(a) => self.shader.color_of(a),
+            None => self.bg,
+        };
+        out[3 * i].write(c[0]);
+        out[3 * i + 1].write(c[1]);
+        out[3 * i + 2].write(c[2]);
+    }
+
+    #[inline(always)]
+    fn background(&self, out: &mut &mut [MaybeUninit<u8>], i: usize, n: usize) {
+        let bytes = &mut out[3 * i..3 * (i + n)];
+        let [r, g, b] = self.bg;
+        if r == g && g == b {
+            bytes.fill(MaybeUninit::new(r));
+        } else {
+            for px in bytes.chunks_exact_mut(3) {
+                px[0].write(r);
+                px[1].write(g);
+                px[2].write(b);
+            }
+        }
+    }
+}
+
+/// The shade map: the shader's shade, or NaN.
+pub(super) struct ShadeWriter {
+    pub(super) shader: PixelShader,
+}
+
+impl PixelWriter<&mut [MaybeUninit<f32>]> for ShadeWriter {
+    #[inline(always)]
+    fn write(&self, out: &mut &mut [MaybeUninit<f32>], i: usize, attrs: Option<&Attrs>) {
+        let v = match attrs {
+            Some(a) => self.shader.shade_of(a) as f32,
+            None => f32::NAN,
+        };
+        out[i].write(v);
+    }
+
+    #[inline(always)]
+    fn background(&self, out: &mut &mut [MaybeUninit<f32>], i: usize, n: usize) {
+        out[i..i + n].fill(MaybeUninit::new(f32::NAN));
+    }
+}
+
+/// Scratch of the band being rendered, reused from band to band.
+#[derive(Default)]
+pub(super) struct Scratch {
+    ids: Vec<u32>,
+    runs: Vec<Run>,
+    /// Spans of the band's tall triangles, computed before they are depth-tested.
+    spans: Vec<Span>,
+}
+
+/// Band scratch kept by a [`super::Renderer`], one slot per worker (by rayon's thread index),
+/// so that a worker finds its own scratch warm in its cache. A slot found empty (two renders
+/// on one worker index at once) is filled afresh.
+#[derive(Default)]
+pub(super) struct ScratchPool(Mutex<Vec<Option<Scratch>>>);
+
+impl ScratchPool {
+    fn take(&self) -> (usize, Scratch) {
+        let slot = rayon::current_thread_index().unwrap_or(0);
+        let s = lock(&self.0).get_mut(slot).and_then(Option::take);
+        (slot, s.unwrap_or_default())
+    }
+
+    fn give_back(&self, slot: usize, s: Scratch) {
+        let mut pool = lock(&self.0);
+        if pool.len() <= slot {
+            pool.resize_with(slot + 1, || None);
+        }
+        pool[slot] = Some(s);
+    }
+
+    /// Frees everything kept.
+    pub(super) fn clear(&self) {
+        *lock(&self.0) = Vec::new();
+    }
+}
+
+/// What one band (or all of them, summed) did.
+#[derive(Default)]
+pub(super) struct BandStats {
+    pub(super) raster: Duration,
+    pub(super) shade: Duration,
+    pub(super) fragments: u64,
+    pub(super) kept: u64,
+}
+
+/// What every band of one render reads.
+pub(super) struct BandJob<'a, W> {
+    pub(super) scene: &'a DeviceScene,
+    pub(super) geo: Geometry,
+    pub(super) bins: &'a [Bins],
+    pub(super) depth_test: bool,
+    pub(super) write: W,
+}
+
+/// Renders every band: pass 1 then pass 2, writing pixel `i` of band `b` into `outs[b]`
+/// through `job.write`; `depth` is every band's depth, one after the other. Returns the stats
+/// summed over the bands.
+pub(super) fn band_phase<O: Send, W: PixelWriter<O>>(
+    exec: &Exec,
+    isa: Isa,
+    pool: &ScratchPool,
+    job: &BandJob<'_, W>,
+    depth: &mut [MaybeUninit<f64>],
+    outs: Vec<O>,
+) -> BandStats {
+    let geo = job.geo;
+    if geo.width == 0 || geo.height == 0 {
+        return BandStats::default();
+    }
+    let band_px = geo.band_px();
+    let one = |(b, (d, mut o)): (usize, (&mut [MaybeUninit<f64>], O))| -> BandStats {
+        let (slot, mut s) = pool.take();
+        let st = render_band(isa, job, b, d, &mut s, &mut o);
+        pool.give_back(slot, s);
+        st
+    };
+    let per_band: Vec<BandStats> = if exec.is_seq() {
+        depth
+            .chunks_mut(band_px)
+            .zip(outs)
+            .enumerate()
+            .map(one)
+            .collect()
+    } else {
+        depth
+            .par_chunks_mut(band_px)
+            .zip(outs.into_par_iter())
+            .enumerate()
+            .with_max_len(1)
+            .map(one)
+            .collect()
+    };
+    let mut sum = BandStats::default();
+    for b in per_band {
+        sum.raster += b.raster;
+        sum.shade += b.shade;
+        sum.fragments += b.fragments;
+        sum.kept += b.kept;
+    }
+    sum
+}
+
+#[inline(always)]
+fn render_band_impl<O, W: PixelWriter<O>>(
+    job: &BandJob<'_, W>,
+    band: usize,
+    depth: &mut [MaybeUninit<f64>],
+    scratch: &mut Scratch,
+    out: &mut O,
+) -> BandStats {
+    let t0 = Instant::now();
+    let geo = job.geo;
+    let n = depth.len();
+    let depth = init_fill(depth, -1.0);
+    scratch.ids.clear();
+    scratch.ids.resize(n, 0);
+    let ids = &mut scratch.ids[..n];
+    let row0 = band * geo.band_height;
+    let rows = n / geo.width;
+    let band_rows = BandRows { band, row0, rows };
+    let fragments = if job.depth_test {
+        pass1::<true>(geo, job.bins, band_rows, depth, ids, &mut scratch.spans)
+    } else {
+        pass1::<false>(geo, job.bins, band_rows, depth, ids, &mut scratch.spans)
+    };
+    let t1 = Instant::now();
+    let (scene, runs, write) = (job.scene, &mut scratch.runs, &job.write);
+    let kept = match scene.shader {
+        PixelShader::Unlit => {
+            pass2::<_, 3, UnlitSlots>(scene, geo, band_rows, ids, depth, runs, out, write)
+        }
+        PixelShader::Interpolated => {
+            pass2::<_, 4, InterpolatedSlots>(scene, geo, band_rows, ids, depth, runs, out, write)
+        }
+        PixelShader::Phong { .. } => {
+            pass2::<_, 6, PhongSlots>(scene, geo, band_rows, ids, depth, runs, out, write)
+        }
+    };
+    BandStats {
+        raster: t1 - t0,
+        shade: t1.elapsed(),
+        fragments,
+        kept,
+    }
+}
+
+avx2_or_portable! {
+    /// Band `band`: pass 1 into `depth` and the scratch's ids, then pass 2 into `out`.
+    fn render_band<O, W: PixelWriter<O>>(
+        job: &BandJob<'_, W>,
+        band: usize,
+        depth: &mut [MaybeUninit<f64>],
+        scratch: &mut Scratch,
+        out: &mut O,
+    ) -> BandStats => render_band_impl;
+}
+
+/// Which rows of the image a band holds.
+#[derive(Debug, Clone, Copy)]
+struct BandRows {
+    band: usize,
+    /// The band's first row in the image.
+    row0: usize,
+    /// How many rows it has (the last band may have fewer).
+    rows: usize,
+}
+
+/// Pass 1 of one band: every record's fragments depth-tested. Returns the number of fragments
+/// of the big triangles (the front end counted the others).
+#[inline(always)]
+fn pass1<const DT: bool>(
+    geo: Geometry,
+    bins: &[Bins],
+    b: BandRows,
+    depth: &mut [f64],
+    ids: &mut [u32],
+    spans: &mut Vec<Span>,
+) -> u64 {
+    let w = geo.width;
+    let mut fragments = 0u64;
+    for bin in bins {
+        for f in &bin.frags[b.band] {
+            depth_test_set::<DT>(depth, ids, f.idx as usize, f.z, f.id);
+        }
+        for s in &bin.spans[b.band] {
+            let i = s.row as usize * w + s.g.c0 as usize;
+            depth_test_span::<DT>(&mut depth[i..], &mut ids[i..], &s.g, s.id);
+        }
+        // The tall triangles' spans first, then their depth tests: two tight loops overlap
+        // far better than one that waits on each span's divisions before testing it.
+        spans.clear();
+        for t in &bin.bigs[b.band] {
+            let first = (t.r0 as usize).max(b.row0);
+            let last = (t.r1 as usize).min(b.row0 + b.rows - 1);
+            for r in first..=last {
+                if let Some(g) = row_span(&t.s, r as f64, w) {
+                    spans.push(Span {
+                        id: t.id,
+                        row: (r - b.row0) as u32,
+                        g,
+                    });
+                }
+            }
+        }
+        for s in spans.iter() {
+            fragments += u64::from(s.g.c1 - s.g.c0 + 1);
+            let i = s.row as usize * w + s.g.c0 as usize;
+            depth_test_span::<DT>(&mut depth[i..], &mut ids[i..], &s.g, s.id);
+        }
+    }
+    fragments
+}
+
+/// A run of pixels of one row won by the same triangle.
+#[derive(Debug, Clone, Copy)]
+struct Run {
+    /// Row inside the band.
+    row: u32,
+    c0: u32,
+    c1: u32,
+    id: u32,
+}
+
+/// The attribute slots a shader reads, known at compile time so that the per-slot rules (flat
+/// colour, face shade) fold away.
+trait Slots<const N: usize> {
+    const SLOTS: [usize; N];
+}
+
+struct UnlitSlots;
+impl Slots<3> for UnlitSlots {
+    const SLOTS: [usize; 3] = [ATTR_R, ATTR_R + 1, ATTR_R + 2];
+}
+
+struct InterpolatedSlots;
+impl Slots<4> for InterpolatedSlots {
+    const SLOTS: [usize; 4] = [ATTR_R, ATTR_R + 1, ATTR_R + 2, ATTR_SHADE];
+}
+
+struct PhongSlots;
+impl Slots<6> for PhongSlots {
+    const SLOTS: [usize; 6] = [
+        ATTR_R,
+        ATTR_R + 1,
+        ATTR_R + 2,
+        ATTR_NX,
+        ATTR_NX + 1,
+        ATTR_NX + 2,
+    ];
+}
+
+/// A row's two ends for the winning triangle: x and the `N` attribute slots the shader reads,
+/// computed as `row_intercepts` computes them.
+struct RowEnds<const N: usize> {
+    xl: f64,
+    dx: f64,
+    l: [f64; N],
+    r: [f64; N],
+}
+
+impl<const N: usize> RowEnds<N> {
+    #[inline(always)]
+    fn new<S: Slots<N>>(scene: &DeviceScene, id: u32, y: f64) -> RowEnds<N> {
+        let i = id as usize - 1;
+        let [ia, ib, ic] = scene.triangles[i];
+        let points = &scene.points;
+        let p0 = &points[ia as usize];
+        let (mut a, mut b, mut c) = (p0, &points[ib as usize], &points[ic as usize]);
+        // `sort_by_y`'s swaps, on references.
+        if b.y < a.y {
+            std::mem::swap(&mut a, &mut b);
+        }
+        if c.y < b.y {
+            std::mem::swap(&mut b, &mut c);
+            if b.y < a.y {
+                std::mem::swap(&mut a, &mut b);
+            }
+        }
+        let (lo, mid, hi) = (a, b, c);
+        let flat = scene.flat_color;
+        let face = scene.face_shade.as_deref().map(|f| f[i]);
+        // Slot `k` of a corner with `DeviceScene::triangle`'s rules: with flat colour every
+        // corner has corner 0's colour, with face shading the triangle's shade.
+        let value = |p: &RasterVertex, k: usize| -> f64 {
+            let slot = S::SLOTS[k];
+            if flat && (ATTR_R..ATTR_R + 3).contains(&slot) {
+                p0.attrs[slot]
+            } else if slot == ATTR_SHADE {
+                face.unwrap_or(p.attrs[slot])
+            } else {
+                p.attrs[slot]
+            }
+        };
+        // `row_intercepts`: the long edge, then the active short edge.
+        let edge = |a: &RasterVertex, b: &RasterVertex| {
+            let t = (y - a.y) / (b.y - a.y);
+            let mut v = [0.0; N];
+            for (k, v) in v.iter_mut().enumerate() {
+                let (va, vb) = (value(a, k), value(b, k));
+                *v = va + t * (vb - va);
+            }
+            (a.x + t * (b.x - a.x), v)
+        };
+        let long = edge(lo, hi);
+        let use_lower = if y < mid.y {
+            mid.y != lo.y
+        } else {
+            hi.y == mid.y
+        };
+        let short = if use_lower {
+            edge(lo, mid)
+        } else {
+            edge(mid, hi)
+        };
+        let ((xl, l), (xr, r)) = if short.0 < long.0 {
+            (short, long)
+        } else {
+            (long, short)
+        };
+        RowEnds {
+            xl,
+            dx: xr - xl,
+            l,
+            r,
+        }
+    }
+}
+
+/// Prefetch distances (in runs) for the winner's triangle record and for its corners: pass 2
+/// visits triangles in screen order, far apart in memory, and the shading between two visits
+/// is too long for the out-of-order window to overlap the misses by itself.
+const PREFETCH_TRI: usize = 12;
+const PREFETCH_POINTS: usize = 6;
+
+/// Pass 2 of one band: every pixel written once, shaded from its winner. Returns the number of
+/// covered pixels.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn pass2<O, const N: usize, S: Slots<N>>(
+    scene: &DeviceScene,
+    geo: Geometry,
+    b: BandRows,
+    ids: &[u32],
+    depth: &[f64],
+    runs: &mut Vec<Run>,
+    out: &mut O,
+    write: &impl PixelWriter<O>,
+) -> u64 {
+    let w = geo.width;
+    runs.clear();
+    let mut kept = 0u64;
+    for r in 0..b.rows {
+        let row = &ids[r * w..(r + 1) * w];
+        let mut c = 0;
+        while c < w {
+            let id = row[c];
+            if id == 0 {
+                // Background up to the next covered pixel, skipped eight ids at a time.
+                let c0 = c;
+                c += 1;
+                while c + 8 <= w && row[c..c + 8].iter().fold(0, |a, &x| a | x) == 0 {
+                    c += 8;
+                }
+                while c < w && row[c] == 0 {
+                    c += 1;
+                }
+                write.background(out, r * w + c0, c - c0);
+                continue;
+            }
+            let c0 = c;
+            while c < w && row[c] == id {
+                c += 1;
+            }
+            runs.push(Run {
+                row: r as u32,
+                c0: c0 as u32,
+                c1: c as u32 - 1,
+                id,
+            });
+        }
+    }
+    let tris = &scene.triangles;
+    let points = &scene.points;
+    for k in 0..runs.len() {
+        if let Some(ahead) = runs.get(k + PREFETCH_TRI) {
+            prefetch(&tris[ahead.id as usize - 1]);
+        }
+        if let Some(ahead) = runs.get(k + PREFETCH_POINTS) {
+            for &p in &tris[ahead.id as usize - 1] {
+                let p = &points[p as usize] as *const RasterVertex;
+                prefetch(p);
+                prefetch(p.wrapping_byte_add(std::mem::size_of::<RasterVertex>() - 8));
+            }
+        }
+        let run = runs[k];
+        let e = RowEnds::<N>::new::<S>(scene, run.id, (b.row0 + run.row as usize) as f64);
+        let base = run.row as usize * w;
+        for c in run.c0..=run.c1 {
+            let i = base + c as usize;
+            // The plain path's `t` and `a + t (b - a)` for every slot the shader reads; z is
+            // the depth buffer's (the same bits).
+            let t = if e.dx != 0.0 {
+                (c as f64 - e.xl) / e.dx
+            } else {
+                0.0
+            };
+            let mut attrs = [0.0; N_ATTRS];
+            attrs[ATTR_Z] = depth[i];
+            for k in 0..N {
+                attrs[S::SLOTS[k]] = e.l[k] + t * (e.r[k] - e.l[k]);
+            }
+            write.write(out, i, Some(&attrs));
+        }
+        kept += u64::from(run.c1 - run.c0 + 1);
+    }
+    kept
+}

@@ -1,0 +1,202 @@
+//! The fast path's shared kernels: a triangle's corners (x, y, z) and a row in, that row's span
+//! and its fragments' depths out, as the plain path computes them; the depth test of the
+//! `(z, id)` order; and the macro that compiles a hot loop twice (AVX2 and portable).
+
+use std::mem::MaybeUninit;
+use std::sync::{Mutex, MutexGuard, PoisonError};
+
+use crate::raster::plain::clipped_range;
+
+/// Defines `$name(isa, args..)`, which runs `$imp(args..)` compiled for AVX2 when `isa` is
+/// `Isa::Avx2` and as portable code otherwise: one source, two compilations. `$imp` must be
+/// `#[inline(always)]` so that its body (and what it inlines) is compiled inside each copy.
+///
+/// Why AVX2 helps without changing a bit: the copy gets SSE4.1's `roundsd` for `ceil`/`floor`
+/// (instead of a libm call) and wider lanes for the compiler's vectorization; both do the same
+/// IEEE operations per lane, and nothing contracts into FMA without `mul_add`.
+macro_rules! avx2_or_portable {
+    (
+        $(#[$attr:meta])*
+        fn $name:ident $(<$($g:ident $(: $b:path)?),*>)?
+            ($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? => $imp:path;
+    ) => {
+        $(#[$attr])*
+        #[inline]
+        pub(super) fn $name $(<$($g $(: $b)?),*>)? (
+            isa: $crate::raster::fast::Isa,
+            $($arg: $ty),*
+        ) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            {
+                $(#[$attr])*
+                #[target_feature(enable = "avx2")]
+                unsafe fn avx2 $(<$($g $(: $b)?),*>)? ($($arg: $ty),*) $(-> $ret)? {
+                    $imp($($arg),*)
+                }
+                if isa == $crate::raster::fast::Isa::Avx2 {
+                    // SAFETY: `Isa::Avx2` is only chosen when the CPU has AVX2 (`Isa::resolve`).
+                    return unsafe { avx2($($arg),*) };
+                }
+            }
+            let _ = isa;
+            $imp($($arg),*)
+        }
+    };
+}
+pub(super) use avx2_or_portable;
+
+/// Locks a pool; a panic elsewhere leaves only reusable memory behind, so poisoning is ignored.
+pub(super) fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// A corner reduced to what visibility needs.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Pt {
+    pub(super) x: f64,
+    pub(super) y: f64,
+    pub(super) z: f64,
+}
+
+/// One row's span: columns `c0..=c1` and what a fragment's z needs.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct RowSpan {
+    pub(super) c0: u32,
+    pub(super) c1: u32,
+    pub(super) xl: f64,
+    pub(super) dx: f64,
+    pub(super) zl: f64,
+    pub(super) dz: f64,
+}
+
+impl RowSpan {
+    /// The plain path's z at column `c`: `t = (c - x_left) / dx` (0 for a zero-width span),
+    /// `z_left + t (z_right - z_left)`.
+    #[inline(always)]
+    pub(super) fn z_at(&self, c: u32) -> f64 {
+        let t = if self.dx != 0.0 {
+            (c as f64 - self.xl) / self.dx
+        } else {
+            0.0
+        };
+        self.zl + t * self.dz
+    }
+}
+
+/// The span of row `y` of a triangle sorted by y (`hi.y != lo.y`), as `row_intercepts` and
+/// `rasterize_triangle` compute it: the long edge and the active short edge (with the same
+/// fallbacks for horizontal ones), `t = (y - y_a) / (y_b - y_a)`, left = the smaller x, columns
+/// by `clipped_range`. `None` when the row covers no column.
+#[inline(always)]
+pub(super) fn row_span(s: &[Pt; 3], y: f64, width: usize) -> Option<RowSpan> {
+    let [lo, mid, hi] = s;
+    let tl = (y - lo.y) / (hi.y - lo.y);
+    let x_long = lo.x + tl * (hi.x - lo.x);
+    let use_lower = if y < mid.y {
+        mid.y != lo.y
+    } else {
+        hi.y == mid.y
+    };
+    let (a, b) = if use_lower { (lo, mid) } else { (mid, hi) };
+    let ts = (y - a.y) / (b.y - a.y);
+    let x_short = a.x + ts * (b.x - a.x);
+    let short_left = x_short < x_long;
+    let (xl, xr) = if short_left {
+        (x_short, x_long)
+    } else {
+        (x_long, x_short)
+    };
+    let (c0, c1) = clipped_range(xl, xr, width)?;
+    let z_long = lo.z + tl * (hi.z - lo.z);
+    let z_short = a.z + ts * (b.z - a.z);
+    let (zl, zr) = if short_left {
+        (z_short, z_long)
+    } else {
+        (z_long, z_short)
+    };
+    Some(RowSpan {
+        c0: c0 as u32,
+        c1: c1 as u32,
+        xl,
+        dx: xr - xl,
+        zl,
+        dz: zr - zl,
+    })
+}
+
+/// Fills `s` with `v` and returns it as initialised.
+#[inline(always)]
+pub(super) fn init_fill<T: Copy>(s: &mut [MaybeUninit<T>], v: T) -> &mut [T] {
+    for x in s.iter_mut() {
+        x.write(v);
+    }
+    // SAFETY: every element was just written, and `MaybeUninit<T>` has `T`'s layout.
+    unsafe { &mut *(s as *mut [MaybeUninit<T>] as *mut [T]) }
+}
+
+/// Whether fragment `(z, id)` beats the stored `(zb, ib)` (see the module docs of `fast`).
+#[inline(always)]
+pub(super) fn wins<const DT: bool>(z: f64, id: u32, zb: f64, ib: u32) -> bool {
+    if DT {
+        (z > zb) | ((z == zb) & (id > ib))
+    } else {
+        id > ib
+    }
+}
+
+/// Keeps fragment `(z, id)` at pixel `i` when it wins.
+#[inline(always)]
+pub(super) fn depth_test_set<const DT: bool>(
+    depth: &mut [f64],
+    ids: &mut [u32],
+    i: usize,
+    z: f64,
+    id: u32,
+) {
+    if wins::<DT>(z, id, depth[i], ids[i]) {
+        depth[i] = z;
+        ids[i] = id;
+    }
+}
+
+/// Depth-tests a span's fragments: `depth` and `ids` start at column `g.c0`. Branch-free, so
+/// that it vectorizes (the same IEEE operations per lane as [`RowSpan::z_at`]).
+#[inline(always)]
+pub(super) fn depth_test_span<const DT: bool>(
+    depth: &mut [f64],
+    ids: &mut [u32],
+    g: &RowSpan,
+    id: u32,
+) {
+    let n = (g.c1 - g.c0) as usize + 1;
+    let (depth, ids) = (&mut depth[..n], &mut ids[..n]);
+    if g.dx != 0.0 {
+        let c0 = g.c0 as i32;
+        for (k, (zb, ib)) in depth.iter_mut().zip(ids.iter_mut()).enumerate() {
+            let t = (f64::from(c0 + k as i32) - g.xl) / g.dx;
+            let z = g.zl + t * g.dz;
+            let w = wins::<DT>(z, id, *zb, *ib);
+            *zb = if w { z } else { *zb };
+            *ib = if w { id } else { *ib };
+        }
+    } else {
+        let z = g.z_at(g.c0);
+        for (zb, ib) in depth.iter_mut().zip(ids.iter_mut()) {
+            let w = wins::<DT>(z, id, *zb, *ib);
+            *zb = if w { z } else { *zb };
+            *ib = if w { id } else { *ib };
+        }
+    }
+}
+
+/// Hints the cache about `p` (no effect on results).
+#[inline(always)]
+pub(super) fn prefetch<T>(p: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch never faults, whatever the address.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(p as *const i8);
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
+}
