@@ -54,8 +54,37 @@ fn keep_freed_memory() {
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 fn keep_freed_memory() {}
 
+/// On SIGINT, SIGTERM or SIGHUP: kill the ffmpeg child, if any, remove every temporary file
+/// the library has open (`io::atomic`'s live list), then exit with 128 + the signal's number,
+/// as a shell reports a death by that signal. The handler runs on its own thread (signal-hook),
+/// so it may lock and remove files; the process-wide state stays in the binary.
+#[cfg(unix)]
+fn clean_up_on_signals() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
+        return;
+    };
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            meshshot_core::io::atomic::remove_live_temporaries(|pid| {
+                if let Ok(pid) = i32::try_from(pid) {
+                    // SAFETY: kill(2) on a child we started; a stale pid gets ESRCH at worst.
+                    unsafe {
+                        libc::kill(pid, libc::SIGKILL);
+                    }
+                }
+            });
+            std::process::exit(128 + signal);
+        }
+    });
+}
+
+#[cfg(not(unix))]
+fn clean_up_on_signals() {}
+
 fn main() {
     keep_freed_memory();
+    clean_up_on_signals();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Course(a) => cli::course::run(a),
@@ -69,7 +98,8 @@ fn main() {
     match result {
         Ok(code) => std::process::exit(code),
         Err(e) => {
-            // One readable line: the error and its causes.
+            // One readable line: the error and its causes, each said once (no error type here
+            // repeats its source in its own message).
             let mut msg = format!("meshshot: error: {e}");
             for cause in e.chain().skip(1) {
                 msg.push_str(&format!(": {cause}"));

@@ -215,8 +215,8 @@ pub fn orbit_camera(center: Vec3, radius: f64, frame: i64, frames: i64) -> Camer
 }
 
 /// The camera a spec asks for. Refuses a camera that cannot make a picture: an up vector
-/// parallel to the view, an eye on the focus, or a mesh too large (beyond about 1e154, where
-/// squares overflow) or too small (below about 1e-150, where they underflow) to frame.
+/// parallel to the view, an eye on the focus, or a mesh too large (beyond about 1e150, where the
+/// projection overflows) or too small (below about 1e-150, where squares underflow) to frame.
 pub fn camera_for(mesh: &Mesh, spec: &ViewSpec) -> Result<Camera, FramingError> {
     match spec.camera {
         CameraSpec::Orbit { frame, frames } => {
@@ -224,8 +224,17 @@ pub fn camera_for(mesh: &Mesh, spec: &ViewSpec) -> Result<Camera, FramingError> 
             let center = scale(add(lo, hi), 0.5);
             let radius = length(sub(hi, lo)) / 2.0;
             let out_of_range = |why| FramingError::OutOfRange { lo, hi, why };
-            if !radius.is_finite() {
-                return Err(out_of_range("its size overflows (coordinates beyond about 1e154)"));
+            // Beyond this the projection's products overflow (measured: a triangle of size
+            // 1e152 renders, one of 1e153 comes out empty).
+            if !(radius <= HUGE_RADIUS) {
+                return Err(out_of_range("it is too large to frame (sizes beyond about 1e150: the projection overflows)"));
+            }
+            // Below this the camera's squared distances underflow f64 and the projection
+            // collapses (1e-150 squared is 1e-300, near the smallest normal number).
+            if radius < TINY_RADIUS && lo != hi {
+                return Err(out_of_range(
+                    "it is too small to frame (sizes below about 1e-150: their squares underflow)",
+                ));
             }
             let camera = orbit_camera(center, radius, frame, frames);
             // A point-like mesh (radius 0) is framed at radius 1; a tiny one whose camera
@@ -278,6 +287,12 @@ pub fn camera_for(mesh: &Mesh, spec: &ViewSpec) -> Result<Camera, FramingError> 
         }
     }
 }
+
+/// The largest mesh radius [`camera_for`] frames.
+pub const HUGE_RADIUS: f64 = 1e150;
+
+/// The smallest mesh radius [`camera_for`] frames.
+pub const TINY_RADIUS: f64 = 1e-150;
 
 /// A camera whose frame vectors are unit vectors and whose clip planes are finite and ordered.
 fn camera_is_sound(c: &Camera) -> bool {

@@ -1,6 +1,7 @@
 //! `meshshot course PROJECT`: a course project (1a-1f) and its options in, the course's image
 //! (plus traces and component images on request) out.
 
+use super::output::{check_file_folder, check_image_output, make_output_folder};
 use super::stages::Stages;
 use anyhow::{bail, Context};
 use clap::ValueEnum;
@@ -9,6 +10,7 @@ use meshshot_core::io::image::{write_framebuffer, PngCompression};
 use meshshot_core::render::{render, RenderOptions, RenderPath};
 use meshshot_core::scene::{build_scene, SceneOptions, ShadingMode};
 use meshshot_core::shade::ShadeTerm;
+use meshshot_core::trace::TraceFormat;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -44,32 +46,40 @@ pub struct CourseArgs {
     /// Which project: 1a, 1b, 1c, 1d, 1e or 1f.
     #[arg(value_enum)]
     pub project: Project,
-    /// Output image; the extension picks the format (.png or .pnm). Default: the course's name.
+    /// Output image; the extension picks the format (.png, .pnm or .ppm); its folder must
+    /// exist. Default: the course's name.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
-    /// The project's input mesh (.vtk, or the course's triangle text format .txt).
+    /// The project's input mesh (.vtk, or the course's triangle text format .txt; `-`: standard
+    /// input). 1C-1F only: 1A and 1B make their own.
     #[arg(short, long)]
     pub input: Option<PathBuf>,
     /// 1D only: 1 = vertex-0 colour, no depth test; 2 = vertex-0 colour with the z-buffer;
-    /// 3 = the full 1D (the 2023 course's steps).
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(1..=3))]
-    pub phase: u8,
-    /// The course edition whose rules 1E and 1F follow.
-    #[arg(long, value_parser = super::named::<Edition>(), default_value = "2016")]
-    pub edition: Edition,
-    /// 1E/1F: the camera frame (GetCamera(frame, frames)).
-    #[arg(long, default_value_t = 0)]
-    pub frame: i64,
-    /// 1E/1F: frames on the camera path.
-    #[arg(long, default_value_t = 1000)]
-    pub frames: i64,
-    /// Write the course-style debug trace to FILE (`-` for stdout). Runs on the plain path.
+    /// 3 = the full 1D (the 2023 course's steps). Default 3.
+    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=3))]
+    pub phase: Option<u8>,
+    /// 1E/1F only: the course edition whose rules they follow (default 2016).
+    #[arg(long, value_parser = super::named::<Edition>())]
+    pub edition: Option<Edition>,
+    /// 1E/1F only: the camera frame (GetCamera(frame, frames)); default 0.
+    #[arg(long, allow_negative_numbers = true)]
+    pub frame: Option<i64>,
+    /// 1E/1F only: frames on the camera path; default 1000.
+    #[arg(long, allow_negative_numbers = true)]
+    pub frames: Option<i64>,
+    /// Write the course-style debug trace to FILE (`-` for stdout), in a folder that exists.
     #[arg(long, value_name = "FILE")]
     pub trace: Option<PathBuf>,
-    /// Which triangles the trace covers, e.g. `0..10` (half-open) or `5`.
-    #[arg(long, value_name = "A..B", default_value = "0..10")]
-    pub trace_triangles: String,
-    /// Shaded projects: also write ambient.png, diffuse.png, specular.png and shade.pfm here.
+    /// Which triangles the trace covers, e.g. `0..10` (half-open, the default) or `5`.
+    #[arg(long, value_name = "A..B", requires = "trace")]
+    pub trace_triangles: Option<String>,
+    /// The trace's text: meshshot's own (rows and kept fragments; the default), 2023 (the 2023
+    /// course's printf lines: 1D's `first10.txt`, 1F's `first_ten_shading.txt`) or 2021 (the 2021
+    /// course's 1F shading lines, `%g` numbers).
+    #[arg(long, value_parser = super::named::<TraceFormat>(), requires = "trace")]
+    pub trace_format: Option<TraceFormat>,
+    /// Shaded projects: also write ambient.png, diffuse.png, specular.png and shade.pfm in DIR
+    /// (created when missing; its parent must exist).
     #[arg(long, value_name = "DIR")]
     pub components: Option<PathBuf>,
     /// Render on the plain (one-triangle-at-a-time) path instead of the fast path.
@@ -91,7 +101,7 @@ fn default_output(args: &CourseArgs) -> PathBuf {
         Project::P1a => "allColors.png".to_string(),
         Project::P1b => "100triangles.png".to_string(),
         Project::P1c | Project::P1d => "allTriangles.png".to_string(),
-        Project::P1e | Project::P1f => format!("frame{:03}.png", args.frame),
+        Project::P1e | Project::P1f => format!("frame{:03}.png", args.frame.unwrap_or(0)),
     })
 }
 
@@ -102,19 +112,41 @@ fn read_input(args: &CourseArgs) -> anyhow::Result<meshshot_core::Mesh> {
             args.project
         );
     };
-    Ok(meshshot_core::io::read_mesh(path)?)
+    super::output::read_mesh(path)
+}
+
+/// Refuses options the project does not use (they would do nothing) and out-of-range numbers,
+/// before any file is read.
+fn check_options(args: &CourseArgs) -> anyhow::Result<()> {
+    let p = args.project;
+    let name = format!("{p:?}").trim_start_matches('P').to_string();
+    let camera = matches!(p, Project::P1e | Project::P1f);
+    let unused = [
+        (args.input.is_some() && matches!(p, Project::P1a | Project::P1b), "--input", "it makes its own picture"),
+        (args.phase.is_some() && p != Project::P1d, "--phase", "only 1d has phases"),
+        (args.edition.is_some() && !camera, "--edition", "only 1e and 1f differ by edition"),
+        (args.frame.is_some() && !camera, "--frame", "only 1e and 1f have a camera"),
+        (args.frames.is_some() && !camera, "--frames", "only 1e and 1f have a camera"),
+        (args.trace.is_some() && p == Project::P1a, "--trace", "1a draws no triangles"),
+        (args.components.is_some() && matches!(p, Project::P1a | Project::P1b | Project::P1c | Project::P1d), "--components", "1a-1d are unshaded"),
+    ];
+    if let Some((_, flag, why)) = unused.iter().find(|u| u.0) {
+        bail!("course {name} does not use {flag}: {why}");
+    }
+    let (frame, frames) = (args.frame.unwrap_or(0), args.frames.unwrap_or(1000));
+    if frames < 1 {
+        bail!("--frames must be at least 1 (got {frames})");
+    }
+    if frame < 0 || frame > frames {
+        bail!("--frame {frame} is outside 0..={frames}");
+    }
+    Ok(())
 }
 
 /// The scene options and render options of the chosen project.
 fn setup(args: &CourseArgs) -> anyhow::Result<(meshshot_core::Mesh, SceneOptions, RenderOptions)> {
-    if (args.frame < 0 || args.frame > args.frames)
-        && matches!(args.project, Project::P1e | Project::P1f)
-    {
-        bail!("--frame {} is outside 0..={}", args.frame, args.frames);
-    }
-    if args.frames < 1 {
-        bail!("--frames must be at least 1");
-    }
+    let (frame, frames) = (args.frame.unwrap_or(0), args.frames.unwrap_or(1000));
+    let edition = args.edition.unwrap_or_default();
     Ok(match args.project {
         Project::P1a => unreachable!("1a has no scene"),
         Project::P1b => (
@@ -127,19 +159,19 @@ fn setup(args: &CourseArgs) -> anyhow::Result<(meshshot_core::Mesh, SceneOptions
             (read_input(args)?, o, r)
         }
         Project::P1d => {
-            let (mut o, r) = course::project_1d(args.phase);
+            let (mut o, r) = course::project_1d(args.phase.unwrap_or(3));
             let mesh = read_input(args)?;
             o.colors = course::course_colors(&mesh);
             (mesh, o, r)
         }
         Project::P1e => {
             let mesh = read_input(args)?;
-            let o = course::project_1e(&mesh, args.edition, args.frame, args.frames);
+            let o = course::project_1e(&mesh, edition, frame, frames);
             (mesh, o, RenderOptions::default())
         }
         Project::P1f => {
             let mesh = read_input(args)?;
-            let o = course::project_1f(&mesh, args.edition, args.frame, args.frames);
+            let o = course::project_1f(&mesh, edition, frame, frames);
             (mesh, o, RenderOptions::default())
         }
     })
@@ -147,6 +179,30 @@ fn setup(args: &CourseArgs) -> anyhow::Result<(meshshot_core::Mesh, SceneOptions
 
 pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
     let output = args.output.clone().unwrap_or_else(|| default_output(&args));
+    check_options(&args)?;
+    check_image_output(&output)?;
+    if let Some(dir) = &args.components {
+        super::output::check_output_folder(dir).context("--components")?;
+    }
+    let format = args.trace_format.unwrap_or_default();
+    if let Some(t) = args.trace.as_deref().filter(|t| *t != Path::new("-")) {
+        check_file_folder(t)?;
+    }
+    let range = args
+        .trace_triangles
+        .as_deref()
+        .map(meshshot_core::trace::parse_range)
+        .transpose()
+        .map_err(anyhow::Error::msg)
+        .context("--trace-triangles")?
+        .unwrap_or(0..10);
+    if range.is_empty() {
+        bail!(
+            "--trace-triangles {}..{} covers no triangle (the end is exclusive: write A..B with A < B)",
+            range.start,
+            range.end
+        );
+    }
     if args.project == Project::P1a {
         let fb = course::project_1a();
         write_framebuffer(&fb, &output, args.compression)?;
@@ -160,6 +216,14 @@ pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
     if args.components.is_some() && opts.shading == ShadingMode::None {
         bail!("--components needs a shaded project (1E of the 2016 edition, or 1F)");
     }
+    if args.trace.is_some() && range.start >= mesh.triangles.len() {
+        bail!(
+            "--trace-triangles {}: the mesh has {} triangles (0..{}), so the trace would be empty",
+            args.trace_triangles.as_deref().unwrap_or("0..10"),
+            mesh.triangles.len(),
+            mesh.triangles.len()
+        );
+    }
     opts.keep_vertex_shading = args.trace.is_some() && opts.shading != ShadingMode::None;
     let t = Instant::now();
     let scene = build_scene(&mesh, &opts).context("building the scene")?;
@@ -170,39 +234,109 @@ pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
             scene.stats.behind_eye, scene.stats.nonfinite
         );
     }
-    let fb = if let Some(trace_path) = &args.trace {
-        let range =
-            meshshot_core::trace::parse_range(&args.trace_triangles).map_err(anyhow::Error::msg)?;
-        if trace_path == Path::new("-") {
-            let stdout = std::io::stdout();
-            let mut lock = std::io::BufWriter::new(stdout.lock());
-            meshshot_core::trace::render_traced(&scene, &render_opts, range, &mut lock)?
-        } else {
-            let mut fb = None;
-            meshshot_core::io::atomic::write_atomic(trace_path, |w| {
-                fb = Some(meshshot_core::trace::render_traced(
-                    &scene,
-                    &render_opts,
-                    range,
-                    w,
-                )?);
-                Ok(())
-            })
-            .with_context(|| format!("writing the trace {}", trace_path.display()))?;
-            fb.expect("set by the closure")
+    let fb = match &args.trace {
+        Some(trace_path) => {
+            let traced = Traced {
+                mesh: &mesh,
+                opts: &opts,
+                scene: &scene,
+                render_opts: &render_opts,
+                range,
+                format,
+            };
+            let fb = if trace_path == Path::new("-") {
+                let stdout = std::io::stdout();
+                let mut lock = std::io::BufWriter::new(stdout.lock());
+                let fb = traced.write(&mut lock, &mut stages, &args)?;
+                std::io::Write::flush(&mut lock).context("writing the trace to standard output")?;
+                fb
+            } else {
+                let mut fb = None;
+                let mut failure = None;
+                meshshot_core::io::atomic::write_atomic(trace_path, |w| {
+                    match traced.write(w, &mut stages, &args) {
+                        Ok(f) => fb = Some(f),
+                        Err(e) => {
+                            failure = Some(e);
+                            return Err(std::io::Error::other("the trace failed"));
+                        }
+                    }
+                    Ok(())
+                })
+                .map_err(|e| match failure.take() {
+                    Some(f) => f,
+                    None => anyhow::Error::new(e),
+                })
+                .with_context(|| format!("writing the trace {}", trace_path.display()))?;
+                fb.expect("set by the closure")
+            };
+            fb
         }
-    } else {
-        stages.render(&scene, &render_opts, args.plain, args.threads)
+        None => stages.render(&scene, &render_opts, args.plain, args.threads),
     };
     stages.write(&fb, &output, args.compression)?;
     if args.stats {
         eprintln!("{}", stages.report(&scene));
     }
+    super::output::warn_if_empty(&fb, &scene, "");
     eprintln!("wrote {}", output.display());
     if let Some(dir) = &args.components {
         write_components(&mesh, &scene, &opts, &render_opts, dir, &args)?;
     }
     Ok(0)
+}
+
+/// What a trace needs: the mesh, its scene, the range and the format.
+struct Traced<'a> {
+    mesh: &'a meshshot_core::Mesh,
+    opts: &'a SceneOptions,
+    scene: &'a meshshot_core::scene::Scene,
+    render_opts: &'a RenderOptions,
+    range: std::ops::Range<usize>,
+    format: TraceFormat,
+}
+
+impl Traced<'_> {
+    /// Writes the trace and returns the image: the course's per-vertex shading text comes
+    /// before an ordinary render; every other trace is written while rendering on the plain
+    /// path.
+    fn write(
+        &self,
+        w: &mut dyn std::io::Write,
+        stages: &mut Stages,
+        args: &CourseArgs,
+    ) -> anyhow::Result<meshshot_core::Framebuffer> {
+        use meshshot_core::trace::{render_traced_as, write_vertex_shading_trace};
+        let gouraud = self.opts.shading == ShadingMode::Gouraud;
+        match self.format {
+            TraceFormat::Course2023 | TraceFormat::Course2021 if gouraud => {
+                write_vertex_shading_trace(
+                    self.mesh,
+                    self.opts,
+                    self.scene,
+                    self.range.clone(),
+                    self.format,
+                    w,
+                )?;
+                Ok(stages.render(self.scene, self.render_opts, args.plain, args.threads))
+            }
+            TraceFormat::Course2023 | TraceFormat::Course2021
+                if self.opts.shading != ShadingMode::None =>
+            {
+                bail!(
+                    "--trace-format {}: the course printed no trace of per-pixel shading (the 2016 edition's 1E/1F); use --trace-format meshshot",
+                    if self.format == TraceFormat::Course2023 { "2023" } else { "2021" }
+                )
+            }
+            _ => Ok(render_traced_as(
+                self.scene,
+                self.render_opts,
+                self.range.clone(),
+                self.format,
+                w,
+            )?),
+        }
+    }
 }
 
 /// ambient.png, diffuse.png, specular.png (each term alone times the colour) and shade.pfm.
@@ -214,7 +348,7 @@ fn write_components(
     dir: &Path,
     args: &CourseArgs,
 ) -> anyhow::Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    make_output_folder(dir)?;
     let path = if args.plain {
         RenderPath::Plain
     } else {

@@ -20,7 +20,7 @@ pub struct GenerateArgs {
     #[arg(value_name = "KIND")]
     pub kind: String,
 
-    /// The VTK file to write (replaced atomically).
+    /// The VTK file to write (replaced atomically), named .vtk, in a folder that exists.
     #[arg(short, long, value_name = "FILE.vtk")]
     pub output: PathBuf,
 
@@ -59,7 +59,23 @@ fn parse_count(s: &str) -> Result<usize, String> {
         .ok_or_else(|| format!("'{s}' is not a count (e.g. 100000, 100k, 4m)"))
 }
 
+/// The output formats `generate` writes, by extension.
+const WRITES: &[&str] = &["vtk"];
+
 pub fn run(args: GenerateArgs) -> anyhow::Result<i32> {
+    let ext = args
+        .output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if !ext.as_deref().is_some_and(|e| WRITES.contains(&e)) {
+        anyhow::bail!(
+            "{}: generate writes legacy VTK only: name the file .{} (other formats: generate a .vtk, then convert it)",
+            args.output.display(),
+            WRITES.join(", .")
+        );
+    }
+    super::output::check_file_folder(&args.output)?;
     let kind = Kind::parse(&args.kind)?;
     let mut mesh = match (args.triangles, args.resolution) {
         (Some(t), _) => generate::by_name(kind.name(), t)?,
@@ -69,7 +85,7 @@ pub fn run(args: GenerateArgs) -> anyhow::Result<i32> {
     generate::round_to_file_types(&mut mesh);
     let binary = !args.ascii;
     meshshot_core::io::vtk_write::write_vtk(&mesh, &args.output, binary)
-        .with_context(|| format!("cannot write {}", args.output.display()))?;
+        .with_context(|| format!("writing {}", args.output.display()))?;
     println!(
         "{}: {} points, {} triangles -> {}",
         kind.name(),

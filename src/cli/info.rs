@@ -6,13 +6,14 @@ use std::path::PathBuf;
 /// Arguments of `meshshot info`.
 #[derive(clap::Args)]
 pub struct InfoArgs {
-    /// The mesh file: legacy VTK (`.vtk`, ASCII or BINARY) or the course's triangle text (`.txt`).
+    /// The mesh file: legacy VTK (`.vtk`, ASCII or BINARY) or the course's triangle text
+    /// (`.txt`); `-` reads standard input.
     #[arg(value_name = "FILE")]
     pub input: PathBuf,
 }
 
 pub fn run(args: InfoArgs) -> anyhow::Result<i32> {
-    let mesh = meshshot_core::io::read_mesh(&args.input)?;
+    let mesh = super::output::read_mesh(&args.input)?;
     print!("{}", meshshot_core::info::describe(&mesh));
     Ok(0)
 }

@@ -1,14 +1,17 @@
 //! `meshshot movie [INPUT]`: a mesh (or the course's 1E/1F, or the demo scene), a frame range and
 //! a sink in; every frame of the camera path as PNG/PNM files, an APNG or an ffmpeg video out.
 
-use crate::cli::render::ViewArgs;
+use crate::cli::output::{check_file_folder, check_image_memory};
+
+use crate::cli::render::{with_hint, ViewArgs};
 use anyhow::bail;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use meshshot_core::course::{self, Edition};
 use meshshot_core::framing::{general_options, CameraSpec};
 use meshshot_core::io::image::PngCompression;
 use meshshot_core::movie::{
-    run_movie, FramePattern, MovieJob, MovieReport, NoProgress, Progress, Shard, Sink,
+    run_movie, FramePattern, FrameRate, MovieError, MovieJob, MovieReport, NoProgress, Progress,
+    Shard, Sink,
 };
 use meshshot_core::render::RenderOptions;
 use meshshot_core::scene::build_scene;
@@ -38,7 +41,12 @@ meshshot movie mesh.vtk --apng movie.png --size 320x240 --frames 120\n  \
 meshshot movie mesh.vtk --ffmpeg movie.mp4 --size 1280x720 --fps 60\n\n\
 Frame i uses the camera GetCamera(i, N) (--course) or orbit:i/N (a mesh or the demo scene); \
 frames are files DIR/PATTERN written atomically, so --resume after an interruption makes only \
-the missing ones.")]
+the missing ones.\n\n\
+Folders: DIR is created when missing (its parent must exist); the folder of --apng FILE or \
+--ffmpeg FILE must exist. Leftover temporary files of a killed run are removed by the next run \
+once their owner is gone; a live run's are left alone. Two runs on one folder at once both \
+finish (each frame file is renamed into place whole); give them disjoint --shard values to \
+share the work.")]
 pub struct MovieArgs {
     /// Input mesh (.vtk or the course's .txt). None and no --course: the demo scene.
     pub input: Option<PathBuf>,
@@ -61,11 +69,11 @@ pub struct MovieArgs {
         conflicts_with = "input"
     )]
     pub input_file: Option<PathBuf>,
-    /// Output folder of the frame sequence (created if missing).
+    /// Output folder of the frame sequence (created if missing; its parent must exist).
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,
     /// Frames on the camera path: the movie is frames 0 to N-1.
-    #[arg(long, default_value_t = 1000, value_name = "N")]
+    #[arg(long, default_value_t = 1000, value_name = "N", allow_negative_numbers = true)]
     pub frames: i64,
     /// Frame file names: printf-like with one %d or %0Nd field; .png or .pnm picks the format.
     #[arg(long, default_value = "frame%04d.png")]
@@ -82,18 +90,20 @@ pub struct MovieArgs {
     /// Skip frames whose file exists (an interrupted run's finished frames are complete).
     #[arg(long)]
     pub resume: bool,
-    /// Write one animated PNG instead of a frame sequence.
+    /// Write one animated PNG (.png or .apng, in a folder that exists) instead of a frame
+    /// sequence.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["output", "ffmpeg", "no_output"])]
     pub apng: Option<PathBuf>,
-    /// Pipe the frames to ffmpeg and write an H.264 video (the frame size must be even).
+    /// Pipe the frames to ffmpeg and write an H.264 video (the frame size must be even; the
+    /// folder must exist).
     #[arg(long, value_name = "FILE", conflicts_with_all = ["output", "no_output"])]
     pub ffmpeg: Option<PathBuf>,
     /// The ffmpeg program.
     #[arg(long, value_name = "PATH", default_value = "ffmpeg")]
     pub ffmpeg_bin: PathBuf,
-    /// Frames per second of the APNG or video.
-    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u16).range(1..=1000))]
-    pub fps: u16,
+    /// Frames per second of the APNG or video: 30, 29.97 or 30000/1001 (at most 1000).
+    #[arg(long, default_value = "30")]
+    pub fps: FrameRate,
     /// PNG compression of the frames (and the APNG).
     #[arg(long, value_parser = super::named::<PngCompression>(), default_value = "fast")]
     pub compression: PngCompression,
@@ -180,7 +190,7 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
     } else if let Some(dir) = &args.output {
         Sink::Sequence {
             dir: dir.clone(),
-            pattern: FramePattern::parse(&args.pattern)?,
+            pattern: FramePattern::parse(&args.pattern).map_err(movie_hint)?,
         }
     } else {
         bail!("say where the frames go: -o DIR (a frame sequence), --apng FILE, --ffmpeg FILE, or --no-output");
@@ -195,7 +205,20 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         compression: args.compression,
         threads: args.threads,
     };
-    job.validate()?;
+    job.validate().map_err(movie_hint)?;
+    check_movie_outputs(&job)?;
+    if args.course.is_none() {
+        args.view.validate()?;
+    }
+    let (w, h) = match args.course {
+        Some(_) => (1000, 1000),
+        None => (args.view.size.width, args.view.size.height),
+    };
+    let workers = match args.threads {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    };
+    check_image_memory(w, h, workers)?;
 
     let progress: Box<dyn Progress> = if args.quiet {
         Box::new(NoProgress)
@@ -240,30 +263,64 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
                 Ok((build_scene(&mesh, &opts)?, RenderOptions::default()))
             },
             progress.as_ref(),
-        )?
+        )
+        .map_err(movie_hint)?
     } else {
         let mesh = args.view.load(input.as_deref())?;
-        let spec0 = args.view.spec(Some((0, frames)))?;
+        let spec0 = args.view.spec(Some((0, frames)));
         if !matches!(spec0.camera, CameraSpec::Orbit { .. }) && !args.quiet {
             eprintln!("note: an explicit --camera does not move: every frame is the same image");
         }
         // Fail on a bad option before starting the workers.
-        general_options(&mesh, &spec0)?;
+        general_options(&mesh, &spec0).map_err(with_hint)?;
         let view = &args.view;
         run_movie(
             &job,
             |i| -> anyhow::Result<_> {
-                let spec = view.spec(Some((i, frames)))?;
+                let spec = view.spec(Some((i, frames)));
                 let (opts, render_opts) = general_options(&mesh, &spec)?;
                 Ok((build_scene(&mesh, &opts)?, render_opts))
             },
             progress.as_ref(),
-        )?
+        )
+        .map_err(movie_hint)?
     };
     if !args.quiet {
         eprintln!("{}", summary(&report, &job));
     }
     Ok(0)
+}
+
+/// The command line's hint for a movie error: the option to change.
+fn movie_hint(e: MovieError) -> anyhow::Error {
+    let hint = match &e {
+        MovieError::NoFrames { .. } => Some("--frames"),
+        MovieError::BadRange { .. } => Some("--first, --last and --frames"),
+        MovieError::BadShard { .. } => Some("--shard"),
+        MovieError::ResumeNeedsSequence => Some("--resume (use -o DIR)"),
+        MovieError::ShardNeedsSequence => Some("--shard (use -o DIR)"),
+        MovieError::TooManyFrames { .. } => Some("--frames, --first and --last"),
+        MovieError::ApngExtension { .. } => Some("--apng"),
+        MovieError::FfmpegNotFound { .. } => Some("--ffmpeg-bin"),
+        MovieError::OddSize { .. } => Some("--size"),
+        MovieError::BadPattern { .. } => Some("--pattern"),
+        MovieError::Threads { .. } => Some("--threads"),
+        _ => None,
+    };
+    match hint {
+        Some(h) => anyhow::Error::new(e).context(h),
+        None => anyhow::Error::new(e),
+    }
+}
+
+/// The movie's output file (APNG, video) must be in a folder that exists; checked before the
+/// input is read.
+fn check_movie_outputs(job: &MovieJob) -> anyhow::Result<()> {
+    match &job.sink {
+        Sink::Apng { path, .. } | Sink::Ffmpeg { path, .. } => check_file_folder(path),
+        Sink::Sequence { dir, .. } => super::output::check_output_folder(dir),
+        Sink::Discard => Ok(()),
+    }
 }
 
 fn ms_per_frame(d: std::time::Duration, n: usize) -> f64 {

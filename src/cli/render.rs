@@ -1,24 +1,28 @@
 //! `meshshot render [INPUT]`: a mesh (or, with none, the built-in demo scene) and view options
 //! in, an image out.
 
+use super::output::{check_image_memory, check_image_output, warn_if_empty};
 use super::stages::Stages;
 use anyhow::{bail, Context};
-use meshshot_core::framing::{general_options, CameraSpec, MapName, ViewSpec};
+use meshshot_core::framing::{
+    clamped_scalars, general_options, parse_vec3, CameraSpec, FramingError, MapName, ViewSpec,
+};
 use meshshot_core::io::image::PngCompression;
 use meshshot_core::scene::{build_scene, ShadingMode};
+use meshshot_core::text::{Color, Size};
 use std::path::PathBuf;
 use std::time::Instant;
 
 /// View options shared by `render` and `movie`.
 #[derive(clap::Args, Clone, Debug)]
 pub struct ViewArgs {
-    /// Image size, WIDTHxHEIGHT.
-    #[arg(long, default_value = "1000x1000", value_parser = parse_size)]
-    pub size: (usize, usize),
+    /// Image size, WIDTHxHEIGHT (each side 1 to 32768).
+    #[arg(long, default_value = "1000x1000")]
+    pub size: Size,
     /// `orbit:FRAME/N` (the course's path scaled to the mesh) or
-    /// `eye=x,y,z:focus=x,y,z:up=x,y,z:angle=deg`.
-    #[arg(long, default_value = "orbit:0/1000")]
-    pub camera: String,
+    /// `eye=x,y,z:focus=x,y,z:up=x,y,z:angle=deg` (up and angle optional: 0,1,0 and 30).
+    #[arg(long, default_value = "orbit:0/1000", allow_hyphen_values = true)]
+    pub camera: CameraSpec,
     /// Shading: per-pixel Phong, per-vertex Gouraud, flat (per face) or none.
     #[arg(long, value_parser = super::named::<ShadingMode>(), default_value = "phong")]
     pub shading: ShadingMode,
@@ -31,20 +35,20 @@ pub struct ViewArgs {
     /// Scalar range mapped onto the colour map, `lo,hi` (default: the data's range).
     #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
     pub range: Option<(f64, f64)>,
-    /// Light direction `x,y,z` pointing towards the light (default: from the camera).
+    /// Light direction `x,y,z` pointing towards the light, not zero (default: from the camera).
     #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
     pub light: Option<[f64; 3]>,
-    /// Ambient coefficient.
-    #[arg(long, default_value_t = 0.3)]
+    /// Ambient coefficient (a finite number >= 0).
+    #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
     pub ka: f64,
-    /// Diffuse coefficient.
-    #[arg(long, default_value_t = 0.7)]
+    /// Diffuse coefficient (a finite number >= 0).
+    #[arg(long, default_value_t = 0.7, allow_negative_numbers = true)]
     pub kd: f64,
-    /// Specular coefficient.
-    #[arg(long, default_value_t = 0.5)]
+    /// Specular coefficient (a finite number >= 0).
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     pub ks: f64,
-    /// Specular exponent.
-    #[arg(long, default_value_t = 20.0)]
+    /// Specular exponent (a finite number >= 0).
+    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
     pub alpha: f64,
     /// One-sided diffuse `max(0, L.N)` instead of two-sided `|L.N|`.
     #[arg(long)]
@@ -52,27 +56,54 @@ pub struct ViewArgs {
     /// Renormalise interpolated normals per pixel (`false` is the course's way).
     #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
     pub renormalize: bool,
-    /// Background colour, `r,g,b` bytes or `#rrggbb`.
-    #[arg(long, default_value = "0,0,0", value_parser = parse_color)]
-    pub background: [u8; 3],
+    /// Background colour: `r,g,b` bytes, `#rrggbb` or a CSS colour name (black, white,
+    /// steelblue, ...).
+    #[arg(long, default_value = "black")]
+    pub background: Color,
     /// Grid cells per axis of the demo isosurface (used when there is no input).
     #[arg(long, default_value_t = 96)]
     pub resolution: usize,
 }
 
+/// The option a view error is about, for the message.
+pub fn framing_hint(e: &FramingError) -> Option<&'static str> {
+    Some(match e {
+        FramingError::NoSuchArray(_) => "--color-by",
+        FramingError::EyeAtFocus | FramingError::UpParallel { .. } => "--camera",
+        FramingError::BadNumber { name, .. } => match *name {
+            "ka" => "--ka",
+            "kd" => "--kd",
+            "ks" => "--ks",
+            "alpha" => "--alpha",
+            _ => "--camera",
+        },
+        FramingError::BadLight(_) => "--light",
+        FramingError::OutOfRange { .. } => "the input's coordinates, or --camera",
+        FramingError::Empty => return None,
+    })
+}
+
+/// A view error with the option it is about.
+pub fn with_hint(e: FramingError) -> anyhow::Error {
+    match framing_hint(&e) {
+        Some(h) => anyhow::Error::new(e).context(h),
+        None => anyhow::Error::new(e),
+    }
+}
+
 impl ViewArgs {
     /// The library's view spec for camera frame `frame` (orbit cameras only move with it).
-    pub fn spec(&self, frame_override: Option<(i64, i64)>) -> anyhow::Result<ViewSpec> {
-        let mut camera = parse_camera(&self.camera).map_err(anyhow::Error::msg)?;
+    pub fn spec(&self, frame_override: Option<(i64, i64)>) -> ViewSpec {
+        let mut camera = self.camera;
         if let (Some((f, n)), CameraSpec::Orbit { .. }) = (frame_override, camera) {
             camera = CameraSpec::Orbit {
                 frame: f,
                 frames: n,
             };
         }
-        Ok(ViewSpec {
-            width: self.size.0,
-            height: self.size.1,
+        ViewSpec {
+            width: self.size.width,
+            height: self.size.height,
             camera,
             shading: self.shading,
             color_by: self.color_by.clone(),
@@ -85,20 +116,23 @@ impl ViewArgs {
             alpha: self.alpha,
             two_sided: !self.one_sided,
             renormalize: self.renormalize,
-            background: self.background,
-        })
+            background: self.background.0,
+        }
     }
 
-    /// The input mesh, or the demo isosurface when there is none.
+    /// The checks that need no mesh: the numbers of the view (before any file is read).
+    pub fn validate(&self) -> anyhow::Result<()> {
+        if !(8..=2048).contains(&self.resolution) {
+            bail!("--resolution must be 8 to 2048");
+        }
+        self.spec(None).validate().map_err(with_hint)
+    }
+
+    /// The input mesh (`-`: standard input), or the demo isosurface when there is none.
     pub fn load(&self, input: Option<&std::path::Path>) -> anyhow::Result<meshshot_core::Mesh> {
         match input {
-            Some(p) => Ok(meshshot_core::io::read_mesh(p)?),
-            None => {
-                if !(8..=2048).contains(&self.resolution) {
-                    bail!("--resolution must be 8 to 2048");
-                }
-                Ok(meshshot_core::framing::demo_mesh(self.resolution))
-            }
+            Some(p) => super::output::read_mesh(p),
+            None => Ok(meshshot_core::framing::demo_mesh(self.resolution)),
         }
     }
 }
@@ -109,9 +143,10 @@ impl ViewArgs {
     after_help = "Examples:\n  meshshot render -o demo.png                       (the built-in demo scene)\n  meshshot render mesh.vtk -o out.png --size 1920x1080 --camera orbit:250/1000\n  meshshot render mesh.vtk -o out.png --camera eye=0,0,50:focus=0,0,0:up=0,1,0:angle=30 --shading gouraud"
 )]
 pub struct RenderArgs {
-    /// Input mesh (.vtk or the course's .txt triangle format). None: the demo scene.
+    /// Input mesh (.vtk or the course's .txt triangle format; `-`: standard input). None: the
+    /// demo scene.
     pub input: Option<PathBuf>,
-    /// Output image (.png or .pnm).
+    /// Output image (.png, .pnm or .ppm), in a folder that exists.
     #[arg(short, long, default_value = "meshshot.png")]
     pub output: PathBuf,
     #[command(flatten)]
@@ -131,13 +166,17 @@ pub struct RenderArgs {
 }
 
 pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
+    // Everything that needs no mesh is checked before the (possibly long) read.
+    check_image_output(&args.output)?;
+    args.view.validate()?;
+    check_image_memory(args.view.size.width, args.view.size.height, 1)?;
     let mut stages = Stages::default();
     let t = Instant::now();
     let mesh = args.view.load(args.input.as_deref())?;
     stages.read = t.elapsed();
-    let spec = args.view.spec(None)?;
+    let spec = args.view.spec(None);
     let t = Instant::now();
-    let (opts, render_opts) = general_options(&mesh, &spec)?;
+    let (opts, render_opts) = general_options(&mesh, &spec).map_err(with_hint)?;
     let scene = build_scene(&mesh, &opts).context("building the scene")?;
     stages.setup = t.elapsed();
     let fb = stages.render(&scene, &render_opts, args.plain, args.threads);
@@ -145,135 +184,34 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
     if args.stats {
         eprintln!("{}", stages.report(&scene));
     }
-    if scene.stats.clamped_scalars > 0 {
-        eprintln!(
-            "warning: {} point scalars outside the colour map's range were clamped",
-            scene.stats.clamped_scalars
-        );
+    if let Some((n, lo, hi)) = clamped_scalars(&mesh, &spec).map_err(with_hint)? {
+        if n > 0 {
+            eprintln!(
+                "warning: {n} point scalars outside the colour map's range [{lo}, {hi}] were clamped"
+            );
+        }
     }
+    warn_if_empty(&fb, &scene, " (see --camera)");
     eprintln!("wrote {}", args.output.display());
     Ok(0)
 }
 
-/// `WIDTHxHEIGHT`, each 1..=32768.
-pub fn parse_size(s: &str) -> Result<(usize, usize), String> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("expected WIDTHxHEIGHT, got {s:?}"))?;
-    let w: usize = w
-        .trim()
-        .parse()
-        .map_err(|_| format!("bad width in {s:?}"))?;
-    let h: usize = h
-        .trim()
-        .parse()
-        .map_err(|_| format!("bad height in {s:?}"))?;
-    if w == 0 || h == 0 || w > 32768 || h > 32768 {
-        return Err(format!("size {s:?}: each side must be 1 to 32768"));
-    }
-    Ok((w, h))
-}
-
-fn parse_floats<const N: usize>(s: &str) -> Result<[f64; N], String> {
-    let parts: Vec<&str> = s.split(',').collect();
-    if parts.len() != N {
-        return Err(format!("expected {N} comma-separated numbers, got {s:?}"));
-    }
-    let mut out = [0.0; N];
-    for (o, p) in out.iter_mut().zip(parts) {
-        *o = p
-            .trim()
-            .parse()
-            .ok()
-            .filter(|v: &f64| v.is_finite())
-            .ok_or_else(|| format!("{p:?} is not a finite number"))?;
-    }
-    Ok(out)
-}
-
-pub fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
-    parse_floats::<3>(s)
-}
-
+/// `lo,hi` with lo < hi, both finite.
 pub fn parse_range(s: &str) -> Result<(f64, f64), String> {
-    let [lo, hi] = parse_floats::<2>(s)?;
+    let parts: Vec<&str> = s.split(',').collect();
+    let [lo, hi] = parts[..] else {
+        return Err(format!("expected lo,hi (two comma-separated numbers), got {s:?}"));
+    };
+    let num = |p: &str| {
+        p.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("{p:?} is not a finite number"))
+    };
+    let (lo, hi) = (num(lo)?, num(hi)?);
     if hi <= lo {
         return Err(format!("range {s:?}: hi must be larger than lo"));
     }
     Ok((lo, hi))
-}
-
-pub fn parse_color(s: &str) -> Result<[u8; 3], String> {
-    if let Some(hex) = s.strip_prefix('#') {
-        let v = u32::from_str_radix(hex, 16).map_err(|_| format!("bad colour {s:?}"))?;
-        if hex.len() != 6 {
-            return Err(format!("bad colour {s:?}: use #rrggbb"));
-        }
-        return Ok([(v >> 16) as u8, (v >> 8) as u8, v as u8]);
-    }
-    let parts: Vec<&str> = s.split(',').collect();
-    if parts.len() != 3 {
-        return Err(format!("expected r,g,b or #rrggbb, got {s:?}"));
-    }
-    let mut out = [0u8; 3];
-    for (o, p) in out.iter_mut().zip(parts) {
-        *o = p
-            .trim()
-            .parse()
-            .map_err(|_| format!("{p:?} is not a byte (0-255)"))?;
-    }
-    Ok(out)
-}
-
-/// `orbit:FRAME/N` or `eye=x,y,z:focus=x,y,z:up=x,y,z:angle=deg` (any order, up and angle
-/// optional: (0,1,0) and 30).
-pub fn parse_camera(s: &str) -> Result<CameraSpec, String> {
-    if let Some(rest) = s.strip_prefix("orbit") {
-        let rest = rest.strip_prefix(':').unwrap_or("0/1000");
-        let (f, n) = rest
-            .split_once('/')
-            .ok_or_else(|| format!("expected orbit:FRAME/N, got {s:?}"))?;
-        let frame: i64 = f
-            .trim()
-            .parse()
-            .map_err(|_| format!("bad frame in {s:?}"))?;
-        let frames: i64 = n
-            .trim()
-            .parse()
-            .map_err(|_| format!("bad frame count in {s:?}"))?;
-        if frames < 1 || frame < 0 || frame > frames {
-            return Err(format!("{s:?}: need 0 <= FRAME <= N and N >= 1"));
-        }
-        return Ok(CameraSpec::Orbit { frame, frames });
-    }
-    let (mut eye, mut focus, mut up, mut angle) = (None, None, Some([0.0, 1.0, 0.0]), 30.0);
-    for part in s.split(':') {
-        let (k, v) = part
-            .split_once('=')
-            .ok_or_else(|| format!("expected key=value in {part:?}"))?;
-        match k.trim() {
-            "eye" => eye = Some(parse_vec3(v)?),
-            "focus" => focus = Some(parse_vec3(v)?),
-            "up" => up = Some(parse_vec3(v)?),
-            "angle" => {
-                angle = v
-                    .trim()
-                    .parse()
-                    .ok()
-                    .filter(|a: &f64| *a > 0.0 && *a < 180.0)
-                    .ok_or_else(|| format!("angle {v:?} must be in (0, 180) degrees"))?
-            }
-            other => {
-                return Err(format!(
-                    "unknown camera key {other:?} (eye, focus, up, angle)"
-                ))
-            }
-        }
-    }
-    Ok(CameraSpec::Explicit {
-        eye: eye.ok_or("the camera needs eye=x,y,z")?,
-        focus: focus.ok_or("the camera needs focus=x,y,z")?,
-        up: up.unwrap_or([0.0, 1.0, 0.0]),
-        angle,
-    })
 }

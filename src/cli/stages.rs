@@ -76,7 +76,7 @@ impl Stages {
         self.encode = t.elapsed();
         let t = Instant::now();
         write_atomic(path, |w| w.write_all(&bytes))
-            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            .map_err(|e| anyhow::Error::new(e).context(path.display().to_string()))?;
         self.write = t.elapsed();
         Ok(())
     }
