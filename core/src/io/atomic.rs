@@ -250,6 +250,31 @@ mod tests {
 
     #[cfg(unix)]
     #[test]
+    fn a_planted_symlink_is_never_followed() {
+        // An attacker who can write in the output folder plants symlinks at the names a
+        // predictable scheme would use (`.NAME.tmp-<pid>-<n>`), pointing at a file of the
+        // victim's. The write must neither follow them nor touch the victim.
+        let dir = tempfile::tempdir().unwrap();
+        let victim = dir.path().join("victim.txt");
+        std::fs::write(&victim, b"precious").unwrap();
+        for n in 0..256 {
+            let name = format!(".out.png.tmp-{}-{n}", std::process::id());
+            std::os::unix::fs::symlink(&victim, dir.path().join(name)).unwrap();
+        }
+        let target = dir.path().join("out.png");
+        write_atomic(&target, |w| w.write_all(b"new image")).unwrap();
+        assert_eq!(std::fs::read(&victim).unwrap(), b"precious");
+        assert_eq!(std::fs::read(&target).unwrap(), b"new image");
+        // A symlink planted at the target itself is replaced (renamed over), not followed.
+        std::fs::remove_file(&target).unwrap();
+        std::os::unix::fs::symlink(&victim, &target).unwrap();
+        write_atomic(&target, |w| w.write_all(b"again")).unwrap();
+        assert_eq!(std::fs::read(&victim).unwrap(), b"precious");
+        assert!(!std::fs::symlink_metadata(&target).unwrap().file_type().is_symlink());
+    }
+
+    #[cfg(unix)]
+    #[test]
     fn liveness_of_other_processes() {
         // pid 1 exists; a pid above the kernel's maximum (2^22) cannot.
         assert!(!process_is_gone(1));
