@@ -8,6 +8,8 @@ pub mod pfm;
 pub mod tris_txt;
 pub mod vtk;
 pub mod vtk_write;
+pub mod vtk_xml;
+pub mod vtk_xml_write;
 
 pub use error::{Location, ReadError, ReadErrorKind};
 
@@ -39,6 +41,14 @@ pub static FORMATS: &[Format] = &[
         extensions: &["vtk"],
         sniff: vtk::sniff,
         read: vtk::read_datasets,
+    },
+    Format {
+        name: "VTK XML",
+        extensions: &[
+            "vti", "vtr", "vts", "vtp", "vtu", "pvti", "pvtr", "pvts", "pvtp", "pvtu", "vtm",
+        ],
+        sniff: vtk_xml::sniff,
+        read: vtk_xml::read_datasets,
     },
     Format {
         name: "triangle text",

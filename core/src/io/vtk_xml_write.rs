@@ -1,0 +1,1 @@
+//! VTK XML PolyData writer: a [`crate::Mesh`] in, a `.vtp` file out.
