@@ -79,11 +79,19 @@ pub fn parse_stl(b: &[u8], name: &str) -> Result<DataSet, ReadError> {
 
 /// Exact-coordinate point merging: an open-addressing table from `f32` bit patterns (with
 /// `-0.0` folded onto `0.0`) to point ids, which are handed out in first-occurrence order.
+///
+/// A small direct-mapped cache of recent points sits in front of the table: STL writers emit
+/// neighbouring facets together, so most corners were seen a few hundred facets ago and are
+/// found without touching the (large, cache-missing) table.
 struct PointMerger {
     slots: Vec<Slot>,
     mask: usize,
+    recent: Vec<Slot>,
     points: Vec<[f64; 3]>,
 }
+
+/// Entries of the recent-point cache (16 bytes each: 256 KiB).
+const RECENT: usize = 1 << 14;
 
 #[derive(Clone, Copy)]
 struct Slot {
@@ -94,41 +102,79 @@ struct Slot {
 const EMPTY: u32 = u32::MAX;
 
 impl PointMerger {
-    fn new() -> PointMerger {
-        PointMerger {
-            slots: vec![
+    /// A merger sized for `expected` distinct points (it grows past them).
+    fn new(expected: usize) -> Result<PointMerger, String> {
+        let n = expected
+            .saturating_mul(2)
+            .clamp(1024, 1 << 30)
+            .next_power_of_two();
+        let mut slots = Vec::new();
+        slots.try_reserve_exact(n).map_err(|e| e.to_string())?;
+        slots.resize(
+            n,
+            Slot {
+                key: [0; 3],
+                id: EMPTY,
+            },
+        );
+        Ok(PointMerger {
+            slots,
+            mask: n - 1,
+            recent: vec![
                 Slot {
                     key: [0; 3],
                     id: EMPTY
                 };
-                1024
+                RECENT
             ],
-            mask: 1023,
             points: Vec::new(),
-        }
+        })
     }
 
+    /// MurmurHash3's 64-bit finaliser over the three coordinates: nearby values (a grid's
+    /// coordinates differ in their low bits only) land far apart.
     #[inline]
     fn hash(k: [u32; 3]) -> usize {
-        let h = (k[0] as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-            ^ (k[1] as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
-            ^ (k[2] as u64).wrapping_mul(0x1656_67B1_9E37_79F9);
-        (h ^ (h >> 32)) as usize
+        let mut h =
+            ((k[0] as u64) << 32 | k[1] as u64) ^ (k[2] as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        h = (h ^ (h >> 33)).wrapping_mul(0xFF51_AFD7_ED55_8CCD);
+        h = (h ^ (h >> 33)).wrapping_mul(0xC4CE_B9FE_1A85_EC53);
+        (h ^ (h >> 33)) as usize
+    }
+
+    /// Reads the table slot of each point (a prefetch that works without `unsafe`).
+    fn warm(&self, points: &[[f32; 3]]) -> u32 {
+        points.iter().fold(0, |acc, p| {
+            let h = Self::hash(Self::key(*p));
+            acc ^ self.slots[h & self.mask].id
+        })
+    }
+
+    /// The table key of a point: its bit patterns, `-0.0` folded onto `0.0` (they are equal).
+    #[inline]
+    fn key(p: [f32; 3]) -> [u32; 3] {
+        let bits = |v: f32| if v == 0.0 { 0 } else { v.to_bits() };
+        [bits(p[0]), bits(p[1]), bits(p[2])]
     }
 
     /// The id of point `p` (a new one when no earlier corner had these coordinates).
     #[inline]
     fn insert(&mut self, p: [f32; 3]) -> Result<u32, String> {
-        // `-0.0 == 0.0`: fold the sign of zero so that both find the same slot.
-        let bits = |v: f32| if v == 0.0 { 0 } else { v.to_bits() };
-        let key = [bits(p[0]), bits(p[1]), bits(p[2])];
-        let mut i = Self::hash(key) & self.mask;
+        let key = Self::key(p);
+        let h = Self::hash(key);
+        let r = (h >> 48) & (RECENT - 1);
+        let cached = self.recent[r];
+        if cached.key == key && cached.id != EMPTY {
+            return Ok(cached.id);
+        }
+        let mut i = h & self.mask;
         loop {
             let s = self.slots[i];
             if s.id == EMPTY {
                 break;
             }
             if s.key == key {
+                self.recent[r] = s;
                 return Ok(s.id);
             }
             i = (i + 1) & self.mask;
@@ -138,6 +184,7 @@ impl PointMerger {
             return Err("more than 4294967294 distinct points".into());
         }
         self.slots[i] = Slot { key, id: id as u32 };
+        self.recent[r] = self.slots[i];
         self.points.try_reserve(1).map_err(|e| e.to_string())?;
         self.points.push([p[0] as f64, p[1] as f64, p[2] as f64]);
         if self.points.len() * 2 > self.slots.len() {
@@ -183,8 +230,9 @@ impl Builder {
         connectivity
             .try_reserve_exact(triangles_hint.saturating_mul(3))
             .map_err(|e| e.to_string())?;
+        // A closed triangle mesh has about half as many points as triangles.
         Ok(Builder {
-            merger: PointMerger::new(),
+            merger: PointMerger::new(triangles_hint / 2)?,
             connectivity,
         })
     }
@@ -263,28 +311,41 @@ fn parse_binary(b: &[u8], name: &str) -> Result<DataSet, ReadError> {
     let n = n as usize;
     let alloc = |e: String| ReadError::invalid(name, "triangles", Location::File, e);
     let mut builder = Builder::new(n).map_err(alloc)?;
-    for (t, facet) in b[HEADER + 4..].chunks_exact(FACET).enumerate() {
-        let mut c = [[0f32; 3]; 3];
-        for (k, corner) in c.iter_mut().enumerate() {
-            for (j, v) in corner.iter_mut().enumerate() {
-                let o = 12 + 12 * k + 4 * j;
-                *v = f32::from_le_bytes([facet[o], facet[o + 1], facet[o + 2], facet[o + 3]]);
-                if !v.is_finite() {
-                    return Err(ReadError::invalid(
-                        name,
-                        format!("facet {t}"),
-                        Location::Byte(HEADER + 4 + t * FACET + o),
-                        format!(
-                            "vertex {k} has a non-finite coordinate ({v}); STL readers (VTK's \
-                             too) refuse these"
-                        ),
-                    ));
+    // Facets in batches: decode a batch, touch the table slots of all its corners at once (the
+    // loads are independent, so their cache misses overlap), then merge corner by corner.
+    const BATCH: usize = 32;
+    let mut corners = [[0f32; 3]; 3 * BATCH];
+    for (bi, batch) in b[HEADER + 4..].chunks(FACET * BATCH).enumerate() {
+        let facets = batch.len() / FACET;
+        for (f, facet) in batch.chunks_exact(FACET).enumerate() {
+            for k in 0..3 {
+                for j in 0..3 {
+                    let o = 12 + 12 * k + 4 * j;
+                    let v =
+                        f32::from_le_bytes([facet[o], facet[o + 1], facet[o + 2], facet[o + 3]]);
+                    if !v.is_finite() {
+                        let t = bi * BATCH + f;
+                        return Err(ReadError::invalid(
+                            name,
+                            format!("facet {t}"),
+                            Location::Byte(HEADER + 4 + t * FACET + o),
+                            format!(
+                                "vertex {k} has a non-finite coordinate ({v}); STL readers \
+                                 (VTK's too) refuse these"
+                            ),
+                        ));
+                    }
+                    corners[3 * f + k][j] = v;
                 }
             }
         }
-        builder
-            .triangle(c)
-            .map_err(|e| ReadError::invalid(name, format!("facet {t}"), Location::File, e))?;
+        std::hint::black_box(builder.merger.warm(&corners[..3 * facets]));
+        for f in 0..facets {
+            let c = [corners[3 * f], corners[3 * f + 1], corners[3 * f + 2]];
+            builder.triangle(c).map_err(|e| {
+                ReadError::invalid(name, format!("facet {}", bi * BATCH + f), Location::File, e)
+            })?;
+        }
     }
     builder
         .finish("STL binary".into(), String::new())
