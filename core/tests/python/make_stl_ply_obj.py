@@ -79,6 +79,18 @@ def case(name, ext, image="exact", extra=()):
     fname = path(f"{name}.{ext}")
     poly = vtk_read(fname)
     assert poly.GetNumberOfPoints() > 0, f"VTK read nothing from {fname}"
+    # meshshot's legacy reader has no string arrays: drop the field data vtkOBJReader adds
+    # (MaterialNames); it holds no geometry.
+    fd = poly.GetFieldData()
+    for k in reversed(range(fd.GetNumberOfArrays())):
+        if fd.GetAbstractArray(k).IsA("vtkStringArray"):
+            fd.RemoveArray(k)
+    # vtkOBJReader 9.7 gives GroupIds one tuple per polygon, not per cell, when the file has
+    # lines or points: a legacy file with it is invalid, so drop cell arrays of the wrong size.
+    cd = poly.GetCellData()
+    for k in reversed(range(cd.GetNumberOfArrays())):
+        if cd.GetAbstractArray(k).GetNumberOfTuples() != poly.GetNumberOfCells():
+            cd.RemoveArray(k)
     w = vtk.vtkPolyDataWriter()
     w.SetFileName(path(f"{name}.vtk"))
     w.SetInputData(poly)
@@ -291,7 +303,9 @@ with open(path("obj_hand_forms.obj"), "w") as f:
     f.write("\n".join(lines) + "\n")
 case("obj_hand_forms", "obj")
 
-# By hand: `v/vt` corners, absolute and relative.
+# By hand: `v/vt` corners, absolute and relative. vtkOBJReader gives each corner its own point,
+# so normals computed from its connectivity are per face, meshshot's (shared points) smooth:
+# only the covered pixels can agree.
 lines = []
 for j in range(3):
     for i in range(3):
@@ -303,7 +317,7 @@ lines.append("f -4/-4 -3/-3 -1/-2")  # points 6 7 9
 lines.append("f 4/1 5/2 8/3 7/4")
 with open(path("obj_hand_vt.obj"), "w") as f:
     f.write("\n".join(lines) + "\n")
-case("obj_hand_vt", "obj")
+case("obj_hand_vt", "obj", image="coverage")
 
 # By hand: a crease (a point with two different normals): meshshot ignores the normals, VTK keeps
 # them per corner, so only the covered pixels can agree.
