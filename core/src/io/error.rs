@@ -39,14 +39,18 @@ pub enum ReadErrorKind {
 /// A mesh file that could not be read.
 ///
 /// Displayed as one line, `file: SECTION at byte N: what` (or `at line N`); for an OS error the
-/// line ends at `cannot read it` and the OS's words are the error's source, so that a chain
+/// line ends at `file: cannot read it` and the OS's words are the error's source, so that a chain
 /// printer says them once.
 #[derive(Debug)]
 pub struct ReadError {
+    /// The file as the caller named it (the readers use the path's `display()`; in-memory
+    /// parsers take any name), the first word of the message.
     pub file: String,
     /// The part of the file being read (`POINTS`, `DataArray "Points"`, `facet 12`, `header`).
     pub section: String,
+    /// Where in the file: a line, a byte offset, or the whole file.
     pub location: Location,
+    /// What went wrong (an OS error, bad bytes, or nothing to draw).
     pub kind: ReadErrorKind,
 }
 
@@ -107,7 +111,7 @@ impl ReadError {
 impl fmt::Display for ReadError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match &self.kind {
-            ReadErrorKind::Io(_) => write!(f, "{}: cannot read it", self.file),
+            ReadErrorKind::Io(_) => write!(f, "{}: {}: cannot read it", self.file, self.section),
             _ => write!(
                 f,
                 "{}: {}{}: {}",
