@@ -177,13 +177,13 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
     let sink = if let Some(path) = &args.apng {
         Sink::Apng {
             path: path.clone(),
-            fps: meshshot_core::movie::FrameRate::whole(u32::from(args.fps)),
+            fps: args.fps,
         }
     } else if let Some(path) = &args.ffmpeg {
         Sink::Ffmpeg {
             path: path.clone(),
             bin: args.ffmpeg_bin.clone(),
-            fps: meshshot_core::movie::FrameRate::whole(u32::from(args.fps)),
+            fps: args.fps,
         }
     } else if args.no_output {
         Sink::Discard
