@@ -1,6 +1,7 @@
 //! Criterion benchmarks of the pipeline's stages: generated meshes in; timings of scene build
 //! (torus 1M), plain vs fast render (torus 100k), PNG encode (1000x1000) and binary VTK parse
-//! (1M triangles, in memory) out. Short by design: 10 samples, a few seconds each.
+//! (1M triangles, in memory) and VTK XML parse (the same mesh as .vtp, appended raw and ASCII)
+//! out. Short by design: 10 samples, a few seconds each.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use meshshot_core::bench::{course_1e_options, TORUS_100K, TORUS_1M};
@@ -74,9 +75,22 @@ fn bench_vtk_parse(c: &mut Criterion) {
     });
 }
 
+fn bench_vtk_xml_parse(c: &mut Criterion) {
+    let mesh = TORUS_1M.make();
+    let mut g = c.benchmark_group("vtk_xml_parse/torus_1m");
+    for (name, binary) in [("appended_raw", true), ("ascii", false)] {
+        let bytes = meshshot_core::io::vtk_xml_write::vtp_bytes(&mesh, binary);
+        let path = std::path::Path::new("torus_1m.vtp");
+        g.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| meshshot_core::io::vtk_xml::read_datasets(black_box(&bytes), path).unwrap())
+        });
+    }
+    g.finish();
+}
+
 criterion_group! {
     name = stages;
     config = config();
-    targets = bench_build_scene, bench_render, bench_png, bench_vtk_parse
+    targets = bench_build_scene, bench_render, bench_png, bench_vtk_parse, bench_vtk_xml_parse
 }
 criterion_main!(stages);

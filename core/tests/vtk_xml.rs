@@ -43,7 +43,12 @@ fn generated() -> Option<&'static Path> {
         let py = python()?;
         let dir = tmp("vtk_xml_generated");
         let st = Command::new(&py).arg(script()).arg(&dir).status().unwrap();
-        assert!(st.success(), "{} {} failed", py.display(), script().display());
+        assert!(
+            st.success(),
+            "{} {} failed",
+            py.display(),
+            script().display()
+        );
         Some(dir)
     })
     .as_deref()
@@ -185,7 +190,10 @@ fn differences(got: &DataSet, want: &Expected) -> Vec<String> {
         d.push(format!("kind {} vs VTK's {}", got.kind.name(), want.kind));
     }
     if got.block_name != want.name {
-        d.push(format!("block name {:?} vs VTK's {:?}", got.block_name, want.name));
+        d.push(format!(
+            "block name {:?} vs VTK's {:?}",
+            got.block_name, want.name
+        ));
     }
     if got.dims != want.dims {
         d.push(format!("dims {:?} vs VTK's {:?}", got.dims, want.dims));
@@ -206,7 +214,13 @@ fn differences(got: &DataSet, want: &Expected) -> Vec<String> {
         let want_types: Vec<u8> = want
             .types
             .iter()
-            .map(|&t| if want.kind == "PolyData" && t == 9 { 7 } else { t })
+            .map(|&t| {
+                if want.kind == "PolyData" && t == 9 {
+                    7
+                } else {
+                    t
+                }
+            })
             .collect();
         let types: Vec<u8> = got.cells.types.iter().map(|t| t.0).collect();
         if types != want_types {
@@ -296,7 +310,10 @@ fn every_file_vtk_writes_reads_as_vtk_reads_it() {
         failures.extend(compare_file(dir, name));
         sets += parse_dump(&dir.join(format!("{name}.dump"))).len();
     }
-    println!("{} files, {sets} data sets compared with VTK's reader", files.len());
+    println!(
+        "{} files, {sets} data sets compared with VTK's reader",
+        files.len()
+    );
     assert!(
         failures.is_empty(),
         "{} differences:\n{}",
@@ -310,10 +327,32 @@ fn every_encoding_is_covered() {
     let Some(dir) = generated() else { return };
     let files = manifest(dir);
     for needle in [
-        "_ascii_", "_binary_none_", "_binary_zlib_", "_binary_lz4_", "_binary_lzma_",
-        "_appended_raw_none_", "_appended_raw_lzma_", "_appended_b64_zlib_", "_u64_", "_u32_",
-        "_i32.", "_i64.", ".vti", ".vtr", ".vts", ".vtp", ".vtu", ".pvtu", ".pvtp", ".pvti",
-        ".pvts", ".pvtr", ".vtm", "be_appended", "be_binary_zlib", "old_polyhedra",
+        "_ascii_",
+        "_binary_none_",
+        "_binary_zlib_",
+        "_binary_lz4_",
+        "_binary_lzma_",
+        "_appended_raw_none_",
+        "_appended_raw_lzma_",
+        "_appended_b64_zlib_",
+        "_u64_",
+        "_u32_",
+        "_i32.",
+        "_i64.",
+        ".vti",
+        ".vtr",
+        ".vts",
+        ".vtp",
+        ".vtu",
+        ".pvtu",
+        ".pvtp",
+        ".pvti",
+        ".pvts",
+        ".pvtr",
+        ".vtm",
+        "be_appended",
+        "be_binary_zlib",
+        "old_polyhedra",
     ] {
         assert!(
             files.iter().any(|f| f.contains(needle)),
@@ -392,7 +431,11 @@ fn write_vtp_output_reads_in_vtk_as_the_mesh() {
     let m = writer_mesh(dir);
     let out = tmp("vtk_xml_writer");
     for binary in [true, false] {
-        let path = out.join(if binary { "w_binary.vtp" } else { "w_ascii.vtp" });
+        let path = out.join(if binary {
+            "w_binary.vtp"
+        } else {
+            "w_ascii.vtp"
+        });
         vtk_xml_write::write_vtp(&m, &path, binary).unwrap();
         let dump = path.with_extension("dump");
         let st = Command::new(&py)
@@ -495,7 +538,11 @@ fn damaged_files_give_a_data_set_or_an_error_never_a_panic_or_a_hang() {
             let at = n * k / 24;
             variants.push((format!("cut at {at}"), bytes[..at].to_vec()));
         }
-        for at in [n.saturating_sub(1), n.saturating_sub(7), n.saturating_sub(40)] {
+        for at in [
+            n.saturating_sub(1),
+            n.saturating_sub(7),
+            n.saturating_sub(40),
+        ] {
             variants.push((format!("cut at {at}"), bytes[..at].to_vec()));
         }
         // Flipped bytes and overwritten words (counts and sizes become huge).
@@ -524,7 +571,10 @@ fn damaged_files_give_a_data_set_or_an_error_never_a_panic_or_a_hang() {
     }
     println!("{cases} damaged files: {ok} read, {errors} errors");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert!(errors > cases / 3, "only {errors} of {cases} damaged files were refused");
+    assert!(
+        errors > cases / 3,
+        "only {errors} of {cases} damaged files were refused"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -537,9 +587,13 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 }
 
 fn vtm(files: &[&str]) -> String {
-    let mut s = String::from("<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\"><vtkMultiBlockDataSet>\n");
+    let mut s = String::from(
+        "<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\"><vtkMultiBlockDataSet>\n",
+    );
     for (i, f) in files.iter().enumerate() {
-        s.push_str(&format!("<DataSet index=\"{i}\" name=\"b{i}\" file=\"{f}\"/>\n"));
+        s.push_str(&format!(
+            "<DataSet index=\"{i}\" name=\"b{i}\" file=\"{f}\"/>\n"
+        ));
     }
     s + "</vtkMultiBlockDataSet></VTKFile>\n"
 }
@@ -556,7 +610,10 @@ fn a_file_that_includes_itself_is_a_clear_error() {
     let d = tmp("vtk_xml_self");
     let p = write(&d, "self.vtm", &vtm(&["self.vtm"]));
     let e = read_datasets(&p).unwrap_err().to_string();
-    assert!(e.contains("self.vtm -> self.vtm") && e.contains("cannot include itself"), "{e}");
+    assert!(
+        e.contains("self.vtm -> self.vtm") && e.contains("cannot include itself"),
+        "{e}"
+    );
     write(&d, "a.vtm", &vtm(&["tri.vtp", "b.vtm"]));
     write(&d, "b.vtm", &vtm(&["a.vtm"]));
     write(&d, "tri.vtp", TRIANGLE_VTP);
@@ -568,7 +625,11 @@ fn a_file_that_includes_itself_is_a_clear_error() {
 fn nesting_without_end_is_refused() {
     let d = tmp("vtk_xml_deep");
     for i in 0..40 {
-        write(&d, &format!("n{i}.vtm"), &vtm(&[&format!("n{}.vtm", i + 1)]));
+        write(
+            &d,
+            &format!("n{i}.vtm"),
+            &vtm(&[&format!("n{}.vtm", i + 1)]),
+        );
     }
     write(&d, "n40.vtm", &vtm(&["tri.vtp"]));
     write(&d, "tri.vtp", TRIANGLE_VTP);
@@ -592,7 +653,10 @@ fn a_missing_or_bad_piece_names_the_piece_and_the_summary() {
     let p = write(&d, "s.pvtp", summary);
     let e = read_datasets(&p).unwrap_err();
     let s = e.to_string();
-    assert!(s.contains("missing.vtp") && s.contains("Piece 1") && s.contains("s.pvtp"), "{s}");
+    assert!(
+        s.contains("missing.vtp") && s.contains("Piece 1") && s.contains("s.pvtp"),
+        "{s}"
+    );
     assert_eq!(e.io_kind(), Some(std::io::ErrorKind::NotFound));
     write(&d, "missing.vtp", &TRIANGLE_VTP.replace("0 1 2", "0 1 7"));
     let s = read_datasets(&p).unwrap_err().to_string();

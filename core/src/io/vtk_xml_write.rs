@@ -175,7 +175,8 @@ fn cell_sources(mesh: &Mesh) -> Option<Vec<u32>> {
         && mesh.line_cells.len() == mesh.lines.len()
         && mesh.triangle_cells.len() == mesh.triangles.len();
     if complete {
-        let mut v = Vec::with_capacity(mesh.vertices.len() + mesh.lines.len() + mesh.triangles.len());
+        let mut v =
+            Vec::with_capacity(mesh.vertices.len() + mesh.lines.len() + mesh.triangles.len());
         v.extend_from_slice(&mesh.vertex_cells);
         v.extend_from_slice(&mesh.line_cells);
         v.extend_from_slice(&mesh.triangle_cells);
@@ -189,7 +190,12 @@ fn cell_sources(mesh: &Mesh) -> Option<Vec<u32>> {
 /// `Scalars="a" Normals="n" Vectors="v"` for the first arrays of those kinds.
 fn active_attributes(arrays: &[(&DataArray, Out)]) -> String {
     let mut s = String::new();
-    let first = |pred: &dyn Fn(&DataArray) -> bool| arrays.iter().find(|(a, _)| pred(a)).map(|(a, _)| a.name.as_str());
+    let first = |pred: &dyn Fn(&DataArray) -> bool| {
+        arrays
+            .iter()
+            .find(|(a, _)| pred(a))
+            .map(|(a, _)| a.name.as_str())
+    };
     if let Some(n) = first(&|a| matches!(a.kind, ArrayKind::Scalars | ArrayKind::ColorScalars)) {
         s.push_str(&format!(" Scalars=\"{}\"", escape(n)));
     }
@@ -230,7 +236,9 @@ fn fits(ty: ScalarType, v: f64) -> bool {
         ScalarType::I32 => int(-2147483648.0, 2147483647.0),
         ScalarType::U32 => int(0.0, 4294967295.0),
         // The largest f64 below 2^63 / 2^64 (2^63 and 2^64 themselves do not fit).
-        ScalarType::I64 => v.fract() == 0.0 && (-9223372036854775808.0..9223372036854775808.0).contains(&v),
+        ScalarType::I64 => {
+            v.fract() == 0.0 && (-9223372036854775808.0..9223372036854775808.0).contains(&v)
+        }
         ScalarType::U64 => v.fract() == 0.0 && (0.0..18446744073709551616.0).contains(&v),
     }
 }

@@ -108,7 +108,11 @@ pub fn scalar_type(name: &str, header_u64: bool) -> Option<ScalarType> {
 /// Where an array's bytes come from.
 pub enum Source<'a> {
     /// Raw bytes `file[pos..end]` (appended raw data).
-    Raw { file: &'a [u8], pos: usize, end: usize },
+    Raw {
+        file: &'a [u8],
+        pos: usize,
+        end: usize,
+    },
     /// Base64 text in these byte ranges of the file (inline binary, or appended base64).
     Base64(Base64<'a>),
 }
@@ -221,7 +225,11 @@ impl<'a> Base64<'a> {
     fn remaining_bound(&self) -> usize {
         let mut chars = 0usize;
         for (i, r) in self.ranges.iter().enumerate().skip(self.ri) {
-            chars += if i == self.ri { r.end - self.pos } else { r.len() };
+            chars += if i == self.ri {
+                r.end - self.pos
+            } else {
+                r.len()
+            };
         }
         chars / 4 * 3 + 3 + (self.n_pending - self.p_pending)
     }
@@ -289,20 +297,24 @@ impl<'a> Base64<'a> {
 
     /// Appends the next `n` decoded bytes to `out`.
     fn read(&mut self, n: usize, out: &mut Vec<u8>, what: &str) -> Result<(), DecodeError> {
-        let goal = out.len() + n;
-        while out.len() < goal {
+        let first = out.len();
+        let goal = first + n;
+        out.resize(goal, 0);
+        let mut w = first;
+        while w < goal {
             if self.p_pending < self.n_pending {
-                let k = (self.n_pending - self.p_pending).min(goal - out.len());
-                out.extend_from_slice(&self.pending[self.p_pending..self.p_pending + k]);
+                let k = (self.n_pending - self.p_pending).min(goal - w);
+                out[w..w + k].copy_from_slice(&self.pending[self.p_pending..self.p_pending + k]);
                 self.p_pending += k;
+                w += k;
                 continue;
             }
             // Fast path: whole groups of 8 characters (6 bytes) inside the current range.
             if let Some(r) = self.ranges.get(self.ri) {
-                let groups = ((r.end - self.pos) / 8).min((goal - out.len()) / 6);
-                let mut g = 0;
-                while g < groups {
-                    let c = &self.file[self.pos..self.pos + 8];
+                let groups = ((r.end - self.pos) / 8).min((goal - w) / 6);
+                let text = &self.file[self.pos..self.pos + 8 * groups];
+                let mut done = 0;
+                for c in text.chunks_exact(8) {
                     let mut acc: u64 = 0;
                     let mut bad = 0u8;
                     for &ch in c {
@@ -313,21 +325,25 @@ impl<'a> Base64<'a> {
                     if bad & 0xc0 != 0 {
                         break; // a blank, `=` or bad character: the slow path says which
                     }
-                    out.extend_from_slice(&acc.to_be_bytes()[2..8]);
-                    self.pos += 8;
-                    g += 1;
+                    let bytes = (acc << 16).to_be_bytes();
+                    if w + 8 <= goal {
+                        out[w..w + 8].copy_from_slice(&bytes);
+                    } else {
+                        out[w..w + 6].copy_from_slice(&bytes[..6]);
+                    }
+                    w += 6;
+                    done += 1;
                 }
-                if g > 0 {
+                self.pos += 8 * done;
+                if done > 0 {
                     continue;
                 }
             }
             if !self.quantum(what)? {
+                out.truncate(w);
                 return fail(
                     self.pos,
-                    format!(
-                        "{what}: base64 text ends after {} of {n} bytes",
-                        n - (goal - out.len())
-                    ),
+                    format!("{what}: base64 text ends after {} of {n} bytes", w - first),
                 );
             }
         }
@@ -414,7 +430,9 @@ pub fn read_payload<'a>(
         .checked_mul(bs)
         .and_then(|t| t.checked_add(last))
         .and_then(|t| usize::try_from(t).ok());
-    let limit = total_c.saturating_mul(MAX_RATIO).saturating_add(RATIO_SLACK);
+    let limit = total_c
+        .saturating_mul(MAX_RATIO)
+        .saturating_add(RATIO_SLACK);
     let Some(total_u) = total_u.filter(|&t| t <= limit) else {
         return fail(
             at,
@@ -546,7 +564,9 @@ fn xz_decompress(data: &[u8], out: &mut [u8]) -> Result<(), String> {
         let id = varint(&mut q)?;
         let props = varint(&mut q)?;
         if id != 0x21 || props != 1 {
-            return Err(format!("lzma: xz filter {id:#x} is not supported (only LZMA2)"));
+            return Err(format!(
+                "lzma: xz filter {id:#x} is not supported (only LZMA2)"
+            ));
         }
         let Some(&dict_byte) = h.get(q) else {
             return Err("lzma: an xz block header is malformed".into());
@@ -594,7 +614,7 @@ fn xz_decompress(data: &[u8], out: &mut [u8]) -> Result<(), String> {
         produced += n;
         // Block padding to a multiple of four, then the check.
         let mut e = block_start + hlen + used;
-        while (e - block_start) % 4 != 0 {
+        while !(e - block_start).is_multiple_of(4) {
             if data.get(e) != Some(&0) {
                 return Err("lzma: bad xz block padding".into());
             }
@@ -698,6 +718,70 @@ pub fn to_i64(raw: &[u8], ty: ScalarType, big_endian: bool) -> Result<Vec<i64>, 
     })
 }
 
+/// A point id that is out of range: its index and value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BadId {
+    pub index: usize,
+    pub value: i128,
+}
+
+/// Converts raw integer point ids of type `ty` to `u32`, each checked to be below `n_points`
+/// (and below 2^32): one pass, the first bad id found in a second pass only on failure.
+pub fn to_ids(
+    raw: &[u8],
+    ty: ScalarType,
+    big_endian: bool,
+    n_points: usize,
+) -> Result<Vec<u32>, BadId> {
+    let limit = n_points.min(u32::MAX as usize + 1) as u64;
+    // Every value as u64 (negative ones wrap to >= 2^63, so they fail the check too).
+    macro_rules! ids {
+        ($t:ty, $n:expr, $wide:ty) => {{
+            let get = |c: &[u8]| -> $t {
+                let b: [u8; $n] = c.try_into().unwrap_or([0; $n]);
+                if big_endian {
+                    <$t>::from_be_bytes(b)
+                } else {
+                    <$t>::from_le_bytes(b)
+                }
+            };
+            let mut max = 0u64;
+            let v: Vec<u32> = raw
+                .chunks_exact($n)
+                .map(|c| {
+                    let x = get(c) as $wide as u64;
+                    max = max.max(x);
+                    x as u32
+                })
+                .collect();
+            if max >= limit {
+                let (index, value) = raw
+                    .chunks_exact($n)
+                    .enumerate()
+                    .map(|(i, c)| (i, get(c)))
+                    .find(|&(_, x)| x as $wide as u64 >= limit)
+                    .map(|(i, x)| (i, x as i128))
+                    .unwrap_or((0, 0));
+                return Err(BadId { index, value });
+            }
+            v
+        }};
+    }
+    Ok(match ty {
+        ScalarType::I8 => ids!(i8, 1, i64),
+        ScalarType::U8 => ids!(u8, 1, u64),
+        ScalarType::I16 => ids!(i16, 2, i64),
+        ScalarType::U16 => ids!(u16, 2, u64),
+        ScalarType::I32 => ids!(i32, 4, i64),
+        ScalarType::U32 => ids!(u32, 4, u64),
+        ScalarType::I64 => ids!(i64, 8, i64),
+        ScalarType::U64 => ids!(u64, 8, u64),
+        ScalarType::Bit | ScalarType::F32 | ScalarType::F64 => {
+            return Err(BadId { index: 0, value: 0 })
+        }
+    })
+}
+
 /// One ASCII number that is not valid for its type: its index and file offset.
 #[derive(Debug)]
 pub struct AsciiError {
@@ -727,7 +811,11 @@ impl<'a> Tokens<'a> {
     pub fn bound(&self) -> usize {
         let mut n = 0;
         for (i, r) in self.ranges.iter().enumerate().skip(self.ri) {
-            n += if i == self.ri { r.end - self.pos } else { r.len() };
+            n += if i == self.ri {
+                r.end - self.pos
+            } else {
+                r.len()
+            };
         }
         n / 2 + 1
     }
@@ -870,7 +958,7 @@ mod tests {
     use super::*;
 
     fn b64(text: &[u8], n: usize) -> Result<Vec<u8>, DecodeError> {
-        let mut d = Base64::new(text, vec![0..text.len()]);
+        let mut d = Base64::new(text, std::iter::once(0..text.len()).collect());
         let mut out = Vec::new();
         d.read(n, &mut out, "t")?;
         Ok(out)

@@ -26,8 +26,8 @@
 //!   the header is 64-bit, else `Int32`), any `NumberOfComponents`.
 //! - `<PointData Scalars="a" Normals="n" Vectors="v" Tensors="t" TCoords="c">`: the named arrays
 //!   get [`ArrayKind::Scalars`], `Normals`, `Vectors` or `Other`; the rest are
-//!   [`ArrayKind::Field`]. `<FieldData>` arrays go to [`DataSet::field_arrays`] (of every piece
-//!   of the file).
+//!   [`ArrayKind::Field`]. The data set's `<FieldData>` arrays go to the first piece's
+//!   [`DataSet::field_arrays`] (a piece's own `<FieldData>`, if any, to that piece).
 //!
 //! # Choices
 //! - Values become `f64`: every type up to 32 bits and `Float32` converts exactly; `Int64` /
@@ -43,8 +43,10 @@
 //!   per axis without a direction matrix; with one, `x_r = m_r0 i + m_r1 j + m_r2 k + origin_r`
 //!   where `m_rc = direction_rc * ((origin_c + spacing_c) - origin_c)` (VTK derives the spacing
 //!   from its two-value coordinate arrays) and `i, j, k` are extent indices.
-//! - A lattice's points are not backed by bytes in the file, so a structured piece may have at
-//!   most 2^24 points plus 1032 per byte of the file (what its point arrays could hold).
+//! - A lattice's points are not backed by bytes in the file, so the image and rectilinear pieces
+//!   of a file may have at most 2^24 points plus 1032 per byte of the file in all (what their
+//!   point arrays could hold). Likewise the binary arrays of one file may decode to at most 1032
+//!   bytes per byte of the file plus 64 MiB in all (appended arrays can share an offset).
 //! - Point ids are checked against the piece's points. Offsets must start at or above 0, never
 //!   decrease and not pass the end of the connectivity.
 //!
@@ -166,12 +168,25 @@ struct FileReader<'a> {
     version: String,
     type_name: String,
     ftype: FileType,
+    /// Bytes of binary data the file's arrays may still decode to, in all: appended arrays may
+    /// share offsets, so without this a small file could decode one block many times.
+    decoded_budget: Cell<usize>,
+    /// Lattice points (not backed by bytes) the file's structured pieces may still have.
+    points_budget: Cell<usize>,
 }
 
 /// Values of a DataArray and where they are (for later messages, e.g. a bad point id).
 struct Values<T> {
     values: Vec<T>,
-    location: Location,
+    location: Where,
+}
+
+/// Where an array is: its element's start in the XML text (reported as a line, computed only
+/// for a message), or the file offset of its binary data.
+#[derive(Debug, Clone, Copy)]
+enum Where {
+    Text(usize),
+    Byte(usize),
 }
 
 impl<'a> FileReader<'a> {
@@ -204,12 +219,20 @@ impl<'a> FileReader<'a> {
         let big_endian = match root.attr("byte_order") {
             None | Some("LittleEndian") => false,
             Some("BigEndian") => true,
-            Some(o) => return Err(bad(format!("byte_order=\"{o}\" is neither LittleEndian nor BigEndian"))),
+            Some(o) => {
+                return Err(bad(format!(
+                    "byte_order=\"{o}\" is neither LittleEndian nor BigEndian"
+                )))
+            }
         };
         let header_u64 = match root.attr("header_type") {
             None | Some("UInt32") => false,
             Some("UInt64") => true,
-            Some(h) => return Err(bad(format!("header_type=\"{h}\" is neither UInt32 nor UInt64"))),
+            Some(h) => {
+                return Err(bad(format!(
+                    "header_type=\"{h}\" is neither UInt32 nor UInt64"
+                )))
+            }
         };
         let compressor = match root.attr("compressor") {
             None | Some("") => None,
@@ -233,6 +256,8 @@ impl<'a> FileReader<'a> {
             version: root.attr("version").unwrap_or("0.1").to_string(),
             type_name,
             ftype,
+            decoded_budget: Cell::new(bytes.len().saturating_mul(1032).saturating_add(1 << 26)),
+            points_budget: Cell::new(bytes.len().saturating_mul(1032).saturating_add(1 << 24)),
         })
     }
 
@@ -240,7 +265,11 @@ impl<'a> FileReader<'a> {
         &self.doc.elements[i]
     }
 
-    fn children<'s>(&'s self, el: &'a Element, name: &'s str) -> impl Iterator<Item = &'a Element> + 's {
+    fn children<'s>(
+        &'s self,
+        el: &'a Element,
+        name: &'s str,
+    ) -> impl Iterator<Item = &'a Element> + 's {
         let doc: &'a Document = self.doc;
         el.children
             .iter()
@@ -256,6 +285,13 @@ impl<'a> FileReader<'a> {
         Location::Line(xml::line_of(self.bytes, el.start))
     }
 
+    fn loc(&self, w: Where) -> Location {
+        match w {
+            Where::Text(offset) => Location::Line(xml::line_of(self.bytes, offset)),
+            Where::Byte(offset) => Location::Byte(offset),
+        }
+    }
+
     fn invalid(&self, section: &str, location: Location, message: impl Into<String>) -> ReadError {
         ReadError::invalid(self.file, section, location, message)
     }
@@ -265,7 +301,12 @@ impl<'a> FileReader<'a> {
     }
 
     /// An attribute of non-negative integers (`Extent`, `NumberOfPoints`, ...).
-    fn attr_usize(&self, el: &Element, name: &str, section: &str) -> Result<Option<usize>, ReadError> {
+    fn attr_usize(
+        &self,
+        el: &Element,
+        name: &str,
+        section: &str,
+    ) -> Result<Option<usize>, ReadError> {
         let Some(v) = el.attr(name) else {
             return Ok(None);
         };
@@ -289,11 +330,7 @@ impl<'a> FileReader<'a> {
         let parsed: Option<Vec<T>> = v.split_ascii_whitespace().map(|t| t.parse().ok()).collect();
         match parsed {
             Some(p) if p.len() == n => Ok(Some(p)),
-            _ => Err(self.at_el(
-                section,
-                el,
-                format!("{name}=\"{v}\" is not {n} numbers"),
-            )),
+            _ => Err(self.at_el(section, el, format!("{name}=\"{v}\" is not {n} numbers"))),
         }
     }
 
@@ -369,7 +406,9 @@ impl<'a> FileReader<'a> {
                 _ => self.structured_piece(kind, main, piece, &section)?,
             };
             set.format = format.clone();
-            set.field_arrays = field_arrays.clone();
+            if p == 0 {
+                set.field_arrays = field_arrays.clone();
+            }
             if let Some(fd) = self.child(piece, "FieldData") {
                 set.field_arrays
                     .extend(self.field_arrays(fd, &format!("{section} / FieldData"))?);
@@ -394,7 +433,12 @@ impl<'a> FileReader<'a> {
     }
 
     /// The one DataArray of `el` (the first with a type), e.g. of `<Points>`.
-    fn points(&self, piece: &'a Element, n: usize, section: &str) -> Result<Vec<[f64; 3]>, ReadError> {
+    fn points(
+        &self,
+        piece: &'a Element,
+        n: usize,
+        section: &str,
+    ) -> Result<Vec<[f64; 3]>, ReadError> {
         let section = format!("{section} / Points");
         let Some(pts) = self.child(piece, "Points") else {
             if n == 0 {
@@ -424,7 +468,9 @@ impl<'a> FileReader<'a> {
                 format!("points have {} components, not 3", head.components),
             ));
         }
-        let count = n.checked_mul(3).ok_or_else(|| self.at_el(&section, arr, "too many points"))?;
+        let count = n
+            .checked_mul(3)
+            .ok_or_else(|| self.at_el(&section, arr, "too many points"))?;
         let v = self.array_f64(arr, &section, ty, Some(count))?;
         Ok(v.values
             .chunks_exact(3)
@@ -442,7 +488,7 @@ impl<'a> FileReader<'a> {
         let points = self.points(piece, n_points, section)?;
         let mut cells = Cells::new();
         if kind == DataSetKind::PolyData {
-            let parts: [(&str, &str, fn(usize) -> CellType); 4] = [
+            let parts: [(&str, &str, CellTypeOf); 4] = [
                 ("Verts", "NumberOfVerts", |n| {
                     if n == 1 {
                         CellType::VERTEX
@@ -483,14 +529,23 @@ impl<'a> FileReader<'a> {
                 }
                 let base = cells.connectivity.len();
                 cells.offsets.extend(offs.iter().map(|&o| o + base));
-                cells.connectivity.extend_from_slice(&conn[..start]);
+                if base == 0 {
+                    cells.connectivity = conn;
+                    cells.connectivity.truncate(start);
+                } else {
+                    cells.connectivity.extend_from_slice(&conn[..start]);
+                }
             }
         } else {
             let n = self.count_attr(piece, "NumberOfCells", section)?;
             if n > 0 {
                 let sec = format!("{section} / Cells");
                 let Some(el) = self.child(piece, "Cells") else {
-                    return Err(self.at_el(&sec, piece, format!("NumberOfCells=\"{n}\" but no <Cells>")));
+                    return Err(self.at_el(
+                        &sec,
+                        piece,
+                        format!("NumberOfCells=\"{n}\" but no <Cells>"),
+                    ));
                 };
                 let (conn, offs) = self.conn_offsets(el, &sec, n, n_points)?;
                 let (tarr, tsec) = self.named_array(el, "types", &sec)?;
@@ -498,7 +553,7 @@ impl<'a> FileReader<'a> {
                 if t.values.len() != n {
                     return Err(self.invalid(
                         &tsec,
-                        t.location,
+                        self.loc(t.location),
                         format!("{} cell types for {n} cells", t.values.len()),
                     ));
                 }
@@ -507,7 +562,7 @@ impl<'a> FileReader<'a> {
                     let Ok(ty) = u8::try_from(v) else {
                         return Err(self.invalid(
                             &tsec,
-                            t.location,
+                            self.loc(t.location),
                             format!("cell {c} has type {v}, not a VTK cell type (0-255)"),
                         ));
                     };
@@ -530,7 +585,12 @@ impl<'a> FileReader<'a> {
     }
 
     /// The DataArray of `el` with `Name="name"` and its section.
-    fn named_array(&self, el: &'a Element, name: &str, section: &str) -> Result<(&'a Element, String), ReadError> {
+    fn named_array(
+        &self,
+        el: &'a Element,
+        name: &str,
+        section: &str,
+    ) -> Result<(&'a Element, String), ReadError> {
         self.find_named(el, name)
             .map(|a| (a, format!("{section} / DataArray \"{name}\"")))
             .ok_or_else(|| self.at_el(section, el, format!("no DataArray named \"{name}\"")))
@@ -561,15 +621,15 @@ impl<'a> FileReader<'a> {
         if o.values.len() != n {
             return Err(self.invalid(
                 &osec,
-                o.location,
+                self.loc(o.location),
                 format!("{} offsets for {n} cells", o.values.len()),
             ));
         }
         let (carr, csec) = self.named_array(el, "connectivity", section)?;
-        let c = self.array_i64(carr, &csec)?;
-        let offs = check_offsets(&o.values, c.values.len()).map_err(|m| self.invalid(&osec, o.location, m))?;
-        let conn = point_ids(&c.values, n_points).map_err(|m| self.invalid(&csec, c.location, m))?;
-        Ok((conn, offs))
+        let c = self.array_ids(carr, &csec, n_points)?;
+        let offs = check_offsets(&o.values, c.values.len())
+            .map_err(|m| self.invalid(&osec, self.loc(o.location), m))?;
+        Ok((c.values, offs))
     }
 
     /// Faces of the polyhedron cells, from either layout.
@@ -594,19 +654,19 @@ impl<'a> FileReader<'a> {
             let (p2f, p2fsec) = get("polyhedron_to_faces")?;
             let (poffs, posec) = get("polyhedron_offsets")?;
             let fconn_ids = point_ids(&fconn.values, n_points)
-                .map_err(|m| self.invalid(&fcsec, fconn.location, m))?;
+                .map_err(|m| self.invalid(&fcsec, self.loc(fconn.location), m))?;
             let fo = check_offsets(&foffs.values, fconn_ids.len())
-                .map_err(|m| self.invalid(&fosec, foffs.location, m))?;
+                .map_err(|m| self.invalid(&fosec, self.loc(foffs.location), m))?;
             let n_faces = fo.len();
             if poffs.values.len() != n {
                 return Err(self.invalid(
                     &posec,
-                    poffs.location,
+                    self.loc(poffs.location),
                     format!("{} polyhedron offsets for {n} cells", poffs.values.len()),
                 ));
             }
             let po = check_offsets(&poffs.values, p2f.values.len())
-                .map_err(|m| self.invalid(&posec, poffs.location, m))?;
+                .map_err(|m| self.invalid(&posec, self.loc(poffs.location), m))?;
             let mut start = 0;
             for (c, &end) in po.iter().enumerate() {
                 if end > start && types[c] == CellType::POLYHEDRON {
@@ -615,7 +675,7 @@ impl<'a> FileReader<'a> {
                         let Some(f) = usize::try_from(f).ok().filter(|&f| f < n_faces) else {
                             return Err(self.invalid(
                                 &p2fsec,
-                                p2f.location,
+                                self.loc(p2f.location),
                                 format!("face id {f} (value {}) is out of range: there are {n_faces} faces", start + k),
                             ));
                         };
@@ -635,12 +695,12 @@ impl<'a> FileReader<'a> {
             if fo.values.len() != n {
                 return Err(self.invalid(
                     &fosec,
-                    fo.location,
+                    self.loc(fo.location),
                     format!("{} face offsets for {n} cells", fo.values.len()),
                 ));
             }
             let stream = &faces.values;
-            let bad = |m: String| self.invalid(&fsec, faces.location, m);
+            let bad = |m: String| self.invalid(&fsec, self.loc(faces.location), m);
             let mut start = 0usize;
             for (c, &end) in fo.values.iter().enumerate() {
                 if end < 0 {
@@ -650,7 +710,7 @@ impl<'a> FileReader<'a> {
                 if end < start || end > stream.len() {
                     return Err(self.invalid(
                         &fosec,
-                        fo.location,
+                        self.loc(fo.location),
                         format!("face offset {end} of cell {c} is out of order or past the {} face values", stream.len()),
                     ));
                 }
@@ -699,20 +759,29 @@ impl<'a> FileReader<'a> {
             }
             dims[a] = if hi >= lo { (hi - lo + 1) as usize } else { 0 };
         }
+        let implicit = kind != DataSetKind::StructuredGrid;
         let n = dims[0]
             .checked_mul(dims[1])
             .and_then(|n| n.checked_mul(dims[2]))
-            .filter(|&n| n <= (1usize << 24).saturating_add(self.bytes.len().saturating_mul(1032)));
+            .filter(|&n| !implicit || n <= self.points_budget.get());
         let Some(n) = n else {
             return Err(self.at_el(
                 section,
                 piece,
                 format!(
-                    "Extent {:?} means {} x {} x {} points, more than a file of {} bytes can describe",
-                    ext, dims[0], dims[1], dims[2], self.bytes.len()
+                    "Extent {:?} means {} x {} x {} points, more than a file of {} bytes can \
+                     describe (2^24 plus 1032 per byte, in all pieces)",
+                    ext,
+                    dims[0],
+                    dims[1],
+                    dims[2],
+                    self.bytes.len()
                 ),
             ));
         };
+        if implicit {
+            self.points_budget.set(self.points_budget.get() - n);
+        }
         let mut points: Vec<[f64; 3]> = Vec::new();
         let alloc = |v: &mut Vec<[f64; 3]>| {
             v.try_reserve_exact(n)
@@ -721,8 +790,12 @@ impl<'a> FileReader<'a> {
         match kind {
             DataSetKind::ImageData => {
                 let sec = &main.name;
-                let origin = self.attr_numbers::<f64>(main, "Origin", 3, sec)?.unwrap_or(vec![0.0; 3]);
-                let spacing = self.attr_numbers::<f64>(main, "Spacing", 3, sec)?.unwrap_or(vec![1.0; 3]);
+                let origin = self
+                    .attr_numbers::<f64>(main, "Origin", 3, sec)?
+                    .unwrap_or(vec![0.0; 3]);
+                let spacing = self
+                    .attr_numbers::<f64>(main, "Spacing", 3, sec)?
+                    .unwrap_or(vec![1.0; 3]);
                 let dir = self
                     .attr_numbers::<f64>(main, "Direction", 9, sec)?
                     .unwrap_or(vec![1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
@@ -746,7 +819,9 @@ impl<'a> FileReader<'a> {
                                     origin[2] + fk * spacing[2],
                                 ]
                             } else {
-                                let row = |r: usize| m[r][0] * fi + m[r][1] * fj + m[r][2] * fk + origin[r];
+                                let row = |r: usize| {
+                                    m[r][0] * fi + m[r][1] * fj + m[r][2] * fk + origin[r]
+                                };
                                 [row(0), row(1), row(2)]
                             });
                         }
@@ -760,17 +835,29 @@ impl<'a> FileReader<'a> {
                 };
                 let arrays: Vec<&Element> = self.children(co, "DataArray").collect();
                 if arrays.len() < 3 {
-                    return Err(self.at_el(&sec, co, format!("{} coordinate arrays, not 3", arrays.len())));
+                    return Err(self.at_el(
+                        &sec,
+                        co,
+                        format!("{} coordinate arrays, not 3", arrays.len()),
+                    ));
                 }
                 let mut axes: Vec<Vec<f64>> = Vec::new();
                 for (a, arr) in arrays.iter().take(3).enumerate() {
                     let head = self.head(arr, &sec)?;
                     let asec = format!("{sec} / DataArray \"{}\"", head.name);
                     let Some(ty) = head.ty else {
-                        return Err(self.at_el(&asec, arr, format!("coordinates of type {} cannot be read", head.type_name)));
+                        return Err(self.at_el(
+                            &asec,
+                            arr,
+                            format!("coordinates of type {} cannot be read", head.type_name),
+                        ));
                     };
                     if head.components != 1 {
-                        return Err(self.at_el(&asec, arr, format!("{} components, not 1", head.components)));
+                        return Err(self.at_el(
+                            &asec,
+                            arr,
+                            format!("{} components, not 1", head.components),
+                        ));
                     }
                     axes.push(self.array_f64(arr, &asec, ty, Some(dims[a]))?.values);
                 }
@@ -805,7 +892,11 @@ impl<'a> FileReader<'a> {
             None => 1,
             Some(c) if (1..=1 << 20).contains(&c) => c,
             Some(c) => {
-                return Err(self.at_el(section, el, format!("NumberOfComponents=\"{c}\" is out of range")));
+                return Err(self.at_el(
+                    section,
+                    el,
+                    format!("NumberOfComponents=\"{c}\" is out of range"),
+                ));
             }
         };
         Ok(ArrayHead {
@@ -817,7 +908,12 @@ impl<'a> FileReader<'a> {
     }
 
     /// Point / cell data arrays (`tuples` each), with their active-attribute kinds.
-    fn attribute_arrays(&self, el: &'a Element, section: &str, tuples: usize) -> Result<Vec<DataArray>, ReadError> {
+    fn attribute_arrays(
+        &self,
+        el: &'a Element,
+        section: &str,
+        tuples: usize,
+    ) -> Result<Vec<DataArray>, ReadError> {
         let mut out = Vec::new();
         for arr in self.children(el, "DataArray") {
             let head = self.head(arr, section)?;
@@ -839,7 +935,11 @@ impl<'a> FileReader<'a> {
             };
             if let Some(nt) = self.attr_usize(arr, "NumberOfTuples", &asec)? {
                 if nt != tuples {
-                    return Err(self.at_el(&asec, arr, format!("NumberOfTuples=\"{nt}\", but there are {tuples}")));
+                    return Err(self.at_el(
+                        &asec,
+                        arr,
+                        format!("NumberOfTuples=\"{nt}\", but there are {tuples}"),
+                    ));
                 }
             }
             let count = tuples
@@ -876,8 +976,12 @@ impl<'a> FileReader<'a> {
             if v.values.len() % head.components != 0 {
                 return Err(self.invalid(
                     &asec,
-                    v.location,
-                    format!("{} values are not whole tuples of {}", v.values.len(), head.components),
+                    self.loc(v.location),
+                    format!(
+                        "{} values are not whole tuples of {}",
+                        v.values.len(),
+                        head.components
+                    ),
                 ));
             }
             out.push(DataArray {
@@ -892,12 +996,21 @@ impl<'a> FileReader<'a> {
     }
 
     /// The payload of a binary or appended array, and the file offset of its start.
-    fn payload(&self, el: &Element, section: &str, format: &str) -> Result<(Cow<'a, [u8]>, usize), ReadError> {
+    fn payload(
+        &self,
+        el: &Element,
+        section: &str,
+        format: &str,
+    ) -> Result<(Cow<'a, [u8]>, usize), ReadError> {
         let mut src = if format == "binary" {
             Source::Base64(Base64::new(self.bytes, el.text.clone()))
         } else {
             let Some(ap) = self.doc.appended else {
-                return Err(self.at_el(section, el, "format=\"appended\" but the file has no <AppendedData>"));
+                return Err(self.at_el(
+                    section,
+                    el,
+                    "format=\"appended\" but the file has no <AppendedData>",
+                ));
             };
             let Some(offset) = self.attr_usize(el, "offset", section)? else {
                 return Err(self.at_el(section, el, "format=\"appended\" without offset="));
@@ -912,16 +1025,28 @@ impl<'a> FileReader<'a> {
                     .collect();
                 // `offset` counts characters from the `_`.
                 let start = ap.data_start.checked_add(offset);
-                let Some(first) = ranges.first().filter(|r| start.is_some_and(|s| s <= r.end)) else {
-                    return Err(self.at_el(section, el, format!("offset=\"{offset}\" is past the end of the appended data")));
+                let Some(first) = ranges.first().filter(|r| start.is_some_and(|s| s <= r.end))
+                else {
+                    return Err(self.at_el(
+                        section,
+                        el,
+                        format!("offset=\"{offset}\" is past the end of the appended data"),
+                    ));
                 };
                 let mut ranges = ranges.clone();
                 ranges[0] = start.unwrap_or(first.end)..first.end;
                 Source::Base64(Base64::new(self.bytes, ranges))
             } else {
-                let start = ap.data_start.checked_add(offset).filter(|&s| s <= self.bytes.len());
+                let start = ap
+                    .data_start
+                    .checked_add(offset)
+                    .filter(|&s| s <= self.bytes.len());
                 let Some(pos) = start else {
-                    return Err(self.at_el(section, el, format!("offset=\"{offset}\" is past the end of the file")));
+                    return Err(self.at_el(
+                        section,
+                        el,
+                        format!("offset=\"{offset}\" is past the end of the file"),
+                    ));
                 };
                 Source::Raw {
                     file: self.bytes,
@@ -933,32 +1058,71 @@ impl<'a> FileReader<'a> {
         let at = src.offset();
         let data = decode::read_payload(&mut src, &self.enc)
             .map_err(|e| self.invalid(section, Location::Byte(e.offset), e.message))?;
+        let left = self.decoded_budget.get();
+        if data.len() > left {
+            return Err(self.invalid(
+                section,
+                Location::Byte(at),
+                format!(
+                    "the file's arrays decode to more than {} bytes in all (1032 per byte of the \
+                     file, plus 64 MiB), refused",
+                    self.bytes
+                        .len()
+                        .saturating_mul(1032)
+                        .saturating_add(1 << 26)
+                ),
+            ));
+        }
+        self.decoded_budget.set(left - data.len());
         Ok((data, at))
     }
 
     fn format_of<'e>(&self, el: &'e Element, section: &str) -> Result<&'e str, ReadError> {
         match el.attr("format") {
             Some(f @ ("ascii" | "binary" | "appended")) => Ok(f),
-            Some(f) => Err(self.at_el(section, el, format!("format=\"{f}\" is not ascii, binary or appended"))),
+            Some(f) => Err(self.at_el(
+                section,
+                el,
+                format!("format=\"{f}\" is not ascii, binary or appended"),
+            )),
             None => Err(self.at_el(section, el, "no format=")),
         }
     }
 
     /// The values of an array as `f64`: exactly `count` when given, else all.
-    fn array_f64(&self, el: &Element, section: &str, ty: ScalarType, count: Option<usize>) -> Result<Values<f64>, ReadError> {
+    fn array_f64(
+        &self,
+        el: &Element,
+        section: &str,
+        ty: ScalarType,
+        count: Option<usize>,
+    ) -> Result<Values<f64>, ReadError> {
         let format = self.format_of(el, section)?;
         if format == "ascii" {
-            let location = self.line(el);
+            let location = Where::Text(el.start);
             let mut tokens = decode::Tokens::new(self.bytes, &el.text);
-            let values = decode::ascii_f64(&mut tokens, ty, count)
-                .map_err(|e| self.invalid(section, Location::Line(xml::line_of(self.bytes, e.offset)), e.message))?;
+            let values = decode::ascii_f64(&mut tokens, ty, count).map_err(|e| {
+                self.invalid(
+                    section,
+                    Location::Line(xml::line_of(self.bytes, e.offset)),
+                    e.message,
+                )
+            })?;
             return Ok(Values { values, location });
         }
         let (data, at) = self.payload(el, section, format)?;
         let size = ty.size();
         let location = Location::Byte(at);
         if data.len() % size != 0 {
-            return Err(self.invalid(section, location, format!("{} bytes are not whole {} values", data.len(), ty.xml_name())));
+            return Err(self.invalid(
+                section,
+                location,
+                format!(
+                    "{} bytes are not whole {} values",
+                    data.len(),
+                    ty.xml_name()
+                ),
+            ));
         }
         let n = data.len() / size;
         if let Some(c) = count {
@@ -968,39 +1132,116 @@ impl<'a> FileReader<'a> {
         }
         Ok(Values {
             values: decode::to_f64(&data, ty, self.enc.big_endian),
-            location,
+            location: Where::Byte(at),
+        })
+    }
+
+    /// Point ids (connectivity), checked against `n_points`.
+    fn array_ids(
+        &self,
+        el: &Element,
+        section: &str,
+        n_points: usize,
+    ) -> Result<Values<u32>, ReadError> {
+        let head = self.head(el, section)?;
+        let format = self.format_of(el, section)?;
+        let ty = head.ty.filter(|t| !t.is_float());
+        let (Some(ty), false) = (ty, format == "ascii") else {
+            let v = self.array_i64(el, section)?;
+            let ids = point_ids(&v.values, n_points)
+                .map_err(|m| self.invalid(section, self.loc(v.location), m))?;
+            return Ok(Values {
+                values: ids,
+                location: v.location,
+            });
+        };
+        let (data, at) = self.payload(el, section, format)?;
+        let location = Location::Byte(at);
+        if data.len() % ty.size() != 0 {
+            return Err(self.invalid(
+                section,
+                location,
+                format!(
+                    "{} bytes are not whole {} values",
+                    data.len(),
+                    ty.xml_name()
+                ),
+            ));
+        }
+        let values = decode::to_ids(&data, ty, self.enc.big_endian, n_points).map_err(|b| {
+            self.invalid(
+                section,
+                location,
+                format!(
+                    "point id {} (value {}) is out of range: the piece has {n_points} points",
+                    b.value, b.index
+                ),
+            )
+        })?;
+        Ok(Values {
+            values,
+            location: Where::Byte(at),
         })
     }
 
     /// The values of an integer array (connectivity, offsets, types) as `i64`.
     fn array_i64(&self, el: &Element, section: &str) -> Result<Values<i64>, ReadError> {
         let head = self.head(el, section)?;
-        let ty = head
-            .ty
-            .filter(|t| !t.is_float())
-            .ok_or_else(|| self.at_el(section, el, format!("type=\"{}\" is not an integer type", head.type_name)))?;
+        let ty = head.ty.filter(|t| !t.is_float()).ok_or_else(|| {
+            self.at_el(
+                section,
+                el,
+                format!("type=\"{}\" is not an integer type", head.type_name),
+            )
+        })?;
         let format = self.format_of(el, section)?;
         if format == "ascii" {
-            let location = self.line(el);
+            let location = Where::Text(el.start);
             let mut tokens = decode::Tokens::new(self.bytes, &el.text);
-            let values = decode::ascii_i64(&mut tokens, ty)
-                .map_err(|e| self.invalid(section, Location::Line(xml::line_of(self.bytes, e.offset)), e.message))?;
+            let values = decode::ascii_i64(&mut tokens, ty).map_err(|e| {
+                self.invalid(
+                    section,
+                    Location::Line(xml::line_of(self.bytes, e.offset)),
+                    e.message,
+                )
+            })?;
             return Ok(Values { values, location });
         }
         let (data, at) = self.payload(el, section, format)?;
         let location = Location::Byte(at);
         if data.len() % ty.size() != 0 {
-            return Err(self.invalid(section, location, format!("{} bytes are not whole {} values", data.len(), ty.xml_name())));
+            return Err(self.invalid(
+                section,
+                location,
+                format!(
+                    "{} bytes are not whole {} values",
+                    data.len(),
+                    ty.xml_name()
+                ),
+            ));
         }
-        let values = decode::to_i64(&data, ty, self.enc.big_endian)
-            .map_err(|i| self.invalid(section, location, format!("value {i} is beyond the range of a signed 64-bit id")))?;
-        Ok(Values { values, location })
+        let values = decode::to_i64(&data, ty, self.enc.big_endian).map_err(|i| {
+            self.invalid(
+                section,
+                location,
+                format!("value {i} is beyond the range of a signed 64-bit id"),
+            )
+        })?;
+        Ok(Values {
+            values,
+            location: Where::Byte(at),
+        })
     }
 
     // -----------------------------------------------------------------------------------------
     // Files that refer to other files
 
-    fn read_summary(&self, main: &'a Element, chain: &[PathBuf], ctx: &Context) -> Result<Vec<DataSet>, ReadError> {
+    fn read_summary(
+        &self,
+        main: &'a Element,
+        chain: &[PathBuf],
+        ctx: &Context,
+    ) -> Result<Vec<DataSet>, ReadError> {
         let mut out = Vec::new();
         for (i, piece) in self.children(main, "Piece").enumerate() {
             let section = format!("Piece {i}");
@@ -1018,7 +1259,12 @@ impl<'a> FileReader<'a> {
         Ok(out)
     }
 
-    fn read_composite(&self, main: &'a Element, chain: &[PathBuf], ctx: &Context) -> Result<Vec<DataSet>, ReadError> {
+    fn read_composite(
+        &self,
+        main: &'a Element,
+        chain: &[PathBuf],
+        ctx: &Context,
+    ) -> Result<Vec<DataSet>, ReadError> {
         let mut out = Vec::new();
         // Document order, depth first (the stack holds children in reverse).
         let mut stack: Vec<usize> = main.children.iter().rev().copied().collect();
@@ -1034,7 +1280,10 @@ impl<'a> FileReader<'a> {
             let name = el.attr("name").unwrap_or("");
             let what = match el.attr("name") {
                 Some(n) => format!("DataSet \"{n}\" file=\"{file}\""),
-                None => format!("DataSet index=\"{}\" file=\"{file}\"", el.attr("index").unwrap_or("?")),
+                None => format!(
+                    "DataSet index=\"{}\" file=\"{file}\"",
+                    el.attr("index").unwrap_or("?")
+                ),
             };
             for mut set in self.read_ref(el, file, &what, chain, ctx)? {
                 set.block_name = name.to_string();
@@ -1045,7 +1294,14 @@ impl<'a> FileReader<'a> {
     }
 
     /// Reads the file `rel` (relative to this file's folder) that element `el` refers to.
-    fn read_ref(&self, el: &Element, rel: &str, what: &str, chain: &[PathBuf], ctx: &Context) -> Result<Vec<DataSet>, ReadError> {
+    fn read_ref(
+        &self,
+        el: &Element,
+        rel: &str,
+        what: &str,
+        chain: &[PathBuf],
+        ctx: &Context,
+    ) -> Result<Vec<DataSet>, ReadError> {
         let dir = self.path.parent().unwrap_or(Path::new(""));
         let path = dir.join(rel);
         let canon = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
@@ -1053,7 +1309,12 @@ impl<'a> FileReader<'a> {
             let names: Vec<String> = chain[k..]
                 .iter()
                 .chain(std::iter::once(&canon))
-                .map(|p| p.file_name().map_or_else(|| p.display().to_string(), |n| n.to_string_lossy().into_owned()))
+                .map(|p| {
+                    p.file_name().map_or_else(
+                        || p.display().to_string(),
+                        |n| n.to_string_lossy().into_owned(),
+                    )
+                })
                 .collect();
             return Err(self.at_el(
                 what,
@@ -1062,11 +1323,19 @@ impl<'a> FileReader<'a> {
             ));
         }
         if chain.len() >= MAX_NESTING {
-            return Err(self.at_el(what, el, format!("files refer to one another more than {MAX_NESTING} levels deep")));
+            return Err(self.at_el(
+                what,
+                el,
+                format!("files refer to one another more than {MAX_NESTING} levels deep"),
+            ));
         }
         ctx.files.set(ctx.files.get() + 1);
         if ctx.files.get() > MAX_FILES {
-            return Err(self.at_el(what, el, format!("more than {MAX_FILES} files referred to in all")));
+            return Err(self.at_el(
+                what,
+                el,
+                format!("more than {MAX_FILES} files referred to in all"),
+            ));
         }
         let wrap = |mut e: ReadError| {
             e.file = format!("{} ({what} of {})", e.file, self.file);
@@ -1078,7 +1347,9 @@ impl<'a> FileReader<'a> {
                 file: path.display().to_string(),
                 section: "header".into(),
                 location: Location::Byte(0),
-                kind: ReadErrorKind::Invalid("not a VTK XML file (no <VTKFile> at its start)".into()),
+                kind: ReadErrorKind::Invalid(
+                    "not a VTK XML file (no <VTKFile> at its start)".into(),
+                ),
             }));
         }
         let mut chain2 = chain.to_vec();
@@ -1086,6 +1357,9 @@ impl<'a> FileReader<'a> {
         read_nested(&bytes, &path, &chain2, ctx).map_err(wrap)
     }
 }
+
+/// The cell type of a PolyData cell from its number of points.
+type CellTypeOf = fn(usize) -> CellType;
 
 struct ArrayHead {
     name: String,
@@ -1101,10 +1375,14 @@ fn check_offsets(offs: &[i64], len: usize) -> Result<Vec<usize>, String> {
     let mut prev = 0i64;
     for (i, &o) in offs.iter().enumerate() {
         if o < prev {
-            return Err(format!("offset {i} is {o}, less than the one before ({prev})"));
+            return Err(format!(
+                "offset {i} is {o}, less than the one before ({prev})"
+            ));
         }
         if o as u64 > len as u64 {
-            return Err(format!("offset {i} is {o}, past the end of the {len} connectivity values"));
+            return Err(format!(
+                "offset {i} is {o}, past the end of the {len} connectivity values"
+            ));
         }
         out.push(o as usize);
         prev = o;
@@ -1131,7 +1409,9 @@ mod tests {
     #[test]
     fn sniffs_vtk_xml() {
         assert!(sniff(b"<VTKFile type=\"PolyData\">"));
-        assert!(sniff(b"\xef\xbb\xbf <?xml version=\"1.0\"?>\n<!-- x -->\n<VTKFile>"));
+        assert!(sniff(
+            b"\xef\xbb\xbf <?xml version=\"1.0\"?>\n<!-- x -->\n<VTKFile>"
+        ));
         assert!(!sniff(b"<?xml version=\"1.0\"?><svg>"));
         assert!(!sniff(b"# vtk DataFile Version 3.0"));
     }
@@ -1180,8 +1460,51 @@ mod tests {
         )
         .unwrap_err();
         let s = e.to_string();
-        assert!(s.contains("Piece 0 / Verts / DataArray \"connectivity\" at line 5"), "{s}");
+        assert!(
+            s.contains("Piece 0 / Verts / DataArray \"connectivity\" at line 5"),
+            "{s}"
+        );
         assert!(s.contains("point id 4"), "{s}");
+    }
+
+    #[test]
+    fn arrays_sharing_one_compressed_block_cannot_multiply_memory() {
+        use std::io::Write;
+        // 4 MiB of zeros compress to about 4 KiB; 1000 pieces all point at that one block.
+        let raw = vec![0u8; 4 << 20];
+        let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::best());
+        z.write_all(&raw).unwrap();
+        let comp = z.finish().unwrap();
+        let mut text = String::from(
+            "<VTKFile type=\"PolyData\" version=\"1.0\" compressor=\"vtkZLibDataCompressor\"><PolyData>\n",
+        );
+        for _ in 0..1000 {
+            text.push_str(
+                "<Piece NumberOfPoints=\"0\"><FieldData><DataArray type=\"Float64\" Name=\"z\" \
+                 format=\"appended\" offset=\"0\"/></FieldData></Piece>\n",
+            );
+        }
+        text.push_str("</PolyData><AppendedData encoding=\"raw\">_");
+        let mut bytes = text.into_bytes();
+        for w in [1u32, raw.len() as u32, 0, comp.len() as u32] {
+            bytes.extend_from_slice(&w.to_le_bytes());
+        }
+        bytes.extend_from_slice(&comp);
+        let e = read_datasets(&bytes, Path::new("shared.vtp")).unwrap_err();
+        assert!(e.to_string().contains("in all"), "{e}");
+        // One piece reads (a legitimate 1000:1 ratio).
+        let cut = bytes.windows(6).position(|w| w == b"<Piece").unwrap();
+        let end = cut
+            + bytes[cut..]
+                .windows(8)
+                .position(|w| w == b"</Piece>")
+                .unwrap()
+            + 8;
+        let tail = bytes.windows(11).position(|w| w == b"</PolyData>").unwrap();
+        let mut single = bytes[..end].to_vec();
+        single.extend_from_slice(&bytes[tail..]);
+        let sets = read_datasets(&single, Path::new("one.vtp")).unwrap();
+        assert_eq!(sets[0].field_arrays[0].values.len(), raw.len() / 8);
     }
 
     #[test]

@@ -147,14 +147,10 @@ pub fn parse(b: &[u8]) -> Result<Document, XmlError> {
             })? + 2;
         } else if rest.starts_with(b"<!") {
             // <!DOCTYPE ...> (no internal subset in anything VTK writes).
-            pos = b[pos..]
-                .iter()
-                .position(|&c| c == b'>')
-                .ok_or(XmlError {
-                    offset: pos,
-                    message: "declaration not closed (no `>`)".into(),
-                })?
-                + pos
+            pos = b[pos..].iter().position(|&c| c == b'>').ok_or(XmlError {
+                offset: pos,
+                message: "declaration not closed (no `>`)".into(),
+            })? + pos
                 + 1;
         } else if rest.starts_with(b"</") {
             let start = pos;
@@ -171,7 +167,10 @@ pub fn parse(b: &[u8]) -> Result<Document, XmlError> {
                 return err(start, "end tag not closed (no `>`)");
             }
             let Some(top) = stack.pop() else {
-                return err(start, format!("end tag </{}> with no open element", show(name)));
+                return err(
+                    start,
+                    format!("end tag </{}> with no open element", show(name)),
+                );
             };
             if elements[top].name.as_bytes() != name {
                 return err(
@@ -416,17 +415,26 @@ mod tests {
         let d = parse(text).unwrap();
         let ap = d.appended.unwrap();
         assert!(!ap.base64);
-        assert_eq!(ap.data_start, text.iter().position(|&c| c == b'_').unwrap() + 1);
+        assert_eq!(
+            ap.data_start,
+            text.iter().position(|&c| c == b'_').unwrap() + 1
+        );
     }
 
     #[test]
     fn errors_say_where() {
         assert_eq!(parse(b"<A><B></A>").unwrap_err().offset, 6);
         assert!(parse(b"<A x=1/>").is_err());
-        assert!(parse(b"<A>").unwrap_err().message.contains("ends inside <A>"));
+        assert!(parse(b"<A>")
+            .unwrap_err()
+            .message
+            .contains("ends inside <A>"));
         assert!(parse(b"<A/><B/>").is_err());
         assert!(parse(b"").is_err());
         let deep = "<a>".repeat(MAX_DEPTH + 1);
-        assert!(parse(deep.as_bytes()).unwrap_err().message.contains("deeper"));
+        assert!(parse(deep.as_bytes())
+            .unwrap_err()
+            .message
+            .contains("deeper"));
     }
 }
