@@ -39,6 +39,10 @@ fn tmp(name: &str) -> PathBuf {
 /// The folder of VTK-written files (generated once per test run), or `None` without Python.
 fn generated() -> Option<&'static Path> {
     static DIR: OnceLock<Option<PathBuf>> = OnceLock::new();
+    if std::env::var_os("MESHSHOT_PYTHON").is_none() {
+        python(); // says why the test is skipped
+        return None;
+    }
     DIR.get_or_init(|| {
         let py = python()?;
         let dir = tmp("vtk_xml_generated");
