@@ -454,13 +454,13 @@ fn corrupted_files_give_errors_not_panics() {
         for _ in 0..150 {
             let mut b = bytes.clone();
             // Mostly in the first kilobyte (headers, counts), some anywhere.
-            let at = if rng.next() % 2 == 0 {
+            let at = if rng.next().is_multiple_of(2) {
                 rng.next() as usize % len.min(1024)
             } else {
                 rng.next() as usize % len
             };
             b[at] ^= (1 + rng.next() % 255) as u8;
-            if rng.next() % 3 == 0 {
+            if rng.next().is_multiple_of(3) {
                 let at2 = rng.next() as usize % len;
                 b[at2] = [b'0', b'-', b'\n', b' ', b'/', 0xff, 0][rng.next() as usize % 7];
             }

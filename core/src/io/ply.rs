@@ -284,13 +284,73 @@ fn parse_header(b: &[u8], name: &str) -> Result<Header, ReadError> {
 type ValueError = (Location, String);
 
 /// The body's values, one at a time, in the file's encoding.
-trait Values {
+trait Values: Sized {
     /// The next value of type `t`, as `f64` (exact for every PLY type).
     fn value(&mut self, t: Ty) -> Result<f64, ValueError>;
     /// Bytes left.
     fn remaining(&self) -> usize;
     /// Where the next value starts (for errors about a whole element).
     fn location(&mut self) -> Location;
+
+    /// Reads a list of point indices (each below `limit`) onto `out`; returns its length.
+    fn index_list(
+        &mut self,
+        count: Ty,
+        item: Ty,
+        limit: usize,
+        out: &mut Vec<u32>,
+    ) -> Result<usize, ValueError> {
+        let n = list_count(self, count)?;
+        for k in 0..n {
+            let at = self.location();
+            let v = self.value(item)?;
+            if !(v >= 0.0 && v < limit as f64) {
+                return Err((at, bad_index(k, v, limit)));
+            }
+            out.push(v as u32);
+        }
+        Ok(n)
+    }
+
+    /// [`faces_generic`]; binary readers have a faster path for the common layout.
+    fn index_faces(
+        &mut self,
+        count_ty: Ty,
+        item: Ty,
+        count: usize,
+        limit: usize,
+        cells: &mut Cells,
+    ) -> Result<(), (usize, ValueError)> {
+        faces_generic(self, count_ty, item, count, limit, cells)
+    }
+}
+
+/// Reads `count` faces whose only property is their index list onto `cells`; errors carry the
+/// face number.
+fn faces_generic<V: Values>(
+    src: &mut V,
+    count_ty: Ty,
+    item: Ty,
+    count: usize,
+    limit: usize,
+    cells: &mut Cells,
+) -> Result<(), (usize, ValueError)> {
+    for i in 0..count {
+        let n = src
+            .index_list(count_ty, item, limit, &mut cells.connectivity)
+            .map_err(|e| (i, e))?;
+        cells.types.push(if n == 3 {
+            CellType::TRIANGLE
+        } else {
+            CellType::POLYGON
+        });
+        cells.offsets.push(cells.connectivity.len());
+    }
+    Ok(())
+}
+
+fn bad_index(k: usize, v: f64, limit: usize) -> String {
+    format!("corner {k} is vertex {v}, but there are {limit} vertices")
 }
 
 struct Binary<'a, const BIG: bool> {
@@ -351,6 +411,138 @@ impl<const BIG: bool> Values for Binary<'_, BIG> {
 
     fn location(&mut self) -> Location {
         Location::Byte(self.pos)
+    }
+
+    /// The whole list at once: its bytes checked, then decoded in one loop per type.
+    fn index_list(
+        &mut self,
+        count: Ty,
+        item: Ty,
+        limit: usize,
+        out: &mut Vec<u32>,
+    ) -> Result<usize, ValueError> {
+        let start = self.pos;
+        let n = list_count(self, count)?;
+        let size = item.size();
+        let bytes = n
+            .checked_mul(size)
+            .filter(|&b| b <= self.remaining())
+            .ok_or_else(|| {
+                (
+                    Location::Byte(start),
+                    format!(
+                        "a list of {n} {}s does not fit in the {} bytes left",
+                        item.name(),
+                        self.remaining()
+                    ),
+                )
+            })?;
+        out.try_reserve(n)
+            .map_err(|e| (Location::Byte(start), e.to_string()))?;
+        let data = &self.b[self.pos..self.pos + bytes];
+        let base = self.pos;
+        self.pos += bytes;
+        macro_rules! each {
+            ($t:ty, $n:literal) => {
+                for (k, c) in data.chunks_exact($n).enumerate() {
+                    let mut a = [0u8; $n];
+                    a.copy_from_slice(c);
+                    let v = if BIG {
+                        <$t>::from_be_bytes(a)
+                    } else {
+                        <$t>::from_le_bytes(a)
+                    } as i64;
+                    if v < 0 || v as u64 >= limit as u64 {
+                        return Err((Location::Byte(base + k * $n), bad_index(k, v as f64, limit)));
+                    }
+                    out.push(v as u32);
+                }
+            };
+        }
+        match item {
+            Ty::I8 => each!(i8, 1),
+            Ty::U8 => each!(u8, 1),
+            Ty::I16 => each!(i16, 2),
+            Ty::U16 => each!(u16, 2),
+            Ty::I32 => each!(i32, 4),
+            Ty::U32 => each!(u32, 4),
+            // Float indices are refused by the header check; decode them generically anyway.
+            Ty::F32 | Ty::F64 => {
+                self.pos = base;
+                for k in 0..n {
+                    let at = self.location();
+                    let v = self.value(item)?;
+                    if !(v >= 0.0 && v < limit as f64) {
+                        return Err((at, bad_index(k, v, limit)));
+                    }
+                    out.push(v as u32);
+                }
+            }
+        }
+        Ok(n)
+    }
+
+    /// Faces with a `uchar` count and 4-byte indices (what nearly every writer uses) in one
+    /// tight loop; other layouts through [`faces_generic`].
+    fn index_faces(
+        &mut self,
+        count_ty: Ty,
+        item: Ty,
+        count: usize,
+        limit: usize,
+        cells: &mut Cells,
+    ) -> Result<(), (usize, ValueError)> {
+        if count_ty != Ty::U8 || !matches!(item, Ty::I32 | Ty::U32) {
+            return faces_generic(self, count_ty, item, count, limit, cells);
+        }
+        let b = self.b;
+        for i in 0..count {
+            let at = self.pos;
+            let Some(&n) = b.get(at) else {
+                return Err((i, (Location::Byte(at), "unexpected end of file".into())));
+            };
+            let n = n as usize;
+            let Some(data) = b.get(at + 1..at + 1 + 4 * n) else {
+                return Err((
+                    i,
+                    (
+                        Location::Byte(at),
+                        format!(
+                            "a list of {n} {}s does not fit in the {} bytes left",
+                            item.name(),
+                            b.len() - at - 1
+                        ),
+                    ),
+                ));
+            };
+            for (k, c) in data.chunks_exact(4).enumerate() {
+                let a = [c[0], c[1], c[2], c[3]];
+                let v = match (item, BIG) {
+                    (Ty::I32, false) => i32::from_le_bytes(a) as i64,
+                    (Ty::I32, true) => i32::from_be_bytes(a) as i64,
+                    (_, false) => u32::from_le_bytes(a) as i64,
+                    (_, true) => u32::from_be_bytes(a) as i64,
+                };
+                if v < 0 || v as u64 >= limit as u64 {
+                    return Err((
+                        i,
+                        (
+                            Location::Byte(at + 1 + 4 * k),
+                            bad_index(k, v as f64, limit),
+                        ),
+                    ));
+                }
+                cells.connectivity.push(v as u32);
+            }
+            self.pos = at + 1 + 4 * n;
+            cells.types.push(if n == 3 {
+                CellType::TRIANGLE
+            } else {
+                CellType::POLYGON
+            });
+            cells.offsets.push(cells.connectivity.len());
+        }
+        Ok(())
     }
 }
 
@@ -669,7 +861,7 @@ fn read_body<V: Values>(h: &Header, mut src: V, name: &str) -> Result<DataSet, R
                     a.values = try_vec(el.count * a.components, 0.0).map_err(alloc)?;
                 }
                 points = try_vec(el.count, [0.0; 3]).map_err(alloc)?;
-                for i in 0..el.count {
+                for (i, point) in points.iter_mut().enumerate() {
                     let mut nrm = [0.0; 3];
                     let mut col = [0.0; 4];
                     for (p, d) in el.props.iter().zip(&dests) {
@@ -683,7 +875,7 @@ fn read_body<V: Values>(h: &Header, mut src: V, name: &str) -> Result<DataSet, R
                         };
                         match (*d, &p.kind) {
                             (Dest::Coord(k), PropKind::Scalar(t)) => {
-                                points[i][k] = src.value(*t).map_err(at)?
+                                point[k] = src.value(*t).map_err(at)?
                             }
                             (Dest::Normal(k), PropKind::Scalar(t)) => {
                                 nrm[k] = src.value(*t).map_err(at)?
@@ -703,12 +895,8 @@ fn read_body<V: Values>(h: &Header, mut src: V, name: &str) -> Result<DataSet, R
                     if let Some(j) = color_at {
                         let a = &mut arrays[j];
                         let c = a.components;
-                        for k in 0..c {
-                            a.values[c * i + k] = if a.divide == 1.0 {
-                                col[k]
-                            } else {
-                                col[k] / a.divide
-                            };
+                        for (dst, &v) in a.values[c * i..c * i + c].iter_mut().zip(&col) {
+                            *dst = if a.divide == 1.0 { v } else { v / a.divide };
                         }
                     }
                 }
@@ -775,12 +963,6 @@ fn read_body<V: Values>(h: &Header, mut src: V, name: &str) -> Result<DataSet, R
                     color_at = Some(arrays.len() - 1);
                 }
                 let first = cells.len();
-                for a in &mut arrays {
-                    a.values = try_vec(first * a.components, f64::NAN).map_err(alloc)?;
-                    a.values
-                        .try_reserve_exact(el.count * a.components)
-                        .map_err(|e| alloc(e.to_string()))?;
-                }
                 cells
                     .types
                     .try_reserve_exact(el.count)
@@ -789,6 +971,39 @@ fn read_body<V: Values>(h: &Header, mut src: V, name: &str) -> Result<DataSet, R
                     .offsets
                     .try_reserve_exact(el.count)
                     .map_err(|e| alloc(e.to_string()))?;
+                if let (
+                    [p @ Prop {
+                        kind: PropKind::List { count, item },
+                        ..
+                    }],
+                    true,
+                ) = (&el.props[..], arrays.is_empty())
+                {
+                    // Only the index list: the fast path. Reserve for triangles (a hint, never
+                    // more than the bytes left could hold; it grows).
+                    let (count, item) = (*count, *item);
+                    let hint = (3 * el.count).min(src.remaining() / item.size().max(1));
+                    cells
+                        .connectivity
+                        .try_reserve(hint)
+                        .map_err(|e| alloc(e.to_string()))?;
+                    src.index_faces(count, item, el.count, n_vertices, &mut cells)
+                        .map_err(|(i, e)| {
+                            ReadError::invalid(
+                                name,
+                                format!("face {i}"),
+                                e.0,
+                                format!("property {}: {}", p.name, e.1),
+                            )
+                        })?;
+                    continue;
+                }
+                for a in &mut arrays {
+                    a.values = try_vec(first * a.components, f64::NAN).map_err(alloc)?;
+                    a.values
+                        .try_reserve_exact(el.count * a.components)
+                        .map_err(|e| alloc(e.to_string()))?;
+                }
                 for i in 0..el.count {
                     let mut col = [0.0; 4];
                     for (p, d) in el.props.iter().zip(&dests) {
@@ -802,24 +1017,9 @@ fn read_body<V: Values>(h: &Header, mut src: V, name: &str) -> Result<DataSet, R
                         };
                         match (*d, &p.kind) {
                             (Dest::FaceIndices, PropKind::List { count, item }) => {
-                                let loc = src.location();
-                                let n = list_count(&mut src, *count).map_err(at)?;
-                                for k in 0..n {
-                                    let v = src.value(*item).map_err(at)?;
-                                    if !(v >= 0.0 && v < n_vertices as f64) {
-                                        return Err(ReadError::invalid(
-                                            name,
-                                            format!("face {i}"),
-                                            loc,
-                                            format!("corner {k} is vertex {v}, but there are {n_vertices} vertices"),
-                                        ));
-                                    }
-                                    cells
-                                        .connectivity
-                                        .try_reserve(1)
-                                        .map_err(|e| alloc(e.to_string()))?;
-                                    cells.connectivity.push(v as u32);
-                                }
+                                let n = src
+                                    .index_list(*count, *item, n_vertices, &mut cells.connectivity)
+                                    .map_err(at)?;
                                 cells.types.push(if n == 3 {
                                     CellType::TRIANGLE
                                 } else {

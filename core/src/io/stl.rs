@@ -319,7 +319,7 @@ fn parse_binary(b: &[u8], name: &str) -> Result<DataSet, ReadError> {
         let facets = batch.len() / FACET;
         for (f, facet) in batch.chunks_exact(FACET).enumerate() {
             for k in 0..3 {
-                for j in 0..3 {
+                for (j, out) in corners[3 * f + k].iter_mut().enumerate() {
                     let o = 12 + 12 * k + 4 * j;
                     let v =
                         f32::from_le_bytes([facet[o], facet[o + 1], facet[o + 2], facet[o + 3]]);
@@ -335,7 +335,7 @@ fn parse_binary(b: &[u8], name: &str) -> Result<DataSet, ReadError> {
                             ),
                         ));
                     }
-                    corners[3 * f + k][j] = v;
+                    *out = v;
                 }
             }
         }
@@ -429,11 +429,8 @@ fn parse_ascii(b: &[u8], name: &str) -> Result<DataSet, ReadError> {
             solid_name = String::from_utf8_lossy(nm).into_owned();
         }
         solids += 1;
-        loop {
-            let Some((tok, line)) = lx.next() else {
-                // A missing `endsolid` at the very end is forgiven (some writers omit it).
-                break;
-            };
+        // A missing `endsolid` at the very end is forgiven (some writers omit it).
+        while let Some((tok, line)) = lx.next() {
             if tok.eq_ignore_ascii_case(b"endsolid") {
                 lx.rest_of_line();
                 break;
@@ -610,9 +607,9 @@ pub fn write_stl(mesh: &Mesh, path: &Path) -> std::io::Result<()> {
             let [a, b, c] = t.map(|i| p[i as usize]);
             let nrm = normalize(cross(sub(b, a), sub(c, a)));
             for (k, v) in [nrm, a, b, c].iter().enumerate() {
-                for j in 0..3 {
+                for (j, x) in v.iter().enumerate() {
                     let o = 12 * k + 4 * j;
-                    rec[o..o + 4].copy_from_slice(&(v[j] as f32).to_le_bytes());
+                    rec[o..o + 4].copy_from_slice(&(*x as f32).to_le_bytes());
                 }
             }
             w.write_all(&rec)?;
