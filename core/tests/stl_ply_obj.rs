@@ -534,6 +534,31 @@ fn errors_name_file_place_and_cause() {
         "header at byte 80: binary STL: the header says 5 triangles",
     );
     check("t.ply", b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 x\n", "vertex 0 at line 8: property z: `x` is not a float");
+    // Binary offsets are the file's: a bad index, a non-finite corner.
+    let mut b = b"ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n\
+property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n\
+end_header\n"
+        .to_vec();
+    b.extend_from_slice(&[0u8; 36]);
+    b.push(3);
+    for i in [0i32, 1, 7] {
+        b.extend_from_slice(&i.to_le_bytes());
+    }
+    let at = b.len() - 4;
+    check(
+        "idx.ply",
+        &b,
+        &format!("face 0 at byte {at}: property vertex_indices: corner 2 is vertex 7"),
+    );
+    let mut b = vec![0u8; 80];
+    b.extend_from_slice(&2u32.to_le_bytes());
+    b.extend_from_slice(&[0u8; 100]);
+    b[84 + 50 + 12 + 24 + 4..84 + 50 + 12 + 24 + 8].copy_from_slice(&f32::NAN.to_le_bytes());
+    check(
+        "nan.stl",
+        &b,
+        "facet 1 at byte 174: vertex 2 has a non-finite coordinate",
+    );
     check(
         "t.obj",
         b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n",

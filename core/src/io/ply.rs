@@ -696,8 +696,9 @@ pub fn parse_ply(b: &[u8], name: &str) -> Result<DataSet, ReadError> {
             },
             name,
         ),
-        Encoding::LittleEndian => read_body(&h, Binary::<false> { b: body, pos: 0 }, name),
-        Encoding::BigEndian => read_body(&h, Binary::<true> { b: body, pos: 0 }, name),
+        // Binary readers see the whole file, so that their offsets are the file's.
+        Encoding::LittleEndian => read_body(&h, Binary::<false> { b, pos: h.body }, name),
+        Encoding::BigEndian => read_body(&h, Binary::<true> { b, pos: h.body }, name),
     }
     .map(|mut set| {
         let enc = match h.encoding {
@@ -1428,7 +1429,11 @@ property float z\nelement face 1\nproperty list uint int vertex_indices\nend_hea
 \0\0\0\0\0\0\0\0\0\0\0\0\xff\xff\xff\xff";
         let e = parse_ply(t, "t.ply").unwrap_err();
         assert_eq!(e.section, "face 0");
-        assert!(e.message().contains("unexpected end of file"), "{e}");
+        assert!(
+            e.message()
+                .contains("a list of 4294967295 ints does not fit"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -1449,9 +1454,10 @@ property double z\nelement face 1\nproperty list uchar ushort vertex_indices\nen
         let n = t.len();
         t[n - 1] = 3;
         let e = parse_ply(&t, "t.ply").unwrap_err();
+        // The offending index: the last two bytes of the file.
         assert_eq!(
             (e.section.as_str(), e.location),
-            ("face 0", Location::Byte(72))
+            ("face 0", Location::Byte(n - 2))
         );
     }
 }
