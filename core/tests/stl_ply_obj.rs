@@ -139,6 +139,17 @@ fn read_dump(p: &Path) -> Dump {
     d
 }
 
+/// Equal point lists, reported by count and first difference (not two long dumps).
+fn assert_points_eq(what: &str, ours: &[[f64; 3]], theirs: &[[f64; 3]]) {
+    assert_eq!(ours.len(), theirs.len(), "{what}: point count");
+    if let Some(i) = (0..ours.len()).find(|&i| ours[i] != theirs[i]) {
+        panic!(
+            "{what}: point {i} is {:?}, VTK's is {:?}",
+            ours[i], theirs[i]
+        );
+    }
+}
+
 fn read_one(p: &Path) -> DataSet {
     let mut sets = io::read_datasets(p).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(sets.len(), 1, "{}", p.display());
@@ -207,7 +218,7 @@ fn readers_give_what_vtk_readers_give() {
         }
         let shares_points = set.points.len() == vtk.points.len();
         if case.ext != "obj" || shares_points {
-            assert_eq!(set.points, vtk.points, "{n}: points");
+            assert_points_eq(n, &set.points, &vtk.points);
             assert_eq!(polys, vtk.polys, "{n}: polygons");
             assert_eq!(verts, vtk.verts, "{n}: vertices");
         } else {

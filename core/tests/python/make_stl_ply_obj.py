@@ -125,8 +125,11 @@ extra = np.array(
     ],
     dtype=np.float32,
 )
-neg = tri[2].copy()
-neg[0] = np.where(neg[0] == 0.0, np.float32(-0.0), neg[0])
+# A repeat of a facet that has a zero coordinate, with -0.0 there (merged: -0.0 == 0.0).
+zf = next(i for i, f in enumerate(sphere.faces) if (sphere.vertices[f] == 0).any())
+neg = tri[zf].copy()
+neg[neg == 0] = np.float32(-0.0)
+assert np.signbit(neg).any()
 tri = np.concatenate([tri, extra, neg[None]])
 rec = np.zeros(len(tri), dtype=[("normals", "<f4", (3,)), ("vectors", "<f4", (3, 3)), ("attr", "<u2")])
 rec["vectors"] = tri
