@@ -15,7 +15,8 @@
 //!   point names none), they become the point array `Normals` (kind Normals), points used by no
 //!   face getting (0, 0, 0). Otherwise (a point with two different normals, as at a crease) the
 //!   file's normals are ignored, and shading uses normals computed from the connectivity.
-//!   (VTK's reader instead duplicates every point per corner; the geometry is the same.)
+//!   (VTK's reader instead gives every corner its own point whenever a face's normal or texture
+//!   indices differ from its point indices; the geometry is the same, the connectivity not.)
 //! - `vt`, `vp`, `g`, `o`, `s`, `mg`, `usemtl`, `mtllib` and the free-form geometry statements
 //!   are accepted and ignored; any other statement is an error. A line ending in `\` continues
 //!   on the next. Errors name the line (the first line of a continued statement).

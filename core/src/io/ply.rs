@@ -3,7 +3,8 @@
 //! cell arrays); and a mesh out as a PLY file.
 //!
 //! # What the reader keeps
-//! - `vertex` element: `x y z` (any numeric type) are the points; `nx ny nz` become the point
+//! - `vertex` element: `x y z` (any numeric type, kept exactly; VTK's reader rounds them to
+//!   `float`) are the points; `nx ny nz` become the point
 //!   array `Normals` (kind Normals); `red green blue [alpha]` become `RGB` / `RGBA` (kind
 //!   ColorScalars, VTK's names): `uchar` colours keep `data_type` U8 and are stored divided by
 //!   255, as the legacy VTK reader stores binary COLOR_SCALARS (the scene uses ColorScalars
@@ -1196,7 +1197,8 @@ struct OutProp<'a> {
 /// array as `red green blue [alpha]`, `uchar` bytes `round(255 v)` when its type is U8, else
 /// floats; other arrays one property per component, `name` or `name_k`); triangles as the
 /// `face` element (`vertex_indices`, `uchar` count and `uint` indices); line segments as the
-/// `edge` element. Points drawn as vertices are not written (PLY has no element for them).
+/// `edge` element. Points drawn as vertices and cell arrays are not written (PLY has no
+/// element for the first; the mesh's triangles no longer match its cells one to one).
 pub fn write_ply(mesh: &Mesh, path: &Path, binary: bool) -> std::io::Result<()> {
     let n = mesh.positions.len();
     let bad = |m: String| std::io::Error::new(std::io::ErrorKind::InvalidInput, m);

@@ -577,7 +577,8 @@ fn parse_ascii(b: &[u8], name: &str) -> Result<DataSet, ReadError> {
 
 /// Writes `mesh`'s triangles as a binary STL (through [`crate::io::atomic::write_atomic`]):
 /// corners as `f32`, each facet normal `normalize((B - A) x (C - A))` (zero for a degenerate
-/// triangle), attribute bytes zero. Lines and points are not written (STL has none).
+/// triangle), attribute bytes zero. Lines and points are not written (STL has none). A corner
+/// that is not a finite `f32` is an error (STL readers refuse them).
 pub fn write_stl(mesh: &Mesh, path: &Path) -> std::io::Result<()> {
     let n = u32::try_from(mesh.triangles.len()).map_err(|_| {
         std::io::Error::new(
@@ -586,6 +587,18 @@ pub fn write_stl(mesh: &Mesh, path: &Path) -> std::io::Result<()> {
         )
     })?;
     let p = &mesh.positions;
+    if let Some(i) = mesh.triangles.iter().flatten().find(|&&i| {
+        p.get(i as usize)
+            .is_some_and(|q| q.iter().any(|v| !(*v as f32).is_finite()))
+    }) {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!(
+                "point {i} ({:?}) has a coordinate that is not a finite f32",
+                p[*i as usize]
+            ),
+        ));
+    }
     if let Some(t) = mesh
         .triangles
         .iter()
