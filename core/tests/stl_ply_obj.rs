@@ -139,6 +139,17 @@ fn read_dump(p: &Path) -> Dump {
     d
 }
 
+/// Equal point lists, reported by count and first difference (not two long dumps).
+fn assert_points_eq(what: &str, ours: &[[f64; 3]], theirs: &[[f64; 3]]) {
+    assert_eq!(ours.len(), theirs.len(), "{what}: point count");
+    if let Some(i) = (0..ours.len()).find(|&i| ours[i] != theirs[i]) {
+        panic!(
+            "{what}: point {i} is {:?}, VTK's is {:?}",
+            ours[i], theirs[i]
+        );
+    }
+}
+
 fn read_one(p: &Path) -> DataSet {
     let mut sets = io::read_datasets(p).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(sets.len(), 1, "{}", p.display());
@@ -207,7 +218,7 @@ fn readers_give_what_vtk_readers_give() {
         }
         let shares_points = set.points.len() == vtk.points.len();
         if case.ext != "obj" || shares_points {
-            assert_eq!(set.points, vtk.points, "{n}: points");
+            assert_points_eq(n, &set.points, &vtk.points);
             assert_eq!(polys, vtk.polys, "{n}: polygons");
             assert_eq!(verts, vtk.verts, "{n}: vertices");
         } else {
@@ -454,13 +465,13 @@ fn corrupted_files_give_errors_not_panics() {
         for _ in 0..150 {
             let mut b = bytes.clone();
             // Mostly in the first kilobyte (headers, counts), some anywhere.
-            let at = if rng.next() % 2 == 0 {
+            let at = if rng.next().is_multiple_of(2) {
                 rng.next() as usize % len.min(1024)
             } else {
                 rng.next() as usize % len
             };
             b[at] ^= (1 + rng.next() % 255) as u8;
-            if rng.next() % 3 == 0 {
+            if rng.next().is_multiple_of(3) {
                 let at2 = rng.next() as usize % len;
                 b[at2] = [b'0', b'-', b'\n', b' ', b'/', 0xff, 0][rng.next() as usize % 7];
             }
@@ -534,6 +545,31 @@ fn errors_name_file_place_and_cause() {
         "header at byte 80: binary STL: the header says 5 triangles",
     );
     check("t.ply", b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 x\n", "vertex 0 at line 8: property z: `x` is not a float");
+    // Binary offsets are the file's: a bad index, a non-finite corner.
+    let mut b = b"ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n\
+property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n\
+end_header\n"
+        .to_vec();
+    b.extend_from_slice(&[0u8; 36]);
+    b.push(3);
+    for i in [0i32, 1, 7] {
+        b.extend_from_slice(&i.to_le_bytes());
+    }
+    let at = b.len() - 4;
+    check(
+        "idx.ply",
+        &b,
+        &format!("face 0 at byte {at}: property vertex_indices: corner 2 is vertex 7"),
+    );
+    let mut b = vec![0u8; 80];
+    b.extend_from_slice(&2u32.to_le_bytes());
+    b.extend_from_slice(&[0u8; 100]);
+    b[84 + 50 + 12 + 24 + 4..84 + 50 + 12 + 24 + 8].copy_from_slice(&f32::NAN.to_le_bytes());
+    check(
+        "nan.stl",
+        &b,
+        "facet 1 at byte 174: vertex 2 has a non-finite coordinate",
+    );
     check(
         "t.obj",
         b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n",

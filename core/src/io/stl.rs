@@ -319,7 +319,7 @@ fn parse_binary(b: &[u8], name: &str) -> Result<DataSet, ReadError> {
         let facets = batch.len() / FACET;
         for (f, facet) in batch.chunks_exact(FACET).enumerate() {
             for k in 0..3 {
-                for j in 0..3 {
+                for (j, out) in corners[3 * f + k].iter_mut().enumerate() {
                     let o = 12 + 12 * k + 4 * j;
                     let v =
                         f32::from_le_bytes([facet[o], facet[o + 1], facet[o + 2], facet[o + 3]]);
@@ -335,7 +335,7 @@ fn parse_binary(b: &[u8], name: &str) -> Result<DataSet, ReadError> {
                             ),
                         ));
                     }
-                    corners[3 * f + k][j] = v;
+                    *out = v;
                 }
             }
         }
@@ -429,11 +429,8 @@ fn parse_ascii(b: &[u8], name: &str) -> Result<DataSet, ReadError> {
             solid_name = String::from_utf8_lossy(nm).into_owned();
         }
         solids += 1;
-        loop {
-            let Some((tok, line)) = lx.next() else {
-                // A missing `endsolid` at the very end is forgiven (some writers omit it).
-                break;
-            };
+        // A missing `endsolid` at the very end is forgiven (some writers omit it).
+        while let Some((tok, line)) = lx.next() {
             if tok.eq_ignore_ascii_case(b"endsolid") {
                 lx.rest_of_line();
                 break;
@@ -580,7 +577,8 @@ fn parse_ascii(b: &[u8], name: &str) -> Result<DataSet, ReadError> {
 
 /// Writes `mesh`'s triangles as a binary STL (through [`crate::io::atomic::write_atomic`]):
 /// corners as `f32`, each facet normal `normalize((B - A) x (C - A))` (zero for a degenerate
-/// triangle), attribute bytes zero. Lines and points are not written (STL has none).
+/// triangle), attribute bytes zero. Lines and points are not written (STL has none). A corner
+/// that is not a finite `f32` is an error (STL readers refuse them).
 pub fn write_stl(mesh: &Mesh, path: &Path) -> std::io::Result<()> {
     let n = u32::try_from(mesh.triangles.len()).map_err(|_| {
         std::io::Error::new(
@@ -589,6 +587,18 @@ pub fn write_stl(mesh: &Mesh, path: &Path) -> std::io::Result<()> {
         )
     })?;
     let p = &mesh.positions;
+    if let Some(i) = mesh.triangles.iter().flatten().find(|&&i| {
+        p.get(i as usize)
+            .is_some_and(|q| q.iter().any(|v| !(*v as f32).is_finite()))
+    }) {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!(
+                "point {i} ({:?}) has a coordinate that is not a finite f32",
+                p[*i as usize]
+            ),
+        ));
+    }
     if let Some(t) = mesh
         .triangles
         .iter()
@@ -610,9 +620,9 @@ pub fn write_stl(mesh: &Mesh, path: &Path) -> std::io::Result<()> {
             let [a, b, c] = t.map(|i| p[i as usize]);
             let nrm = normalize(cross(sub(b, a), sub(c, a)));
             for (k, v) in [nrm, a, b, c].iter().enumerate() {
-                for j in 0..3 {
+                for (j, x) in v.iter().enumerate() {
                     let o = 12 * k + 4 * j;
-                    rec[o..o + 4].copy_from_slice(&(v[j] as f32).to_le_bytes());
+                    rec[o..o + 4].copy_from_slice(&(*x as f32).to_le_bytes());
                 }
             }
             w.write_all(&rec)?;
