@@ -36,14 +36,24 @@ fn check_common(m: &Mesh) {
     assert_eq!(m.point_arrays.len(), 2);
     let s = &m.point_arrays[0];
     assert_eq!(
-        (s.name.as_str(), s.kind, s.data_type.legacy_name(), s.components),
+        (
+            s.name.as_str(),
+            s.kind,
+            s.data_type.legacy_name(),
+            s.components
+        ),
         ("hardyglobal", ArrayKind::Scalars, "double", 1)
     );
     assert_eq!(s.tuples(), np);
     assert!(scalars(m).iter().all(|&v| (1.0..6.0).contains(&v)));
     let n = &m.point_arrays[1];
     assert_eq!(
-        (n.name.as_str(), n.kind, n.data_type.legacy_name(), n.components),
+        (
+            n.name.as_str(),
+            n.kind,
+            n.data_type.legacy_name(),
+            n.components
+        ),
         ("Normals", ArrayKind::Normals, "float", 3)
     );
     assert_eq!(n.tuples(), np);

@@ -357,8 +357,12 @@ fn run_cases(select: impl Fn(&Case) -> bool) -> Option<(usize, Vec<String>)> {
                         _ => verts.push((ids[0], *cell)),
                     }
                 }
-                let our_lines: Vec<([u32; 2], u32)> =
-                    ours.lines.iter().copied().zip(ours.line_cells.clone()).collect();
+                let our_lines: Vec<([u32; 2], u32)> = ours
+                    .lines
+                    .iter()
+                    .copied()
+                    .zip(ours.line_cells.clone())
+                    .collect();
                 let our_verts: Vec<(u32, u32)> = ours
                     .vertices
                     .iter()
@@ -466,7 +470,10 @@ fn concave_polygons_match_vtk_triangle_filter() {
     }
     let theirs = read_mesh(&dir.join("concave_polygons.tri.vtk")).unwrap();
     let (diff, _, _) = coverage_diff(&fanned, &theirs);
-    assert!(diff > 100, "the fan should differ from VTK, differs by {diff}");
+    assert!(
+        diff > 100,
+        "the fan should differ from VTK, differs by {diff}"
+    );
 }
 
 /// Contour points: how many of ours have a VTK point within `tol` and how many of VTK's have one
@@ -510,7 +517,10 @@ fn contours_match_vtk_contour_filter() {
     let Some(dir) = cases_dir() else { return };
     let mut failures = Vec::new();
     let mut n = 0;
-    for case in manifest(dir).iter().filter(|c| c.name.starts_with("contour_")) {
+    for case in manifest(dir)
+        .iter()
+        .filter(|c| c.name.starts_with("contour_"))
+    {
         n += 1;
         let spec = case
             .flags

@@ -17,17 +17,19 @@ pub struct ConvertArgs {
     #[arg(value_name = "IN")]
     pub input: PathBuf,
 
-    /// The file to write; the format comes from the extension (.vtk legacy VTK).
+    /// The file to write; the format comes from the extension: .vtk (legacy VTK), .vtp (VTK
+    /// XML PolyData, appended raw), .stl (binary; triangles only), .ply (binary little-endian),
+    /// .obj (text).
     #[arg(value_name = "OUT")]
     pub output: PathBuf,
 
-    /// Write text instead of binary where the format has both (.vtk).
+    /// Write text instead of binary where the format has both (.vtk, .vtp, .ply).
     #[arg(long)]
     pub ascii: bool,
 }
 
 /// The output formats, by extension.
-const WRITABLE: &[&str] = &["vtk"];
+const WRITABLE: &[&str] = &["vtk", "vtp", "stl", "ply", "obj"];
 
 /// The output's extension, checked before any work is done.
 fn output_format(path: &Path) -> anyhow::Result<String> {
@@ -61,6 +63,10 @@ pub fn run(args: ConvertArgs) -> anyhow::Result<i32> {
     let out = &args.output;
     match ext.as_str() {
         "vtk" => meshshot_core::io::vtk_write::write_vtk(&mesh, out, !args.ascii),
+        "vtp" => meshshot_core::io::vtk_xml_write::write_vtp(&mesh, out, !args.ascii),
+        "stl" => meshshot_core::io::stl::write_stl(&mesh, out),
+        "ply" => meshshot_core::io::ply::write_ply(&mesh, out, !args.ascii),
+        "obj" => meshshot_core::io::obj::write_obj(&mesh, out),
         _ => unreachable!("output_format accepted only writable extensions"),
     }
     .with_context(|| format!("writing {}", out.display()))?;
