@@ -94,7 +94,9 @@ impl std::str::FromStr for CameraSpec {
 pub fn parse_vec3(s: &str) -> Result<Vec3, String> {
     let parts: Vec<&str> = s.split(',').collect();
     if parts.len() != 3 {
-        return Err(format!("expected x,y,z (three comma-separated numbers), got {s:?}"));
+        return Err(format!(
+            "expected x,y,z (three comma-separated numbers), got {s:?}"
+        ));
     }
     let mut out = [0.0; 3];
     for (o, p) in out.iter_mut().zip(parts) {
@@ -225,7 +227,9 @@ pub fn camera_for(mesh: &Mesh, spec: &ViewSpec) -> Result<Camera, FramingError> 
             let radius = length(sub(hi, lo)) / 2.0;
             let out_of_range = |why| FramingError::OutOfRange { lo, hi, why };
             if !radius.is_finite() {
-                return Err(out_of_range("its size overflows (coordinates beyond about 1e154)"));
+                return Err(out_of_range(
+                    "its size overflows (coordinates beyond about 1e154)",
+                ));
             }
             let camera = orbit_camera(center, radius, frame, frames);
             // A point-like mesh (radius 0) is framed at radius 1; a tiny one whose camera
@@ -389,8 +393,16 @@ fn color_source(mesh: &Mesh, spec: &ViewSpec) -> Result<ColorSource, FramingErro
 /// How many of the colouring scalars lie outside the colour map's range (NaN included), and
 /// the range: the ones whose colour was clamped to an end of the map. A value equal to an end
 /// maps to that end's colour exactly and is not counted (the data's own range never clamps).
-pub fn clamped_scalars(mesh: &Mesh, spec: &ViewSpec) -> Result<Option<(usize, f64, f64)>, FramingError> {
-    let ColorSource::Scalar { name: Some(name), map, .. } = color_source(mesh, spec)? else {
+pub fn clamped_scalars(
+    mesh: &Mesh,
+    spec: &ViewSpec,
+) -> Result<Option<(usize, f64, f64)>, FramingError> {
+    let ColorSource::Scalar {
+        name: Some(name),
+        map,
+        ..
+    } = color_source(mesh, spec)?
+    else {
         return Ok(None);
     };
     let Some(array) = mesh.point_array(&name) else {

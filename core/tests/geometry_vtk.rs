@@ -357,8 +357,12 @@ fn run_cases(select: impl Fn(&Case) -> bool) -> Option<(usize, Vec<String>)> {
                         _ => verts.push((ids[0], *cell)),
                     }
                 }
-                let our_lines: Vec<([u32; 2], u32)> =
-                    ours.lines.iter().copied().zip(ours.line_cells.clone()).collect();
+                let our_lines: Vec<([u32; 2], u32)> = ours
+                    .lines
+                    .iter()
+                    .copied()
+                    .zip(ours.line_cells.clone())
+                    .collect();
                 let our_verts: Vec<(u32, u32)> = ours
                     .vertices
                     .iter()
@@ -466,7 +470,10 @@ fn concave_polygons_match_vtk_triangle_filter() {
     }
     let theirs = read_mesh(&dir.join("concave_polygons.tri.vtk")).unwrap();
     let (diff, _, _) = coverage_diff(&fanned, &theirs);
-    assert!(diff > 100, "the fan should differ from VTK, differs by {diff}");
+    assert!(
+        diff > 100,
+        "the fan should differ from VTK, differs by {diff}"
+    );
 }
 
 /// Contour points: how many of ours have a VTK point within `tol` and how many of VTK's have one
@@ -510,7 +517,10 @@ fn contours_match_vtk_contour_filter() {
     let Some(dir) = cases_dir() else { return };
     let mut failures = Vec::new();
     let mut n = 0;
-    for case in manifest(dir).iter().filter(|c| c.name.starts_with("contour_")) {
+    for case in manifest(dir)
+        .iter()
+        .filter(|c| c.name.starts_with("contour_"))
+    {
         n += 1;
         let spec = case
             .flags
@@ -563,5 +573,64 @@ fn contours_match_vtk_contour_filter() {
         }
     }
     assert_eq!(n, 4);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The inputs as VTK's writers wrote them (legacy 4.2 ASCII and 5.1 BINARY) read into the same
+/// data sets as the dumps, and drawn the same through `read_mesh`.
+#[test]
+fn legacy_files_read_as_given_and_drawn_alike() {
+    let Some(dir) = cases_dir() else { return };
+    let mut failures = Vec::new();
+    let mut files = 0;
+    for case in manifest(dir) {
+        let dump = read_dump(&case.file(dir, "cells.txt"));
+        let drawn = mesh_of(dump.clone());
+        for version in ["42", "51"] {
+            let path = case.file(dir, &format!("{version}.vtk"));
+            files += 1;
+            let sets = meshshot_core::io::read_datasets(&path)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert_eq!(sets.len(), 1);
+            let set = &sets[0];
+            let what = format!("{} {version}", case.name);
+            if set.kind != dump.kind || set.dims != dump.dims {
+                failures.push(format!("{what}: kind {:?} dims {:?}", set.kind, set.dims));
+                continue;
+            }
+            // (An empty Cells may or may not hold its leading offset 0.)
+            let both_empty = set.cells.is_empty() && dump.cells.is_empty();
+            if !both_empty && set.cells != dump.cells {
+                failures.push(format!("{what}: cells differ"));
+                continue;
+            }
+            let close = set.points.len() == dump.points.len()
+                && set
+                    .points
+                    .iter()
+                    .zip(&dump.points)
+                    .all(|(a, b)| length(sub(*a, *b)) <= 1e-6 * (1.0 + length(*b)));
+            if !close {
+                failures.push(format!("{what}: points differ"));
+                continue;
+            }
+            let mesh = read_mesh(&path).unwrap();
+            if (
+                &mesh.triangles,
+                &mesh.triangle_cells,
+                &mesh.lines,
+                &mesh.vertices,
+            ) != (
+                &drawn.triangles,
+                &drawn.triangle_cells,
+                &drawn.lines,
+                &drawn.vertices,
+            ) {
+                failures.push(format!("{what}: drawn differently"));
+            }
+        }
+    }
+    println!("{files} legacy files read");
+    assert!(files >= 80);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

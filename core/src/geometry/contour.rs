@@ -41,20 +41,39 @@ use std::hash::{BuildHasherDefault, Hasher};
 /// Why a contour could not be made.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ContourError {
+    /// The data set has no point array of that name.
     #[error("no point array named {name:?} (point arrays: {available})")]
-    NoSuchArray { name: String, available: String },
+    NoSuchArray {
+        /// The name asked for.
+        name: String,
+        /// The point arrays it has, quoted, comma-separated (`none` when there are none).
+        available: String,
+    },
+    /// The array is not a one-component scalar.
     #[error("point array {name:?} has {components} components; a contour needs a scalar (1)")]
-    NotScalar { name: String, components: usize },
+    NotScalar {
+        /// The array.
+        name: String,
+        /// Its components.
+        components: usize,
+    },
+    /// The array does not have one value per point.
     #[error("point array {name:?} has {tuples} values for {points} points")]
     WrongLength {
+        /// The array.
         name: String,
+        /// Its tuples.
         tuples: usize,
+        /// The data set's points.
         points: usize,
     },
+    /// No iso-value was given.
     #[error("no contour values given")]
     NoValues,
+    /// An iso-value is NaN or infinite.
     #[error("contour value {0} is not a finite number")]
     NonFiniteValue(f64),
+    /// More contour points than `u32` indices can name.
     #[error("the contour has more points than 32-bit indices can name")]
     TooLarge,
 }
@@ -253,7 +272,10 @@ impl<'a> Builder<'a> {
                 }
             }
         }
-        if corners.iter().any(|&p| !self.scalar[p as usize].is_finite()) {
+        if corners
+            .iter()
+            .any(|&p| !self.scalar[p as usize].is_finite())
+        {
             return;
         }
         let count = corners.len() as f64;
@@ -343,7 +365,9 @@ impl<'a> Builder<'a> {
                 }
                 Some((_, 8)) => {
                     let v: [u32; 8] = if ty == CellType::VOXEL {
-                        [pts[0], pts[1], pts[3], pts[2], pts[4], pts[5], pts[7], pts[6]]
+                        [
+                            pts[0], pts[1], pts[3], pts[2], pts[4], pts[5], pts[7], pts[6],
+                        ]
                     } else {
                         std::array::from_fn(|k| pts[k])
                     };
@@ -611,10 +635,7 @@ mod tests {
         assert_eq!(m.triangles.len(), 1);
         let mut pos = m.positions.clone();
         pos.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        assert_eq!(
-            pos,
-            vec![[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]
-        );
+        assert_eq!(pos, vec![[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]);
         let [a, b, c] = m.triangles[0].map(|i| m.positions[i as usize]);
         let n = cross(sub(b, a), sub(c, a));
         assert!(dot(n, [1.0, 1.0, 1.0]) > 0.0, "normal {n:?} points inward");

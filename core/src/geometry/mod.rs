@@ -291,6 +291,24 @@ pub fn mesh_of(set: DataSet) -> Mesh {
 /// `file` when nothing in them can be drawn.
 pub fn mesh_from_datasets(sets: Vec<DataSet>, file: &str) -> Result<Mesh, ReadError> {
     let n_sets = sets.len();
+    // Lattices that cannot be drawn, said before the sets are consumed.
+    let lattices: Vec<String> = sets
+        .iter()
+        .filter(|s| s.kind.is_structured())
+        .map(|s| {
+            let [a, b, c] = s.dims;
+            let article = if s.kind.name().starts_with('I') {
+                "an"
+            } else {
+                "a"
+            };
+            format!(
+                "{article} {} of {a} x {b} x {c} points with {} points",
+                s.kind.name(),
+                s.points.len()
+            )
+        })
+        .collect();
     let mut meshes: Vec<Mesh> = sets.into_iter().map(mesh_of).collect();
     let mut mesh = if meshes.len() == 1 {
         meshes.pop().unwrap_or_default()
@@ -299,36 +317,62 @@ pub fn mesh_from_datasets(sets: Vec<DataSet>, file: &str) -> Result<Mesh, ReadEr
     };
     mesh.source.blocks = n_sets;
     if mesh.triangles.is_empty() && mesh.lines.is_empty() && mesh.vertices.is_empty() {
-        return Err(ReadError::no_geometry(file, holds(&mesh)));
+        return Err(ReadError::no_geometry(file, holds(&mesh, &lattices)));
     }
     Ok(mesh)
 }
 
-/// What a mesh with nothing to draw holds, for the error ("16 points, no cells").
-fn holds(mesh: &Mesh) -> String {
+/// `n thing` or `n things`.
+fn count(n: usize, thing: &str) -> String {
+    format!("{n} {thing}{}", if n == 1 { "" } else { "s" })
+}
+
+/// What a mesh with nothing to draw holds, for the error: "16 points, no cells", "8 points,
+/// 2 cells (1 Empty, 1 Polygon) that draw nothing (1 of a type not drawn, 1 with too few
+/// points)", "an ImageData of 4 x 4 x 4 points with 10 points".
+fn holds(mesh: &Mesh, lattices: &[String]) -> String {
     let cells: usize = mesh.source.cell_types.iter().map(|(_, n)| n).sum();
-    let mut s = format!("{} points, ", mesh.positions.len());
-    if cells == 0 {
-        s.push_str("no cells");
-    } else {
-        let types: Vec<String> = mesh
-            .source
-            .cell_types
-            .iter()
-            .map(|(t, n)| format!("{n} {}", t.name()))
-            .collect();
-        s.push_str(&format!(
-            "{cells} cells ({}) that draw nothing",
-            types.join(", ")
-        ));
+    let mut parts: Vec<String> = lattices.to_vec();
+    if lattices.is_empty() || cells > 0 {
+        let mut s = format!("{}, ", count(mesh.positions.len(), "point"));
+        if cells == 0 {
+            s.push_str("no cells");
+        } else {
+            let types: Vec<String> = mesh
+                .source
+                .cell_types
+                .iter()
+                .map(|(t, n)| match t.name() {
+                    "unknown cell type" => format!("{n} of unknown type {}", t.0),
+                    name => format!("{n} {name}"),
+                })
+                .collect();
+            s.push_str(&format!(
+                "{} ({}) that draw nothing",
+                count(cells, "cell"),
+                types.join(", ")
+            ));
+            let st = &mesh.stats;
+            let mut why = Vec::new();
+            if st.ignored_cells > 0 {
+                why.push(format!("{} of a type not drawn", st.ignored_cells));
+            }
+            if st.degenerate_cells > 0 {
+                why.push(format!("{} with too few points", st.degenerate_cells));
+            }
+            if !why.is_empty() {
+                s.push_str(&format!(" ({})", why.join(", ")));
+            }
+        }
+        parts.insert(0, s);
     }
     if mesh.stats.nonfinite_triangles > 0 {
-        s.push_str(&format!(
-            ", {} triangles with a non-finite corner",
-            mesh.stats.nonfinite_triangles
+        parts.push(format!(
+            "{} with a non-finite corner",
+            count(mesh.stats.nonfinite_triangles, "triangle")
         ));
     }
-    s
+    parts.join(", ")
 }
 
 /// Appends meshes (blocks): indices and cell ids are offset; an array is kept when every block

@@ -331,7 +331,10 @@ mod tests {
         // A collinear corner (a rectangle with a midpoint) is still convex.
         let p = pts2(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (2.0, 1.0), (0.0, 1.0)]);
         out.clear();
-        assert_eq!(triangulate(&p, &[0, 1, 2, 3, 4], &mut out), PolygonPath::Fan);
+        assert_eq!(
+            triangulate(&p, &[0, 1, 2, 3, 4], &mut out),
+            PolygonPath::Fan
+        );
     }
 
     /// The pentagon (0,0) (4,0) (4,4) (2,1) (0,4) (counter-clockwise, area 10); corner 3, (2,1),
@@ -365,7 +368,14 @@ mod tests {
     #[test]
     fn l_shape_and_star_cover_their_area() {
         // An L: area 3.
-        let p = pts2(&[(0.0, 0.0), (2.0, 0.0), (2.0, 1.0), (1.0, 1.0), (1.0, 2.0), (0.0, 2.0)]);
+        let p = pts2(&[
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (2.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 2.0),
+            (0.0, 2.0),
+        ]);
         let ids: Vec<u32> = (0..6).collect();
         let mut out = Vec::new();
         // Start the L at its reflex corner's neighbour so that the fan would spill outside.
@@ -404,12 +414,18 @@ mod tests {
         let mut out = Vec::new();
         // All corners on a line.
         let p = pts2(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (3.0, 0.0)]);
-        assert_eq!(triangulate(&p, &[0, 1, 2, 3], &mut out), PolygonPath::FanFallback);
+        assert_eq!(
+            triangulate(&p, &[0, 1, 2, 3], &mut out),
+            PolygonPath::FanFallback
+        );
         assert_eq!(out.len(), 2);
         // A bow tie (self-intersecting, zero Newell normal).
         let p = pts2(&[(0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0)]);
         out.clear();
-        assert_eq!(triangulate(&p, &[0, 1, 2, 3], &mut out), PolygonPath::FanFallback);
+        assert_eq!(
+            triangulate(&p, &[0, 1, 2, 3], &mut out),
+            PolygonPath::FanFallback
+        );
         assert_eq!(out.len(), 2);
         // A pentagram: every turn the same way, twice around.
         let mut xy = Vec::new();
@@ -425,7 +441,10 @@ mod tests {
         // Every corner at one point; NaN corners.
         let p = vec![[1.0, 1.0, 1.0]; 5];
         out.clear();
-        assert_eq!(triangulate(&p, &[0, 1, 2, 3, 4], &mut out), PolygonPath::FanFallback);
+        assert_eq!(
+            triangulate(&p, &[0, 1, 2, 3, 4], &mut out),
+            PolygonPath::FanFallback
+        );
         let p = vec![[f64::NAN; 3]; 5];
         out.clear();
         triangulate(&p, &[0, 1, 2, 3, 4], &mut out);
@@ -435,7 +454,14 @@ mod tests {
     #[test]
     fn repeated_corners_are_dropped_before_clipping() {
         // The L with its reflex corner given twice.
-        let p = pts2(&[(0.0, 0.0), (2.0, 0.0), (2.0, 1.0), (1.0, 1.0), (1.0, 2.0), (0.0, 2.0)]);
+        let p = pts2(&[
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (2.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 2.0),
+            (0.0, 2.0),
+        ]);
         let mut out = Vec::new();
         let path = triangulate(&p, &[2, 3, 3, 4, 5, 0, 1, 1], &mut out);
         assert_eq!(path, PolygonPath::EarClipped);

@@ -49,7 +49,13 @@ const WEDGE: &[&[u8]] = &[
     &[1, 2, 5, 4],
     &[2, 0, 3, 5],
 ];
-const PYRAMID: &[&[u8]] = &[&[0, 3, 2, 1], &[0, 1, 4], &[1, 2, 4], &[2, 3, 4], &[3, 0, 4]];
+const PYRAMID: &[&[u8]] = &[
+    &[0, 3, 2, 1],
+    &[0, 1, 4],
+    &[1, 2, 4],
+    &[2, 3, 4],
+    &[3, 0, 4],
+];
 const PENTAGONAL_PRISM: &[&[u8]] = &[
     &[0, 4, 3, 2, 1],
     &[5, 6, 7, 8, 9],
@@ -112,7 +118,9 @@ pub fn is_volume(ty: CellType) -> bool {
 pub enum CellFaces<'a> {
     /// A table on the cell's points (`pts` has at least the corners).
     Table {
+        /// The cell's point ids (corners first).
         pts: &'a [u32],
+        /// Its faces, as indices into `pts`.
         faces: &'static [&'static [u8]],
     },
     /// A polyhedron's own faces (point ids of the data set).
@@ -136,7 +144,9 @@ impl CellFaces<'_> {
     /// Face `k`'s point ids, in the cell's order, appended to `out`.
     pub fn face_into(&self, k: usize, out: &mut Vec<u32>) {
         match self {
-            CellFaces::Table { pts, faces } => out.extend(faces[k].iter().map(|&i| pts[i as usize])),
+            CellFaces::Table { pts, faces } => {
+                out.extend(faces[k].iter().map(|&i| pts[i as usize]))
+            }
             CellFaces::Polyhedron(f) => out.extend_from_slice(&f[k]),
         }
     }
@@ -222,6 +232,29 @@ impl FaceClasses {
 /// Buckets examined per parallel task.
 const BUCKETS_PER_TASK: usize = 1 << 12;
 
+/// One face in its bucket (the bucket is its smallest point id): `[r0, r1, r2, face]`, `r` its
+/// other corners sorted and padded with `u32::MAX` (faces of up to four corners, so that
+/// comparing them compares point sets; `[MAX; 3]` for a longer face, compared by its full point
+/// set instead), `face` its global index. Plain `u32`s, so that the big buffer starts as
+/// zeroed pages.
+type Entry = [u32; 4];
+
+/// Whether an entry is a face of more than four corners.
+fn is_long(e: &Entry) -> bool {
+    e[..3] == [u32::MAX; 3]
+}
+
+/// The bucket entry of a face given by its point ids (at least three).
+fn entry_of(ids: &[u32], face: u32) -> Entry {
+    if ids.len() > 4 {
+        return [u32::MAX, u32::MAX, u32::MAX, face];
+    }
+    let mut k = [u32::MAX; 4];
+    k[..ids.len()].copy_from_slice(ids);
+    k.sort_unstable();
+    [k[1], k[2], k[3], face]
+}
+
 /// Classifies every face of every 3-D cell of `set` (cells with a point id out of range count
 /// as having no faces; the caller reports them).
 pub fn classify_faces(set: &DataSet) -> FaceClasses {
@@ -242,24 +275,22 @@ pub fn classify_faces(set: &DataSet) -> FaceClasses {
         }
         start.push(total);
     }
+    let mut classes = FaceClasses {
+        start,
+        exterior: Vec::new(),
+        interior_faces: 0,
+        invalid_cells,
+    };
     if total == 0 {
-        return FaceClasses {
-            start,
-            exterior: Vec::new(),
-            interior_faces: 0,
-            invalid_cells,
-        };
+        return classes;
     }
     if total >= u32::MAX as usize {
         // Beyond what one u32 per face can name: every face counts as exterior (a data set
         // this large does not fit in memory anyway).
-        return FaceClasses {
-            start,
-            exterior: vec![true; total],
-            interior_faces: 0,
-            invalid_cells,
-        };
+        classes.exterior = vec![true; total];
+        return classes;
     }
+    let start = &classes.start;
     let faces_of = |c: usize| -> Option<CellFaces<'_>> {
         if start[c + 1] == start[c] {
             return None;
@@ -269,8 +300,10 @@ pub fn classify_faces(set: &DataSet) -> FaceClasses {
             _ => None,
         }
     };
-    // Counting sort of the faces by smallest point id: bucket b holds
-    // `order[offsets[b]..offsets[b + 1]]`.
+    // Counting sort of the faces by smallest point id: bucket b is
+    // `entries[offsets[b]..offsets[b + 1]]`. Cells are read in order (cache-friendly); each
+    // face is written once to its bucket with its sorted corners, so that comparing faces
+    // later touches only the bucket.
     let mut offsets = vec![0u32; n_points + 1];
     for c in 0..cells.len() {
         if let Some(f) = faces_of(c) {
@@ -283,70 +316,111 @@ pub fn classify_faces(set: &DataSet) -> FaceClasses {
         offsets[b + 1] += offsets[b];
     }
     let mut fill = offsets.clone();
-    let mut order = vec![0u32; total];
-    let mut face_cell = vec![0u32; total];
+    let mut entries: Vec<Entry> = vec![[0; 4]; total];
+    let mut ids = Vec::new();
     for c in 0..cells.len() {
-        if let Some(f) = faces_of(c) {
-            for k in 0..f.len() {
-                let g = start[c] + k;
-                let b = f.face_min(k) as usize;
-                order[fill[b] as usize] = g as u32;
-                fill[b] += 1;
-                face_cell[g] = c as u32;
-            }
+        let Some(f) = faces_of(c) else { continue };
+        for k in 0..f.len() {
+            let g = (start[c] + k) as u32;
+            let (b, entry) = match f {
+                // The common case without a buffer: a table face of up to four corners.
+                CellFaces::Table { pts, faces } if faces[k].len() <= 4 => {
+                    let mut key = [u32::MAX; 4];
+                    for (slot, &i) in key.iter_mut().zip(faces[k].iter()) {
+                        *slot = pts[i as usize];
+                    }
+                    key.sort_unstable();
+                    (key[0] as usize, [key[1], key[2], key[3], g])
+                }
+                _ => {
+                    ids.clear();
+                    f.face_into(k, &mut ids);
+                    let b = ids.iter().copied().min().unwrap_or(0) as usize;
+                    (b, entry_of(&ids, g))
+                }
+            };
+            entries[fill[b] as usize] = entry;
+            fill[b] += 1;
         }
     }
     drop(fill);
-    // Each task: a range of buckets; returns the interior faces it found and how many distinct.
-    let examine = |buckets: std::ops::Range<usize>| -> (Vec<u32>, usize) {
+    // A long face's full sorted point set.
+    let long_key = |g: u32, out: &mut Vec<u32>| {
+        let c = start.partition_point(|&s| s <= g as usize) - 1;
+        out.clear();
+        if let Some(f) = faces_of(c) {
+            f.face_into(g as usize - start[c], out);
+        }
+        out.sort_unstable();
+    };
+    // Each task: a run of buckets (its own slice of `entries`); returns the interior faces it
+    // found and how many distinct faces they are.
+    let examine = |first: usize, slice: &mut [Entry]| -> (Vec<u32>, usize) {
+        let base = offsets[first] as usize;
         let mut interior = Vec::new();
         let mut distinct = 0;
-        let mut keys: Vec<u32> = Vec::new();
-        let mut entries: Vec<(u32, u32, u32)> = Vec::new(); // (key start, key len, face)
-        for b in buckets {
-            let (lo, hi) = (offsets[b] as usize, offsets[b + 1] as usize);
+        let mut keys: Vec<(Vec<u32>, u32)> = Vec::new();
+        let mut b = first;
+        while b < n_points && (offsets[b] as usize) < base + slice.len() {
+            let (lo, hi) = (offsets[b] as usize - base, offsets[b + 1] as usize - base);
+            b += 1;
             if hi - lo < 2 {
                 continue;
             }
-            keys.clear();
-            entries.clear();
-            for &g in &order[lo..hi] {
-                let c = face_cell[g as usize] as usize;
-                let Some(f) = faces_of(c) else { continue };
-                let at = keys.len();
-                f.face_into(g as usize - start[c], &mut keys);
-                keys[at..].sort_unstable();
-                entries.push((at as u32, (keys.len() - at) as u32, g));
-            }
-            let key = |e: &(u32, u32, u32)| &keys[e.0 as usize..(e.0 + e.1) as usize];
-            entries.sort_unstable_by(|a, b| {
-                a.1.cmp(&b.1)
-                    .then_with(|| key(a).cmp(key(b)))
-                    .then(a.2.cmp(&b.2))
-            });
+            let bucket = &mut slice[lo..hi];
+            bucket.sort_unstable();
             let mut i = 0;
-            while i < entries.len() {
+            while i < bucket.len() && !is_long(&bucket[i]) {
                 let mut j = i + 1;
-                while j < entries.len() && key(&entries[j]) == key(&entries[i]) {
+                while j < bucket.len() && bucket[j][..3] == bucket[i][..3] {
                     j += 1;
                 }
                 if j - i >= 2 {
                     distinct += 1;
-                    interior.extend(entries[i..j].iter().map(|e| e.2));
+                    interior.extend(bucket[i..j].iter().map(|e| e[3]));
                 }
                 i = j;
+            }
+            if bucket.len() - i >= 2 {
+                keys.clear();
+                for e in &bucket[i..] {
+                    let mut k = Vec::new();
+                    long_key(e[3], &mut k);
+                    keys.push((k, e[3]));
+                }
+                keys.sort_unstable();
+                let mut i = 0;
+                while i < keys.len() {
+                    let mut j = i + 1;
+                    while j < keys.len() && keys[j].0 == keys[i].0 {
+                        j += 1;
+                    }
+                    if j - i >= 2 {
+                        distinct += 1;
+                        interior.extend(keys[i..j].iter().map(|e| e.1));
+                    }
+                    i = j;
+                }
             }
         }
         (interior, distinct)
     };
-    let tasks: Vec<std::ops::Range<usize>> = (0..n_points)
-        .step_by(BUCKETS_PER_TASK)
-        .map(|b| b..(b + BUCKETS_PER_TASK).min(n_points))
-        .collect();
+    // Cut `entries` at bucket boundaries into one slice per task.
+    let mut tasks: Vec<(usize, &mut [Entry])> = Vec::new();
+    let mut rest: &mut [Entry] = &mut entries;
+    let mut b = 0;
+    while b < n_points {
+        let end = (b + BUCKETS_PER_TASK).min(n_points);
+        let len = (offsets[end] - offsets[b]) as usize;
+        let (head, tail) = std::mem::take(&mut rest).split_at_mut(len);
+        tasks.push((b, head));
+        rest = tail;
+        b = end;
+    }
     let results: Vec<(Vec<u32>, usize)> = if tasks.len() <= 1 {
-        tasks.into_iter().map(examine).collect()
+        tasks.into_iter().map(|(b, s)| examine(b, s)).collect()
     } else {
-        tasks.into_par_iter().map(examine).collect()
+        tasks.into_par_iter().map(|(b, s)| examine(b, s)).collect()
     };
     let mut exterior = vec![true; total];
     let mut interior_faces = 0;
@@ -356,12 +430,9 @@ pub fn classify_faces(set: &DataSet) -> FaceClasses {
             exterior[g as usize] = false;
         }
     }
-    FaceClasses {
-        start,
-        exterior,
-        interior_faces,
-        invalid_cells,
-    }
+    classes.exterior = exterior;
+    classes.interior_faces = interior_faces;
+    classes
 }
 
 #[cfg(test)]
@@ -401,7 +472,10 @@ mod tests {
                     *edges.entry((a.min(b), a.max(b))).or_default() += if a < b { 1 } else { -1 };
                 }
             }
-            assert!(edges.values().all(|&v| v == 0), "{ty:?} is not consistently oriented");
+            assert!(
+                edges.values().all(|&v| v == 0),
+                "{ty:?} is not consistently oriented"
+            );
             // Euler: V - E + F = 2.
             let e = faces.iter().map(|f| f.len()).sum::<usize>() / 2;
             assert_eq!(corners + faces.len(), e + 2, "{ty:?}");

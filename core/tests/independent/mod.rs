@@ -184,9 +184,16 @@ pub enum Mapping {
 pub enum Lighting {
     None,
     /// Per pixel from the interpolated (not renormalised) normal, constant `L` and `V`.
-    PerPixel { m: Phong, l: V3, v: V3 },
+    PerPixel {
+        m: Phong,
+        l: V3,
+        v: V3,
+    },
     /// Per vertex with `V = norm(O - P)`; `l: None` means `L = norm(O - F)` (2021).
-    PerVertex { m: Phong, l: Option<V3> },
+    PerVertex {
+        m: Phong,
+        l: Option<V3>,
+    },
 }
 
 /// One of the course's setups, built from SPEC's words (never from the library's presets).
@@ -410,7 +417,11 @@ pub fn render(input: &Input, rules: &Rules) -> Image {
         let p = input.positions[i];
         let d = match rules.mapping {
             Mapping::Pixels => p,
-            Mapping::Fixed1E => [(p[0] + 10.0) * 50.0, (p[1] + 10.0) * 50.0, (p[2] - 10.0) * 0.05],
+            Mapping::Fixed1E => [
+                (p[0] + 10.0) * 50.0,
+                (p[1] + 10.0) * 50.0,
+                (p[2] - 10.0) * 0.05,
+            ],
             Mapping::Camera { .. } => {
                 let c = cam.as_ref().unwrap();
                 c.to_device(p)
