@@ -318,10 +318,10 @@ pub fn classify_faces(set: &DataSet) -> FaceClasses {
     let mut fill = offsets.clone();
     let mut entries: Vec<Entry> = vec![[0; 4]; total];
     let mut ids = Vec::new();
-    for c in 0..cells.len() {
+    for (c, &first) in start[..cells.len()].iter().enumerate() {
         let Some(f) = faces_of(c) else { continue };
         for k in 0..f.len() {
-            let g = (start[c] + k) as u32;
+            let g = (first + k) as u32;
             let (b, entry) = match f {
                 // The common case without a buffer: a table face of up to four corners.
                 CellFaces::Table { pts, faces } if faces[k].len() <= 4 => {
