@@ -54,7 +54,9 @@ impl Framebuffer {
     /// the bytes asked for (`width * height * 11`).
     pub fn try_new(width: usize, height: usize) -> Result<Framebuffer, usize> {
         let pixels = width.checked_mul(height).ok_or(usize::MAX)?;
-        let bytes = pixels.checked_mul(Self::BYTES_PER_PIXEL).ok_or(usize::MAX)?;
+        let bytes = pixels
+            .checked_mul(Self::BYTES_PER_PIXEL)
+            .ok_or(usize::MAX)?;
         let (mut rgb, mut depth) = (Vec::new(), Vec::new());
         rgb.try_reserve_exact(pixels * 3).map_err(|_| bytes)?;
         depth.try_reserve_exact(pixels).map_err(|_| bytes)?;

@@ -94,7 +94,9 @@ impl std::str::FromStr for CameraSpec {
 pub fn parse_vec3(s: &str) -> Result<Vec3, String> {
     let parts: Vec<&str> = s.split(',').collect();
     if parts.len() != 3 {
-        return Err(format!("expected x,y,z (three comma-separated numbers), got {s:?}"));
+        return Err(format!(
+            "expected x,y,z (three comma-separated numbers), got {s:?}"
+        ));
     }
     let mut out = [0.0; 3];
     for (o, p) in out.iter_mut().zip(parts) {
@@ -226,8 +228,10 @@ pub fn camera_for(mesh: &Mesh, spec: &ViewSpec) -> Result<Camera, FramingError> 
             let out_of_range = |why| FramingError::OutOfRange { lo, hi, why };
             // Beyond this the projection's products overflow (measured: a triangle of size
             // 1e152 renders, one of 1e153 comes out empty).
-            if !(radius <= HUGE_RADIUS) {
-                return Err(out_of_range("it is too large to frame (sizes beyond about 1e150: the projection overflows)"));
+            if radius.is_nan() || radius > HUGE_RADIUS {
+                return Err(out_of_range(
+                    "it is too large to frame (sizes beyond about 1e150: the projection overflows)",
+                ));
             }
             // Below this the camera's squared distances underflow f64 and the projection
             // collapses (1e-150 squared is 1e-300, near the smallest normal number).
@@ -404,8 +408,16 @@ fn color_source(mesh: &Mesh, spec: &ViewSpec) -> Result<ColorSource, FramingErro
 /// How many of the colouring scalars lie outside the colour map's range (NaN included), and
 /// the range: the ones whose colour was clamped to an end of the map. A value equal to an end
 /// maps to that end's colour exactly and is not counted (the data's own range never clamps).
-pub fn clamped_scalars(mesh: &Mesh, spec: &ViewSpec) -> Result<Option<(usize, f64, f64)>, FramingError> {
-    let ColorSource::Scalar { name: Some(name), map, .. } = color_source(mesh, spec)? else {
+pub fn clamped_scalars(
+    mesh: &Mesh,
+    spec: &ViewSpec,
+) -> Result<Option<(usize, f64, f64)>, FramingError> {
+    let ColorSource::Scalar {
+        name: Some(name),
+        map,
+        ..
+    } = color_source(mesh, spec)?
+    else {
         return Ok(None);
     };
     let Some(array) = mesh.point_array(&name) else {

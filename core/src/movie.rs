@@ -181,7 +181,8 @@ impl std::str::FromStr for FrameRate {
     fn from_str(s: &str) -> Result<FrameRate, String> {
         let t = s.trim();
         let bad = || format!("{s:?} is not a frame rate (e.g. 30, 29.97 or 30000/1001)");
-        let digits = |d: &str| !d.is_empty() && d.len() <= 9 && d.bytes().all(|b| b.is_ascii_digit());
+        let digits =
+            |d: &str| !d.is_empty() && d.len() <= 9 && d.bytes().all(|b| b.is_ascii_digit());
         let (num, den): (u64, u64) = if let Some((n, d)) = t.split_once('/') {
             let (n, d) = (n.trim(), d.trim());
             if !digits(n) || !digits(d) {
@@ -195,7 +196,11 @@ impl std::str::FromStr for FrameRate {
                 return Err(bad());
             }
             let scale = 10u64.pow(frac.len() as u32);
-            let frac_value: u64 = if frac.is_empty() { 0 } else { frac.parse().map_err(|_| bad())? };
+            let frac_value: u64 = if frac.is_empty() {
+                0
+            } else {
+                frac.parse().map_err(|_| bad())?
+            };
             let int_value: u64 = int.parse().map_err(|_| bad())?;
             (int_value * scale + frac_value, scale)
         };
@@ -648,7 +653,8 @@ struct Prepared {
 }
 
 fn prepare_sink(job: &MovieJob) -> Result<Prepared, MovieError> {
-    let in_job = |f: i64| f >= job.first && f <= job.last && job.shard.is_none_or(|s| s.contains(f));
+    let in_job =
+        |f: i64| f >= job.first && f <= job.last && job.shard.is_none_or(|s| s.contains(f));
     let mut done = HashSet::new();
     let removed_temps = match &job.sink {
         Sink::Sequence { dir, pattern } => {
@@ -1441,15 +1447,30 @@ mod tests {
         let mut out = Vec::new();
         let mut w = ApngWriter::new(&mut out, 0, FrameRate::whole(1));
         w.chunk(b"IEND", &[]).unwrap();
-        assert_eq!(out, [0, 0, 0, 0, b'I', b'E', b'N', b'D', 0xAE, 0x42, 0x60, 0x82]);
+        assert_eq!(
+            out,
+            [0, 0, 0, 0, b'I', b'E', b'N', b'D', 0xAE, 0x42, 0x60, 0x82]
+        );
     }
 
     #[test]
     fn frame_rates() {
         let r = |s: &str| s.parse::<FrameRate>();
         assert_eq!(r("30"), Ok(FrameRate { num: 30, den: 1 }));
-        assert_eq!(r("29.97"), Ok(FrameRate { num: 2997, den: 100 }));
-        assert_eq!(r("30000/1001"), Ok(FrameRate { num: 30000, den: 1001 }));
+        assert_eq!(
+            r("29.97"),
+            Ok(FrameRate {
+                num: 2997,
+                den: 100
+            })
+        );
+        assert_eq!(
+            r("30000/1001"),
+            Ok(FrameRate {
+                num: 30000,
+                den: 1001
+            })
+        );
         assert_eq!(r("0.5"), Ok(FrameRate { num: 1, den: 2 }));
         assert_eq!(r("29.97").unwrap().to_string(), "2997/100");
         for bad in ["0", "-1", "1001", "x", "1e3", "29.97001", "1/0", ""] {

@@ -24,7 +24,9 @@ impl std::str::FromStr for Size {
                 .parse::<usize>()
                 .ok()
                 .filter(|n| (1..=MAX_SIDE).contains(n))
-                .ok_or_else(|| format!("size {s:?}: the {what} must be a whole number from 1 to {MAX_SIDE}"))
+                .ok_or_else(|| {
+                    format!("size {s:?}: the {what} must be a whole number from 1 to {MAX_SIDE}")
+                })
         };
         Ok(Size {
             width: side(w, "width")?,
@@ -60,7 +62,9 @@ impl std::str::FromStr for Color {
         if t.contains(',') {
             let parts: Vec<&str> = t.split(',').collect();
             if parts.len() != 3 {
-                return Err(format!("bad colour {s:?}: write r,g,b with three bytes (0-255)"));
+                return Err(format!(
+                    "bad colour {s:?}: write r,g,b with three bytes (0-255)"
+                ));
             }
             let mut out = [0u8; 3];
             for (o, p) in out.iter_mut().zip(parts) {
@@ -250,11 +254,25 @@ mod tests {
         assert_eq!(c("#0a0B0c"), Ok([10, 11, 12]));
         assert_eq!(c("Red"), Ok([255, 0, 0]));
         assert_eq!(c("steelblue"), Ok([70, 130, 180]));
-        for bad in ["256,0,0", "1,2", "#12345", "#12345g", "#+12345", "nosuchcolour", "transparent"] {
+        for bad in [
+            "256,0,0",
+            "1,2",
+            "#12345",
+            "#12345g",
+            "#+12345",
+            "nosuchcolour",
+            "transparent",
+        ] {
             assert!(c(bad).is_err(), "{bad}");
         }
         assert!(CSS_COLORS.windows(2).all(|w| w[0].0 < w[1].0), "sorted");
-        assert_eq!("640x480".parse::<Size>(), Ok(Size { width: 640, height: 480 }));
+        assert_eq!(
+            "640x480".parse::<Size>(),
+            Ok(Size {
+                width: 640,
+                height: 480
+            })
+        );
         for bad in ["0x10", "10x", "32769x1", "axb", "10"] {
             assert!(bad.parse::<Size>().is_err(), "{bad}");
         }

@@ -398,8 +398,9 @@ fn render_traced_2023(
     traced: Range<usize>,
     out: &mut dyn Write,
 ) -> Result<Framebuffer, TraceError> {
-    let mut fb = Framebuffer::try_new(scene.width, scene.height)
-        .map_err(|bytes| std::io::Error::other(format!("cannot allocate the {bytes}-byte image")))?;
+    let mut fb = Framebuffer::try_new(scene.width, scene.height).map_err(|bytes| {
+        std::io::Error::other(format!("cannot allocate the {bytes}-byte image"))
+    })?;
     fb.clear(opts.background);
     let mut sink = CourseRows {
         fb: &mut fb,

@@ -4,7 +4,8 @@
 use meshshot_core::framing::{general_options, CameraSpec, ViewSpec};
 use meshshot_core::io::image::{read_image, PngCompression, RgbImage};
 use meshshot_core::movie::{
-    is_temp_for, run_movie, BoxError, FramePattern, FrameRate, MovieError, MovieJob, NoProgress, Shard, Sink,
+    is_temp_for, run_movie, BoxError, FramePattern, FrameRate, MovieError, MovieJob, NoProgress,
+    Shard, Sink,
 };
 use meshshot_core::render::{render, RenderOptions, RenderPath};
 use meshshot_core::scene::{build_scene, Scene};
@@ -499,7 +500,10 @@ fn stale_temporaries_of_live_runs_are_kept() {
     .unwrap();
     assert_eq!(r.removed_temps, 1);
     let left = names(&dir);
-    assert!(left.contains(&".frame0001.png.tmp-1-abc".to_string()), "{left:?}");
+    assert!(
+        left.contains(&".frame0001.png.tmp-1-abc".to_string()),
+        "{left:?}"
+    );
     assert!(!left.contains(&".frame0002.png.tmp-4194313-abc".to_string()));
 }
 
@@ -534,8 +538,12 @@ fn output_folders_follow_one_rule() {
     assert!(e.to_string().contains("does not exist"), "{e}");
     assert!(!dir.join("nodir").exists());
     // An APNG is named .png or .apng.
-    let e = run_movie(&apng(dir.join("a.gif")), |i| scene_of(i, 2, W, H), &NoProgress)
-        .unwrap_err();
+    let e = run_movie(
+        &apng(dir.join("a.gif")),
+        |i| scene_of(i, 2, W, H),
+        &NoProgress,
+    )
+    .unwrap_err();
     assert!(matches!(e, MovieError::ApngExtension { .. }), "{e}");
     assert!(!dir.join("a.gif").exists());
 }
@@ -582,7 +590,9 @@ fn messages_name_no_command_line_options() {
         }
         .validate()
         .unwrap_err(),
-        MovieError::FfmpegNotFound { bin: "ffmpeg".into() },
+        MovieError::FfmpegNotFound {
+            bin: "ffmpeg".into(),
+        },
         MovieError::OddSize {
             file: "m.mp4".into(),
             width: 3,

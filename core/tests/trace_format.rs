@@ -34,7 +34,14 @@ fn the_2023_rasterization_trace_is_the_course_text() {
     opts.colors = course::course_colors(&mesh);
     let scene = build_scene(&mesh, &opts).unwrap();
     let mut text = Vec::new();
-    render_traced_as(&scene, &render_opts, 0..10, TraceFormat::Course2023, &mut text).unwrap();
+    render_traced_as(
+        &scene,
+        &render_opts,
+        0..10,
+        TraceFormat::Course2023,
+        &mut text,
+    )
+    .unwrap();
     assert_same_text(
         &String::from_utf8(text).unwrap(),
         &std::fs::read_to_string(expected).unwrap(),
@@ -112,7 +119,15 @@ fn percent_g_matches_python_printf() {
         return;
     };
     // Values across the exponent boundaries and rounding edges, from a fixed generator.
-    let mut values = vec![0.5, 1.5, 2.5, 0.000099999949, 0.00009999995, 999999.4, 999999.6];
+    let mut values = vec![
+        0.5,
+        1.5,
+        2.5,
+        0.000099999949,
+        0.00009999995,
+        999999.4,
+        999999.6,
+    ];
     let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
     for _ in 0..3000 {
         x ^= x << 13;

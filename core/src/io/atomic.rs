@@ -62,11 +62,19 @@ impl TempFile {
                 "the program is stopping (signal)",
             ));
         }
+        // `create_new` is O_CREAT|O_EXCL: never follows or reuses what is there. The mode is
+        // std's default 0o666 less the umask, as for any file we write (tempfile's own
+        // creation would give 0600, and the rename would keep it).
         let named = tempfile::Builder::new()
             .prefix(&format!(".{name}.tmp-{}-", std::process::id()))
             .suffix(ext)
             .rand_bytes(10)
-            .tempfile_in(dir)?;
+            .make_in(dir, |path| {
+                std::fs::OpenOptions::new()
+                    .write(true)
+                    .create_new(true)
+                    .open(path)
+            })?;
         // Keep the file; we remove it ourselves (on drop, or from the signal handler's list).
         let (file, temp_path) = named.into_parts();
         let path = temp_path.keep().map_err(|e| e.error)?;
@@ -270,7 +278,24 @@ mod tests {
         std::os::unix::fs::symlink(&victim, &target).unwrap();
         write_atomic(&target, |w| w.write_all(b"again")).unwrap();
         assert_eq!(std::fs::read(&victim).unwrap(), b"precious");
-        assert!(!std::fs::symlink_metadata(&target).unwrap().file_type().is_symlink());
+        assert!(!std::fs::symlink_metadata(&target)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn written_files_get_the_usual_permissions() {
+        // 0o666 less the umask, like a file made by File::create (not tempfile's 0600).
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let plain = dir.path().join("plain");
+        std::fs::File::create(&plain).unwrap();
+        let ours = dir.path().join("ours");
+        write_atomic(&ours, |w| w.write_all(b"x")).unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&ours), mode(&plain));
     }
 
     #[cfg(unix)]

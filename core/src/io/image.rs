@@ -165,7 +165,8 @@ pub fn read_image(path: &Path) -> Result<RgbImage, ImageError> {
 pub fn decode_image(bytes: &[u8], file: &str) -> Result<RgbImage, ImageError> {
     if bytes.starts_with(b"\x89PNG") {
         decode_png(bytes, file)
-    } else if bytes.len() >= 2 && bytes[0] == b'P' && matches!(bytes[1], b'2' | b'3' | b'5' | b'6') {
+    } else if bytes.len() >= 2 && bytes[0] == b'P' && matches!(bytes[1], b'2' | b'3' | b'5' | b'6')
+    {
         decode_pnm(bytes, file)
     } else {
         Err(ImageError::UnknownFormat { file: file.into() })
@@ -178,14 +179,20 @@ pub fn decode_image(bytes: &[u8], file: &str) -> Result<RgbImage, ImageError> {
 const DEFLATE_MAX_RATIO: usize = 1032;
 
 /// An empty buffer of `bytes` capacity, or the error that names the image.
-fn try_buffer(bytes: usize, file: &str, width: usize, height: usize) -> Result<Vec<u8>, ImageError> {
+fn try_buffer(
+    bytes: usize,
+    file: &str,
+    width: usize,
+    height: usize,
+) -> Result<Vec<u8>, ImageError> {
     let mut v = Vec::new();
-    v.try_reserve_exact(bytes).map_err(|_| ImageError::TooLarge {
-        file: file.into(),
-        width,
-        height,
-        bytes,
-    })?;
+    v.try_reserve_exact(bytes)
+        .map_err(|_| ImageError::TooLarge {
+            file: file.into(),
+            width,
+            height,
+            bytes,
+        })?;
     Ok(v)
 }
 
@@ -264,7 +271,11 @@ fn decode_pnm(bytes: &[u8], file: &str) -> Result<RgbImage, ImageError> {
     let ascii = matches!(kind, b'2' | b'3');
     // A binary sample is one byte, an ASCII one at least two (a digit and a separator, the last
     // one's separator aside): check against the bytes left before allocating anything.
-    let need = if ascii { samples.saturating_mul(2).saturating_sub(1) } else { samples };
+    let need = if ascii {
+        samples.saturating_mul(2).saturating_sub(1)
+    } else {
+        samples
+    };
     if remaining < need {
         return Err(bad(&format!(
             "{w}x{h} needs {need} bytes of pixels, the file has {remaining}"
@@ -378,9 +389,18 @@ mod tests {
         assert_eq!(decode_image(p2, "t").unwrap().rgb, [3, 3, 3, 200, 200, 200]);
         let p5 = b"P5\n2 1\n255\n\x03\xc8";
         assert_eq!(decode_image(p5, "t").unwrap().rgb, [3, 3, 3, 200, 200, 200]);
-        assert!(decode_image(b"P3 1 1 255 1 2", "t").is_err(), "a missing sample");
-        assert!(decode_image(b"P3 1 1 255 1 2 300", "t").is_err(), "above maxval");
-        assert!(decode_image(b"P3 100000 100000 255 1 2 3", "t").is_err(), "header lies");
+        assert!(
+            decode_image(b"P3 1 1 255 1 2", "t").is_err(),
+            "a missing sample"
+        );
+        assert!(
+            decode_image(b"P3 1 1 255 1 2 300", "t").is_err(),
+            "above maxval"
+        );
+        assert!(
+            decode_image(b"P3 100000 100000 255 1 2 3", "t").is_err(),
+            "header lies"
+        );
     }
 
     #[test]
