@@ -487,3 +487,114 @@ crate::named::named_enum!(MapName, "colour map", {
     Viridis => "viridis",
     Gray => "gray",
 });
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn camera_text_forms() {
+        let p = |s: &str| s.parse::<CameraSpec>();
+        assert_eq!(
+            p("orbit:5/10"),
+            Ok(CameraSpec::Orbit {
+                frame: 5,
+                frames: 10
+            })
+        );
+        assert_eq!(
+            p("orbit"),
+            Ok(CameraSpec::Orbit {
+                frame: 0,
+                frames: 1000
+            })
+        );
+        assert_eq!(
+            p("focus=0,0,0:eye=1,2,3:angle=45"),
+            Ok(CameraSpec::Explicit {
+                eye: [1.0, 2.0, 3.0],
+                focus: [0.0; 3],
+                up: [0.0, 1.0, 0.0],
+                angle: 45.0
+            })
+        );
+        for bad in [
+            "orbit:11/10",
+            "orbitx",
+            "eye=1,2,3",
+            "eye=1,2:focus=0,0,0",
+            "eye=nan,0,0:focus=0,0,0",
+            "eye=0,0,1:focus=0,0,0:angle=180",
+            "lens=1",
+        ] {
+            assert!(p(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn views_without_a_picture_are_refused() {
+        let mesh = crate::generate::sphere(4);
+        let ok = ViewSpec::default();
+        assert!(general_options(&mesh, &ok).is_ok());
+        let bad = [
+            ViewSpec {
+                ka: f64::NAN,
+                ..ok.clone()
+            },
+            ViewSpec {
+                ks: -1.0,
+                ..ok.clone()
+            },
+            ViewSpec {
+                alpha: f64::INFINITY,
+                ..ok.clone()
+            },
+            ViewSpec {
+                light: Some([0.0; 3]),
+                ..ok.clone()
+            },
+            ViewSpec {
+                camera: CameraSpec::Explicit {
+                    eye: [0.0, 0.0, 50.0],
+                    focus: [0.0; 3],
+                    up: [0.0, 0.0, 2.0],
+                    angle: 30.0,
+                },
+                ..ok.clone()
+            },
+        ];
+        for spec in bad {
+            let e = general_options(&mesh, &spec).unwrap_err();
+            assert!(!e.to_string().contains("--"), "{e}");
+        }
+    }
+
+    #[test]
+    fn only_values_outside_the_closed_range_count_as_clamped() {
+        // Scalars 1, 2, 3 on three points: their own range [1, 3] clamps none; [1, 2.5] clamps
+        // the 3; [1.5, 2.5] clamps the 1 and the 3.
+        let mut mesh = Mesh {
+            positions: vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            triangles: vec![[0, 1, 2]],
+            ..Mesh::default()
+        };
+        mesh.point_arrays.push(crate::mesh::DataArray {
+            name: "s".into(),
+            kind: ArrayKind::Scalars,
+            data_type: crate::mesh::ScalarType::F64,
+            components: 1,
+            values: vec![1.0, 2.0, 3.0],
+        });
+        let count = |range| {
+            let spec = ViewSpec {
+                range,
+                color_map: Some(MapName::Viridis),
+                ..ViewSpec::default()
+            };
+            clamped_scalars(&mesh, &spec).unwrap().unwrap().0
+        };
+        assert_eq!(count(None), 0);
+        assert_eq!(count(Some((1.0, 2.5))), 1);
+        assert_eq!(count(Some((1.5, 2.5))), 2);
+    }
+}
