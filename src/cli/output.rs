@@ -164,6 +164,45 @@ pub fn read_mesh(path: &Path) -> anyhow::Result<meshshot_core::Mesh> {
     if path != Path::new("-") {
         return Ok(meshshot_core::io::read_mesh(path)?);
     }
+    let (sets, name) = read_stdin_datasets()?;
+    Ok(meshshot_core::geometry::mesh_from_datasets(sets, name)?)
+}
+
+/// The isosurfaces (`--contour`) of a point scalar of a file's data sets instead of its
+/// surface: `array` names the scalar (`None`: the first one-component point array).
+pub fn read_contour(
+    path: &Path,
+    array: Option<&str>,
+    values: &[f64],
+) -> anyhow::Result<meshshot_core::Mesh> {
+    let (sets, name) = if path == Path::new("-") {
+        read_stdin_datasets()?
+    } else {
+        (
+            meshshot_core::io::read_datasets(path)?,
+            path.to_str().unwrap_or("input"),
+        )
+    };
+    let name = name.to_string();
+    let array = match array {
+        Some(a) => a.to_string(),
+        None => sets
+            .iter()
+            .flat_map(|s| &s.point_arrays)
+            .find(|a| a.components == 1)
+            .map(|a| a.name.clone())
+            .with_context(|| format!("{name}: --contour needs a point scalar, and it has none"))?,
+    };
+    let mesh = meshshot_core::geometry::contour::contour_datasets(&sets, &array, values)
+        .with_context(|| format!("{name}: --contour of {array:?}"))?;
+    if mesh.triangles.is_empty() && mesh.lines.is_empty() {
+        bail!("{name}: the contour of {array:?} at {values:?} is empty (no cell crosses those values)");
+    }
+    Ok(mesh)
+}
+
+/// The mesh on standard input, read with a size limit and judged by its first bytes.
+fn read_stdin_datasets() -> anyhow::Result<(Vec<meshshot_core::dataset::DataSet>, &'static str)> {
     let mut bytes = Vec::new();
     std::io::stdin()
         .lock()
@@ -182,5 +221,5 @@ pub fn read_mesh(path: &Path) -> anyhow::Result<meshshot_core::Mesh> {
         bail!("{name}: not a mesh format meshshot recognises by its first bytes");
     };
     let sets = (format.read)(&bytes, Path::new(name))?;
-    Ok(meshshot_core::geometry::mesh_from_datasets(sets, name)?)
+    Ok((sets, name))
 }

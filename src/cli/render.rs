@@ -16,6 +16,13 @@ use std::time::Instant;
 /// View options shared by `render` and `movie`.
 #[derive(clap::Args, Clone, Debug)]
 pub struct ViewArgs {
+    /// Draw the isosurfaces of a point scalar at these values instead of the mesh's surface
+    /// (image, structured and unstructured data; `--contour-by` names the scalar).
+    #[arg(long, value_name = "VALUE[,VALUE...]", value_delimiter = ',', allow_negative_numbers = true)]
+    pub contour: Option<Vec<f64>>,
+    /// The point scalar `--contour` uses (default: the first one-component point array).
+    #[arg(long, value_name = "ARRAY", requires = "contour")]
+    pub contour_by: Option<String>,
     /// Image size, WIDTHxHEIGHT (each side 1 to 32768).
     #[arg(long, default_value = "1000x1000")]
     pub size: Size,
@@ -130,9 +137,13 @@ impl ViewArgs {
 
     /// The input mesh (`-`: standard input), or the demo isosurface when there is none.
     pub fn load(&self, input: Option<&std::path::Path>) -> anyhow::Result<meshshot_core::Mesh> {
-        match input {
-            Some(p) => super::output::read_mesh(p),
-            None => Ok(meshshot_core::framing::demo_mesh(self.resolution)),
+        match (input, &self.contour) {
+            (Some(p), Some(values)) => {
+                super::output::read_contour(p, self.contour_by.as_deref(), values)
+            }
+            (Some(p), None) => super::output::read_mesh(p),
+            (None, Some(_)) => anyhow::bail!("--contour needs an input file"),
+            (None, None) => Ok(meshshot_core::framing::demo_mesh(self.resolution)),
         }
     }
 }
