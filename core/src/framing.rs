@@ -10,7 +10,8 @@ use crate::math::{add, length, normalize, scale, sub, Vec3};
 use crate::mesh::{ArrayKind, Mesh};
 use crate::render::RenderOptions;
 use crate::scene::{
-    ColorSource, LightDirection, Projection, SceneOptions, ShadingMode, ViewDirection,
+    ArraySelector, Association, ColorSource, Component, LightDirection, Projection, SceneOptions,
+    ShadingMode, ViewDirection,
 };
 use crate::shade::{LightingParameters, ShadeTerm, Sidedness};
 
@@ -45,7 +46,9 @@ pub struct ViewSpec {
     pub height: usize,
     pub camera: CameraSpec,
     pub shading: ShadingMode,
-    /// Point array to colour by (`None`: the first scalar; a colour array is used as is).
+    /// Array to colour by, `NAME` or `NAME:x|y|z|N|magnitude` (see [`ArraySelector`]): a point
+    /// array of that name, else a cell array (`None`: the first point scalar; a colour array is
+    /// used as is unless a component is asked for; vectors by magnitude by default).
     pub color_by: Option<String>,
     /// `None`: the course's map when the data lies in [1, 6), else viridis.
     pub color_map: Option<MapName>,
@@ -60,6 +63,10 @@ pub struct ViewSpec {
     pub two_sided: bool,
     pub renormalize: bool,
     pub background: [u8; 3],
+    /// Width of segments in pixels.
+    pub line_width: u32,
+    /// Side of the square drawn for each point, in pixels.
+    pub point_size: u32,
 }
 
 impl Default for ViewSpec {
@@ -83,6 +90,8 @@ impl Default for ViewSpec {
             two_sided: true,
             renormalize: true,
             background: [0, 0, 0],
+            line_width: 1,
+            point_size: 1,
         }
     }
 }
@@ -90,7 +99,7 @@ impl Default for ViewSpec {
 /// Errors in a view specification.
 #[derive(Debug, thiserror::Error)]
 pub enum FramingError {
-    #[error("the mesh has no point array named {0:?}")]
+    #[error("the mesh has no point or cell array named {0:?}")]
     NoSuchArray(String),
     #[error("the mesh has no finite points to frame")]
     Empty,
@@ -154,26 +163,43 @@ pub fn camera_for(mesh: &Mesh, spec: &ViewSpec) -> Result<Camera, FramingError> 
 }
 
 fn color_source(mesh: &Mesh, spec: &ViewSpec) -> Result<ColorSource, FramingError> {
-    let array = match &spec.color_by {
-        Some(name) => Some(
-            mesh.point_array(name)
-                .ok_or_else(|| FramingError::NoSuchArray(name.clone()))?,
+    let (array, association, component, explicit) = match &spec.color_by {
+        Some(text) => {
+            let sel: ArraySelector = text
+                .parse()
+                .map_err(|_| FramingError::NoSuchArray(text.clone()))?;
+            let (assoc, a) = sel
+                .find(mesh)
+                .ok_or_else(|| FramingError::NoSuchArray(sel.name.clone()))?;
+            (
+                Some(a),
+                assoc,
+                sel.component,
+                sel.component != Component::Magnitude,
+            )
+        }
+        None => (
+            mesh.default_scalar().or_else(|| {
+                mesh.point_arrays
+                    .iter()
+                    .find(|a| a.kind == ArrayKind::ColorScalars && a.components >= 3)
+            }),
+            Association::Point,
+            Component::Magnitude,
+            false,
         ),
-        None => mesh.default_scalar().or_else(|| {
-            mesh.point_arrays
-                .iter()
-                .find(|a| a.kind == ArrayKind::ColorScalars && a.components >= 3)
-        }),
     };
     let Some(array) = array else {
         return Ok(ColorSource::Constant([0.8, 0.8, 0.8]));
     };
-    if array.kind == ArrayKind::ColorScalars && array.components >= 3 {
-        return Ok(ColorSource::PointColors {
-            name: array.name.clone(),
+    if array.kind == ArrayKind::ColorScalars && array.components >= 3 && !explicit {
+        let name = array.name.clone();
+        return Ok(match association {
+            Association::Point => ColorSource::PointColors { name },
+            Association::Cell => ColorSource::CellColors { name },
         });
     }
-    let data_range = array.range(0).unwrap_or((0.0, 1.0));
+    let data_range = component.range(array).unwrap_or((0.0, 1.0));
     let in_course_range = data_range.0 >= 1.0 && data_range.1 < 6.0;
     let map_name = spec
         .color_map
@@ -195,10 +221,11 @@ fn color_source(mesh: &Mesh, spec: &ViewSpec) -> Result<ColorSource, FramingErro
             base.rescaled(lo, if hi > lo { hi } else { lo + 1.0 })
         }
     };
-    Ok(ColorSource::Scalar {
-        name: Some(array.name.clone()),
+    Ok(ColorSource::Field {
+        name: array.name.clone(),
+        association,
+        component,
         map,
-        course: false,
     })
 }
 
@@ -241,6 +268,8 @@ pub fn general_options(
     let render = RenderOptions {
         depth_test: true,
         background: spec.background,
+        line_width: spec.line_width,
+        point_size: spec.point_size,
     };
     Ok((opts, render))
 }

@@ -7,7 +7,9 @@ use crate::camera::{to_device, Camera};
 use crate::color_map::{ColorMap, Lookup};
 use crate::math::{normalize, scale, sub, Mat4, Vec3};
 use crate::mesh::{ArrayKind, DataArray, Mesh};
-use crate::raster::{DeviceScene, RasterVertex, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS};
+use crate::raster::{
+    CellColors, DeviceScene, RasterVertex, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS,
+};
 use crate::shade::{shade, LightingParameters, ShadeComponents, ShadeTerm};
 use rayon::prelude::*;
 
@@ -24,10 +26,12 @@ pub enum Projection {
     Camera(Camera),
 }
 
-/// Where each vertex's colour comes from.
+/// Where each vertex's (or each cell's) colour comes from.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ColorSource {
     /// A one-component point scalar through a colour map. `name: None` takes the first scalar.
+    /// (A named array with more components is read at its first component; [`ColorSource::Field`]
+    /// picks the magnitude or any component.)
     Scalar {
         /// The array's name.
         name: Option<String>,
@@ -37,14 +41,177 @@ pub enum ColorSource {
         /// as an error naming the point.
         course: bool,
     },
+    /// A point or cell array through a colour map, by its magnitude or one component (as
+    /// ParaView colours by an array). Point data is interpolated across each primitive; cell
+    /// data colours every triangle, segment and point of its cell flat, as VTK does.
+    Field {
+        /// The array's name.
+        name: String,
+        /// Point or cell data.
+        association: Association,
+        /// Which value of a tuple (a one-component array's value is its own magnitude).
+        component: Component,
+        /// The colour map.
+        map: ColorMap,
+    },
     /// A point array of colours in [0, 1] (3 or 4 components; the 4th is ignored). Byte-typed
-    /// arrays (`unsigned_char`) are divided by 255.
+    /// arrays (`unsigned_char`) are divided by 255, except `COLOR_SCALARS`, which the readers
+    /// store in [0, 1] already.
     PointColors {
+        /// The array's name.
+        name: String,
+    },
+    /// A cell array of colours, read as [`ColorSource::PointColors`] reads point colours: every
+    /// primitive of a cell drawn flat in the cell's colour.
+    CellColors {
         /// The array's name.
         name: String,
     },
     /// One colour for every vertex.
     Constant([f64; 3]),
+}
+
+/// Whether an array holds one tuple per point or one per input cell.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Association {
+    /// `POINT_DATA`: one tuple per position.
+    #[default]
+    Point,
+    /// `CELL_DATA`: one tuple per input cell ([`Mesh::triangle_cells`], [`Mesh::line_cells`],
+    /// [`Mesh::vertex_cells`] say which cell each primitive came from).
+    Cell,
+}
+
+/// Which value of an array's tuple colours: its magnitude (the default, as ParaView) or one
+/// component. Parsed from `magnitude` (or `mag`), `x`, `y`, `z` (components 0, 1, 2) or a
+/// component number.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Component {
+    /// `sqrt(v0^2 + v1^2 + ...)`, summed in component order; for a one-component array the
+    /// value itself (so negative scalars stay negative).
+    #[default]
+    Magnitude,
+    /// Component `k` (0-based).
+    Index(usize),
+}
+
+impl Component {
+    /// The value of one tuple.
+    #[inline]
+    pub fn value(self, tuple: &[f64]) -> f64 {
+        match self {
+            Component::Index(k) => tuple[k],
+            Component::Magnitude if tuple.len() == 1 => tuple[0],
+            Component::Magnitude => tuple.iter().map(|v| v * v).sum::<f64>().sqrt(),
+        }
+    }
+
+    /// Smallest and largest finite value over `arr`'s tuples (`None`: none, or a component the
+    /// array does not have).
+    pub fn range(self, arr: &DataArray) -> Option<(f64, f64)> {
+        if let Component::Index(k) = self {
+            if k >= arr.components {
+                return None;
+            }
+        }
+        let mut out: Option<(f64, f64)> = None;
+        for t in 0..arr.tuples() {
+            let v = self.value(arr.tuple(t));
+            if v.is_finite() {
+                out = Some(match out {
+                    None => (v, v),
+                    Some((lo, hi)) => (lo.min(v), hi.max(v)),
+                });
+            }
+        }
+        out
+    }
+}
+
+/// A component that is not `magnitude`, `x`, `y`, `z` or a number.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown component {0:?} (expected magnitude, x, y, z or a component number)")]
+pub struct ParseComponentError(pub String);
+
+impl std::str::FromStr for Component {
+    type Err = ParseComponentError;
+    fn from_str(s: &str) -> Result<Component, ParseComponentError> {
+        match s.to_ascii_lowercase().as_str() {
+            "magnitude" | "mag" => Ok(Component::Magnitude),
+            "x" => Ok(Component::Index(0)),
+            "y" => Ok(Component::Index(1)),
+            "z" => Ok(Component::Index(2)),
+            n => n
+                .parse()
+                .map(Component::Index)
+                .map_err(|_| ParseComponentError(s.to_string())),
+        }
+    }
+}
+
+impl std::fmt::Display for Component {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Component::Magnitude => f.write_str("magnitude"),
+            Component::Index(k) => write!(f, "{k}"),
+        }
+    }
+}
+
+/// An array chosen by name and component, as `--color-by` writes it: `NAME`, `NAME:x`,
+/// `NAME:2` or `NAME:magnitude`. The text after the last `:` is a component only when it
+/// parses as one; otherwise the whole text is the name (names may contain `:`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ArraySelector {
+    /// The array's name.
+    pub name: String,
+    /// Which value of its tuples.
+    pub component: Component,
+}
+
+impl ArraySelector {
+    /// The array: the point array of that name, else the cell array of that name.
+    pub fn find<'m>(&self, mesh: &'m Mesh) -> Option<(Association, &'m DataArray)> {
+        if let Some(a) = mesh.point_array(&self.name) {
+            return Some((Association::Point, a));
+        }
+        mesh.cell_arrays
+            .iter()
+            .find(|a| a.name == self.name)
+            .map(|a| (Association::Cell, a))
+    }
+}
+
+/// An empty array name.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("an array name is needed (NAME, NAME:x|y|z|N|magnitude)")]
+pub struct EmptyArrayName;
+
+impl std::str::FromStr for ArraySelector {
+    type Err = EmptyArrayName;
+    fn from_str(s: &str) -> Result<ArraySelector, EmptyArrayName> {
+        if let Some((name, comp)) = s.rsplit_once(':') {
+            if let (false, Ok(component)) = (name.is_empty(), comp.parse::<Component>()) {
+                return Ok(ArraySelector {
+                    name: name.to_string(),
+                    component,
+                });
+            }
+        }
+        if s.is_empty() {
+            return Err(EmptyArrayName);
+        }
+        Ok(ArraySelector {
+            name: s.to_string(),
+            component: Component::Magnitude,
+        })
+    }
+}
+
+impl std::fmt::Display for ArraySelector {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}", self.name, self.component)
+    }
 }
 
 /// How shade is computed and where.
@@ -142,8 +309,17 @@ pub struct SceneStats {
     pub behind_eye: usize,
     /// Triangles with a non-finite device coordinate or attribute.
     pub nonfinite: usize,
-    /// Scalars outside the colour map's range, clamped (general mode only).
+    /// Scalars outside the colour map's range, clamped (general mode only): per point, or per
+    /// primitive for cell data.
     pub clamped_scalars: usize,
+    /// Segments in the mesh.
+    pub input_segments: usize,
+    /// Points to draw in the mesh (vertex cells).
+    pub input_points: usize,
+    /// Segments dropped: an end at or behind the eye, or not finite.
+    pub dropped_segments: usize,
+    /// Points dropped: at or behind the eye, or not finite.
+    pub dropped_points: usize,
     /// Vertex normals computed because the mesh had none.
     pub computed_normals: bool,
 }
@@ -212,14 +388,158 @@ pub enum SceneError {
     /// Width or height 0 or beyond 32768.
     #[error("image size {0}x{1} is not usable (each side must be 1 to 32768 pixels)")]
     BadSize(usize, usize),
+    /// No point (or cell) array of that name with a tuple for every point (or a tuple).
+    #[error("the mesh has no {} array named {name:?}{}", assoc_name(*.association), if *.association == Association::Point { " with a tuple per point" } else { "" })]
+    MissingArray {
+        /// The array's name.
+        name: String,
+        /// Point or cell data.
+        association: Association,
+    },
+    /// A component beyond the array's.
+    #[error("array {name:?} has {components} components, so it has no component {component}")]
+    NoSuchComponent {
+        /// The array's name.
+        name: String,
+        /// The component asked for.
+        component: usize,
+        /// How many it has.
+        components: usize,
+    },
+    /// Colouring by cell data, but the mesh does not say which cell a primitive came from, or
+    /// names a cell the array has no tuple for.
+    #[error("{kind} {index} has no cell in array {name:?} ({detail})")]
+    NoCell {
+        /// `triangle`, `segment` or `point`.
+        kind: &'static str,
+        /// The primitive's index in the mesh.
+        index: usize,
+        /// The cell array's name.
+        name: String,
+        /// What is missing.
+        detail: String,
+    },
+    /// A segment or a drawn point with an index beyond the points.
+    #[error("{kind} {primitive} refers to point {index}, but the mesh has {points} points")]
+    PrimitiveIndexOutOfRange {
+        /// `segment` or `point`.
+        kind: &'static str,
+        /// The primitive's index in the mesh.
+        primitive: usize,
+        /// The bad index.
+        index: u32,
+        /// How many points there are.
+        points: usize,
+    },
+}
+
+fn assoc_name(a: Association) -> &'static str {
+    match a {
+        Association::Point => "point",
+        Association::Cell => "cell",
+    }
+}
+
+/// How one tuple of an array becomes a colour, resolved once (the divisor chosen, the component
+/// checked).
+enum TupleColor<'a> {
+    /// Colours as stored (divided by 255 for bytes).
+    Rgb { arr: &'a DataArray, div: f64 },
+    /// A value through a colour map.
+    Mapped {
+        arr: &'a DataArray,
+        map: &'a ColorMap,
+        component: Component,
+    },
+}
+
+impl<'a> TupleColor<'a> {
+    /// A colour array (3 or 4 components): bytes are divided by 255, except `COLOR_SCALARS`,
+    /// which the readers store in [0, 1] already.
+    fn rgb(arr: &'a DataArray) -> Option<TupleColor<'a>> {
+        if arr.components != 3 && arr.components != 4 {
+            return None;
+        }
+        let bytes = matches!(
+            arr.data_type,
+            crate::mesh::ScalarType::U8 | crate::mesh::ScalarType::I8
+        );
+        let div = if bytes && arr.kind != ArrayKind::ColorScalars {
+            255.0
+        } else {
+            1.0
+        };
+        Some(TupleColor::Rgb { arr, div })
+    }
+
+    fn mapped(
+        arr: &'a DataArray,
+        map: &'a ColorMap,
+        component: Component,
+    ) -> Result<TupleColor<'a>, SceneError> {
+        match component {
+            Component::Index(k) if k >= arr.components => Err(SceneError::NoSuchComponent {
+                name: arr.name.clone(),
+                component: k,
+                components: arr.components,
+            }),
+            _ if arr.components == 0 => Err(SceneError::NoSuchComponent {
+                name: arr.name.clone(),
+                component: 0,
+                components: 0,
+            }),
+            _ => Ok(TupleColor::Mapped {
+                arr,
+                map,
+                component,
+            }),
+        }
+    }
+
+    /// Tuple `i`'s colour in [0, 1], and whether its value was outside the map (clamped).
+    #[inline(always)]
+    fn at(&self, i: usize) -> ([f64; 3], bool) {
+        match self {
+            TupleColor::Rgb { arr, div } => {
+                let t = arr.tuple(i);
+                if *div == 1.0 {
+                    ([t[0], t[1], t[2]], false)
+                } else {
+                    ([t[0] / div, t[1] / div, t[2] / div], false)
+                }
+            }
+            TupleColor::Mapped {
+                arr,
+                map,
+                component,
+            } => match map.lookup(component.value(arr.tuple(i))) {
+                Lookup::Inside(c) => (c, false),
+                Lookup::Clamped(c) => (c, true),
+            },
+        }
+    }
+
+    fn array(&self) -> &'a DataArray {
+        match self {
+            TupleColor::Rgb { arr, .. } | TupleColor::Mapped { arr, .. } => arr,
+        }
+    }
 }
 
 /// Where each point's colour comes from, resolved once (the array looked up, the divisor chosen).
 enum PointColors<'a> {
     Constant([f64; 3]),
-    Array {
+    /// A colour array (`TupleColor::Rgb`'s fields; flat here, so that the per-point match
+    /// stays one level).
+    Rgb {
         arr: &'a DataArray,
         div: f64,
+    },
+    /// A value through a map (`TupleColor::Mapped`'s fields).
+    Mapped {
+        arr: &'a DataArray,
+        map: &'a ColorMap,
+        component: Component,
     },
     Scalar {
         arr: &'a DataArray,
@@ -228,26 +548,50 @@ enum PointColors<'a> {
     },
 }
 
+impl<'a> From<TupleColor<'a>> for PointColors<'a> {
+    fn from(t: TupleColor<'a>) -> PointColors<'a> {
+        match t {
+            TupleColor::Rgb { arr, div } => PointColors::Rgb { arr, div },
+            TupleColor::Mapped {
+                arr,
+                map,
+                component,
+            } => PointColors::Mapped {
+                arr,
+                map,
+                component,
+            },
+        }
+    }
+}
+
 impl<'a> PointColors<'a> {
     fn new(mesh: &'a Mesh, source: &'a ColorSource) -> Result<PointColors<'a>, SceneError> {
         let n = mesh.positions.len();
+        let point_array = |name: &str| mesh.point_array(name).filter(|a| a.tuples() >= n);
         match source {
             ColorSource::Constant(c) => Ok(PointColors::Constant(*c)),
-            ColorSource::PointColors { name } => {
-                let arr = mesh
-                    .point_array(name)
-                    .filter(|a| (a.components == 3 || a.components == 4) && a.tuples() >= n)
-                    .ok_or_else(|| SceneError::MissingColors(name.clone()))?;
-                let div = if matches!(
-                    arr.data_type,
-                    crate::mesh::ScalarType::U8 | crate::mesh::ScalarType::I8
-                ) && arr.kind != ArrayKind::ColorScalars
-                {
-                    255.0
-                } else {
-                    1.0
-                };
-                Ok(PointColors::Array { arr, div })
+            // Cell colours replace these on every primitive; the points keep black.
+            ColorSource::CellColors { .. }
+            | ColorSource::Field {
+                association: Association::Cell,
+                ..
+            } => Ok(PointColors::Constant([0.0; 3])),
+            ColorSource::PointColors { name } => point_array(name)
+                .and_then(TupleColor::rgb)
+                .map(PointColors::from)
+                .ok_or_else(|| SceneError::MissingColors(name.clone())),
+            ColorSource::Field {
+                name,
+                association: Association::Point,
+                component,
+                map,
+            } => {
+                let arr = point_array(name).ok_or_else(|| SceneError::MissingArray {
+                    name: name.clone(),
+                    association: Association::Point,
+                })?;
+                TupleColor::mapped(arr, map, *component).map(PointColors::from)
             }
             ColorSource::Scalar { name, map, course } => {
                 let arr = match name {
@@ -277,18 +621,21 @@ impl<'a> PointColors<'a> {
     }
 
     /// Point `i`'s colour in [0, 1], and whether its scalar was outside the map (clamped).
-    #[inline]
+    #[inline(always)]
     fn at(&self, i: usize) -> ([f64; 3], bool) {
         match self {
             PointColors::Constant(c) => (*c, false),
-            PointColors::Array { arr, div } => {
-                let t = arr.tuple(i);
-                if *div == 1.0 {
-                    ([t[0], t[1], t[2]], false)
-                } else {
-                    ([t[0] / div, t[1] / div, t[2] / div], false)
-                }
+            PointColors::Rgb { arr, div } => TupleColor::Rgb { arr, div: *div }.at(i),
+            PointColors::Mapped {
+                arr,
+                map,
+                component,
+            } => TupleColor::Mapped {
+                arr,
+                map,
+                component: *component,
             }
+            .at(i),
             PointColors::Scalar { arr, map, course } => {
                 match map.lookup(Self::scalar(arr, *course, i)) {
                     Lookup::Inside(c) => (c, false),
@@ -318,6 +665,71 @@ impl<'a> PointColors<'a> {
             _ => None,
         }
     }
+}
+
+/// The cell array a colour source reads, if it reads one.
+fn cell_source<'a>(
+    mesh: &'a Mesh,
+    source: &'a ColorSource,
+) -> Result<Option<TupleColor<'a>>, SceneError> {
+    let cell_array = |name: &str| mesh.cell_arrays.iter().find(|a| a.name == name);
+    match source {
+        ColorSource::CellColors { name } => cell_array(name)
+            .and_then(TupleColor::rgb)
+            .map(Some)
+            .ok_or_else(|| SceneError::MissingColors(name.clone())),
+        ColorSource::Field {
+            name,
+            association: Association::Cell,
+            component,
+            map,
+        } => {
+            let arr = cell_array(name).ok_or_else(|| SceneError::MissingArray {
+                name: name.clone(),
+                association: Association::Cell,
+            })?;
+            TupleColor::mapped(arr, map, *component).map(Some)
+        }
+        _ => Ok(None),
+    }
+}
+
+/// The colour of each kept primitive from its input cell: `cells[ids[i]]` is primitive `i`'s
+/// cell. Returns the colours and how many were clamped by the map.
+fn primitive_colors(
+    colors: &TupleColor,
+    kind: &'static str,
+    cells: &[u32],
+    ids: &[u32],
+) -> Result<(Vec<[f64; 3]>, usize), SceneError> {
+    let arr = colors.array();
+    let no_cell = |index: usize, detail: String| SceneError::NoCell {
+        kind,
+        index,
+        name: arr.name.clone(),
+        detail,
+    };
+    let mut out = Vec::with_capacity(ids.len());
+    let mut clamped = 0;
+    for &id in ids {
+        let id = id as usize;
+        let cell = *cells.get(id).ok_or_else(|| {
+            no_cell(
+                id,
+                format!("the mesh gives the cells of {} {kind}s", cells.len()),
+            )
+        })? as usize;
+        if cell >= arr.tuples() {
+            return Err(no_cell(
+                id,
+                format!("its cell is {cell}, the array has {} tuples", arr.tuples()),
+            ));
+        }
+        let (c, cl) = colors.at(cell);
+        clamped += usize::from(cl);
+        out.push(c);
+    }
+    Ok((out, clamped))
 }
 
 /// How positions become device coordinates, resolved once (the camera's matrix built).
@@ -388,7 +800,7 @@ impl<'a> Normals<'a> {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn at(&self, i: usize) -> Vec3 {
         match self {
             Normals::File(a) => {
@@ -592,6 +1004,50 @@ fn triangle_pass(
     Ok((triangles, source_ids))
 }
 
+/// The kept segments and their mesh indices, and the kept points and theirs.
+type LinesAndPoints = ((Vec<[u32; 2]>, Vec<u32>), (Vec<u32>, Vec<u32>));
+
+/// The segments and points that can be drawn, and their mesh indices; counts the others.
+fn line_and_point_pass(
+    mesh: &Mesh,
+    pass: &PointPass,
+    stats: &mut SceneStats,
+) -> Result<LinesAndPoints, SceneError> {
+    let n = mesh.positions.len();
+    let bad = PT_NO_DEVICE | PT_NONFINITE;
+    let out_of_range = |kind, primitive, index| SceneError::PrimitiveIndexOutOfRange {
+        kind,
+        primitive,
+        index,
+        points: n,
+    };
+    let (mut segments, mut segment_ids) = (Vec::new(), Vec::new());
+    for (id, seg) in mesh.lines.iter().enumerate() {
+        if let Some(&index) = seg.iter().find(|&&k| k as usize >= n) {
+            return Err(out_of_range("segment", id, index));
+        }
+        if seg.iter().any(|&k| pass.flags[k as usize] & bad != 0) {
+            stats.dropped_segments += 1;
+            continue;
+        }
+        segments.push(*seg);
+        segment_ids.push(id as u32);
+    }
+    let (mut dots, mut dot_ids) = (Vec::new(), Vec::new());
+    for (id, &k) in mesh.vertices.iter().enumerate() {
+        if k as usize >= n {
+            return Err(out_of_range("point", id, k));
+        }
+        if pass.flags[k as usize] & bad != 0 {
+            stats.dropped_points += 1;
+            continue;
+        }
+        dots.push(k);
+        dot_ids.push(id as u32);
+    }
+    Ok(((segments, segment_ids), (dots, dot_ids)))
+}
+
 /// Flat shading: each triangle's shade from its face normal `(C-A) x (B-A)`, seen from its
 /// centroid.
 fn face_shades(
@@ -634,7 +1090,8 @@ fn pixel_shader(opts: &SceneOptions, lighting: &Lighting) -> PixelShader {
 }
 
 /// Builds the scene: maps every point, colours it, computes its shade when shading per vertex,
-/// and keeps the triangles that can be drawn.
+/// and keeps the triangles, segments and points that can be drawn (with one colour each when
+/// colouring by cell data).
 ///
 /// The points and the triangles are processed in parallel (rayon) when there are many; every
 /// value is computed by the same expression as one at a time, so the scene is the same.
@@ -644,9 +1101,12 @@ pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError
     }
     let mut stats = SceneStats {
         input_triangles: mesh.triangles.len(),
+        input_segments: mesh.lines.len(),
+        input_points: mesh.vertices.len(),
         ..SceneStats::default()
     };
     let colors = PointColors::new(mesh, &opts.colors)?;
+    let cell_colors = cell_source(mesh, &opts.colors)?;
     let normals = Normals::new(mesh, opts.shading != ShadingMode::None);
     stats.computed_normals = matches!(normals, Normals::Computed(_));
     let lighting = Lighting::new(opts);
@@ -666,8 +1126,23 @@ pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError
         })
     });
     let (triangles, source_ids) = triangle_pass(mesh, opts, &pass, &mut stats)?;
+    let ((segments, segment_ids), (dots, dot_ids)) = line_and_point_pass(mesh, &pass, &mut stats)?;
     let face_shade =
         (opts.shading == ShadingMode::Flat).then(|| face_shades(mesh, opts, &lighting, &triangles));
+    let cell_colors = match cell_colors {
+        None => None,
+        Some(c) => {
+            let (t, ct) = primitive_colors(&c, "triangle", &mesh.triangle_cells, &source_ids)?;
+            let (s, cs) = primitive_colors(&c, "segment", &mesh.line_cells, &segment_ids)?;
+            let (d, cd) = primitive_colors(&c, "point", &mesh.vertex_cells, &dot_ids)?;
+            stats.clamped_scalars += ct + cs + cd;
+            Some(CellColors {
+                triangles: t,
+                segments: s,
+                dots: d,
+            })
+        }
+    };
     Ok(Scene {
         device: DeviceScene {
             width: opts.width,
@@ -675,7 +1150,10 @@ pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError
             points: pass.points,
             triangles,
             face_shade,
+            segments,
+            dots,
             flat_color: opts.flat_color,
+            cell_colors,
             shader: pixel_shader(opts, &lighting),
         },
         source_ids,

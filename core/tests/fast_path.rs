@@ -1,4 +1,5 @@
-//! The fast path against the plain path: random scenes in, identical colour bytes and depth bits
+//! The fast path against the plain path: random scenes (triangles, segments of widths 1 to 5 and
+//! more, points as squares, point and cell colours) in, identical colour bytes and depth bits
 //! required out, at several thread counts and band heights.
 
 use meshshot_core::camera::get_camera;
@@ -10,8 +11,8 @@ use meshshot_core::render::{
     render_plain, render_shade_map, RenderOptions, Renderer, RendererConfig, Simd,
 };
 use meshshot_core::scene::{
-    build_scene, ColorSource, LightDirection, Projection, Scene, SceneOptions, ShadingMode,
-    ViewDirection,
+    build_scene, Association, ColorSource, Component, LightDirection, Projection, Scene,
+    SceneOptions, ShadingMode, ViewDirection,
 };
 use meshshot_core::shade::{LightingParameters, ShadeTerm, Sidedness};
 use meshshot_core::Framebuffer;
@@ -105,16 +106,27 @@ fn depth_value() -> impl Strategy<Value = f64> {
 
 /// Triangles as corner indices into a point list built alongside: each new triangle either
 /// reuses earlier points (shared edges, repeated corners) or adds its own, some of them tiny
-/// (sub-pixel), collinear, or with horizontal or vertical edges.
+/// (sub-pixel), collinear, or with horizontal or vertical edges. Then (in half the meshes)
+/// segments — free, short, horizontal, vertical, zero-length, with a non-finite end, chained
+/// into polylines or on the triangles' points — and points to draw, some not finite. Each
+/// primitive belongs to one of a few cells.
 #[derive(Debug, Clone)]
 struct RandomMesh {
     width: usize,
     height: usize,
     positions: Vec<[f64; 3]>,
     triangles: Vec<[u32; 3]>,
+    lines: Vec<[u32; 2]>,
+    vertices: Vec<u32>,
     normals: Vec<f64>,
     colors: Vec<f64>,
     scalars: Vec<f64>,
+    vectors: Vec<f64>,
+    /// Cells and their arrays: a scalar, a 3-vector and a colour per cell.
+    cells: usize,
+    triangle_cells: Vec<u32>,
+    line_cells: Vec<u32>,
+    vertex_cells: Vec<u32>,
 }
 
 fn random_mesh(max_tris: usize) -> impl Strategy<Value = RandomMesh> {
@@ -139,13 +151,41 @@ fn random_mesh(max_tris: usize) -> impl Strategy<Value = RandomMesh> {
                 }),
         ];
         let reuse = prop::collection::vec((0usize..1000, 0usize..1000, 0usize..1000), 0..4);
+        let bad = || prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)];
+        let seg_shape = prop_oneof![
+            // Two free ends.
+            3 => (point(), point()).prop_map(|(a, b)| vec![a, b]),
+            // Short: an end and a small offset.
+            2 => (point(), -3.0..3.0f64, -3.0..3.0f64, depth_value())
+                .prop_map(|(a, dx, dy, z)| vec![a, (a.0 + dx, a.1 + dy, z)]),
+            // Horizontal, vertical, zero length, exactly diagonal.
+            2 => (point(), point(), 0..4usize).prop_map(|(a, b, kind)| match kind {
+                0 => vec![a, (b.0, a.1, b.2)],
+                1 => vec![a, (a.0, b.1, b.2)],
+                2 => vec![a, a],
+                _ => vec![a, (a.0 + (b.1 - a.1), b.1, b.2)],
+            }),
+            // A non-finite end.
+            1 => (point(), bad(), any::<bool>())
+                .prop_map(|(a, v, in_x)| vec![a, if in_x { (v, a.1, a.2) } else { (a.0, v, a.2) }]),
+        ];
+        let dot = prop_oneof![6 => point(), 1 => (bad(), coord(h), depth_value())];
+        let lines_and_points = (
+            any::<bool>(),
+            prop::collection::vec((seg_shape, any::<bool>()), 0..40),
+            prop::collection::vec((0usize..1000, 0usize..1000), 0..4),
+            prop::collection::vec(dot, 0..30),
+            prop::collection::vec(0usize..1000, 0..4),
+        );
         (
             Just((w, h)),
             prop::collection::vec((tri_shape, any::<bool>()), 0..max_tris),
             reuse,
             prop::collection::vec(-1.5..1.5f64, 3),
+            lines_and_points,
+            (1usize..=6, 0u32..1000),
         )
-            .prop_map(|((w, h), shapes, reuse, nseed)| {
+            .prop_map(|((w, h), shapes, reuse, nseed, lp, (cells, cseed))| {
                 let mut positions: Vec<[f64; 3]> = Vec::new();
                 let mut triangles = Vec::new();
                 for (corners, share) in shapes {
@@ -166,6 +206,41 @@ fn random_mesh(max_tris: usize) -> impl Strategy<Value = RandomMesh> {
                         triangles.push([a as u32 % n, b as u32 % n, c as u32 % n]);
                     }
                 }
+                let (with_lines, segs, seg_reuse, dots, dot_reuse) = lp;
+                let (mut lines, mut vertices) = (Vec::new(), Vec::new());
+                if with_lines {
+                    for (ends, chain) in segs {
+                        let base = positions.len() as u32;
+                        for e in &ends {
+                            positions.push([e.0, e.1, e.2]);
+                        }
+                        // Chain onto the previous segment (a polyline).
+                        let first = if chain && !lines.is_empty() {
+                            base - 1
+                        } else {
+                            base
+                        };
+                        lines.push([first, base + 1]);
+                    }
+                    for d in dots {
+                        vertices.push(positions.len() as u32);
+                        positions.push([d.0, d.1, d.2]);
+                    }
+                    // Segments and points on the triangles' points.
+                    if n > 0 {
+                        for (a, b) in seg_reuse {
+                            lines.push([a as u32 % n, b as u32 % n]);
+                        }
+                        for a in dot_reuse {
+                            vertices.push(a as u32 % n);
+                        }
+                    }
+                }
+                let cell_of =
+                    |i: usize, k: u32| ((i as u32).wrapping_mul(7) + cseed + k) % cells as u32;
+                let triangle_cells = (0..triangles.len()).map(|i| cell_of(i, 0)).collect();
+                let line_cells = (0..lines.len()).map(|i| cell_of(i, 1)).collect();
+                let vertex_cells = (0..vertices.len()).map(|i| cell_of(i, 2)).collect();
                 let np = positions.len();
                 let mut normals = Vec::with_capacity(3 * np);
                 let mut colors = Vec::with_capacity(3 * np);
@@ -190,14 +265,25 @@ fn random_mesh(max_tris: usize) -> impl Strategy<Value = RandomMesh> {
                     ]);
                     scalars.push(0.5 + 6.0 * ((f * 0.13).sin().abs()));
                 }
+                // Vectors with magnitudes across the course map's range [1, 6) and beyond.
+                let vectors = (0..3 * np)
+                    .map(|k| 4.0 * ((k as f64) * 0.29).sin())
+                    .collect();
                 RandomMesh {
                     width: w,
                     height: h,
                     positions,
                     triangles,
+                    lines,
+                    vertices,
                     normals,
                     colors,
                     scalars,
+                    vectors,
+                    cells,
+                    triangle_cells,
+                    line_cells,
+                    vertex_cells,
                 }
             })
     })
@@ -221,10 +307,42 @@ fn to_mesh(m: &RandomMesh, with_normals: bool) -> Mesh {
     if with_normals {
         point_arrays.push(array("Normals", ArrayKind::Normals, 3, m.normals.clone()));
     }
+    point_arrays.push(array("v", ArrayKind::Vectors, 3, m.vectors.clone()));
+    let c = m.cells as f64;
+    let cell_arrays = vec![
+        array(
+            "cs",
+            ArrayKind::Scalars,
+            1,
+            (0..m.cells).map(|k| 0.7 + k as f64 * 5.6 / c).collect(),
+        ),
+        array(
+            "cv",
+            ArrayKind::Vectors,
+            3,
+            (0..3 * m.cells)
+                .map(|k| (k as f64 * 0.8).cos() * 3.0)
+                .collect(),
+        ),
+        array(
+            "crgb",
+            ArrayKind::ColorScalars,
+            3,
+            (0..3 * m.cells)
+                .map(|k| (k as f64 * 0.37).sin().abs())
+                .collect(),
+        ),
+    ];
     Mesh {
         positions: m.positions.clone(),
         triangles: m.triangles.clone(),
+        lines: m.lines.clone(),
+        vertices: m.vertices.clone(),
+        triangle_cells: m.triangle_cells.clone(),
+        line_cells: m.line_cells.clone(),
+        vertex_cells: m.vertex_cells.clone(),
         point_arrays,
+        cell_arrays,
         ..Mesh::default()
     }
 }
@@ -246,6 +364,8 @@ struct RandomOptions {
     view_toward_eye: bool,
     with_normals: bool,
     depth_test: bool,
+    line_width: u32,
+    point_size: u32,
 }
 
 fn random_options() -> impl Strategy<Value = RandomOptions> {
@@ -253,7 +373,7 @@ fn random_options() -> impl Strategy<Value = RandomOptions> {
         (
             prop_oneof![6 => Just(0u8), 1 => Just(1u8), 1 => Just(2u8)],
             0i64..1000,
-            0u8..3,
+            0u8..8,
             any::<bool>(),
         ),
         (
@@ -280,12 +400,14 @@ fn random_options() -> impl Strategy<Value = RandomOptions> {
             any::<bool>(),
             prop::bool::weighted(0.75),
         ),
+        (width_px(), width_px()),
     )
         .prop_map(
             |(
                 (projection, frame, colors, flat_color),
                 (shading, term, renormalize, one_sided, normalize_reflection, ks_alpha),
                 (light_from_camera, view_toward_eye, with_normals, depth_test),
+                (line_width, point_size),
             )| RandomOptions {
                 projection,
                 frame,
@@ -301,8 +423,25 @@ fn random_options() -> impl Strategy<Value = RandomOptions> {
                 view_toward_eye,
                 with_normals,
                 depth_test,
+                line_width,
+                point_size,
             },
         )
+}
+
+/// A line width or point size: 1 to 5 mostly, sometimes 0 (drawn as 1) or wider than the image.
+fn width_px() -> impl Strategy<Value = u32> {
+    prop_oneof![8 => 1u32..=5, 1 => Just(0u32), 1 => Just(60u32)]
+}
+
+/// The render options of a random case.
+fn render_options(o: &RandomOptions, background: [u8; 3]) -> RenderOptions {
+    RenderOptions {
+        depth_test: o.depth_test,
+        background,
+        line_width: o.line_width,
+        point_size: o.point_size,
+    }
 }
 
 fn scene_options(m: &RandomMesh, o: &RandomOptions) -> SceneOptions {
@@ -311,6 +450,12 @@ fn scene_options(m: &RandomMesh, o: &RandomOptions) -> SceneOptions {
         1 => Projection::Course1E,
         _ => Projection::Camera(get_camera(o.frame, 1000)),
     };
+    let field = |name: &str, association, component| ColorSource::Field {
+        name: name.into(),
+        association,
+        component,
+        map: ColorMap::course(),
+    };
     let colors = match o.colors {
         0 => ColorSource::PointColors { name: "rgb".into() },
         1 => ColorSource::Scalar {
@@ -318,7 +463,14 @@ fn scene_options(m: &RandomMesh, o: &RandomOptions) -> SceneOptions {
             map: ColorMap::course(),
             course: false,
         },
-        _ => ColorSource::Constant([0.8, 0.5, 0.25]),
+        2 => ColorSource::Constant([0.8, 0.5, 0.25]),
+        3 => field("v", Association::Point, Component::Magnitude),
+        4 => field("v", Association::Point, Component::Index(1)),
+        5 => field("cs", Association::Cell, Component::Magnitude),
+        6 => field("cv", Association::Cell, Component::Index(2)),
+        _ => ColorSource::CellColors {
+            name: "crgb".into(),
+        },
     };
     SceneOptions {
         width: m.width,
@@ -392,7 +544,7 @@ proptest! {
         let Ok(scene) = build_scene(&mesh, &scene_options(&m, &o)) else {
             return Ok(());
         };
-        let opts = RenderOptions { depth_test: o.depth_test, background: [3, 7, 11] };
+        let opts = render_options(&o, [3, 7, 11]);
         check_scene(&scene, &opts, &CONFIGS);
     }
 
@@ -427,7 +579,12 @@ proptest! {
                 *f = f64::NAN;
             }
         }
-        let opts = RenderOptions { depth_test: o.depth_test, background: [0, 0, 0] };
+        if let Some(cells) = scene.cell_colors.as_mut() {
+            for c in cells.segments.iter_mut().chain(cells.dots.iter_mut()).step_by(3) {
+                c[1] = f64::NAN;
+            }
+        }
+        let opts = render_options(&o, [0, 0, 0]);
         check_scene(&scene, &opts, &CONFIGS);
     }
 
@@ -439,7 +596,7 @@ proptest! {
         let Ok(scene) = build_scene(&mesh, &scene_options(&m, &o)) else {
             return Ok(());
         };
-        let opts = RenderOptions { depth_test: o.depth_test, background: [0, 0, 0] };
+        let opts = render_options(&o, [0, 0, 0]);
         let plain = render_shade_map(&scene, &opts);
         for threads in [1, 2] {
             let fast = renderer(threads, 0, Simd::Auto).render_shade_map(&scene, &opts);
@@ -531,7 +688,7 @@ fn odd_size_image_with_thousands_of_triangles() {
         for depth_test in [true, false] {
             let opts = RenderOptions {
                 depth_test,
-                background: [0, 0, 0],
+                ..RenderOptions::default()
             };
             check_scene(
                 &scene,
@@ -554,10 +711,7 @@ fn portable_code_matches_plain() {
         let m = to_world(&m, &o);
         let mesh = to_mesh(&m, o.with_normals);
         if let Ok(scene) = build_scene(&mesh, &scene_options(&m, &o)) {
-            let opts = RenderOptions {
-                depth_test: o.depth_test,
-                background: [1, 2, 3],
-            };
+            let opts = render_options(&o, [1, 2, 3]);
             check_scene_with(Simd::Portable, &scene, &opts, &[(1, 0), (2, 3)]);
         }
         Ok(())
@@ -716,5 +870,52 @@ fn one_renderer_serves_several_threads() {
             first_difference(&plains[0], &shared.render_new(&scenes[0], &opts)),
             None
         );
+    }
+}
+
+/// Thousands of segments (long and short, every direction) and points over thousands of
+/// triangles on an odd-sized image, at several widths, with and without the depth test.
+#[test]
+fn odd_size_image_with_lines_and_points() {
+    let mut rng = Lcg(0x11e5);
+    let base = odd_size_scene(ShadingMode::Phong);
+    let (w, h) = (base.width as f64, base.height as f64);
+    let mut scene = base.clone();
+    let first_new = scene.points.len() as u32;
+    let mut corner = |scene: &mut Scene, x: f64, y: f64| {
+        let mut p = scene.points[0];
+        p.x = x;
+        p.y = y;
+        // Depths on a few shared values (ties with each other and with triangles).
+        p.attrs[0] = [-0.5, 0.0, 0.5][(rng.next() * 3.0) as usize % 3];
+        p.attrs[1] = rng.next();
+        p.attrs[2] = rng.next();
+        p.attrs[3] = rng.next();
+        scene.points.push(p);
+        scene.points.len() as u32 - 1
+    };
+    let mut rng2 = Lcg(0xd07);
+    for k in 0..3000u32 {
+        let len = [0.0, 0.7, 6.0, 80.0, 400.0][k as usize % 5];
+        let (x, y) = (rng2.next() * 1.2 * w - 10.0, rng2.next() * 1.2 * h - 10.0);
+        let ang = rng2.next() * std::f64::consts::TAU;
+        let a = corner(&mut scene, x, y);
+        let b = corner(&mut scene, x + len * ang.cos(), y + len * ang.sin());
+        scene.segments.push([a, b]);
+    }
+    for k in 0..1500u32 {
+        scene.dots.push(first_new + (k * 7) % 6000);
+    }
+    for (line_width, point_size) in [(1, 1), (2, 3), (5, 2), (3, 0)] {
+        for depth_test in [true, false] {
+            let opts = RenderOptions {
+                depth_test,
+                line_width,
+                point_size,
+                ..RenderOptions::default()
+            };
+            check_scene(&scene, &opts, &[(1, 0), (2, 0), (3, 7), (2, 1), (2, 200)]);
+            check_scene_with(Simd::Portable, &scene, &opts, &[(2, 5)]);
+        }
     }
 }

@@ -86,6 +86,9 @@ impl ViewArgs {
             two_sided: !self.one_sided,
             renormalize: self.renormalize,
             background: self.background,
+            // The lead wires --line-width and --point-size here.
+            line_width: 1,
+            point_size: 1,
         })
     }
 

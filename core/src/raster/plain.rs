@@ -1,9 +1,11 @@
-//! The plain path: one device-space triangle in, its spans and fragments out, exactly as the
-//! course scan-converts (SPEC §2); and a whole [`DeviceScene`] in, its [`Framebuffer`] out, one
-//! triangle at a time in input order. Clear rather than fast; the fast path must match it bit
-//! for bit.
+//! The plain path: one device-space triangle (segment, point) in, its fragments out, exactly as
+//! the course scan-converts (SPEC §2) and the module docs of [`crate::raster`] define; and a
+//! whole [`DeviceScene`] in, its [`Framebuffer`] out, one primitive at a time in the global
+//! order. Clear rather than fast; the fast path must match it bit for bit.
 
-use super::{Attrs, DeviceScene, Intercept, RasterVertex, RenderOptions, ATTR_Z, N_ATTRS};
+use super::{
+    Attrs, DeviceScene, Intercept, PixelShader, RasterVertex, RenderOptions, ATTR_Z, N_ATTRS,
+};
 use crate::{ceil441, floor441, Framebuffer};
 
 /// Receives what the scan conversion of one triangle produces, in order.
@@ -16,7 +18,7 @@ pub trait FragmentSink {
 
 /// `a + t * (b - a)`, the course's interpolation, for every slot.
 #[inline]
-fn lerp_attrs(a: &Attrs, b: &Attrs, t: f64) -> Attrs {
+pub fn lerp_attrs(a: &Attrs, b: &Attrs, t: f64) -> Attrs {
     let mut out = [0.0; N_ATTRS];
     for k in 0..N_ATTRS {
         out[k] = a[k] + t * (b[k] - a[k]);
@@ -145,45 +147,223 @@ pub fn rasterize_triangle(
     }
 }
 
-/// The depth test and the pixel write, shared by every plain-path render.
-struct DepthTestSink<'a, F: FnMut(usize, &Attrs)> {
-    depth: &'a mut [f64],
-    width: usize,
-    depth_test: bool,
-    write: F,
+/// A segment ready for scan conversion: its ends ordered along its major axis (module docs
+/// of [`crate::raster`], steps 2 to 4). Both paths use these functions, so every `t` and every
+/// minor centre has the same bits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SegmentSetup {
+    /// True when x is the major axis (`|x1 - x0| >= |y1 - y0|`).
+    pub x_major: bool,
+    /// The end with the smaller major coordinate (`P0` on a tie).
+    pub a: RasterVertex,
+    /// The other end.
+    pub b: RasterVertex,
 }
 
-impl<F: FnMut(usize, &Attrs)> FragmentSink for DepthTestSink<'_, F> {
+impl SegmentSetup {
+    /// The setup of `seg`, or `None` when a value of an end is not finite (skipped).
     #[inline]
-    fn fragment(&mut self, col: usize, row: usize, attrs: &Attrs) {
-        let idx = row * self.width + col;
-        let z = attrs[ATTR_Z];
-        // The later triangle wins a tie: `>=`.
-        if !self.depth_test || z >= self.depth[idx] {
-            self.depth[idx] = z;
-            (self.write)(idx, attrs);
+    pub fn new(seg: &[RasterVertex; 2]) -> Option<SegmentSetup> {
+        let [p0, p1] = *seg;
+        if !p0.is_finite() || !p1.is_finite() {
+            return None;
+        }
+        let x_major = (p1.x - p0.x).abs() >= (p1.y - p0.y).abs();
+        let swap = if x_major { p1.x < p0.x } else { p1.y < p0.y };
+        let (a, b) = if swap { (p1, p0) } else { (p0, p1) };
+        Some(SegmentSetup { x_major, a, b })
+    }
+
+    #[inline(always)]
+    fn major(&self, v: &RasterVertex) -> f64 {
+        if self.x_major {
+            v.x
+        } else {
+            v.y
+        }
+    }
+
+    #[inline(always)]
+    fn minor(&self, v: &RasterVertex) -> f64 {
+        if self.x_major {
+            v.y
+        } else {
+            v.x
+        }
+    }
+
+    /// The major steps `ceil441(m_a) ..= floor441(m_b)` inside a `width` x `height` image.
+    #[inline]
+    pub fn major_range(&self, width: usize, height: usize) -> Option<(usize, usize)> {
+        let limit = if self.x_major { width } else { height };
+        clipped_range(self.major(&self.a), self.major(&self.b), limit)
+    }
+
+    /// `t = (k - m_a) / (m_b - m_a)` at major step `k` (0 when `m_b == m_a`).
+    #[inline(always)]
+    pub fn t_at(&self, k: usize) -> f64 {
+        let (ma, mb) = (self.major(&self.a), self.major(&self.b));
+        if mb != ma {
+            (k as f64 - ma) / (mb - ma)
+        } else {
+            0.0
+        }
+    }
+
+    /// The minor centre `n_a + t (n_b - n_a)`.
+    #[inline(always)]
+    pub fn minor_at(&self, t: f64) -> f64 {
+        let (na, nb) = (self.minor(&self.a), self.minor(&self.b));
+        na + t * (nb - na)
+    }
+
+    /// The minor range of the `size` pixels around minor centre `n` (see [`square_range`]).
+    #[inline(always)]
+    pub fn minor_range(
+        &self,
+        n: f64,
+        size: u32,
+        width: usize,
+        height: usize,
+    ) -> Option<(usize, usize)> {
+        square_range(n, size, if self.x_major { height } else { width })
+    }
+}
+
+/// The `max(1, size)` integers from `ceil(center - size / 2)` on, clipped to `0..limit`, in
+/// `f64` (a huge or infinite centre never reaches an integer cast). `None` when empty or when
+/// `center` is NaN.
+#[inline]
+pub fn square_range(center: f64, size: u32, limit: usize) -> Option<(usize, usize)> {
+    let s = f64::from(size.max(1));
+    let first = (center - s / 2.0).ceil();
+    let last = first + (s - 1.0);
+    let lo = first.max(0.0);
+    let hi = last.min(limit as f64 - 1.0);
+    // NaN fails both comparisons.
+    if lo <= hi && first <= last {
+        Some((lo as usize, hi as usize))
+    } else {
+        None
+    }
+}
+
+/// Scan-converts one segment of width `line_width` (see the module docs of [`crate::raster`]):
+/// for each major step, one line of `max(1, line_width)` fragments across it, all with the
+/// step's attributes. Segments with a non-finite value are skipped.
+pub fn rasterize_segment(
+    seg: &[RasterVertex; 2],
+    width: usize,
+    height: usize,
+    line_width: u32,
+    sink: &mut impl FragmentSink,
+) {
+    let Some(s) = SegmentSetup::new(seg) else {
+        return;
+    };
+    let Some((k0, k1)) = s.major_range(width, height) else {
+        return;
+    };
+    for k in k0..=k1 {
+        let t = s.t_at(k);
+        let attrs = lerp_attrs(&s.a.attrs, &s.b.attrs, t);
+        let Some((n0, n1)) = s.minor_range(s.minor_at(t), line_width, width, height) else {
+            continue;
+        };
+        for n in n0..=n1 {
+            let (col, row) = if s.x_major { (k, n) } else { (n, k) };
+            sink.fragment(col, row, &attrs);
         }
     }
 }
 
-/// The plain path: every triangle in input order, every fragment depth-tested and, when it
-/// passes, shaded and written. The executable specification of every image.
+/// Scan-converts one point as a square of side `max(1, point_size)` (see the module docs of
+/// [`crate::raster`]); every fragment has the point's attributes. A point with a non-finite
+/// value is skipped.
+pub fn rasterize_dot(
+    p: &RasterVertex,
+    width: usize,
+    height: usize,
+    point_size: u32,
+    sink: &mut impl FragmentSink,
+) {
+    if !p.is_finite() {
+        return;
+    }
+    let (Some((c0, c1)), Some((r0, r1))) = (
+        square_range(p.x, point_size, width),
+        square_range(p.y, point_size, height),
+    ) else {
+        return;
+    };
+    for row in r0..=r1 {
+        for col in c0..=c1 {
+            sink.fragment(col, row, &p.attrs);
+        }
+    }
+}
+
+/// The depth test and the pixel write, shared by every plain-path render: `write(idx, shader,
+/// attrs)` for each fragment that passes, with the shader of the primitive being drawn.
+struct DepthTestSink<'a, F: FnMut(usize, &PixelShader, &Attrs)> {
+    depth: &'a mut [f64],
+    width: usize,
+    depth_test: bool,
+    shader: PixelShader,
+    write: F,
+}
+
+impl<F: FnMut(usize, &PixelShader, &Attrs)> FragmentSink for DepthTestSink<'_, F> {
+    #[inline]
+    fn fragment(&mut self, col: usize, row: usize, attrs: &Attrs) {
+        let idx = row * self.width + col;
+        let z = attrs[ATTR_Z];
+        // The later primitive wins a tie: `>=`.
+        if !self.depth_test || z >= self.depth[idx] {
+            self.depth[idx] = z;
+            (self.write)(idx, &self.shader, attrs);
+        }
+    }
+}
+
+/// Every primitive in the global order: the triangles with the scene's shader, then the
+/// segments and the points unlit.
+fn draw_all<F: FnMut(usize, &PixelShader, &Attrs)>(
+    scene: &DeviceScene,
+    opts: &RenderOptions,
+    sink: &mut DepthTestSink<'_, F>,
+) {
+    let (w, h) = (scene.width, scene.height);
+    sink.shader = scene.shader;
+    for i in 0..scene.triangles.len() {
+        rasterize_triangle(&scene.triangle(i), w, h, sink);
+    }
+    sink.shader = PixelShader::Unlit;
+    for j in 0..scene.segments.len() {
+        rasterize_segment(&scene.segment(j), w, h, opts.line_width, sink);
+    }
+    for k in 0..scene.dots.len() {
+        rasterize_dot(&scene.dot(k), w, h, opts.point_size, sink);
+    }
+}
+
+/// The plain path: every primitive in the global order (triangles, segments, points, each in
+/// input order), every fragment depth-tested and, when it passes, shaded and written. The
+/// executable specification of every image.
 pub fn render_plain(scene: &DeviceScene, opts: &RenderOptions) -> Framebuffer {
     let mut fb = Framebuffer::new(scene.width, scene.height);
     fb.clear(opts.background);
-    let shader = scene.shader;
     let rgb = &mut fb.rgb;
     let mut sink = DepthTestSink {
         depth: &mut fb.depth,
         width: scene.width,
         depth_test: opts.depth_test,
-        write: |idx: usize, attrs: &Attrs| {
+        shader: scene.shader,
+        write: |idx: usize, shader: &PixelShader, attrs: &Attrs| {
             rgb[3 * idx..3 * idx + 3].copy_from_slice(&shader.color_of(attrs));
         },
     };
-    for i in 0..scene.triangles.len() {
-        rasterize_triangle(&scene.triangle(i), scene.width, scene.height, &mut sink);
-    }
+    draw_all(scene, opts, &mut sink);
     fb
 }
 
@@ -192,16 +372,16 @@ pub fn render_plain(scene: &DeviceScene, opts: &RenderOptions) -> Framebuffer {
 pub fn render_shade_map(scene: &DeviceScene, opts: &RenderOptions) -> Vec<f32> {
     let mut depth = vec![-1.0; scene.width * scene.height];
     let mut shade = vec![f32::NAN; scene.width * scene.height];
-    let shader = scene.shader;
     let mut sink = DepthTestSink {
         depth: &mut depth,
         width: scene.width,
         depth_test: opts.depth_test,
-        write: |idx: usize, attrs: &Attrs| shade[idx] = shader.shade_of(attrs) as f32,
+        shader: scene.shader,
+        write: |idx: usize, shader: &PixelShader, attrs: &Attrs| {
+            shade[idx] = shader.shade_of(attrs) as f32
+        },
     };
-    for i in 0..scene.triangles.len() {
-        rasterize_triangle(&scene.triangle(i), scene.width, scene.height, &mut sink);
-    }
+    draw_all(scene, opts, &mut sink);
     shade
 }
 
@@ -299,6 +479,118 @@ mod tests {
             6,
         );
         assert!(px.iter().all(|&(c, r)| c < 8 && r < 6));
+    }
+
+    fn segment_pixels(a: RasterVertex, b: RasterVertex, lw: u32) -> Vec<(usize, usize)> {
+        let mut c = Collect(Vec::new());
+        rasterize_segment(&[a, b], 10, 8, lw, &mut c);
+        let mut px: Vec<_> = c.0.iter().map(|f| (f.0, f.1)).collect();
+        px.sort_unstable();
+        px
+    }
+
+    #[test]
+    fn wide_horizontal_segment_covers_a_hand_counted_block() {
+        // x-major, columns 1..=5; minor centre 2, first row ceil(2 - 1.5) = 1: rows 1, 2, 3.
+        let px = segment_pixels(v(5.0, 2.0, 0.0), v(1.0, 2.0, 0.0), 3);
+        let want: Vec<_> = (1..=5).flat_map(|c| (1..=3).map(move |r| (c, r))).collect();
+        assert_eq!(px, want);
+    }
+
+    #[test]
+    fn thin_diagonal_takes_the_nearest_row_lower_on_a_tie() {
+        // (0,0)-(4,2): y = c / 2; rows ceil(y - 0.5) = 0, 0, 1, 1, 2.
+        let px = segment_pixels(v(0.0, 0.0, 0.0), v(4.0, 2.0, 0.0), 1);
+        assert_eq!(px, vec![(0, 0), (1, 0), (2, 1), (3, 1), (4, 2)]);
+    }
+
+    #[test]
+    fn y_major_segment_of_width_two() {
+        // Rows 0..=3, x = 2.3 + (r / 3) 0.8 = 2.3, 2.567, 2.833, 3.1; first column
+        // ceil(x - 1) = 2, 2, 2, 3.
+        let px = segment_pixels(v(2.3, 0.0, 0.0), v(3.1, 3.0, 0.0), 2);
+        let mut want = vec![
+            (2, 0),
+            (3, 0),
+            (2, 1),
+            (3, 1),
+            (2, 2),
+            (3, 2),
+            (3, 3),
+            (4, 3),
+        ];
+        want.sort_unstable();
+        assert_eq!(px, want);
+    }
+
+    #[test]
+    fn zero_length_segments_and_clipping() {
+        assert_eq!(
+            segment_pixels(v(3.3, 3.3, 0.0), v(3.3, 3.3, 0.0), 1),
+            vec![]
+        );
+        assert_eq!(
+            segment_pixels(v(3.0, 3.0, 0.0), v(3.0, 3.0, 0.0), 1),
+            vec![(3, 3)]
+        );
+        // Width 4 at row 0.2: first row ceil(-1.8) = -1, clipped to rows 0..=2.
+        assert_eq!(
+            segment_pixels(v(8.0, 0.2, 0.0), v(12.0, 0.2, 0.0), 4),
+            vec![(8, 0), (8, 1), (8, 2), (9, 0), (9, 1), (9, 2)]
+        );
+        assert_eq!(
+            segment_pixels(v(f64::NAN, 1.0, 0.0), v(3.0, 3.0, 0.0), 1),
+            vec![]
+        );
+        // m_b - m_a overflows to infinity: every t is 0, so the row is the first end's
+        // (ceil(1 - 0.5) = 1) across the image. Deterministic, if not geometry.
+        assert_eq!(
+            segment_pixels(v(-1e308, 1.0, 0.0), v(1e308, 1e308, 0.0), 1),
+            (0..10).map(|c| (c, 1)).collect::<Vec<_>>()
+        );
+        // |dy| overflows to infinity, so y is major and again every t is 0: column
+        // ceil(0 - 0.5) = 0 up the image.
+        assert_eq!(
+            segment_pixels(v(0.0, -1e308, 0.0), v(1e308, 1e308, 0.0), 1),
+            (0..8).map(|r| (0, r)).collect::<Vec<_>>()
+        );
+        // Both differences infinite: x is major, t = 0 and the minor centre is
+        // -1e308 + 0 * inf = NaN: nothing is drawn.
+        assert_eq!(
+            segment_pixels(v(-1e308, -1e308, 0.0), v(1e308, 1e308, 0.0), 1),
+            vec![]
+        );
+    }
+
+    #[test]
+    fn segment_depth_and_colour_interpolate_along_the_major_axis() {
+        let mut a = v(0.0, 0.0, 0.0);
+        let mut b = v(4.0, 1.0, 1.0);
+        a.attrs[1] = 1.0;
+        b.attrs[1] = 0.0;
+        let mut c = Collect(Vec::new());
+        rasterize_segment(&[b, a], 10, 8, 1, &mut c);
+        let f = c.0.iter().find(|f| f.0 == 1).unwrap();
+        assert_eq!((f.2[0], f.2[1]), (0.25, 0.75));
+    }
+
+    #[test]
+    fn points_are_squares_of_their_size() {
+        let dot = |x, y, s| {
+            let mut c = Collect(Vec::new());
+            rasterize_dot(&v(x, y, 0.0), 10, 8, s, &mut c);
+            let mut px: Vec<_> = c.0.iter().map(|f| (f.0, f.1)).collect();
+            px.sort_unstable();
+            px
+        };
+        // Size 2 at (3.5, 3.5): ceil(2.5) = 3, so columns and rows 3 and 4.
+        assert_eq!(dot(3.5, 3.5, 2), vec![(3, 3), (3, 4), (4, 3), (4, 4)]);
+        // Size 3 at the corner: ceil(-1.5) = -1, clipped to 0..=1.
+        assert_eq!(dot(0.0, 0.0, 3), vec![(0, 0), (0, 1), (1, 0), (1, 1)]);
+        assert_eq!(dot(2.5, 2.0, 1), vec![(2, 2)]);
+        assert_eq!(dot(2.0, 2.0, 0), vec![(2, 2)]);
+        assert_eq!(dot(f64::INFINITY, 2.0, 1), vec![]);
+        assert_eq!(square_range(f64::NAN, 3, 10), None);
     }
 
     #[test]

@@ -13,6 +13,7 @@ use super::kernels::{
     avx2_or_portable, depth_test_set, depth_test_span, init_fill, lock, prefetch, row_span,
 };
 use super::{Exec, Geometry, Isa};
+use crate::raster::plain::{lerp_attrs, SegmentSetup};
 use crate::raster::{
     Attrs, DeviceScene, PixelShader, RasterVertex, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS,
 };
@@ -21,8 +22,11 @@ use crate::raster::{
 /// background. Inlined into the bands' code (a closure would not be, and would lose AVX2's
 /// `roundsd` for `ceil`).
 pub(super) trait PixelWriter<O>: Sync {
-    /// Pixel `i` is covered by a fragment with these attributes (`None`: background).
+    /// Pixel `i` is covered by a triangle fragment with these attributes (`None`: background).
     fn write(&self, out: &mut O, i: usize, attrs: Option<&Attrs>);
+
+    /// Pixel `i` is covered by a segment or point fragment (always unlit).
+    fn write_unlit(&self, out: &mut O, i: usize, attrs: &Attrs);
 
     /// Pixels `i..i + n` are background.
     #[inline(always)]
@@ -46,6 +50,14 @@ impl PixelWriter<&mut [MaybeUninit<u8>]> for RgbWriter {
             Some(a) => self.shader.color_of(a),
             None => self.bg,
         };
+        out[3 * i].write(c[0]);
+        out[3 * i + 1].write(c[1]);
+        out[3 * i + 2].write(c[2]);
+    }
+
+    #[inline(always)]
+    fn write_unlit(&self, out: &mut &mut [MaybeUninit<u8>], i: usize, attrs: &Attrs) {
+        let c = PixelShader::Unlit.color_of(attrs);
         out[3 * i].write(c[0]);
         out[3 * i + 1].write(c[1]);
         out[3 * i + 2].write(c[2]);
@@ -80,6 +92,11 @@ impl PixelWriter<&mut [MaybeUninit<f32>]> for ShadeWriter {
             None => f32::NAN,
         };
         out[i].write(v);
+    }
+
+    #[inline(always)]
+    fn write_unlit(&self, out: &mut &mut [MaybeUninit<f32>], i: usize, attrs: &Attrs) {
+        out[i].write(PixelShader::Unlit.shade_of(attrs) as f32);
     }
 
     #[inline(always)]
@@ -215,16 +232,20 @@ fn render_band_impl<O, W: PixelWriter<O>>(
     };
     let t1 = Instant::now();
     let (scene, runs, write) = (job.scene, &mut scratch.runs, &job.write);
+    // One instance per shader and per colour rule, so that the per-slot rules fold away.
+    macro_rules! pass2_for {
+        ($n:literal, $slots:ty) => {
+            if scene.cell_colors.is_some() {
+                pass2::<_, $n, $slots, true>(scene, geo, band_rows, ids, depth, runs, out, write)
+            } else {
+                pass2::<_, $n, $slots, false>(scene, geo, band_rows, ids, depth, runs, out, write)
+            }
+        };
+    }
     let kept = match scene.shader {
-        PixelShader::Unlit => {
-            pass2::<_, 3, UnlitSlots>(scene, geo, band_rows, ids, depth, runs, out, write)
-        }
-        PixelShader::Interpolated => {
-            pass2::<_, 4, InterpolatedSlots>(scene, geo, band_rows, ids, depth, runs, out, write)
-        }
-        PixelShader::Phong { .. } => {
-            pass2::<_, 6, PhongSlots>(scene, geo, band_rows, ids, depth, runs, out, write)
-        }
+        PixelShader::Unlit => pass2_for!(3, UnlitSlots),
+        PixelShader::Interpolated => pass2_for!(4, InterpolatedSlots),
+        PixelShader::Phong { .. } => pass2_for!(6, PhongSlots),
     };
     BandStats {
         raster: t1 - t0,
@@ -349,8 +370,9 @@ struct RowEnds<const N: usize> {
 }
 
 impl<const N: usize> RowEnds<N> {
+    /// `CELL`: the scene has cell colours (`scene.cell_colors.is_some()`).
     #[inline(always)]
-    fn new<S: Slots<N>>(scene: &DeviceScene, id: u32, y: f64) -> RowEnds<N> {
+    fn new<S: Slots<N>, const CELL: bool>(scene: &DeviceScene, id: u32, y: f64) -> RowEnds<N> {
         let i = id as usize - 1;
         let [ia, ib, ic] = scene.triangles[i];
         let points = &scene.points;
@@ -369,11 +391,19 @@ impl<const N: usize> RowEnds<N> {
         let (lo, mid, hi) = (a, b, c);
         let flat = scene.flat_color;
         let face = scene.face_shade.as_deref().map(|f| f[i]);
-        // Slot `k` of a corner with `DeviceScene::triangle`'s rules: with flat colour every
-        // corner has corner 0's colour, with face shading the triangle's shade.
+        let cell = match &scene.cell_colors {
+            Some(c) if CELL => c.triangles[i],
+            _ => [0.0; 3],
+        };
+        // Slot `k` of a corner with `DeviceScene::triangle`'s rules: a cell colour on every
+        // corner, else with flat colour corner 0's colour; with face shading the triangle's
+        // shade.
         let value = |p: &RasterVertex, k: usize| -> f64 {
             let slot = S::SLOTS[k];
-            if flat && (ATTR_R..ATTR_R + 3).contains(&slot) {
+            let color = (ATTR_R..ATTR_R + 3).contains(&slot);
+            if CELL && color {
+                cell[slot - ATTR_R]
+            } else if flat && color {
                 p0.attrs[slot]
             } else if slot == ATTR_SHADE {
                 face.unwrap_or(p.attrs[slot])
@@ -426,7 +456,7 @@ const PREFETCH_POINTS: usize = 6;
 /// covered pixels.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pass2<O, const N: usize, S: Slots<N>>(
+fn pass2<O, const N: usize, S: Slots<N>, const CELL: bool>(
     scene: &DeviceScene,
     geo: Geometry,
     b: BandRows,
@@ -471,11 +501,15 @@ fn pass2<O, const N: usize, S: Slots<N>>(
     }
     let tris = &scene.triangles;
     let points = &scene.points;
+    let nt = tris.len();
     for k in 0..runs.len() {
-        if let Some(ahead) = runs.get(k + PREFETCH_TRI) {
+        if let Some(ahead) = runs.get(k + PREFETCH_TRI).filter(|r| r.id as usize <= nt) {
             prefetch(&tris[ahead.id as usize - 1]);
         }
-        if let Some(ahead) = runs.get(k + PREFETCH_POINTS) {
+        if let Some(ahead) = runs
+            .get(k + PREFETCH_POINTS)
+            .filter(|r| r.id as usize <= nt)
+        {
             for &p in &tris[ahead.id as usize - 1] {
                 let p = &points[p as usize] as *const RasterVertex;
                 prefetch(p);
@@ -483,7 +517,12 @@ fn pass2<O, const N: usize, S: Slots<N>>(
             }
         }
         let run = runs[k];
-        let e = RowEnds::<N>::new::<S>(scene, run.id, (b.row0 + run.row as usize) as f64);
+        kept += u64::from(run.c1 - run.c0 + 1);
+        if run.id as usize > nt {
+            line_or_point_run(scene, w, b, run, depth, out, write);
+            continue;
+        }
+        let e = RowEnds::<N>::new::<S, CELL>(scene, run.id, (b.row0 + run.row as usize) as f64);
         let base = run.row as usize * w;
         for c in run.c0..=run.c1 {
             let i = base + c as usize;
@@ -501,7 +540,48 @@ fn pass2<O, const N: usize, S: Slots<N>>(
             }
             write.write(out, i, Some(&attrs));
         }
-        kept += u64::from(run.c1 - run.c0 + 1);
     }
     kept
+}
+
+/// A run won by a segment or a point: each pixel's attributes as the plain path computes them
+/// (a segment's `t` from the pixel's major coordinate, `a + t (b - a)`; a point's own), z from
+/// the depth buffer (the same bits), written unlit.
+#[inline(never)]
+fn line_or_point_run<O>(
+    scene: &DeviceScene,
+    w: usize,
+    b: BandRows,
+    run: Run,
+    depth: &[f64],
+    out: &mut O,
+    write: &impl PixelWriter<O>,
+) {
+    let (nt, ns) = (scene.triangles.len(), scene.segments.len());
+    let p = run.id as usize - 1 - nt;
+    let row = b.row0 + run.row as usize;
+    let base = run.row as usize * w;
+    if p < ns {
+        let seg = SegmentSetup::new(&scene.segment(p));
+        for c in run.c0..=run.c1 {
+            let i = base + c as usize;
+            let Some(s) = &seg else {
+                // Not reached: a segment with a non-finite value has no fragment. Every pixel
+                // must still be written once.
+                write.write(out, i, None);
+                continue;
+            };
+            let t = s.t_at(if s.x_major { c as usize } else { row });
+            let mut attrs = lerp_attrs(&s.a.attrs, &s.b.attrs, t);
+            attrs[ATTR_Z] = depth[i];
+            write.write_unlit(out, i, &attrs);
+        }
+    } else {
+        let mut attrs = scene.dot(p - ns).attrs;
+        for c in run.c0..=run.c1 {
+            let i = base + c as usize;
+            attrs[ATTR_Z] = depth[i];
+            write.write_unlit(out, i, &attrs);
+        }
+    }
 }

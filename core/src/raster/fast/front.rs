@@ -1,6 +1,6 @@
-//! The fast path's front end: a [`DeviceScene`]'s triangles in, per-band records out (a
+//! The fast path's front end: a [`DeviceScene`]'s primitives in, per-band records out (a
 //! `Frag` per one-column span, a `Span` per wider one, a `BigTri` per band a tall triangle
-//! crosses), from chunks of triangles in parallel.
+//! crosses, a `Frag` per pixel of a segment or a point), from chunks of primitives in parallel.
 
 use std::mem::{size_of, MaybeUninit};
 use std::ops::Range;
@@ -10,8 +10,8 @@ use rayon::prelude::*;
 
 use super::kernels::{avx2_or_portable, lock, prefetch, row_span, Pt, RowSpan};
 use super::{Exec, Geometry, Isa};
-use crate::raster::plain::{clipped_range, sort3_by_y};
-use crate::raster::{DeviceScene, RasterVertex, ATTR_Z};
+use crate::raster::plain::{clipped_range, lerp_attrs, sort3_by_y, square_range, SegmentSetup};
+use crate::raster::{DeviceScene, RasterVertex, RenderOptions, ATTR_Z};
 
 /// Triangles with at most this many rows are scan-converted in the front end; taller ones by
 /// the bands. Measured: 8 beats 4 on the 100k torus (18 vs 20 ms at 2 threads) and at
@@ -56,7 +56,11 @@ pub(super) struct Bins {
     pub(super) bigs: Vec<Vec<BigTri>>,
     pub(super) nonfinite: usize,
     pub(super) rasterized: usize,
-    /// Fragments of the small triangles (the bands count the big ones').
+    /// Segments and points that produced a fragment.
+    pub(super) segments: usize,
+    pub(super) dots: usize,
+    /// Fragments of the small triangles, segments and points (the bands count the big
+    /// triangles').
     pub(super) fragments: u64,
 }
 
@@ -68,6 +72,8 @@ impl Bins {
             bigs: (0..bands).map(|_| Vec::new()).collect(),
             nonfinite: 0,
             rasterized: 0,
+            segments: 0,
+            dots: 0,
             fragments: 0,
         }
     }
@@ -82,6 +88,8 @@ impl Bins {
         self.bigs.iter_mut().for_each(Vec::clear);
         self.nonfinite = 0;
         self.rasterized = 0;
+        self.segments = 0;
+        self.dots = 0;
         self.fragments = 0;
     }
 
@@ -217,36 +225,39 @@ avx2_or_portable! {
         => front_pts_impl;
 }
 
-/// The front end: every triangle culled or turned into records for the bands it covers.
+/// The front end: every primitive culled or turned into records for the bands it covers.
+/// Primitive `p` (triangles, then segments, then points) gets the id `p + 1`.
 pub(super) fn front_end(
     exec: &Exec,
     isa: Isa,
     pools: &FrontPools,
     scene: &DeviceScene,
+    opts: &RenderOptions,
     geo: Geometry,
 ) -> Vec<Bins> {
-    let n = scene.triangles.len();
+    let n = scene.primitives();
+    let nt = scene.triangles.len();
     if geo.width == 0 || geo.height == 0 || n == 0 {
         return Vec::new();
     }
     // Written in place, without clearing first (a memset of 32 bytes a point, every frame).
     let mut fp = std::mem::take(&mut *lock(&pools.points));
-    let np = scene.points.len();
+    let np = if nt > 0 { scene.points.len() } else { 0 };
     fp.clear();
     fp.reserve(np);
     let (w, h) = (geo.width, geo.height);
     const POINT_CHUNK: usize = 16384;
     let spare = &mut fp.spare_capacity_mut()[..np];
     if exec.is_seq() {
-        front_pts(isa, &scene.points, spare, w, h);
+        front_pts(isa, &scene.points[..np], spare, w, h);
     } else {
         spare
             .par_chunks_mut(POINT_CHUNK)
-            .zip(scene.points.par_chunks(POINT_CHUNK))
+            .zip(scene.points[..np].par_chunks(POINT_CHUNK))
             .for_each(|(out, pts)| front_pts(isa, pts, out, w, h));
     }
     // SAFETY: `front_pts` wrote each of the `np` points (the chunks of `spare` and of
-    // `scene.points` pair up one to one).
+    // `scene.points[..np]` pair up one to one).
     unsafe { fp.set_len(np) };
     // Enough chunks to balance the workers, few enough that per-band lists stay long.
     let chunk = if exec.is_seq() {
@@ -258,7 +269,13 @@ pub(super) fn front_end(
     let pooled = pools.take_bins(nchunks, geo.bands);
     let one = |(k, mut b): (usize, Bins)| {
         let range = k * chunk..((k + 1) * chunk).min(n);
-        front_end_chunk(isa, scene, &fp, geo, range, &mut b);
+        if range.start < nt {
+            let tris = range.start..range.end.min(nt);
+            front_end_chunk(isa, scene, &fp, geo, tris, &mut b);
+        }
+        if range.end > nt {
+            lines_and_points(scene, opts, geo, range.start.max(nt)..range.end, &mut b);
+        }
         b
     };
     let bins = if exec.is_seq() {
@@ -271,6 +288,73 @@ pub(super) fn front_end(
         *keep = fp;
     }
     bins
+}
+
+/// One fragment of a segment or a point at `(col, row)`, to its band.
+#[inline]
+fn emit_frag(bins: &mut Bins, geo: Geometry, col: usize, row: usize, id: u32, z: f64) {
+    let band = row / geo.band_height;
+    let idx = (row - band * geo.band_height) * geo.width + col;
+    bins.frags[band].push(Frag {
+        idx: idx as u32,
+        id,
+        z,
+    });
+    bins.fragments += 1;
+}
+
+/// The segments and points among primitives `range` (after the triangles): their fragments
+/// by the plain path's functions ([`SegmentSetup`], [`square_range`]), as `Frag`s.
+fn lines_and_points(
+    scene: &DeviceScene,
+    opts: &RenderOptions,
+    geo: Geometry,
+    range: Range<usize>,
+    bins: &mut Bins,
+) {
+    let (nt, ns) = (scene.triangles.len(), scene.segments.len());
+    let (w, h) = (geo.width, geo.height);
+    for p in range {
+        let id = p as u32 + 1;
+        let before = bins.fragments;
+        if p < nt + ns {
+            let Some(s) = SegmentSetup::new(&scene.segment(p - nt)) else {
+                continue;
+            };
+            let Some((k0, k1)) = s.major_range(w, h) else {
+                continue;
+            };
+            for k in k0..=k1 {
+                let t = s.t_at(k);
+                let z = lerp_attrs(&s.a.attrs, &s.b.attrs, t)[ATTR_Z];
+                let Some((n0, n1)) = s.minor_range(s.minor_at(t), opts.line_width, w, h) else {
+                    continue;
+                };
+                for n in n0..=n1 {
+                    let (col, row) = if s.x_major { (k, n) } else { (n, k) };
+                    emit_frag(bins, geo, col, row, id, z);
+                }
+            }
+            bins.segments += usize::from(bins.fragments > before);
+        } else {
+            let d = scene.dot(p - nt - ns);
+            if !d.is_finite() {
+                continue;
+            }
+            let (Some((c0, c1)), Some((r0, r1))) = (
+                square_range(d.x, opts.point_size, w),
+                square_range(d.y, opts.point_size, h),
+            ) else {
+                continue;
+            };
+            for row in r0..=r1 {
+                for col in c0..=c1 {
+                    emit_frag(bins, geo, col, row, id, d.attrs[ATTR_Z]);
+                }
+            }
+            bins.dots += 1;
+        }
+    }
 }
 
 /// How many triangles ahead the front end prefetches corners (measured: 64 and more halve the

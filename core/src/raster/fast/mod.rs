@@ -161,7 +161,12 @@ pub struct FastStats {
     pub triangles_nonfinite: usize,
     /// Triangles that produced at least one fragment.
     pub triangles_rasterized: usize,
-    /// Fragments generated and depth-tested (the plain path's number of fragments).
+    /// Segments that produced at least one fragment.
+    pub segments_drawn: usize,
+    /// Points that produced at least one fragment.
+    pub points_drawn: usize,
+    /// Fragments generated and depth-tested, of every primitive (the plain path's number of
+    /// fragments).
     pub fragments_tested: u64,
     /// Fragments that are visible in the final image (covered pixels). The plain path may write
     /// more than these (a pixel can be overwritten); which of those writes happen depends on the
@@ -329,6 +334,14 @@ impl Renderer {
         fb: &mut Framebuffer,
     ) -> FastStats {
         let t0 = Instant::now();
+        if scene.primitives() >= u32::MAX as usize {
+            // Ids are `u32`: a scene of more than 4 billion primitives renders on the plain path.
+            *fb = super::plain::render_plain(scene, opts);
+            return FastStats {
+                total: t0.elapsed(),
+                ..FastStats::default()
+            };
+        }
         let (w, h) = (scene.width, scene.height);
         // Uninitialised: every band writes each of its pixels exactly once (no memset, and the
         // first touch of fresh pages happens in parallel).
@@ -373,6 +386,9 @@ impl Renderer {
     /// visible fragment at every pixel (NaN where nothing is drawn), identical to the plain
     /// path's.
     pub fn render_shade_map(&self, scene: &DeviceScene, opts: &RenderOptions) -> Vec<f32> {
+        if scene.primitives() >= u32::MAX as usize {
+            return super::plain::render_shade_map(scene, opts);
+        }
         let n = scene.width * scene.height;
         let mut depth: Vec<f64> = Vec::with_capacity(n);
         let mut shade: Vec<f32> = Vec::with_capacity(n);
@@ -418,11 +434,13 @@ impl Renderer {
                 triangles_input: scene.triangles.len(),
                 ..FastStats::default()
             };
-            let bins = front_end(&self.exec, self.isa, &self.front, scene, geo);
+            let bins = front_end(&self.exec, self.isa, &self.front, scene, opts, geo);
             st.setup = t0.elapsed();
             for b in &bins {
                 st.triangles_nonfinite += b.nonfinite;
                 st.triangles_rasterized += b.rasterized;
+                st.segments_drawn += b.segments;
+                st.points_drawn += b.dots;
                 st.fragments_tested += b.fragments;
             }
             st.triangles_culled = st.triangles_input - st.triangles_rasterized;
