@@ -25,7 +25,8 @@ use crate::io::atomic::{temp_owner_is_gone, temp_target, TempFile};
 use crate::io::image::{
     encode_png, write_image, ImageError, ImageFormat, PngCompression, RgbImage,
 };
-use crate::render::{render, RenderOptions, RenderPath};
+use crate::raster::fast::{Renderer, Simd};
+use crate::render::RenderOptions;
 use crate::scene::Scene;
 use std::collections::{BTreeMap, HashSet};
 use std::io::{Read, Write};
@@ -795,6 +796,9 @@ struct FrameMaker<'a, F> {
     job: &'a MovieJob,
     frame_scene: &'a F,
     timers: Timers,
+    /// One-thread renderers, one per worker at a time: each frame takes one and gives it back,
+    /// so its memory pools stay warm from frame to frame (a fresh page costs about 2 µs here).
+    renderers: Mutex<Vec<Renderer>>,
 }
 
 impl<F, E> FrameMaker<'_, F>
@@ -809,7 +813,16 @@ where
             source: e.into(),
         })?;
         let t_scene = t.elapsed();
-        let fb = render(&scene, &render_opts, RenderPath::Fast { threads: 1 });
+        let renderer = self
+            .renderers
+            .lock()
+            .ok()
+            .and_then(|mut r| r.pop())
+            .unwrap_or_else(|| Renderer::single_threaded(Simd::Auto));
+        let fb = renderer.render_new(&scene, &render_opts);
+        if let Ok(mut pool) = self.renderers.lock() {
+            pool.push(renderer);
+        }
         let t_render = t.elapsed() - t_scene;
         drop(scene);
         self.timers.width.store(fb.width, Ordering::Relaxed);
@@ -898,6 +911,7 @@ where
             job,
             frame_scene: &frame_scene,
             timers: Timers::default(),
+            renderers: Mutex::new(Vec::new()),
         };
         let work = Work {
             maker: &maker,
