@@ -66,8 +66,14 @@ fn views_that_cannot_make_a_picture_are_refused_naming_the_option() {
     let mesh = triangle_vtk(&dir, "t.vtk", "0 0 0 1 0 0 0 1 0");
     let out = dir.join("x.png");
     let cases: &[(&[&str], &[&str])] = &[
-        (&["--camera", "eye=0,0,50:focus=0,0,0:up=0,0,1"], &["--camera", "parallel"]),
-        (&["--camera", "eye=0,0,50:focus=0,0,0:up=0,0,0"], &["--camera", "zero"]),
+        (
+            &["--camera", "eye=0,0,50:focus=0,0,0:up=0,0,1"],
+            &["--camera", "parallel"],
+        ),
+        (
+            &["--camera", "eye=0,0,50:focus=0,0,0:up=0,0,0"],
+            &["--camera", "zero"],
+        ),
         (&["--ka", "nan"], &["--ka", "finite"]),
         (&["--alpha", "inf"], &["--alpha", "finite"]),
         (&["--light", "0,0,0"], &["--light", "no direction"]),
@@ -86,7 +92,10 @@ fn views_that_cannot_make_a_picture_are_refused_naming_the_option() {
         ("tiny.vtk", "1e-200 0 0 0 1e-200 0 0 0 1e-200", "too small"),
     ] {
         let m = triangle_vtk(&dir, name, corners);
-        refused(&["render", s(&m), "-o", s(&out), "--size", "32x32"], &[needle]);
+        refused(
+            &["render", s(&m), "-o", s(&out), "--size", "32x32"],
+            &[needle],
+        );
         assert!(!out.exists());
     }
 }
@@ -98,11 +107,21 @@ fn an_empty_image_warns_and_the_data_range_never_counts_as_clamped() {
     let out = dir.join("x.png");
     // A camera looking away from the mesh.
     let o = meshshot(&[
-        "render", s(&mesh), "-o", s(&out), "--size", "32x32",
-        "--camera", "eye=0,0,5:focus=0,0,10",
+        "render",
+        s(&mesh),
+        "-o",
+        s(&out),
+        "--size",
+        "32x32",
+        "--camera",
+        "eye=0,0,5:focus=0,0,10",
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert!(stderr(&o).contains("warning: the image is empty"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning: the image is empty"),
+        "{}",
+        stderr(&o)
+    );
     // The default orbit frames the mesh: no warning, and the scalars 0, 1, 2 lie in their own
     // range [0, 2], so none is clamped.
     let o = meshshot(&["render", s(&mesh), "-o", s(&out), "--size", "32x32"]);
@@ -110,10 +129,19 @@ fn an_empty_image_warns_and_the_data_range_never_counts_as_clamped() {
     assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
     // A narrower range does clamp: the scalar 2 is above [0, 1.5].
     let o = meshshot(&[
-        "render", s(&mesh), "-o", s(&out), "--size", "32x32", "--range", "0,1.5",
+        "render",
+        s(&mesh),
+        "-o",
+        s(&out),
+        "--size",
+        "32x32",
+        "--range",
+        "0,1.5",
     ]);
     assert!(
-        stderr(&o).contains("warning: 1 point scalars outside the colour map's range [0, 1.5] were clamped"),
+        stderr(&o).contains(
+            "warning: 1 point scalars outside the colour map's range [0, 1.5] were clamped"
+        ),
         "{}",
         stderr(&o)
     );
@@ -125,29 +153,90 @@ fn options_that_do_nothing_are_refused() {
     let mesh = triangle_vtk(&dir, "t.vtk", "0 0 0 100 0 0 0 100 0");
     let out = dir.join("x.png");
     let trace = dir.join("t.txt");
-    refused(&["course", "1a", "--input", s(&mesh), "-o", s(&out)], &["1a", "--input"]);
     refused(
-        &["course", "1f", "--input", s(&mesh), "--phase", "2", "-o", s(&out)],
+        &["course", "1a", "--input", s(&mesh), "-o", s(&out)],
+        &["1a", "--input"],
+    );
+    refused(
+        &[
+            "course",
+            "1f",
+            "--input",
+            s(&mesh),
+            "--phase",
+            "2",
+            "-o",
+            s(&out),
+        ],
         &["--phase"],
     );
     refused(
-        &["course", "1d", "--input", s(&mesh), "--edition", "2021", "-o", s(&out)],
+        &[
+            "course",
+            "1d",
+            "--input",
+            s(&mesh),
+            "--edition",
+            "2021",
+            "-o",
+            s(&out),
+        ],
         &["--edition"],
     );
     refused(
-        &["course", "1d", "--input", s(&mesh), "--trace-triangles", "0..5", "-o", s(&out)],
+        &[
+            "course",
+            "1d",
+            "--input",
+            s(&mesh),
+            "--trace-triangles",
+            "0..5",
+            "-o",
+            s(&out),
+        ],
         &["--trace"],
     );
     refused(
-        &["course", "1d", "--input", s(&mesh), "--trace-format", "2023", "-o", s(&out)],
+        &[
+            "course",
+            "1d",
+            "--input",
+            s(&mesh),
+            "--trace-format",
+            "2023",
+            "-o",
+            s(&out),
+        ],
         &["--trace"],
     );
     refused(
-        &["course", "1d", "--input", s(&mesh), "--trace", s(&trace), "--trace-triangles", "10..5", "-o", s(&out)],
+        &[
+            "course",
+            "1d",
+            "--input",
+            s(&mesh),
+            "--trace",
+            s(&trace),
+            "--trace-triangles",
+            "10..5",
+            "-o",
+            s(&out),
+        ],
         &["--trace-triangles", "no triangle"],
     );
     refused(
-        &["course", "1d", "--input", s(&mesh), "--trace", s(&trace), "--trace-triangles", "1..4", "-o", s(&out)],
+        &[
+            "course",
+            "1d",
+            "--input",
+            s(&mesh),
+            "--trace",
+            s(&trace),
+            "--trace-triangles",
+            "1..4",
+            "-o",
+            s(&out),
+        ],
         &["--trace-triangles", "1 triangles"],
     );
     assert!(!out.exists() && !trace.exists());
@@ -174,17 +263,35 @@ fn diff_counts_different_sizes_as_different_and_reads_ascii_pnm() {
 fn output_names_must_match_their_format() {
     let dir = tmp("names");
     let obj = dir.join("t.obj");
-    refused(&["generate", "torus", "-o", s(&obj), "--resolution", "8"], &["t.obj", ".vtk"]);
+    refused(
+        &["generate", "torus", "-o", s(&obj), "--resolution", "8"],
+        &["t.obj", ".vtk"],
+    );
     assert!(!obj.exists());
     let gif = dir.join("a.gif");
     refused(
-        &["movie", "--apng", s(&gif), "--frames", "2", "--size", "8x8", "--resolution", "8"],
+        &[
+            "movie",
+            "--apng",
+            s(&gif),
+            "--frames",
+            "2",
+            "--size",
+            "8x8",
+            "--resolution",
+            "8",
+        ],
         &["a.gif", ".png"],
     );
     assert!(!gif.exists());
     // The extension is checked before the input is read: a missing input is not reached.
     refused(
-        &["render", "/nonexistent/huge.vtk", "-o", s(&dir.join("x.jpg"))],
+        &[
+            "render",
+            "/nonexistent/huge.vtk",
+            "-o",
+            s(&dir.join("x.jpg")),
+        ],
         &["x.jpg", "unknown image format"],
     );
 }
@@ -195,21 +302,56 @@ fn one_folder_rule_for_every_command() {
     let mesh = triangle_vtk(&dir, "t.vtk", "0 0 0 1 0 0 0 1 0");
     let nodir = dir.join("nodir");
     // Output files: the folder must exist.
-    refused(&["render", s(&mesh), "-o", s(&nodir.join("x.png"))], &["does not exist"]);
     refused(
-        &["movie", "--apng", s(&nodir.join("a.png")), "--frames", "2", "--size", "8x8", "--resolution", "8"],
+        &["render", s(&mesh), "-o", s(&nodir.join("x.png"))],
         &["does not exist"],
     );
-    refused(&["generate", "torus", "-o", s(&nodir.join("t.vtk"))], &["does not exist"]);
+    refused(
+        &[
+            "movie",
+            "--apng",
+            s(&nodir.join("a.png")),
+            "--frames",
+            "2",
+            "--size",
+            "8x8",
+            "--resolution",
+            "8",
+        ],
+        &["does not exist"],
+    );
+    refused(
+        &["generate", "torus", "-o", s(&nodir.join("t.vtk"))],
+        &["does not exist"],
+    );
     // Output folders: created, but not their missing parents.
     refused(
-        &["movie", "-o", s(&nodir.join("sub")), "--frames", "2", "--size", "8x8", "--resolution", "8"],
+        &[
+            "movie",
+            "-o",
+            s(&nodir.join("sub")),
+            "--frames",
+            "2",
+            "--size",
+            "8x8",
+            "--resolution",
+            "8",
+        ],
         &["parent folder"],
     );
     assert!(!nodir.exists(), "no folder was created");
     let frames = dir.join("frames");
     let o = meshshot(&[
-        "movie", "-o", s(&frames), "--frames", "2", "--size", "8x8", "--resolution", "8", "-q",
+        "movie",
+        "-o",
+        s(&frames),
+        "--frames",
+        "2",
+        "--size",
+        "8x8",
+        "--resolution",
+        "8",
+        "-q",
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(frames.join("frame0001.png").is_file());
@@ -232,24 +374,52 @@ fn decimal_rates_negative_numbers_and_colour_names_are_understood() {
     let dir = tmp("values");
     let apng = dir.join("m.png");
     let o = meshshot(&[
-        "movie", "--apng", s(&apng), "--fps", "29.97", "--frames", "2", "--size", "8x8",
-        "--resolution", "8", "-q",
+        "movie",
+        "--apng",
+        s(&apng),
+        "--fps",
+        "29.97",
+        "--frames",
+        "2",
+        "--size",
+        "8x8",
+        "--resolution",
+        "8",
+        "-q",
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(apng.is_file());
     // A named background: the corners of a small centred triangle stay background.
     let mesh = triangle_vtk(&dir, "t.vtk", "0 0 0 1 0 0 0 1 0");
-    for (name, rgb) in [("red", [255, 0, 0]), ("steelblue", [70, 130, 180]), ("#0a0b0c", [10, 11, 12])] {
+    for (name, rgb) in [
+        ("red", [255, 0, 0]),
+        ("steelblue", [70, 130, 180]),
+        ("#0a0b0c", [10, 11, 12]),
+    ] {
         let out = dir.join(format!("bg-{}.png", name.trim_start_matches('#')));
         let o = meshshot(&[
-            "render", s(&mesh), "-o", s(&out), "--size", "32x32", "--background", name,
+            "render",
+            s(&mesh),
+            "-o",
+            s(&out),
+            "--size",
+            "32x32",
+            "--background",
+            name,
         ]);
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
         assert_eq!(read_image(&out).unwrap().get(0, 0), rgb, "{name}");
     }
     // A light with negative components is a value, not an option.
     let o = meshshot(&[
-        "render", s(&mesh), "-o", s(&dir.join("l.png")), "--size", "32x32", "--light", "-1,-1,1",
+        "render",
+        s(&mesh),
+        "-o",
+        s(&dir.join("l.png")),
+        "--size",
+        "32x32",
+        "--light",
+        "-1,-1,1",
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
@@ -259,7 +429,10 @@ fn standard_input_is_a_mesh_for_info_and_render() {
     let dir = tmp("stdin");
     let mesh = triangle_vtk(&dir, "t.vtk", "0 0 0 1 0 0 0 1 0");
     let out = dir.join("x.png");
-    for args in [vec!["info", "-"], vec!["render", "-", "-o", s(&out), "--size", "16x16"]] {
+    for args in [
+        vec!["info", "-"],
+        vec!["render", "-", "-o", s(&out), "--size", "16x16"],
+    ] {
         let o = Command::new(BIN)
             .args(&args)
             .stdin(std::fs::File::open(&mesh).unwrap())
@@ -307,11 +480,22 @@ fn out_of_memory_is_an_error_with_the_estimate_not_an_abort() {
     let dir = tmp("memory");
     let mesh = triangle_vtk(&dir, "t.vtk", "0 0 0 1 0 0 0 1 0");
     let o = meshshot_limited(
-        &["render", s(&mesh), "-o", s(&dir.join("x.png")), "--size", "32768x32768"],
+        &[
+            "render",
+            s(&mesh),
+            "-o",
+            s(&dir.join("x.png")),
+            "--size",
+            "32768x32768",
+        ],
         2 << 30,
     );
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("32768x32768") && stderr(&o).contains("GB"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("32768x32768") && stderr(&o).contains("GB"),
+        "{}",
+        stderr(&o)
+    );
     // A PNG whose header claims 60000x60000 pixels (10.8 GB decoded) over a few bytes of data.
     let mut png = Vec::new();
     let img = meshshot_core::io::image::RgbImage {
@@ -337,7 +521,11 @@ fn crc32(data: &[u8]) -> u32 {
     for &b in data {
         c ^= b as u32;
         for _ in 0..8 {
-            c = if c & 1 != 0 { 0xEDB8_8320 ^ (c >> 1) } else { c >> 1 };
+            c = if c & 1 != 0 {
+                0xEDB8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
         }
     }
     c ^ 0xFFFF_FFFF
@@ -348,7 +536,10 @@ fn wait_for_a_frame(dir: &Path, limit: Duration) {
     let t = Instant::now();
     loop {
         let any = std::fs::read_dir(dir)
-            .map(|d| d.flatten().any(|e| e.file_name().to_string_lossy().starts_with("frame")))
+            .map(|d| {
+                d.flatten()
+                    .any(|e| e.file_name().to_string_lossy().starts_with("frame"))
+            })
             .unwrap_or(false);
         if any {
             return;
@@ -366,8 +557,20 @@ fn a_terminated_movie_leaves_no_temporary_files() {
     // Big frames at the best compression: most of the time a frame's temporary file is open.
     let mut child = Command::new(BIN)
         .args([
-            "movie", "-o", s(&frames), "--frames", "100000", "--size", "600x600",
-            "--resolution", "24", "--compression", "best", "--threads", "2", "-q",
+            "movie",
+            "-o",
+            s(&frames),
+            "--frames",
+            "100000",
+            "--size",
+            "600x600",
+            "--resolution",
+            "24",
+            "--compression",
+            "best",
+            "--threads",
+            "2",
+            "-q",
         ])
         .stderr(Stdio::piped())
         .spawn()
@@ -395,8 +598,16 @@ fn a_huge_frame_count_starts_at_once() {
     let frames = dir.join("frames");
     let mut child = Command::new(BIN)
         .args([
-            "movie", "-o", s(&frames), "--frames", "1000000000000", "--size", "8x8",
-            "--resolution", "8", "-q",
+            "movie",
+            "-o",
+            s(&frames),
+            "--frames",
+            "1000000000000",
+            "--size",
+            "8x8",
+            "--resolution",
+            "8",
+            "-q",
         ])
         .stderr(Stdio::piped())
         .spawn()
@@ -433,9 +644,27 @@ fn assert_same_text(ours: &str, course: &str, what: &str) {
 fn course_traces_in_the_course_format_diff_clean() {
     let dir = tmp("traces");
     let cases = [
-        ("1d", None, "2016/1d/proj1d_geometry.vtk", "2023", "2023/1d/first10.txt"),
-        ("1f", Some("2021"), "2023/ws_tris.txt", "2023", "2023/1f/first_ten_shading.txt"),
-        ("1f", Some("2021"), "2021/proj1f_geometry.vtk", "2021", "2021/1f/first_ten_shading.txt"),
+        (
+            "1d",
+            None,
+            "2016/1d/proj1d_geometry.vtk",
+            "2023",
+            "2023/1d/first10.txt",
+        ),
+        (
+            "1f",
+            Some("2021"),
+            "2023/ws_tris.txt",
+            "2023",
+            "2023/1f/first_ten_shading.txt",
+        ),
+        (
+            "1f",
+            Some("2021"),
+            "2021/proj1f_geometry.vtk",
+            "2021",
+            "2021/1f/first_ten_shading.txt",
+        ),
     ];
     for (project, edition, input, format, expected) in cases {
         let (Some(input), Some(expected)) = (refdata(input), refdata(expected)) else {
@@ -444,8 +673,18 @@ fn course_traces_in_the_course_format_diff_clean() {
         let trace = dir.join(format!("{project}-{format}.txt"));
         let img = dir.join("img.png");
         let mut args = vec![
-            "course", project, "--input", s(&input), "-o", s(&img),
-            "--trace", s(&trace), "--trace-triangles", "0..10", "--trace-format", format,
+            "course",
+            project,
+            "--input",
+            s(&input),
+            "-o",
+            s(&img),
+            "--trace",
+            s(&trace),
+            "--trace-triangles",
+            "0..10",
+            "--trace-format",
+            format,
         ];
         if let Some(e) = edition {
             args.extend(["--edition", e]);

@@ -229,7 +229,9 @@ pub fn camera_for(mesh: &Mesh, spec: &ViewSpec) -> Result<Camera, FramingError> 
             // Beyond this the projection's products overflow (measured: a triangle of size
             // 1e152 renders, one of 1e153 comes out empty).
             if !(radius <= HUGE_RADIUS) {
-                return Err(out_of_range("it is too large to frame (sizes beyond about 1e150: the projection overflows)"));
+                return Err(out_of_range(
+                    "it is too large to frame (sizes beyond about 1e150: the projection overflows)",
+                ));
             }
             // Below this the camera's squared distances underflow f64 and the projection
             // collapses (1e-150 squared is 1e-300, near the smallest normal number).

@@ -122,13 +122,42 @@ fn check_options(args: &CourseArgs) -> anyhow::Result<()> {
     let name = format!("{p:?}").trim_start_matches('P').to_string();
     let camera = matches!(p, Project::P1e | Project::P1f);
     let unused = [
-        (args.input.is_some() && matches!(p, Project::P1a | Project::P1b), "--input", "it makes its own picture"),
-        (args.phase.is_some() && p != Project::P1d, "--phase", "only 1d has phases"),
-        (args.edition.is_some() && !camera, "--edition", "only 1e and 1f differ by edition"),
-        (args.frame.is_some() && !camera, "--frame", "only 1e and 1f have a camera"),
-        (args.frames.is_some() && !camera, "--frames", "only 1e and 1f have a camera"),
-        (args.trace.is_some() && p == Project::P1a, "--trace", "1a draws no triangles"),
-        (args.components.is_some() && matches!(p, Project::P1a | Project::P1b | Project::P1c | Project::P1d), "--components", "1a-1d are unshaded"),
+        (
+            args.input.is_some() && matches!(p, Project::P1a | Project::P1b),
+            "--input",
+            "it makes its own picture",
+        ),
+        (
+            args.phase.is_some() && p != Project::P1d,
+            "--phase",
+            "only 1d has phases",
+        ),
+        (
+            args.edition.is_some() && !camera,
+            "--edition",
+            "only 1e and 1f differ by edition",
+        ),
+        (
+            args.frame.is_some() && !camera,
+            "--frame",
+            "only 1e and 1f have a camera",
+        ),
+        (
+            args.frames.is_some() && !camera,
+            "--frames",
+            "only 1e and 1f have a camera",
+        ),
+        (
+            args.trace.is_some() && p == Project::P1a,
+            "--trace",
+            "1a draws no triangles",
+        ),
+        (
+            args.components.is_some()
+                && matches!(p, Project::P1a | Project::P1b | Project::P1c | Project::P1d),
+            "--components",
+            "1a-1d are unshaded",
+        ),
     ];
     if let Some((_, flag, why)) = unused.iter().find(|u| u.0) {
         bail!("course {name} does not use {flag}: {why}");

@@ -73,7 +73,12 @@ pub struct MovieArgs {
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,
     /// Frames on the camera path: the movie is frames 0 to N-1.
-    #[arg(long, default_value_t = 1000, value_name = "N", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        default_value_t = 1000,
+        value_name = "N",
+        allow_negative_numbers = true
+    )]
     pub frames: i64,
     /// Frame file names: printf-like with one %d or %0Nd field; .png or .pnm picks the format.
     #[arg(long, default_value = "frame%04d.png")]

@@ -200,7 +200,9 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
 pub fn parse_range(s: &str) -> Result<(f64, f64), String> {
     let parts: Vec<&str> = s.split(',').collect();
     let [lo, hi] = parts[..] else {
-        return Err(format!("expected lo,hi (two comma-separated numbers), got {s:?}"));
+        return Err(format!(
+            "expected lo,hi (two comma-separated numbers), got {s:?}"
+        ));
     };
     let num = |p: &str| {
         p.trim()

@@ -18,9 +18,16 @@
 //!   Each cut emits `(v, next, previous)` (vtkPolygon's order). Ties go to the lower corner index.
 //! - A polygon that cannot be clipped (zero Newell normal, self-intersecting, every remaining
 //!   corner blocked) is drawn as the fan after all and counted as a fallback: it never panics
-//!   and the work is bounded (each round either cuts an ear or ends).
+//!   and never loops (each round either cuts an ear or ends).
+//!
+//! # Cost
+//! Only corners that do not turn positively can block an ear; they are kept in a uniform grid
+//! over the polygon's plane, so an ear test looks at the few near its triangle: a sun of 40 000
+//! corners clips in about 0.1 s. The work is capped at [`WORK_LIMIT`] grid visits; beyond
+//! that (a polygon of tens of thousands of corners whose ears are long triangles over a row of
+//! collinear corners) the polygon falls back to the fan, in well under a second.
 
-use crate::math::{cross, dot, length, sub, Vec3};
+use crate::math::{cross, dot, length, normalize, sub, Vec3};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -37,6 +44,11 @@ pub enum PolygonPath {
 
 /// The relative tolerance below which a negative turn counts as collinear.
 const TURN_EPS: f64 = 1e-10;
+
+/// Ear tests' steps after which clipping gives up (the polygon is drawn as the fan and
+/// counted): far beyond any polygon of a few thousand corners, so that a hostile polygon of
+/// millions of reflex corners cannot take minutes.
+pub const WORK_LIMIT: usize = 200_000_000;
 
 /// Newell's normal of the polygon `pts` (not normalised), summed in corner order from `p_0`.
 pub fn newell_normal(points: &[[f64; 3]], pts: &[u32]) -> Vec3 {
@@ -80,7 +92,7 @@ fn turns_convex(points: &[[f64; 3]], pts: &[u32], normal: Vec3) -> bool {
         let b = sub(next, here);
         let c = cross(a, b);
         let turn = dot(c, normal);
-        if turn < -TURN_EPS * length(a) * length(b) * nlen {
+        if turn < 0.0 && turn < -TURN_EPS * length(a) * length(b) * nlen {
             return false;
         }
         if n >= 5 && nlen > 0.0 {
@@ -175,26 +187,6 @@ impl Ring<'_> {
         m.is_finite().then_some(m)
     }
 
-    /// True when no other remaining corner that does not turn positively lies in or on the
-    /// triangle (prev, v, next); corners at one of the triangle's own positions are allowed.
-    fn is_ear(&self, v: usize) -> bool {
-        let (ia, ic) = (self.prev[v], self.next[v]);
-        let (a, b, c) = (self.pos[ia], self.pos[v], self.pos[ic]);
-        let side = |p: Vec3, q: Vec3, w: Vec3| dot(cross(sub(q, p), sub(w, p)), self.normal);
-        let mut w = self.next[ic];
-        while w != ia {
-            let p = self.pos[w];
-            if p != a && p != b && p != c && self.turn(w) <= 0.0 {
-                let inside = side(a, b, p) >= 0.0 && side(b, c, p) >= 0.0 && side(c, a, p) >= 0.0;
-                if inside {
-                    return false;
-                }
-            }
-            w = self.next[w];
-        }
-        true
-    }
-
     fn remove(&mut self, v: usize) {
         let (p, n) = (self.prev[v], self.next[v]);
         self.next[p] = n;
@@ -203,6 +195,181 @@ impl Ring<'_> {
         self.remaining -= 1;
         self.stamp[p] += 1;
         self.stamp[n] += 1;
+    }
+}
+
+/// The corners that can block an ear — every remaining corner that does not turn positively
+/// (a cut changes the turns of its two neighbours only, so they are the only ones that can
+/// join) — in a uniform grid over the polygon's plane, so that an ear test looks only at the
+/// few near its triangle.
+struct Blockers {
+    /// Each corner's coordinates in the plane (along an orthonormal basis perpendicular to N).
+    uv: Vec<[f64; 2]>,
+    lo: [f64; 2],
+    /// Grid cells along each axis, and the inverse of a cell's size along each axis.
+    g: [usize; 2],
+    inv: [f64; 2],
+    cells: Vec<Vec<usize>>,
+    member: Vec<bool>,
+    /// Cells and entries visited, for the work limit.
+    visited: usize,
+}
+
+impl Blockers {
+    fn new(ring: &Ring) -> Blockers {
+        let n = ring.pos.len();
+        let nn = normalize(ring.normal);
+        // The coordinate axis least aligned with N, to build the basis from.
+        let axis = (0..3)
+            .min_by(|&a, &b| nn[a].abs().total_cmp(&nn[b].abs()))
+            .unwrap_or(0);
+        let mut e = [0.0; 3];
+        e[axis] = 1.0;
+        let u = normalize(cross(nn, e));
+        let v = cross(nn, u);
+        let o = ring.pos[0];
+        let uv: Vec<[f64; 2]> = ring
+            .pos
+            .iter()
+            .map(|&p| {
+                let d = sub(p, o);
+                [dot(d, u), dot(d, v)]
+            })
+            .collect();
+        let mut lo = [f64::INFINITY; 2];
+        let mut hi = [f64::NEG_INFINITY; 2];
+        for q in &uv {
+            for k in 0..2 {
+                lo[k] = lo[k].min(q[k]);
+                hi[k] = hi[k].max(q[k]);
+            }
+        }
+        let members: Vec<usize> = (0..n).filter(|&w| ring.turn(w) <= 0.0).collect();
+        // About one blocker per cell, cells about square: a long thin polygon gets a long
+        // thin grid.
+        let extent = [0, 1].map(|k| {
+            let e = hi[k] - lo[k];
+            if e > 0.0 && e.is_finite() {
+                e
+            } else {
+                0.0
+            }
+        });
+        let target = members.len().clamp(1, 1 << 18) as f64;
+        let g = if extent[0] > 0.0 && extent[1] > 0.0 {
+            let side = (extent[0] * extent[1] / target).sqrt();
+            [0, 1].map(|k| ((extent[k] / side).ceil() as usize).clamp(1, 1 << 18))
+        } else {
+            // Degenerate plane (all corners on a line): one row of cells along the line.
+            [0, 1].map(|k| if extent[k] > 0.0 { target as usize } else { 1 })
+        };
+        // Keep the grid within about 4 cells per blocker.
+        let g = if g[0].saturating_mul(g[1]) > 4 * target as usize + 4 {
+            [
+                g[0].min(2 * target as usize + 2),
+                g[1].min(2 * target as usize + 2),
+            ]
+        } else {
+            g
+        };
+        let g = if g[0].saturating_mul(g[1]) > 4 * target as usize + 4 {
+            [1, 1]
+        } else {
+            g
+        };
+        let inv = [0, 1].map(|k| {
+            if extent[k] > 0.0 {
+                g[k] as f64 / extent[k]
+            } else {
+                0.0
+            }
+        });
+        let mut b = Blockers {
+            uv,
+            lo,
+            g,
+            inv,
+            cells: vec![Vec::new(); g[0] * g[1]],
+            member: vec![false; n],
+            visited: 0,
+        };
+        for w in members {
+            b.insert(w);
+        }
+        b
+    }
+
+    /// The grid cell of a plane coordinate (clamped to the grid).
+    fn cell_of(&self, q: [f64; 2]) -> [usize; 2] {
+        [0, 1].map(|k| {
+            let c = (q[k] - self.lo[k]) * self.inv[k];
+            if c.is_finite() && c > 0.0 {
+                (c as usize).min(self.g[k] - 1)
+            } else {
+                0
+            }
+        })
+    }
+
+    fn insert(&mut self, w: usize) {
+        if self.member[w] {
+            return;
+        }
+        self.member[w] = true;
+        let [i, j] = self.cell_of(self.uv[w]);
+        self.cells[j * self.g[0] + i].push(w);
+    }
+
+    /// True when no blocker lies in or on the triangle (prev, v, next) of `v` (corners at one
+    /// of the triangle's own positions are allowed). Blockers found cut or turning positively
+    /// leave the grid on the way.
+    fn is_ear(&mut self, ring: &Ring, v: usize) -> bool {
+        let (ia, ic) = (ring.prev[v], ring.next[v]);
+        let (a, b, c) = (ring.pos[ia], ring.pos[v], ring.pos[ic]);
+        let side = |p: Vec3, q: Vec3, w: Vec3| dot(cross(sub(q, p), sub(w, p)), ring.normal);
+        // The triangle's box in the plane, widened a little against rounding.
+        let mut lo = [f64::INFINITY; 2];
+        let mut hi = [f64::NEG_INFINITY; 2];
+        for k in [ia, v, ic] {
+            for d in 0..2 {
+                lo[d] = lo[d].min(self.uv[k][d]);
+                hi[d] = hi[d].max(self.uv[k][d]);
+            }
+        }
+        let pad = [0, 1].map(|d| (hi[d] - lo[d]) * 1e-9 + 1e-300);
+        let c0 = self.cell_of([lo[0] - pad[0], lo[1] - pad[1]]);
+        let c1 = self.cell_of([hi[0] + pad[0], hi[1] + pad[1]]);
+        for j in c0[1]..=c1[1] {
+            for i in c0[0]..=c1[0] {
+                self.visited += 1;
+                let cell = &mut self.cells[j * self.g[0] + i];
+                let mut k = 0;
+                while k < cell.len() {
+                    let w = cell[k];
+                    self.visited += 1;
+                    if !ring.alive[w] || ring.turn(w) > 0.0 {
+                        self.member[w] = false;
+                        cell.swap_remove(k);
+                        continue;
+                    }
+                    k += 1;
+                    if w == ia || w == v || w == ic {
+                        continue;
+                    }
+                    let p = ring.pos[w];
+                    if p != a
+                        && p != b
+                        && p != c
+                        && side(a, b, p) >= 0.0
+                        && side(b, c, p) >= 0.0
+                        && side(c, a, p) >= 0.0
+                    {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
     }
 }
 
@@ -265,14 +432,20 @@ pub fn ear_clip(points: &[[f64; 3]], pts: &[u32], out: &mut Vec<[u32; 3]>) -> bo
     for v in 0..n {
         push(&ring, &mut heap, v);
     }
+    let mut blockers = Blockers::new(&ring);
     // Whether an ear was cut since the heap was last refilled from every remaining corner.
     let mut cut_since_refill = false;
+    let mut refill_work = 0usize;
     while ring.remaining > 3 {
+        if blockers.visited + refill_work > WORK_LIMIT {
+            return false;
+        }
         let Some(Reverse(c)) = heap.pop() else {
             if !cut_since_refill {
                 return false;
             }
             cut_since_refill = false;
+            refill_work += n;
             for v in 0..n {
                 if ring.alive[v] {
                     push(&ring, &mut heap, v);
@@ -281,7 +454,7 @@ pub fn ear_clip(points: &[[f64; 3]], pts: &[u32], out: &mut Vec<[u32; 3]>) -> bo
             continue;
         };
         let v = c.corner;
-        if !ring.alive[v] || c.stamp != ring.stamp[v] || !ring.is_ear(v) {
+        if !ring.alive[v] || c.stamp != ring.stamp[v] || !blockers.is_ear(&ring, v) {
             continue;
         }
         out.push([ring.ids[v], ring.ids[ring.next[v]], ring.ids[ring.prev[v]]]);
@@ -290,6 +463,11 @@ pub fn ear_clip(points: &[[f64; 3]], pts: &[u32], out: &mut Vec<[u32; 3]>) -> bo
         cut_since_refill = true;
         push(&ring, &mut heap, p);
         push(&ring, &mut heap, nx);
+        for w in [p, nx] {
+            if ring.turn(w) <= 0.0 {
+                blockers.insert(w);
+            }
+        }
     }
     // The last triangle: its best-measured corner (any corner if all three are degenerate).
     let v = (0..n)
@@ -449,6 +627,61 @@ mod tests {
         out.clear();
         triangulate(&p, &[0, 1, 2, 3, 4], &mut out);
         assert_eq!(out.len(), 3);
+    }
+
+    /// A comb of `teeth` teeth (4 teeth + 2 corners, half the teeth's corners reflex).
+    fn comb(teeth: usize) -> Vec<[f64; 3]> {
+        let w = 2.0 * teeth as f64;
+        let mut xy = vec![(0.0, 0.0), (w, 0.0)];
+        for t in (0..teeth).rev() {
+            let x = 2.0 * t as f64;
+            xy.extend([(x + 2.0, 2.0), (x + 1.0, 2.0), (x + 1.0, 1.0), (x, 1.0)]);
+        }
+        pts2(&xy)
+    }
+
+    /// Large concave polygons: a comb of 2 000 teeth and a sun of 20 000 rays are clipped,
+    /// covering their area; a comb of 20 000 teeth (its clipping fans long triangles over a
+    /// row of 40 000 collinear corners) stays within the work limit, either way.
+    #[test]
+    fn large_polygons_are_clipped_in_bounded_time() {
+        let teeth = 2000;
+        let p = comb(teeth);
+        let ids: Vec<u32> = (0..p.len() as u32).collect();
+        let mut out = Vec::new();
+        assert_eq!(triangulate(&p, &ids, &mut out), PolygonPath::EarClipped);
+        assert_eq!(out.len(), p.len() - 2);
+        // Area: the base strip 2·teeth·1 plus teeth squares of 1: 3·teeth (area2: twice).
+        let total: f64 = out.iter().map(|&t| area2(&p, t)).sum();
+        assert_eq!(total, 2.0 * 3.0 * teeth as f64);
+
+        let rays = 20_000;
+        let mut xy = Vec::new();
+        for k in 0..2 * rays {
+            let r = if k % 2 == 0 { 2.0 } else { 1.0 };
+            let a = std::f64::consts::PI * k as f64 / rays as f64;
+            xy.push((r * a.cos(), r * a.sin()));
+        }
+        let p = pts2(&xy);
+        let ids: Vec<u32> = (0..p.len() as u32).collect();
+        out.clear();
+        let t0 = std::time::Instant::now();
+        assert_eq!(triangulate(&p, &ids, &mut out), PolygonPath::EarClipped);
+        println!("sun of {} corners: {:?}", p.len(), t0.elapsed());
+        assert_eq!(out.len(), p.len() - 2);
+        assert!(out.iter().all(|&t| area2(&p, t) > 0.0));
+
+        let p = comb(20_000);
+        let ids: Vec<u32> = (0..p.len() as u32).collect();
+        out.clear();
+        let t0 = std::time::Instant::now();
+        let path = triangulate(&p, &ids, &mut out);
+        println!(
+            "comb of {} corners: {path:?} in {:?}",
+            p.len(),
+            t0.elapsed()
+        );
+        assert_eq!(out.len(), p.len() - 2);
     }
 
     #[test]

@@ -270,7 +270,10 @@ mod tests {
         std::os::unix::fs::symlink(&victim, &target).unwrap();
         write_atomic(&target, |w| w.write_all(b"again")).unwrap();
         assert_eq!(std::fs::read(&victim).unwrap(), b"precious");
-        assert!(!std::fs::symlink_metadata(&target).unwrap().file_type().is_symlink());
+        assert!(!std::fs::symlink_metadata(&target)
+            .unwrap()
+            .file_type()
+            .is_symlink());
     }
 
     #[cfg(unix)]
