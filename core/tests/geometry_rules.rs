@@ -280,3 +280,134 @@ fn a_million_tetra() {
     assert_eq!(m.triangles.len(), 12 * n * n);
     assert_eq!(m.stats.interior_faces, (24 * n * n * n - 12 * n * n) / 2);
 }
+
+/// The points of an n³-cube lattice over [-1, 1]³ and the distance to the origin at each.
+fn ball_lattice(n: usize) -> (Vec<[f64; 3]>, Vec<f64>) {
+    let m = n + 1;
+    let mut points = Vec::new();
+    for k in 0..m {
+        for j in 0..m {
+            for i in 0..m {
+                let c = |t: usize| -1.0 + 2.0 * t as f64 / n as f64;
+                points.push([c(i), c(j), c(k)]);
+            }
+        }
+    }
+    let d = points
+        .iter()
+        .map(|p| (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt())
+        .collect();
+    (points, d)
+}
+
+fn scalar(values: Vec<f64>) -> meshshot_core::mesh::DataArray {
+    meshshot_core::mesh::DataArray {
+        name: "d".into(),
+        kind: meshshot_core::mesh::ArrayKind::Scalars,
+        data_type: meshshot_core::mesh::ScalarType::F64,
+        components: 1,
+        values,
+    }
+}
+
+/// Every directed edge once and its reverse once: closed and consistently wound. Returns the
+/// area.
+fn closed_oriented_area(m: &meshshot_core::Mesh) -> f64 {
+    let mut edges: std::collections::HashMap<(u32, u32), i32> = Default::default();
+    let mut area = 0.0;
+    for t in &m.triangles {
+        for k in 0..3 {
+            *edges.entry((t[k], t[(k + 1) % 3])).or_default() += 1;
+        }
+        let [a, b, c] = t.map(|i| m.positions[i as usize]);
+        let (u, v) = (
+            [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+            [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
+        );
+        let n = [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ];
+        area += (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt() / 2.0;
+        // Inside (d > 0.7) is outside the sphere: normals point to the centre.
+        assert!(
+            n[0] * a[0] + n[1] * a[1] + n[2] * a[2] < 0.0,
+            "outward normal"
+        );
+    }
+    for (&(a, b), &count) in &edges {
+        assert_eq!(count, 1, "edge {a}-{b} used {count} times one way");
+        assert_eq!(edges.get(&(b, a)), Some(&1), "edge {a}-{b} has no twin");
+    }
+    area
+}
+
+/// The sphere |p| = 0.7 from the same lattice as an image (marching cubes), as hexahedra
+/// (marching cubes), as tetrahedra (marching tetrahedra) and as wedges (tetrahedra around their
+/// centroids): each a closed surface, wound from inside to outside, of area close to 4π r².
+#[test]
+fn contours_are_closed_and_oriented() {
+    use meshshot_core::geometry::contour::contour;
+    let n = 16;
+    let (points, d) = ball_lattice(n);
+    let m = n + 1;
+    let id = |i: usize, j: usize, k: usize| (i + m * (j + m * k)) as u32;
+    let sphere = 4.0 * std::f64::consts::PI * 0.49;
+    let image = DataSet {
+        kind: DataSetKind::ImageData,
+        points: points.clone(),
+        dims: [m, m, m],
+        point_arrays: vec![scalar(d.clone())],
+        ..DataSet::default()
+    };
+    let mut hexes = Cells::new();
+    let mut wedges = Cells::new();
+    for k in 0..n {
+        for j in 0..n {
+            for i in 0..n {
+                let c = [
+                    id(i, j, k),
+                    id(i + 1, j, k),
+                    id(i + 1, j + 1, k),
+                    id(i, j + 1, k),
+                    id(i, j, k + 1),
+                    id(i + 1, j, k + 1),
+                    id(i + 1, j + 1, k + 1),
+                    id(i, j + 1, k + 1),
+                ];
+                hexes.push(CellType::HEXAHEDRON, &c);
+                wedges.push(CellType::WEDGE, &[c[0], c[1], c[2], c[4], c[5], c[6]]);
+                wedges.push(CellType::WEDGE, &[c[0], c[2], c[3], c[4], c[6], c[7]]);
+            }
+        }
+    }
+    let mut tets = kuhn_tetra(n);
+    tets.points = tets
+        .points
+        .iter()
+        .map(|p| p.map(|v| -1.0 + 2.0 * v / n as f64))
+        .collect();
+    tets.point_arrays = vec![scalar(d.clone())];
+    let with = |cells: Cells| DataSet {
+        point_arrays: vec![scalar(d.clone())],
+        ..grid(points.clone(), cells)
+    };
+    for (name, set) in [
+        ("image", image),
+        ("hexahedra", with(hexes)),
+        ("tetrahedra", tets),
+        ("wedges", with(wedges)),
+    ] {
+        let c = contour(&set, "d", &[0.7]).unwrap();
+        let area = closed_oriented_area(&c);
+        println!(
+            "{name}: {} triangles, area {area:.4} (sphere {sphere:.4})",
+            c.triangles.len()
+        );
+        assert!((area - sphere).abs() < 0.03 * sphere, "{name}: area {area}");
+        // The scalar interpolated onto the contour is the iso-value.
+        let s = c.point_array("d").unwrap();
+        assert!(s.values.iter().all(|v| (v - 0.7).abs() < 1e-12));
+    }
+}

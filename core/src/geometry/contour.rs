@@ -714,6 +714,36 @@ mod tests {
         ));
     }
 
+    /// A 2-D image (3 x 3 x 1) of the field x, contoured at 0.5: iso-line segments on x = 0.5
+    /// (two per quad, one per drawn triangle crossed), joined end to end: 3 points.
+    #[test]
+    fn sheets_give_iso_lines() {
+        let mut points = Vec::new();
+        for j in 0..3 {
+            for i in 0..3 {
+                points.push([i as f64, j as f64, 0.0]);
+            }
+        }
+        let s: Vec<f64> = points.iter().map(|p| p[0]).collect();
+        let set = DataSet {
+            kind: DataSetKind::ImageData,
+            points,
+            dims: [3, 3, 1],
+            point_arrays: vec![scalar("x", s)],
+            ..DataSet::default()
+        };
+        let m = contour(&set, "x", &[0.5]).unwrap();
+        assert!(m.triangles.is_empty());
+        assert!(m.positions.iter().all(|p| p[0] == 0.5));
+        // The quads' diagonals (p(u,v) to p(u+1,v+1)) are crossed too: points at y = 0, 0.5,
+        // 1, 1.5, 2, and four segments.
+        let mut ys: Vec<f64> = m.positions.iter().map(|p| p[1]).collect();
+        ys.sort_by(f64::total_cmp);
+        assert_eq!(ys, vec![0.0, 0.5, 1.0, 1.5, 2.0]);
+        assert_eq!(m.lines.len(), 4);
+        assert_eq!(m.line_cells, vec![0, 0, 2, 2]);
+    }
+
     /// A wedge split around its centroid: the contour of a linear field is the plane, whatever
     /// the split (every contour point lies on x = 0.25 and the pieces cover the section).
     #[test]

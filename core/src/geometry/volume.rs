@@ -15,10 +15,13 @@
 //!   rotation VTK's filters write it in, so that a quad's diagonal is the one ParaView draws).
 //!
 //! # Memory and time
-//! No hash map: faces are bucketed by their smallest point id (a counting sort, one `u32` per
-//! face plus one offset per point), and only the few faces of one bucket are ever compared, by
-//! sorting their point sets. Buckets are independent, so they are examined in parallel; the
-//! result (one flag per face) does not depend on the thread count.
+//! No hash map: faces are bucketed by their smallest point id (a counting sort: one pass over
+//! the cells to count, one to write each face into its bucket as its other corners sorted and
+//! its index, 16 bytes a face, plus one offset per point), and only the few faces of one bucket
+//! are ever compared, by sorting the bucket. Buckets are independent, so they are examined in
+//! parallel; the result (one flag per face) does not depend on the thread count. A million
+//! tetrahedra (4 million faces) take about 64 MB and well under a second. When the buckets
+//! cannot be allocated, every face is drawn (interior ones too) rather than aborting.
 
 use crate::dataset::{CellType, DataSet};
 use rayon::prelude::*;
@@ -286,7 +289,7 @@ pub fn classify_faces(set: &DataSet) -> FaceClasses {
     }
     if total >= u32::MAX as usize {
         // Beyond what one u32 per face can name: every face counts as exterior (a data set
-        // this large does not fit in memory anyway).
+        // this large hardly fits in memory anyway).
         classes.exterior = vec![true; total];
         return classes;
     }
@@ -315,8 +318,14 @@ pub fn classify_faces(set: &DataSet) -> FaceClasses {
     for b in 0..n_points {
         offsets[b + 1] += offsets[b];
     }
+    let mut entries: Vec<Entry> = Vec::new();
+    if entries.try_reserve_exact(total).is_err() {
+        // No memory for the buckets (16 bytes a face): draw every face rather than abort.
+        classes.exterior = vec![true; total];
+        return classes;
+    }
+    entries.resize(total, [0; 4]);
     let mut fill = offsets.clone();
-    let mut entries: Vec<Entry> = vec![[0; 4]; total];
     let mut ids = Vec::new();
     for (c, &first) in start[..cells.len()].iter().enumerate() {
         let Some(f) = faces_of(c) else { continue };
