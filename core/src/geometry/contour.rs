@@ -10,9 +10,9 @@
 //! point arrays are interpolated with the same `t`. Values are taken one after the other, each
 //! contoured over all cells in cell order (points are not shared between values). Cells with a
 //! non-finite corner value are skipped.
-//! - Structured 3-D blocks, and hexahedra and voxels of unstructured grids: marching cubes with
-//!   the tables of [`crate::generate::marching_cubes`] (its corner and edge numbering is VTK's
-//!   hexahedron's). A cell whose corners `p1 - p0`, `p3 - p0`, `p4 - p0` form a left-handed frame
+//! - Structured 3-D blocks, and hexahedra (higher-order ones by their corners) and voxels of
+//!   unstructured grids: marching cubes with the tables of [`crate::generate::marching_cubes`]
+//!   (its corner and edge numbering is VTK's hexahedron's). A cell whose corners `p1 - p0`, `p3 - p0`, `p4 - p0` form a left-handed frame
 //!   has its triangles reversed, so that every triangle's normal `(B - A) x (C - A)` points from
 //!   inside to outside. The contour points are VTK's (the same edge crossings); where a cube's
 //!   surface is a loop of four or more points the triangles may differ from VTK's own table.
@@ -25,9 +25,9 @@
 //!   split it alike and the surface has no cracks between them — then marching tetrahedra.
 //!   (Between a hexahedron and a cell of another type sharing a quad face the two rules can
 //!   leave a hairline gap where the contour crosses the face.)
-//! - 2-D cells (and structured 2-D sheets): the triangles they are drawn as
-//!   ([`super::primitives_of`]), each crossed by at most one segment. 1-D cells: a point on each
-//!   crossed segment. Vertices give nothing.
+//! - 2-D cells (and structured 2-D sheets): the triangles the geometry stage draws them as,
+//!   each crossed by at most one segment. 1-D cells: a point on each crossed segment. Vertices
+//!   give nothing.
 
 use super::volume::{self, CellFaces, Volume};
 use crate::dataset::{CellType, DataSet};
