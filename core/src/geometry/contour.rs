@@ -12,9 +12,9 @@
 //! non-finite corner value are skipped.
 //! - Structured 3-D blocks, and hexahedra (higher-order ones by their corners) and voxels of
 //!   unstructured grids: marching cubes with the tables of [`crate::generate::marching_cubes`]
-//!   (its corner and edge numbering is VTK's hexahedron's). A cell whose corners `p1 - p0`, `p3 - p0`, `p4 - p0` form a left-handed frame
-//!   has its triangles reversed, so that every triangle's normal `(B - A) x (C - A)` points from
-//!   inside to outside. The contour points are VTK's (the same edge crossings); where a cube's
+//!   (its corner and edge numbering is VTK's hexahedron's). A cell whose corners `p1 - p0`,
+//!   `p3 - p0`, `p4 - p0` form a left-handed frame has its triangles reversed, so that every
+//!   triangle's normal `(B - A) x (C - A)` points from inside to outside. The contour points are VTK's (the same edge crossings); where a cube's
 //!   surface is a loop of four or more points the triangles may differ from VTK's own table.
 //! - Tetrahedra (and quadratic / Lagrange / Bézier ones by their corners): marching tetrahedra —
 //!   one triangle, or a quad as two triangles, wound from inside to outside. This is exactly
