@@ -6,7 +6,9 @@
 //! every triangle, segment and point records its cell (`triangle_cells`, ...) so cell data colours it.
 //! - `TRIANGLE`: itself. `POLYGON` and `QUAD`: a convex one as the fan `(p0,p1,p2), (p0,p2,p3),
 //!   ...` (the course's order, so the course's files are unchanged), a concave one ear-clipped
-//!   ([`polygon`] has the rule and the definition of convex). `PIXEL`: the quad `p0 p1 p3 p2`.
+//!   ([`polygon`] has the rule and the definition of convex; counted in
+//!   [`ReadStats::polygons_ear_clipped`], and a polygon that cannot be clipped is drawn as the fan
+//!   and counted in [`ReadStats::polygons_fan_fallback`]). `PIXEL`: the quad `p0 p1 p3 p2`.
 //!   `TRIANGLE_STRIP`: triangle `k` is `(p_k, p_k+1, p_k+2)`, with the first two swapped for odd
 //!   `k` (VTK's alternating winding).
 //! - Higher-order 2-D cells by their corners (VTK lists them first): quadratic, bi-quadratic,
@@ -17,7 +19,9 @@
 //!   `VERTEX` / `POLY_VERTEX`: each point.
 //! - 3-D cells (tetra, voxel, hexahedron, wedge, pyramid, pentagonal and hexagonal prism,
 //!   polyhedron, and every quadratic / Lagrange / Bézier one by its corners): only their exterior
-//!   faces, each face as a polygon (see [`volume`]).
+//!   faces, each face starting at its smallest point id and drawn as a polygon (see [`volume`];
+//!   counted in [`ReadStats::exterior_faces`] and [`ReadStats::interior_faces`]). 2-D cells of an
+//!   unstructured grid are drawn as themselves, whatever 3-D cells share their points.
 //! - Structured data (image, rectilinear and structured grids): see [`structured`].
 //! - Polygons and strips with fewer than three corners, lines with fewer than two points and
 //!   3-D cells with fewer points than corners draw nothing and are counted in
@@ -26,7 +30,9 @@
 //! - A triangle with a NaN or infinite corner coordinate is dropped and counted in
 //!   [`ReadStats::nonfinite_triangles`].
 //!
-//! Isosurfaces of a point scalar are made by [`contour::contour`].
+//! When nothing at all can be drawn, [`mesh_from_datasets`] says what the file holds instead
+//! ("16 points, no cells", "3 points, 4 cells (...) that draw nothing (2 of a type not drawn,
+//! 2 with too few points)"). Isosurfaces of a point scalar are made by [`contour::contour`].
 
 pub mod contour;
 pub mod polygon;
