@@ -10,11 +10,11 @@
 //! point arrays are interpolated with the same `t`. Values are taken one after the other, each
 //! contoured over all cells in cell order (points are not shared between values). Cells with a
 //! non-finite corner value are skipped.
-//! - Structured 3-D blocks, and hexahedra and voxels of unstructured grids: marching cubes with
-//!   the tables of [`crate::generate::marching_cubes`] (its corner and edge numbering is VTK's
-//!   hexahedron's). A cell whose corners `p1 - p0`, `p3 - p0`, `p4 - p0` form a left-handed frame
-//!   has its triangles reversed, so that every triangle's normal `(B - A) x (C - A)` points from
-//!   inside to outside. The contour points are VTK's (the same edge crossings); where a cube's
+//! - Structured 3-D blocks, and hexahedra (higher-order ones by their corners) and voxels of
+//!   unstructured grids: marching cubes with the tables of [`crate::generate::marching_cubes`]
+//!   (its corner and edge numbering is VTK's hexahedron's). A cell whose corners `p1 - p0`,
+//!   `p3 - p0`, `p4 - p0` form a left-handed frame has its triangles reversed, so that every
+//!   triangle's normal `(B - A) x (C - A)` points from inside to outside. The contour points are VTK's (the same edge crossings); where a cube's
 //!   surface is a loop of four or more points the triangles may differ from VTK's own table.
 //! - Tetrahedra (and quadratic / Lagrange / Bézier ones by their corners): marching tetrahedra —
 //!   one triangle, or a quad as two triangles, wound from inside to outside. This is exactly
@@ -25,9 +25,9 @@
 //!   split it alike and the surface has no cracks between them — then marching tetrahedra.
 //!   (Between a hexahedron and a cell of another type sharing a quad face the two rules can
 //!   leave a hairline gap where the contour crosses the face.)
-//! - 2-D cells (and structured 2-D sheets): the triangles they are drawn as
-//!   ([`super::primitives_of`]), each crossed by at most one segment. 1-D cells: a point on each
-//!   crossed segment. Vertices give nothing.
+//! - 2-D cells (and structured 2-D sheets): the triangles the geometry stage draws them as,
+//!   each crossed by at most one segment. 1-D cells: a point on each crossed segment. Vertices
+//!   give nothing.
 
 use super::volume::{self, CellFaces, Volume};
 use crate::dataset::{CellType, DataSet};
@@ -712,6 +712,36 @@ mod tests {
             contour(&set, "s", &[f64::NAN]),
             Err(ContourError::NonFiniteValue(_))
         ));
+    }
+
+    /// A 2-D image (3 x 3 x 1) of the field x, contoured at 0.5: iso-line segments on x = 0.5
+    /// (two per quad, one per drawn triangle crossed), joined end to end: 3 points.
+    #[test]
+    fn sheets_give_iso_lines() {
+        let mut points = Vec::new();
+        for j in 0..3 {
+            for i in 0..3 {
+                points.push([i as f64, j as f64, 0.0]);
+            }
+        }
+        let s: Vec<f64> = points.iter().map(|p| p[0]).collect();
+        let set = DataSet {
+            kind: DataSetKind::ImageData,
+            points,
+            dims: [3, 3, 1],
+            point_arrays: vec![scalar("x", s)],
+            ..DataSet::default()
+        };
+        let m = contour(&set, "x", &[0.5]).unwrap();
+        assert!(m.triangles.is_empty());
+        assert!(m.positions.iter().all(|p| p[0] == 0.5));
+        // The quads' diagonals (p(u,v) to p(u+1,v+1)) are crossed too: points at y = 0, 0.5,
+        // 1, 1.5, 2, and four segments.
+        let mut ys: Vec<f64> = m.positions.iter().map(|p| p[1]).collect();
+        ys.sort_by(f64::total_cmp);
+        assert_eq!(ys, vec![0.0, 0.5, 1.0, 1.5, 2.0]);
+        assert_eq!(m.lines.len(), 4);
+        assert_eq!(m.line_cells, vec![0, 0, 2, 2]);
     }
 
     /// A wedge split around its centroid: the contour of a linear field is the plane, whatever
