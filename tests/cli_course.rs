@@ -24,14 +24,83 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// Decodes a PNG (with the `png` crate, not meshshot's reader) or a binary PNM (by hand) into
+/// `(width, height, RGB rows top-down)`.
+fn decode(path: &std::path::Path) -> (usize, usize, Vec<u8>) {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    if bytes.starts_with(b"P6") {
+        // `P6 <w> <h> <max>` and one whitespace byte, then the pixels.
+        let mut fields = Vec::new();
+        let mut i = 2;
+        while fields.len() < 3 {
+            while bytes[i].is_ascii_whitespace() {
+                i += 1;
+            }
+            let start = i;
+            while !bytes[i].is_ascii_whitespace() {
+                i += 1;
+            }
+            fields.push(
+                std::str::from_utf8(&bytes[start..i])
+                    .unwrap()
+                    .parse::<usize>()
+                    .unwrap(),
+            );
+        }
+        assert_eq!(fields[2], 255, "{}: maxval", path.display());
+        let (w, h) = (fields[0], fields[1]);
+        let data = bytes[i + 1..].to_vec();
+        assert_eq!(data.len(), 3 * w * h, "{}: pixel bytes", path.display());
+        return (w, h, data);
+    }
+    let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let (w, h) = (info.width as usize, info.height as usize);
+    let rgb = match info.color_type {
+        png::ColorType::Rgb => buf[..3 * w * h].to_vec(),
+        png::ColorType::Rgba => buf
+            .chunks_exact(4)
+            .take(w * h)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect(),
+        png::ColorType::Grayscale => buf.iter().take(w * h).flat_map(|&g| [g, g, g]).collect(),
+        other => panic!("{}: colour type {other:?}", path.display()),
+    };
+    (w, h, rgb)
+}
+
+/// Requires `ours` to hold exactly the pixels of the course's `reference`.
+fn assert_same_pixels(ours: &std::path::Path, reference: &std::path::Path) {
+    let (a, b) = (decode(ours), decode(reference));
+    assert_eq!((a.0, a.1), (b.0, b.1), "{}: size", ours.display());
+    let differing =
+        a.2.chunks_exact(3)
+            .zip(b.2.chunks_exact(3))
+            .filter(|(p, q)| p != q)
+            .count();
+    assert_eq!(
+        differing,
+        0,
+        "{} differs from {} in {differing} pixels",
+        ours.display(),
+        reference.display()
+    );
+}
+
+fn run_ok(args: &[&str]) {
+    let o = meshshot(args);
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+}
+
 #[test]
-fn course_1a_and_1b_write_images_that_diff_identical_to_the_references() {
+fn course_1a_and_1b_write_the_course_images() {
     let a = tmp("1a.png");
-    let o = meshshot(&["course", "1a", "-o", a.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    run_ok(&["course", "1a", "-o", a.to_str().unwrap()]);
     let b = tmp("1b.pnm");
-    let o = meshshot(&["course", "1b", "-o", b.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    run_ok(&["course", "1b", "-o", b.to_str().unwrap()]);
     assert!(std::fs::read(&b)
         .unwrap()
         .starts_with(b"P6\n1000 1000\n255\n"));
@@ -42,7 +111,12 @@ fn course_1a_and_1b_write_images_that_diff_identical_to_the_references() {
     let o = meshshot(&["diff", a.to_str().unwrap(), b.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "different sizes are an error");
     assert!(stderr(&o).contains("different sizes"));
+    // Each against its reference (refdata/README.md), decoded independently of meshshot.
+    if let Some(reference) = refdata("2016/1a/allColors.png") {
+        assert_same_pixels(&a, &reference);
+    }
     if let Some(reference) = refdata("2016/1b/100triangles.png") {
+        assert_same_pixels(&b, &reference);
         let o = meshshot(&["diff", b.to_str().unwrap(), reference.to_str().unwrap()]);
         assert_eq!(
             o.status.code(),
@@ -51,6 +125,72 @@ fn course_1a_and_1b_write_images_that_diff_identical_to_the_references() {
             String::from_utf8_lossy(&o.stdout)
         );
     }
+}
+
+#[test]
+fn course_1d_and_its_phase_1_write_the_course_images() {
+    let Some(input) = refdata("2016/1d/proj1d_geometry.vtk") else {
+        return;
+    };
+    let input = input.to_str().unwrap();
+    for (phase, reference, out) in [
+        ("3", "2016/1d/allTriangles.png", "1d.png"),
+        ("3", "2023/1d/proj1D_soln.pnm", "1d.pnm"),
+        ("1", "2023/1d/proj1D_phase1.pnm", "1d_phase1.pnm"),
+    ] {
+        let Some(reference) = refdata(reference) else {
+            return;
+        };
+        let out = tmp(out);
+        run_ok(&[
+            "course",
+            "1d",
+            "--phase",
+            phase,
+            "--input",
+            input,
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert_same_pixels(&out, &reference);
+    }
+    // The plain path too.
+    let out = tmp("1d_plain.png");
+    run_ok(&[
+        "course",
+        "1d",
+        "--plain",
+        "--input",
+        input,
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_same_pixels(&out, &refdata("2016/1d/allTriangles.png").unwrap());
+}
+
+#[test]
+fn course_1e_2021_writes_the_course_image() {
+    // SPEC §6: the 2023 answer was made from ws_tris.txt: 0 pixels differ.
+    let Some(input) = refdata("2023/ws_tris.txt") else {
+        return;
+    };
+    let Some(reference) = refdata("2023/1e/proj1E_soln_frame0000.pnm") else {
+        return;
+    };
+    let out = tmp("1e_2021.pnm");
+    run_ok(&[
+        "course",
+        "1e",
+        "--edition",
+        "2021",
+        "--input",
+        input.to_str().unwrap(),
+        "--frame",
+        "0",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_same_pixels(&out, &reference);
 }
 
 #[test]
@@ -243,7 +383,7 @@ fn course_1d_trace_to_stdout_and_components() {
 }
 
 #[test]
-fn course_1f_components_write_four_files() {
+fn course_1f_2021_and_its_components_write_the_course_images() {
     let Some(input) = refdata("2021/proj1f_geometry.vtk") else {
         return;
     };
@@ -263,6 +403,18 @@ fn course_1f_components_write_four_files() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     for f in ["ambient.png", "diffuse.png", "specular.png", "shade.pfm"] {
         assert!(dir.join(f).is_file(), "{f}");
+    }
+    // The image and each component against the course's (SPEC §7: 0 pixels differ).
+    for (ours, reference) in [
+        (tmp("f.png"), "2021/1f/proj1F_answer.png"),
+        (dir.join("ambient.png"), "2021/1f/ambient.png"),
+        (dir.join("diffuse.png"), "2021/1f/diffuse.png"),
+        (dir.join("specular.png"), "2021/1f/specular.png"),
+    ] {
+        let Some(reference) = refdata(reference) else {
+            return;
+        };
+        assert_same_pixels(&ours, &reference);
     }
     let pfm = std::fs::read(dir.join("shade.pfm")).unwrap();
     let (w, h, values) = meshshot_core::io::pfm::read_pfm(&pfm).unwrap();

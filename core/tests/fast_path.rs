@@ -581,6 +581,12 @@ fn render_into_a_used_framebuffer() {
 
 #[test]
 fn stats_add_up() {
+    // The counts are checked against the naive renderer of `independent/` (SPEC's rules written
+    // again, no library code): its fragments, its z-buffer, its per-pixel winners.
+    #[path = "independent/mod.rs"]
+    #[allow(clippy::duplicate_mod)]
+    mod independent;
+
     let scene = odd_size_scene(ShadingMode::Phong);
     let opts = RenderOptions::default();
     let (fb, st) = render_fast_with_stats(
@@ -591,28 +597,79 @@ fn stats_add_up() {
             band_height: 8,
         },
     );
-    assert_eq!(st.triangles_input, scene.triangles.len());
-    assert_eq!(
-        st.triangles_culled + st.triangles_rasterized,
-        st.triangles_input
-    );
-    let mut count = Count(0);
-    let mut drawn = 0;
-    for i in 0..scene.triangles.len() {
-        let before = count.0;
-        rasterize_triangle(&scene.triangle(i), scene.width, scene.height, &mut count);
-        drawn += usize::from(count.0 > before);
+    // The scene's corners are the mesh's own pixel coordinates (identity projection).
+    let input = independent::Input {
+        positions: scene
+            .points
+            .iter()
+            .map(|p| [p.x, p.y, p.attrs[0]])
+            .collect(),
+        triangles: scene
+            .triangles
+            .iter()
+            .map(|t| t.map(|i| i as usize))
+            .collect(),
+        colors: Some(vec![[0.5; 3]; scene.points.len()]),
+        ..independent::Input::default()
+    };
+    let finite = |i: usize| {
+        input.triangles[i]
+            .iter()
+            .all(|&k| input.positions[k].iter().all(|v| v.is_finite()))
+    };
+    let nonfinite = (0..input.triangles.len()).filter(|&i| !finite(i)).count();
+    let (mut fragments, mut drawn) = (0u64, 0usize);
+    for (i, t) in input.triangles.iter().enumerate() {
+        if !finite(i) {
+            continue;
+        }
+        let corner = |k: usize| independent::Corner {
+            x: input.positions[k][0],
+            y: input.positions[k][1],
+            v: [input.positions[k][2], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        };
+        let before = fragments;
+        independent::rasterize(t.map(corner), scene.width, scene.height, |_, _, _| {
+            fragments += 1
+        });
+        drawn += usize::from(fragments > before);
     }
-    assert_eq!(st.fragments_tested, count.0);
-    assert_eq!(st.triangles_rasterized, drawn);
-    let covered = fb
-        .depth
-        .iter()
-        .zip(fb.rgb.chunks(3))
-        .filter(|(d, _)| **d != -1.0)
+    let rules = independent::Rules {
+        width: scene.width,
+        height: scene.height,
+        ..independent::Rules::project_1d()
+    };
+    let want = independent::render(&input, &rules);
+    let won = want.owner.iter().filter(|&&o| o != usize::MAX).count();
+    // Pixels whose winner lies exactly on the far plane keep the cleared depth -1.
+    let won_at_far = (0..want.owner.len())
+        .filter(|&i| want.owner[i] != usize::MAX && want.depth[i] == -1.0)
         .count();
-    assert!(st.fragments_kept as usize >= covered);
-    assert!(st.total >= st.setup);
+    let covered = fb.depth.iter().filter(|&&d| d != -1.0).count();
+
+    assert_eq!(st.triangles_input, scene.triangles.len());
+    assert_eq!(st.triangles_nonfinite, nonfinite);
+    assert_eq!(st.triangles_rasterized, drawn, "triangles with a fragment");
+    assert_eq!(st.triangles_culled, st.triangles_input - drawn);
+    let mut plain = Count(0);
+    for i in 0..scene.triangles.len() {
+        rasterize_triangle(&scene.triangle(i), scene.width, scene.height, &mut plain);
+    }
+    assert_eq!(plain.0, fragments, "the plain path's fragments");
+    assert_eq!(
+        st.fragments_tested, fragments,
+        "fragments generated and tested"
+    );
+    assert_eq!(
+        st.fragments_kept, won as u64,
+        "pixels with a winning fragment"
+    );
+    assert_eq!(covered + won_at_far, won, "covered pixels");
+    assert!(
+        fragments > won as u64 && won > 10_000,
+        "{fragments} fragments, {won} won"
+    );
+    assert!(st.total >= st.setup && st.total >= st.bands);
 }
 
 /// Images at and beyond the sizes the front end's 16-bit bounds cover (wider ones take the exact

@@ -7,6 +7,7 @@ use meshshot_core::normals::{face_normal, vertex_normals};
 use meshshot_core::Mesh;
 use std::collections::HashMap;
 use std::f64::consts::PI;
+use std::io::Write;
 
 fn normals(m: &Mesh) -> Vec<[f64; 3]> {
     let a = m.point_normals().expect("Normals array");
@@ -36,14 +37,24 @@ fn check_common(m: &Mesh) {
     assert_eq!(m.point_arrays.len(), 2);
     let s = &m.point_arrays[0];
     assert_eq!(
-        (s.name.as_str(), s.kind, s.data_type.legacy_name(), s.components),
+        (
+            s.name.as_str(),
+            s.kind,
+            s.data_type.legacy_name(),
+            s.components
+        ),
         ("hardyglobal", ArrayKind::Scalars, "double", 1)
     );
     assert_eq!(s.tuples(), np);
     assert!(scalars(m).iter().all(|&v| (1.0..6.0).contains(&v)));
     let n = &m.point_arrays[1];
     assert_eq!(
-        (n.name.as_str(), n.kind, n.data_type.legacy_name(), n.components),
+        (
+            n.name.as_str(),
+            n.kind,
+            n.data_type.legacy_name(),
+            n.components
+        ),
         ("Normals", ArrayKind::Normals, "float", 3)
     );
     assert_eq!(n.tuples(), np);
@@ -96,34 +107,6 @@ fn assert_watertight(m: &Mesh) {
         directed.values().all(|&c| c == 1),
         "inconsistent orientation"
     );
-}
-
-/// FNV-1a 64 of positions, normals, scalars (f64 little-endian) and indices (u32 LE).
-fn fingerprint(m: &Mesh) -> u64 {
-    let mut h = 0xcbf2_9ce4_8422_2325u64;
-    let mut eat = |bytes: &[u8]| {
-        for &b in bytes {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    };
-    for p in &m.positions {
-        for c in p {
-            eat(&c.to_le_bytes());
-        }
-    }
-    for v in &m.point_normals().unwrap().values {
-        eat(&v.to_le_bytes());
-    }
-    for v in scalars(m) {
-        eat(&v.to_le_bytes());
-    }
-    for t in &m.triangles {
-        for i in t {
-            eat(&i.to_le_bytes());
-        }
-    }
-    h
 }
 
 #[test]
@@ -298,63 +281,117 @@ fn by_name_picks_resolutions() {
     );
 }
 
-/// Bit-for-bit equality with gen_mesh.py (numpy 2.4.6 on glibc): fingerprints of its
-/// `torus(50)` and `heightfield(72)` arrays, positions/normals/scalars as float64 and
-/// triangles as uint32.
-#[test]
-fn bitwise_equal_to_gen_mesh_py() {
-    assert_eq!(fingerprint(&generate::torus(50)), 0x15c4_5aa0_8378_72d4);
-    assert_eq!(
-        fingerprint(&generate::height_field(72)),
-        0xebd6_6757_1200_260b
-    );
+/// gen_mesh.py's arrays for these shapes and sizes are dumped by Python and compared bit for
+/// bit (float64 positions, normals and scalars, int64 triangles): the torus at nv = 3, 50 and 158
+/// (the 10k and 100k meshes), the height field at n = 2, 72 and 225.
+const GEN_MESH_CASES: [(&str, usize); 6] = [
+    ("torus", 3),
+    ("torus", 50),
+    ("torus", 158),
+    ("heightfield", 2),
+    ("heightfield", 72),
+    ("heightfield", 225),
+];
+
+/// Where gen_mesh.py is: `$MESHSHOT_PEERS`, else `../shared/peers` beside the workspace (as
+/// `scripts/bench_peer.sh` finds it).
+fn peers_dir() -> std::path::PathBuf {
+    std::env::var_os("MESHSHOT_PEERS")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| {
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/peers")
+        })
 }
 
-/// Full comparison with arrays dumped from gen_mesh.py (`{torus,heightfield}_{n}_{pts,nrm,
-/// scal}.f64` little-endian float64, `..._tris.i64` int64) in `$GEN_MESH_DUMP`.
+/// Bit-for-bit equality with gen_mesh.py's `torus(nv)` and `heightfield(n)`, run by the Python
+/// in `$MESHSHOT_PYTHON` (numpy needed) from `$MESHSHOT_PEERS` / `../shared/peers`.
 #[test]
-#[ignore = "needs arrays dumped from gen_mesh.py in $GEN_MESH_DUMP"]
-fn equal_to_gen_mesh_dumps() {
-    let dir = std::path::PathBuf::from(std::env::var("GEN_MESH_DUMP").expect("GEN_MESH_DUMP"));
-    let f64s = |name: &str| -> Vec<f64> {
-        std::fs::read(dir.join(name))
-            .unwrap()
+fn equal_to_gen_mesh_py() {
+    let Some(python) = std::env::var_os("MESHSHOT_PYTHON") else {
+        // Straight to stderr (past the harness's capture): a skip must be visible.
+        let _ = writeln!(
+            std::io::stderr(),
+            "skipped: MESHSHOT_PYTHON not set (needed to run gen_mesh.py for equal_to_gen_mesh_py)"
+        );
+        return;
+    };
+    let peers = peers_dir();
+    assert!(
+        peers.join("gen_mesh.py").is_file(),
+        "MESHSHOT_PYTHON is set but {} has no gen_mesh.py (set MESHSHOT_PEERS)",
+        peers.display()
+    );
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("gen_mesh_dumps");
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases: Vec<String> = GEN_MESH_CASES
+        .iter()
+        .map(|(s, n)| format!("('{s}', {n})"))
+        .collect();
+    let script = format!(
+        "import sys, numpy as np\n\
+         sys.path.insert(0, sys.argv[1])\n\
+         import gen_mesh\n\
+         for shape, n in [{}]:\n\
+         \x20   pts, nrm, scal, tris = getattr(gen_mesh, shape)(n)\n\
+         \x20   for name, a, t in (('pts', pts, '<f8'), ('nrm', nrm, '<f8'), ('scal', scal, '<f8'), ('tris', tris, '<i8')):\n\
+         \x20       np.ascontiguousarray(a, dtype=t).tofile(f'{{sys.argv[2]}}/{{shape}}_{{n}}_{{name}}.bin')\n\
+         print(np.__version__)\n",
+        cases.join(", ")
+    );
+    let out = std::process::Command::new(&python)
+        .arg("-c")
+        .arg(&script)
+        .arg(&peers)
+        .arg(&dir)
+        .output()
+        .unwrap_or_else(|e| panic!("running {}: {e}", python.to_string_lossy()));
+    assert!(
+        out.status.success(),
+        "gen_mesh.py failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let read = |name: String| -> Vec<u8> {
+        std::fs::read(dir.join(&name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+    };
+    let f64s = |name: String| -> Vec<f64> {
+        read(name)
             .chunks_exact(8)
             .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
             .collect()
     };
-    let mut compared = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let name = entry.unwrap().file_name().into_string().unwrap();
-        let Some(stem) = name.strip_suffix("_pts.f64") else {
-            continue;
-        };
-        let (shape, n) = stem.rsplit_once('_').unwrap();
-        let n: usize = n.parse().unwrap();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+    for (shape, n) in GEN_MESH_CASES {
         let m = match shape {
             "torus" => generate::torus(n),
-            "heightfield" => generate::height_field(n),
-            _ => continue,
+            _ => generate::height_field(n),
         };
+        let stem = format!("{shape}_{n}");
         let pts: Vec<f64> = m.positions.iter().flatten().copied().collect();
-        assert!(pts == f64s(&name), "{stem}: positions differ");
-        assert!(
-            m.point_normals().unwrap().values == f64s(&format!("{stem}_nrm.f64")),
-            "{stem}: normals differ"
+        assert_eq!(
+            bits(&pts),
+            bits(&f64s(format!("{stem}_pts.bin"))),
+            "{stem}: positions"
         );
-        assert!(
-            scalars(&m) == f64s(&format!("{stem}_scal.f64")),
-            "{stem}: scalars differ"
+        assert_eq!(
+            bits(&m.point_normals().unwrap().values),
+            bits(&f64s(format!("{stem}_nrm.bin"))),
+            "{stem}: normals"
         );
-        let tris: Vec<f64> = m.triangles.iter().flatten().map(|&i| i as f64).collect();
-        let want: Vec<f64> = std::fs::read(dir.join(format!("{stem}_tris.i64")))
-            .unwrap()
+        assert_eq!(
+            bits(scalars(&m)),
+            bits(&f64s(format!("{stem}_scal.bin"))),
+            "{stem}: scalars"
+        );
+        let want: Vec<i64> = read(format!("{stem}_tris.bin"))
             .chunks_exact(8)
-            .map(|c| i64::from_le_bytes(c.try_into().unwrap()) as f64)
+            .map(|c| i64::from_le_bytes(c.try_into().unwrap()))
             .collect();
-        assert!(tris == want, "{stem}: triangles differ");
-        compared += 1;
+        let tris: Vec<i64> = m.triangles.iter().flatten().map(|&i| i as i64).collect();
+        assert_eq!(tris, want, "{stem}: triangles");
     }
-    assert!(compared > 0, "no dumps in {}", dir.display());
-    eprintln!("{compared} meshes identical to gen_mesh.py");
+    println!(
+        "{} meshes bit-identical to gen_mesh.py (numpy {})",
+        GEN_MESH_CASES.len(),
+        String::from_utf8_lossy(&out.stdout).trim()
+    );
 }

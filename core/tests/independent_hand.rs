@@ -138,11 +138,27 @@ fn row_column_and_byte_rules_use_a_tolerance_of_1e_5() {
     );
     // 255 * 0.5 = 127.5 -> 128; 255 * 1 = 255.
     assert_eq!(px(&fb, 100, 100), [100, 128, 255], "inside by 5e-6");
-    assert_eq!(px(&fb, 100, 120), [100, 128, 255], "apex row inside by 5e-6");
-    assert_eq!(px(&fb, 200, 100), [0, 0, 0], "outside by 2e-5 (column and row)");
-    assert_eq!(px(&fb, 201, 101), [101, 128, 255], "byte 100.00002 rounds up");
+    assert_eq!(
+        px(&fb, 100, 120),
+        [100, 128, 255],
+        "apex row inside by 5e-6"
+    );
+    assert_eq!(
+        px(&fb, 200, 100),
+        [0, 0, 0],
+        "outside by 2e-5 (column and row)"
+    );
+    assert_eq!(
+        px(&fb, 201, 101),
+        [101, 128, 255],
+        "byte 100.00002 rounds up"
+    );
     assert_eq!(px(&fb, 200, 119), [0, 0, 0], "column 200 outside by 2e-5");
-    assert_eq!(px(&fb, 201, 119), [0, 0, 0], "apex row 120 - 2e-5 ends at row 119, col 200");
+    assert_eq!(
+        px(&fb, 201, 119),
+        [0, 0, 0],
+        "apex row 120 - 2e-5 ends at row 119, col 200"
+    );
     // Row 118 of the second triangle: t = 17.99998 / 19.99996 on the long edge from
     // (215, 100.00002) to (200.00002, 119.99998): x = 215 - 0.9 * 14.99998 = 201.5: columns
     // 201 ..= 201.
@@ -231,13 +247,7 @@ fn edition_2016_1e_fixed_mapping_and_per_pixel_phong() {
     // L.N = -0.4, diffuse 0.4, R = (0, 0, -0.4) - L = (0.6, 0, 0.4), R.V = -0.4 -> no specular:
     // shade = 0.3 + 0.28 = 0.58: 255 * 0.278431 * 0.58 = 41.18 -> 42; blue 127.02 -> 128.
     // World z = -10 maps to Z = -1: still drawn (z >= -1).
-    let at = |x: f64, y: f64, z: f64| {
-        [
-            [x, y, z],
-            [x + 0.8, y, z],
-            [x, y + 0.8, z],
-        ]
-    };
+    let at = |x: f64, y: f64, z: f64| [[x, y, z], [x + 0.8, y, z], [x, y + 0.8, z]];
     let mut half = tri(at(-8.9, -9.9, -10.0), 1.0);
     half.normal = [0.0, 0.0, 0.5];
     let mesh = mesh_of(&[tri(at(-9.9, -9.9, 0.0), 1.0), half]);
@@ -273,7 +283,11 @@ fn edition_2016_1e_fixed_mapping_and_per_pixel_phong() {
 /// 500 + 32.98698 a (cot(pi/12) = 2 + sqrt3 = 3.7320508), y = 500 + 32.98698 b, and every such
 /// point to z = (-56.5685 * 205/195 + 2*200*5/195) / 56.5685 = -0.8699726.
 fn frame0_triangle(scale: f64) -> [[f64; 3]; 3] {
-    let v = [0.0, std::f64::consts::FRAC_1_SQRT_2, -std::f64::consts::FRAC_1_SQRT_2];
+    let v = [
+        0.0,
+        std::f64::consts::FRAC_1_SQRT_2,
+        -std::f64::consts::FRAC_1_SQRT_2,
+    ];
     [
         [0.0, 0.0, 0.0],
         [scale, 0.0, 0.0],
@@ -312,9 +326,21 @@ fn camera_frames_on_each_branch_of_sine_parameterize_by_hand() {
     //   0.0686510 = 0.9798925; O = (-5.040132, 39.681193, 40).
     // U = norm(up x O) = norm((40, 0, -O_x)); V = norm(O x U); to 7 decimals:
     let frames: [(i64, [f64; 3], [f64; 3]); 3] = [
-        (250, [0.7097875, 0.0, -0.7044158], [-0.0611641, 0.9962232, -0.0616305]),
-        (37, [0.9975055, 0.0, -0.0705886], [-0.0497885, 0.7088751, -0.7035746]),
-        (950, [0.9921549, 0.0, 0.1250148], [0.0876942, 0.7126980, -0.6959679]),
+        (
+            250,
+            [0.7097875, 0.0, -0.7044158],
+            [-0.0611641, 0.9962232, -0.0616305],
+        ),
+        (
+            37,
+            [0.9975055, 0.0, -0.0705886],
+            [-0.0497885, 0.7088751, -0.7035746],
+        ),
+        (
+            950,
+            [0.9921549, 0.0, 0.1250148],
+            [0.0876942, 0.7126980, -0.6959679],
+        ),
     ];
     for (frame, u, v) in frames {
         // Corners F + aU + bV for (a, b) = (0.2, 0.2), (3.2, 0.2), (0.2, 3.2): in the plane through
@@ -323,7 +349,13 @@ fn camera_frames_on_each_branch_of_sine_parameterize_by_hand() {
         // r the right end is 605.5583 - (r - 506.5974) = 1112.1557 - r, so columns 507..=1112 - r:
         // 606 - r pixels, 99 + 98 + ... + 1 = 4950 in all. (The 7-decimal U, V move a corner by
         // under 1e-5 pixel; the nearest pixel boundary is 0.155 away.)
-        let at = |a: f64, b: f64| [a * u[0] + b * v[0], a * u[1] + b * v[1], a * u[2] + b * v[2]];
+        let at = |a: f64, b: f64| {
+            [
+                a * u[0] + b * v[0],
+                a * u[1] + b * v[1],
+                a * u[2] + b * v[2],
+            ]
+        };
         let mesh = mesh_of(&[tri([at(0.2, 0.2), at(3.2, 0.2), at(0.2, 3.2)], 2.0)]);
         let opts = course::project_1e(&mesh, Edition::E2019, frame, 1000);
         let fb = draw(&mesh, &opts, &RenderOptions::default());
@@ -337,7 +369,11 @@ fn camera_frames_on_each_branch_of_sine_parameterize_by_hand() {
             (507, 605, true),
             (507, 606, false),
         ] {
-            assert_eq!(px(&fb, c, r) != [0, 0, 0], lit, "frame {frame}: pixel ({c}, {r})");
+            assert_eq!(
+                px(&fb, c, r) != [0, 0, 0],
+                lit,
+                "frame {frame}: pixel ({c}, {r})"
+            );
         }
     }
 }
@@ -355,14 +391,16 @@ fn gouraud_shading_of_the_2019_and_2021_editions_by_hand() {
     // (alpha 3.5: shade 0.613 -> 44, 135; Ks 2.4: 0.8776 -> 63, 193.)
     //
     // 2021: L = norm(O - F) = (0, 1, 1)/sqrt2, Ks 2.8, alpha 50.5, one-sided, R normalised.
-    // Normal (0, 0.8, 0.6): L.N = 1.4/sqrt2 = 0.989949; diffuse 0.989949 * 0.7 = 0.692965;
-    // R = 2 * 0.989949 * (0, 0.8, 0.6) - (0, .707107, .707107) = (0, 0.876812, 0.480833)
-    // (|R| = 1); R.V = 1.357645 / sqrt2 = 0.96; spec = 2.8 * 0.96^50.5 = 2.8 * 0.127262 =
-    // 0.356332; shade = 0.3 + 0.692965 + 0.356332 = 1.349297. 255 * 0.278431 * 1.349297 = 95.80
-    // -> 96; blue clamps at 1 -> 255. (alpha 50: spec 0.363680, 96.32 -> 97.)
+    // Normal (0, 0.88, 0.66) (length 1.1, as the file gives it): L.N = 1.54/sqrt2 = 1.088944;
+    // Kd * diffuse = 0.7 * 1.088944 = 0.762261; R = 2 * 1.088944 * (0, 0.88, 0.66) - L =
+    // (0, 1.209435, 0.730300), |R| = 1.412819, normalised (0, 0.856041, 0.516908);
+    // R.V = 1.372949 / sqrt2 = 0.970821; spec = 2.8 * 0.970821^50.5 = 2.8 * 0.224150 = 0.627620;
+    // shade = 0.3 + 0.762261 + 0.627620 = 1.689881. 255 * 0.278431 * 1.689881 = 119.98 -> 120;
+    // blue clamps at 1 -> 255. (alpha 50: spec 0.636981, 120.65 -> 121; R not normalised:
+    // R.V = 1.3716 and the pixel clamps to 255.)
     for (edition, normal, want) in [
         (Edition::E2019, [0.0, 1.0, 0.0], [61, 61, 187]),
-        (Edition::E2021, [0.0, 0.8, 0.6], [96, 96, 255]),
+        (Edition::E2021, [0.0, 0.88, 0.66], [120, 120, 255]),
     ] {
         let mut t = tri(frame0_triangle(3.0), 1.0);
         t.normal = normal;

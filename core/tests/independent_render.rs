@@ -43,11 +43,7 @@ fn to_mesh(inp: &Input, with_scalars: bool) -> Mesh {
     Mesh {
         format: "independent test scene".into(),
         positions: inp.positions.clone(),
-        triangles: inp
-            .triangles
-            .iter()
-            .map(|t| t.map(|i| i as u32))
-            .collect(),
+        triangles: inp.triangles.iter().map(|t| t.map(|i| i as u32)).collect(),
         point_arrays,
         ..Mesh::default()
     }

@@ -1,8 +1,10 @@
 //! The 1D trace against the course's own: every fragment of the first ten triangles in
 //! `2023/1d/first10.txt` has the same row, column and depth (6 decimals) in ours, and our colour
-//! bytes equal `ceil441(255 c)` of the trace's colours.
+//! bytes equal SPEC's `ceil441(255 c)` of the trace's printed colours, worked out by the test's
+//! own rule (`independent::byte_of`, not the library's `ceil441`), and by hand for one fragment.
 
 mod common;
+mod independent;
 
 use common::refdata;
 use meshshot_core::course;
@@ -37,10 +39,7 @@ fn parse_reference(text: &str) -> BTreeMap<usize, Vec<Frag>> {
                 .nth(1)
                 .unwrap()
                 .split('/')
-                .map(|c| {
-                    let c: f64 = c.trim().parse().unwrap();
-                    meshshot_core::ceil441(255.0 * c) as u8
-                })
+                .map(|c| independent::byte_of(c.trim().parse().unwrap()))
                 .collect();
             out.entry(current.unwrap()).or_default().push(Frag {
                 row: number_after(line, "r = ").parse().unwrap(),
@@ -115,7 +114,19 @@ fn first_ten_triangles_match_the_course_trace() {
         fragments += exp.len();
     }
     println!("{fragments} fragments of 10 triangles match");
-    assert!(fragments > 100);
+    // SPEC §3 and the trace: the course's trace lists 1497 fragments for these ten triangles.
+    assert_eq!(fragments, 1497);
+    // By hand, the trace's first fragment (r = 865, c = 551, colour 0.100913/0.100913/0.538791):
+    // 255 * 0.100913 = 25.7328 -> ceil(25.7328 - 1e-5) = 26; 255 * 0.538791 = 137.3917 -> 138.
+    let first = &expected[&0][0];
+    assert_eq!(
+        (first.row, first.col, first.color),
+        (865, 551, [26, 26, 138])
+    );
+    assert!(ours[&0].contains(first));
+
+    // (The course's answer image cannot check these bytes: every pixel of these ten triangles
+    // is drawn again by later ones, triangles 9329 to 9924, as the naive renderer shows.)
 }
 
 #[test]

@@ -9,6 +9,9 @@ use meshshot_core::Mesh;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::path::Path;
+use std::sync::mpsc::{self, RecvTimeoutError};
+use std::sync::Arc;
+use std::time::Duration;
 
 // --- the largest allocation made by this thread -----------------------------------------------
 
@@ -110,55 +113,174 @@ fn parse_case(bytes: &[u8], label: &str) -> Result<Mesh, VtkError> {
     }
 }
 
+/// Runs `f` on its own thread and waits at most `limit` for it: a hang fails the test (the
+/// thread is left behind; the test binary ends with the test).
+fn within<T: Send + 'static>(
+    label: &str,
+    limit: Duration,
+    f: impl FnOnce() -> T + Send + 'static,
+) -> T {
+    let (tx, rx) = mpsc::channel();
+    std::thread::Builder::new()
+        .name(label.to_string())
+        .spawn(move || {
+            let _ = tx.send(f());
+        })
+        .unwrap();
+    match rx.recv_timeout(limit) {
+        Ok(v) => v,
+        Err(RecvTimeoutError::Timeout) => panic!("{label}: no answer within {limit:?}: a hang"),
+        Err(RecvTimeoutError::Disconnected) => panic!("{label}: the case panicked (see above)"),
+    }
+}
+
+/// How long one parse may take. A whole course file parses in well under a second even on a
+/// loaded machine; 30 s leaves room for a slow debug build and still catches a hang.
+const CASE_LIMIT: Duration = Duration::from_secs(30);
+
+/// The byte offsets where a section keyword starts a line (`POINTS`, `POLYGONS`, `FIELD`, ...),
+/// and the file's length: the places where a file may legitimately end.
+fn section_starts(data: &[u8]) -> Vec<usize> {
+    const KEYWORDS: [&[u8]; 12] = [
+        b"FIELD",
+        b"POINTS",
+        b"METADATA",
+        b"VERTICES",
+        b"LINES",
+        b"POLYGONS",
+        b"TRIANGLE_STRIPS",
+        b"POINT_DATA",
+        b"CELL_DATA",
+        b"SCALARS",
+        b"NORMALS",
+        b"COLOR_SCALARS",
+    ];
+    let mut starts: Vec<usize> = (0..data.len())
+        .filter(|&i| i == 0 || data[i - 1] == b'\n')
+        .filter(|&i| {
+            KEYWORDS.iter().any(|k| {
+                data[i..].starts_with(k) && data.get(i + k.len()).is_some_and(|&c| c == b' ')
+            })
+        })
+        .collect();
+    starts.push(data.len());
+    starts
+}
+
+/// Whether a file cut at `cut` must be refused: the cut falls inside a section and before that
+/// section's last line (the last line of an ASCII section can be cut into a shorter, valid
+/// number, and a binary block's last bytes share their line with nothing else), so at least one
+/// declared value is missing.
+fn cut_loses_declared_values(data: &[u8], starts: &[usize], cut: usize) -> bool {
+    if starts.contains(&cut) || cut == 0 {
+        return false;
+    }
+    let next = *starts.iter().find(|&&s| s > cut).unwrap();
+    // The start of the section's last line: after the last newline before the one that ends it.
+    let last_line = data[..next.saturating_sub(1)]
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(0, |j| j + 1);
+    cut < last_line
+}
+
+/// Parses `data[..cut]` (or a flipped copy) under the time limit, on its own thread (so the
+/// largest allocation is that thread's), and checks what comes back.
+/// `Err((message, whether it names a line or byte))` when refused.
+fn run_case(
+    label: String,
+    data: Arc<Vec<u8>>,
+    edit: impl FnOnce(&[u8]) -> Vec<u8> + Send + 'static,
+) -> Result<(), (String, bool)> {
+    let limit_bytes = 4 * data.len() + (1 << 20);
+    let l = label.clone();
+    let (ok, big) = within(&label, CASE_LIMIT, move || {
+        let bytes = edit(&data);
+        let (r, big) = largest_alloc(|| parse_case(&bytes, &l));
+        let ok = match r {
+            Ok(_) => Ok(()),
+            Err(e) => {
+                let place = !matches!(e.location, Location::File);
+                Err((e.to_string(), place))
+            }
+        };
+        (ok, big)
+    });
+    assert!(big <= limit_bytes, "{label}: allocated {big} bytes");
+    ok
+}
+
 fn corrupt_file(rel: &str, seed: u64) {
     let Some(path) = refdata(rel) else {
         return;
     };
-    let data = std::fs::read(&path).unwrap();
+    let data = Arc::new(std::fs::read(&path).unwrap());
+    let starts = section_starts(&data);
+    assert!(starts.len() >= 5, "{rel}: sections found at {starts:?}");
     let mut rng = Rng(seed);
-    let (mut errs, mut oks) = (0, 0);
-    for case in 0..200 {
-        let cut = rng.below(data.len());
-        let (r, big) = largest_alloc(|| {
-            parse_case(&data[..cut], &format!("{rel} cut at {cut} (case {case})"))
-        });
-        assert!(
-            big <= 4 * data.len() + (1 << 20),
-            "cut at {cut}: allocated {big} bytes"
-        );
-        match r {
-            Ok(_) => oks += 1,
-            Err(e) => {
-                errs += 1;
-                assert!(
-                    !matches!(e.location, Location::File),
-                    "cut at {cut}: error without a place: {e}"
-                );
+    // Truncations: (must err and did, may go either way: Ok / Err).
+    let (mut must_err, mut free_ok, mut free_err) = (0, 0, 0);
+    let mut cuts: Vec<usize> = (0..200).map(|_| rng.below(data.len())).collect();
+    // Every section boundary and a byte either side of it, too.
+    for &s in &starts {
+        cuts.extend([s.saturating_sub(1), s, (s + 1).min(data.len() - 1)]);
+    }
+    for cut in cuts {
+        let label = format!("{rel} cut at {cut}");
+        let r = run_case(label.clone(), data.clone(), move |d| d[..cut].to_vec());
+        let lost = cut_loses_declared_values(&data, &starts, cut);
+        println!(
+            "{label}: {}",
+            match &r {
+                Ok(()) => "Ok".to_string(),
+                Err((e, _)) => format!("Err: {e}"),
             }
-        }
-    }
-    for case in 0..200 {
-        let mut d = data.clone();
-        let flips = 1 + rng.below(8);
-        let mut what = Vec::new();
-        for _ in 0..flips {
-            let at = rng.below(d.len());
-            let v = rng.next() as u8;
-            d[at] = v;
-            what.push((at, v));
-        }
-        let (r, big) =
-            largest_alloc(|| parse_case(&d, &format!("{rel} flips {what:?} (case {case})")));
-        assert!(
-            big <= 4 * data.len() + (1 << 20),
-            "flips {what:?}: allocated {big} bytes"
         );
-        match r {
-            Ok(_) => oks += 1,
-            Err(_) => errs += 1,
+        if let Err((e, place)) = &r {
+            assert!(place, "{label}: error without a place: {e}");
+        }
+        match (lost, &r) {
+            (true, Err(_)) => must_err += 1,
+            (true, Ok(())) => panic!("{label}: a section lost values but the file was accepted"),
+            (false, Ok(())) => free_ok += 1,
+            (false, Err(_)) => free_err += 1,
         }
     }
-    println!("{rel}: {errs} errors, {oks} valid meshes");
+    // Bit flips: anything may happen but a panic, a hang or a huge allocation.
+    let (mut flip_ok, mut flip_err) = (0, 0);
+    for case in 0..200 {
+        let flips = 1 + rng.below(8);
+        let what: Vec<(usize, u8)> = (0..flips)
+            .map(|_| (rng.below(data.len()), rng.next() as u8))
+            .collect();
+        let label = format!("{rel} flips {what:?} (case {case})");
+        let r = run_case(label.clone(), data.clone(), move |d| {
+            let mut d = d.to_vec();
+            for &(at, v) in &what {
+                d[at] = v;
+            }
+            d
+        });
+        println!("{label}: {}", if r.is_ok() { "Ok" } else { "Err" });
+        match r {
+            Ok(()) => flip_ok += 1,
+            Err(_) => flip_err += 1,
+        }
+    }
+    let summary = format!(
+        "{rel}: truncations: {must_err} inside a section, all refused; {free_ok} accepted and \
+         {free_err} refused at a section's end or last line; bit flips: {flip_ok} accepted, \
+         {flip_err} refused"
+    );
+    println!("{summary}");
+    // Plausibility: most random cuts land inside a section; some flips must be caught (a keyword,
+    // a count, a digit turned into a letter in an ASCII file), and in a binary file most land
+    // harmlessly inside a float.
+    assert!(must_err >= 150, "{summary}");
+    assert!(flip_err >= 1, "{summary}");
+    if data.windows(7).take(256).any(|w| w == b"BINARY\n") {
+        assert!(flip_ok >= 20, "{summary}");
+    }
 }
 
 #[test]

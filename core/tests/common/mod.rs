@@ -1,18 +1,27 @@
-//! Shared test helpers: finding ../shared/refdata through MESHSHOT_REFDATA, exact image
-//! comparison with a report and, on failure, the actual and diff images under target/.
+//! Shared test helpers: finding ../shared/refdata through MESHSHOT_REFDATA (and saying at exit
+//! which tests skipped without it), exact image comparison with a report and, on failure, the
+//! actual and diff images under target/.
 #![allow(dead_code)]
 
 use meshshot_core::diff::{diff_image, diff_images, DiffReport};
 use meshshot_core::io::image::{read_image, write_image, PngCompression, RgbImage};
 use meshshot_core::Framebuffer;
+use std::io::Write;
 use std::path::PathBuf;
+use std::sync::{Mutex, Once};
 
 /// The reference file `rel` under `$MESHSHOT_REFDATA`, or `None` (with a printed note) when the
-/// variable is unset. When it is set and the file is missing, the test fails.
+/// variable is unset. When it is set and the file is missing, the test fails: with the variable
+/// set this never returns `None`, so a golden test cannot skip.
+///
+/// Each skip is also recorded, and when the test binary exits one line naming every test that
+/// skipped is written straight to stderr (past the test harness's capture), so a run without
+/// the reference data says so even without `--nocapture`.
 pub fn refdata(rel: &str) -> Option<PathBuf> {
     match std::env::var_os("MESHSHOT_REFDATA") {
         None => {
             println!("skipped: MESHSHOT_REFDATA not set (needed for {rel})");
+            record_skip(rel);
             None
         }
         Some(dir) => {
@@ -25,6 +34,59 @@ pub fn refdata(rel: &str) -> Option<PathBuf> {
             Some(p)
         }
     }
+}
+
+/// Tests (by name) that skipped, each with the first file it needed.
+static SKIPPED: Mutex<Vec<(String, String)>> = Mutex::new(Vec::new());
+static REPORT_AT_EXIT: Once = Once::new();
+
+extern "C" {
+    fn atexit(callback: extern "C" fn()) -> std::os::raw::c_int;
+}
+
+fn record_skip(rel: &str) {
+    // The test harness names each test's thread after the test.
+    let test = std::thread::current()
+        .name()
+        .unwrap_or("a test run on the main thread")
+        .to_string();
+    let mut list = SKIPPED.lock().unwrap_or_else(|e| e.into_inner());
+    if !list.iter().any(|(t, _)| *t == test) {
+        list.push((test, rel.to_string()));
+    }
+    drop(list);
+    REPORT_AT_EXIT.call_once(|| {
+        // SAFETY: registers a plain `extern "C"` function that only locks a mutex and writes.
+        unsafe {
+            atexit(report_skips);
+        }
+    });
+}
+
+/// One line on stderr: which tests of this binary checked nothing for lack of the data.
+extern "C" fn report_skips() {
+    let list = SKIPPED.lock().unwrap_or_else(|e| e.into_inner());
+    if list.is_empty() {
+        return;
+    }
+    let binary = std::env::args()
+        .next()
+        .map(PathBuf::from)
+        .and_then(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
+        .map(|s| {
+            s.rsplit_once('-')
+                .map_or(s.clone(), |(name, _)| name.to_string())
+        })
+        .unwrap_or_default();
+    let mut names: Vec<&str> = list.iter().map(|(t, _)| t.as_str()).collect();
+    names.sort_unstable();
+    let _ = writeln!(
+        std::io::stderr().lock(),
+        "note: {binary}: {} golden test(s) passed without checking their references \
+         (MESHSHOT_REFDATA not set): {}",
+        names.len(),
+        names.join(", ")
+    );
 }
 
 /// Where failing tests leave their images.

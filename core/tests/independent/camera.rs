@@ -40,7 +40,8 @@ pub fn mul(a: &M4, b: &M4) -> M4 {
     let mut out = [[0.0; 4]; 4];
     for i in 0..4 {
         for j in 0..4 {
-            out[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j] + a[i][3] * b[3][j];
+            out[i][j] =
+                a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j] + a[i][3] * b[3][j];
         }
     }
     out
@@ -112,7 +113,7 @@ impl Camera {
     }
 
     /// `[x y z 1] · Total`, divided by w; `None` at or behind the eye (w <= 0).
-    pub fn to_device(&self, p: V3) -> Option<V3> {
+    pub fn project(&self, p: V3) -> Option<V3> {
         let m = &self.total;
         let mut h = [0.0; 4];
         for (j, hj) in h.iter_mut().enumerate() {

@@ -2,8 +2,8 @@
 //! positions, scalars, colours and normals and an edition's rules in, the bytes and depths the
 //! course's rules give out. It shares no code with `core/src/` (it does not even import
 //! `meshshot_core`): its own `ceil441`/`floor441`, colour map, camera matrices, Phong and a
-//! brute-force rasterizer that tests every pixel of a triangle's bounding box against SPEC §2's
-//! row and column rules. The tests compare the library's output with it.
+//! one-pixel-at-a-time rasterizer of SPEC §2's row and column rules. The tests compare the
+//! library's output with it.
 //!
 //! Every formula is written in the order SPEC writes it (`a + t * (b - a)`, dot products left to
 //! right, `Total = (Camera · View) · Device`), so where the library follows SPEC the two agree
@@ -184,9 +184,16 @@ pub enum Mapping {
 pub enum Lighting {
     None,
     /// Per pixel from the interpolated (not renormalised) normal, constant `L` and `V`.
-    PerPixel { m: Phong, l: V3, v: V3 },
+    PerPixel {
+        m: Phong,
+        l: V3,
+        v: V3,
+    },
     /// Per vertex with `V = norm(O - P)`; `l: None` means `L = norm(O - F)` (2021).
-    PerVertex { m: Phong, l: Option<V3> },
+    PerVertex {
+        m: Phong,
+        l: Option<V3>,
+    },
 }
 
 /// One of the course's setups, built from SPEC's words (never from the library's presets).
@@ -339,12 +346,24 @@ fn on_edge(a: &Corner, b: &Corner, r: f64) -> (f64, [f64; 8]) {
     (a.x + t * (b.x - a.x), lerp8(&a.v, &b.v, t))
 }
 
-/// SPEC §2 for one triangle, by brute force: every pixel of the image is tested against the row
-/// rule and, on its row, against the column rule between the long edge and the active short
-/// edge (not only the bounding box: a row up to 1e-5 outside an edge's height extrapolates along
-/// it, and along a nearly horizontal edge that can move far). Calls `frag(col, row, values)`
-/// for each covered pixel.
-pub fn brute_force_triangle(
+/// The pixels `first..=last` of `0..limit` that satisfy `ceil441(lo) <= p <= floor441(hi)`.
+fn pixels_between(lo: f64, hi: f64, limit: usize) -> std::ops::RangeInclusive<usize> {
+    let first = ceil441(lo);
+    let last = floor441(hi);
+    if first.is_nan() || last.is_nan() || first > last || last < 0.0 || first > (limit - 1) as f64 {
+        #[allow(clippy::reversed_empty_ranges)]
+        return 1..=0;
+    }
+    (first.max(0.0) as usize)..=(last.min((limit - 1) as f64) as usize)
+}
+
+/// SPEC §2 for one triangle, one pixel at a time: the rows `r` with
+/// `ceil441(y_lo) <= r <= floor441(y_hi)`, and on each the columns `c` with
+/// `ceil441(x_left) <= c <= floor441(x_right)` between the long edge and the active short edge.
+/// (Not the bounding box: a row up to 1e-5 outside an edge's height extrapolates along it, and
+/// along a nearly horizontal edge that can move far.) Calls `frag(col, row, values)` for each
+/// covered pixel.
+pub fn rasterize(
     tri: [Corner; 3],
     width: usize,
     height: usize,
@@ -359,12 +378,8 @@ pub fn brute_force_triangle(
         // never make one).
         return;
     }
-    for row in 0..height {
+    for row in pixels_between(lo.y, hi.y, height) {
         let r = row as f64;
-        // Row rule: ceil441(y_lo) <= r <= floor441(y_hi).
-        if !(ceil441(lo.y) <= r && r <= floor441(hi.y)) {
-            continue;
-        }
         let long = on_edge(&lo, &hi, r);
         // Below y_mid the short edge is lo-mid, from y_mid up mid-hi; a horizontal one is
         // never divided by (the other short edge meets the same end point).
@@ -385,20 +400,20 @@ pub fn brute_force_triangle(
         } else {
             (long, short)
         };
-        for col in 0..width {
-            let c = col as f64;
-            // Column rule: ceil441(x_left) <= c <= floor441(x_right).
-            if !(ceil441(left.0) <= c && c <= floor441(right.0)) {
-                continue;
-            }
-            let dx = right.0 - left.0;
-            let t = if dx != 0.0 { (c - left.0) / dx } else { 0.0 };
+        let dx = right.0 - left.0;
+        for col in pixels_between(left.0, right.0, width) {
+            let t = if dx != 0.0 {
+                (col as f64 - left.0) / dx
+            } else {
+                0.0
+            };
             frag(col, row, &lerp8(&left.1, &right.1, t));
         }
     }
 }
 
-/// Renders `input` under `rules` with the brute-force rasterizer and SPEC's pixel rules.
+/// Renders `input` under `rules` with [`rasterize`] and SPEC's pixel rules, triangles in input
+/// order.
 /// Panics on what the course treats as fatal (a scalar outside the map).
 pub fn render(input: &Input, rules: &Rules) -> Image {
     let (w, h) = (rules.width, rules.height);
@@ -410,10 +425,14 @@ pub fn render(input: &Input, rules: &Rules) -> Image {
         let p = input.positions[i];
         let d = match rules.mapping {
             Mapping::Pixels => p,
-            Mapping::Fixed1E => [(p[0] + 10.0) * 50.0, (p[1] + 10.0) * 50.0, (p[2] - 10.0) * 0.05],
+            Mapping::Fixed1E => [
+                (p[0] + 10.0) * 50.0,
+                (p[1] + 10.0) * 50.0,
+                (p[2] - 10.0) * 0.05,
+            ],
             Mapping::Camera { .. } => {
                 let c = cam.as_ref().unwrap();
-                c.to_device(p)
+                c.project(p)
                     .unwrap_or_else(|| panic!("point {i} {p:?} is behind the eye"))
             }
         };
@@ -451,10 +470,10 @@ pub fn render(input: &Input, rules: &Rules) -> Image {
     for (id, t) in input.triangles.iter().enumerate() {
         let tri = [corners[t[0]], corners[t[1]], corners[t[2]]];
         let first_color = [tri[0].v[1], tri[0].v[2], tri[0].v[3]];
-        brute_force_triangle(tri, w, h, |col, row, v| {
+        rasterize(tri, w, h, |col, row, v| {
             let idx = row * w + col;
             // SPEC §2.4: kept when z >= zbuf (a later triangle wins a tie).
-            if rules.depth_test && !(v[0] >= img.depth[idx]) {
+            if rules.depth_test && (v[0] < img.depth[idx] || v[0].is_nan()) {
                 return;
             }
             img.depth[idx] = v[0];

@@ -9,9 +9,7 @@ use super::rng::Rng;
 use super::{unit, Input, V3};
 
 /// Offsets from a pixel centre that sit on either side of the 1e-5 tolerance.
-pub const NEAR_INTEGER: [f64; 9] = [
-    0.0, 5e-6, -5e-6, 9.9e-6, -9.9e-6, 2e-5, -2e-5, 1e-6, 0.5,
-];
+pub const NEAR_INTEGER: [f64; 9] = [0.0, 5e-6, -5e-6, 9.9e-6, -9.9e-6, 2e-5, -2e-5, 1e-6, 0.5];
 
 fn scalar(rng: &mut Rng) -> f64 {
     let bp = super::MAP_BREAKPOINTS;
@@ -54,9 +52,9 @@ fn corners(rng: &mut Rng, w: f64, h: f64, sizes: &[f64], snap: bool) -> [[f64; 2
             cx + rng.range(-0.5, 0.5) * size,
             cy + rng.range(-0.5, 0.5) * size,
         ];
-        for k in 0..2 {
+        for v in q.iter_mut() {
             if snap && rng.chance(0.3) {
-                q[k] = q[k].round() + rng.pick(&NEAR_INTEGER);
+                *v = v.round() + rng.pick(&NEAR_INTEGER);
             }
         }
     }
