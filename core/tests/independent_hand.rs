@@ -423,3 +423,40 @@ fn edition_2016_1f_per_pixel_phong_looks_along_the_camera() {
     let fb = draw(&mesh, &opts, &RenderOptions::default());
     assert_eq!(px(&fb, 540, 520), [67, 67, 205]);
 }
+
+#[test]
+fn a_colour_on_a_byte_boundary_gets_the_exact_powers_byte() {
+    // The library's per-pixel Phong avoids `pow` when a bracket around it gives the same bytes at
+    // both ends; at a byte boundary it must fall back to the exact power. Here the red channel is
+    // chosen (by bisection over f64) as the smallest c whose byte is 101 under SPEC §5's formula
+    // with the exact `powf`: 255 c shade - 1e-5 lies above 100 by less than 1e-12 relative, so any
+    // approximation of the power below it gives 100. Normal (0, 0, 1), 2016 1E: L.N = -0.8,
+    // diffuse 0.8, R.V = 0.8, shade = (0.3 + 0.7 * 0.8) + 5.3 * 0.8^7.5 (as above: 1.854147).
+    let spec = 5.3 * 0.8f64.powf(7.5);
+    let shade = 0.3 + 0.7 * 0.8 + spec;
+    let byte = |c: f64| (255.0 * (c * shade).min(1.0) - 1e-5).ceil();
+    let (mut lo, mut hi) = (100.0 / (255.0 * shade), 101.5 / (255.0 * shade));
+    assert_eq!((byte(lo), byte(hi)), (100.0, 102.0));
+    while f64::from_bits(lo.to_bits() + 1) < hi {
+        let mid = lo + (hi - lo) / 2.0;
+        if byte(mid) >= 101.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    assert_eq!((byte(lo), byte(hi)), (100.0, 101.0));
+    let c = hi;
+    let mut t = tri(
+        [[-9.9, -9.9, 0.0], [-9.1, -9.9, 0.0], [-9.9, -9.1, 0.0]],
+        1.0,
+    );
+    t.color = [c, 0.5, 0.25];
+    let mut mesh = mesh_of(&[t]);
+    // No scalar: the course's presets then take the colour array.
+    mesh.point_arrays.remove(0);
+    let opts = course::project_1e(&mesh, Edition::E2016, 0, 1000);
+    let fb = draw(&mesh, &opts, &RenderOptions::default());
+    // Green 255 * 0.5 * 1.854147 = 236.40 -> 237; blue 255 * 0.25 * 1.854147 = 118.20 -> 119.
+    assert_eq!(px(&fb, 6, 6), [101, 237, 119]);
+}
