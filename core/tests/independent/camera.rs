@@ -113,7 +113,7 @@ impl Camera {
     }
 
     /// `[x y z 1] · Total`, divided by w; `None` at or behind the eye (w <= 0).
-    pub fn to_device(&self, p: V3) -> Option<V3> {
+    pub fn project(&self, p: V3) -> Option<V3> {
         let m = &self.total;
         let mut h = [0.0; 4];
         for (j, hj) in h.iter_mut().enumerate() {
