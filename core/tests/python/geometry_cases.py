@@ -390,6 +390,11 @@ mixed = append(
     translated(cell_source(vtk.VTK_TRIANGLE, (2, 2, 1)), 2.0, 0.0, 3.0),
 )
 jitter_points(mixed, scale=1.0 / 16.0)
+# and a line, a poly-line, a vertex and a poly-vertex on existing points
+mixed.InsertNextCell(vtk.VTK_LINE, 2, [0, 5])
+mixed.InsertNextCell(vtk.VTK_POLY_LINE, 4, [1, 7, 9, 3])
+mixed.InsertNextCell(vtk.VTK_VERTEX, 1, [4])
+mixed.InsertNextCell(vtk.VTK_POLY_VERTEX, 3, [2, 6, 8])
 case(mixed, "mixed", ["gf", "dssf"])
 
 # ---- structured data: 3-D, 2-D, 1-D, a single point ------------------------------------------
