@@ -24,11 +24,8 @@ use std::sync::OnceLock;
 /// `MESHSHOT_PYTHON` is unset. Python failing fails the test.
 fn cases_dir() -> Option<&'static Path> {
     static DIR: OnceLock<Option<PathBuf>> = OnceLock::new();
-    DIR.get_or_init(|| {
-        let Some(python) = std::env::var_os("MESHSHOT_PYTHON") else {
-            println!("skipped: MESHSHOT_PYTHON not set (needed for the VTK reference cases)");
-            return None;
-        };
+    let dir = DIR.get_or_init(|| {
+        let python = std::env::var_os("MESHSHOT_PYTHON")?;
         let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("geometry_cases");
         let script =
             PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/python/geometry_cases.py");
@@ -44,8 +41,11 @@ fn cases_dir() -> Option<&'static Path> {
             String::from_utf8_lossy(&run.stderr)
         );
         Some(out)
-    })
-    .as_deref()
+    });
+    if dir.is_none() {
+        println!("skipped: MESHSHOT_PYTHON not set (needed for the VTK reference cases)");
+    }
+    dir.as_deref()
 }
 
 /// One line of the manifest.
