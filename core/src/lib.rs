@@ -105,6 +105,7 @@
 //! `mul_add`, no reassociation. The plain path ([`raster::plain`]) is the executable
 //! specification; the fast path ([`raster::fast`]) must give the same bytes at any thread count.
 
+pub mod api;
 pub mod bench;
 pub mod camera;
 pub mod color_map;

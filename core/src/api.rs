@@ -1,0 +1,285 @@
+//! One call per front-end operation, shared by the command line and the Python bindings: a mesh
+//! and a [`ViewSpec`] in, the scene or the image (top row first) out; a course project's choices
+//! in, the course's image out. Front ends parse their own arguments and print their own errors;
+//! everything between is here, so that the same options give the same bytes everywhere.
+
+use crate::course::{self, Edition};
+use crate::framing::{general_options, FramingError, ViewSpec};
+use crate::io::image::RgbImage;
+use crate::io::ReadError;
+use crate::render::{render, RenderOptions, RenderPath};
+use crate::scene::{build_scene, Scene, SceneError, SceneOptions};
+use crate::Mesh;
+
+/// Everything that can stop a front-end operation. Displayed as the command line prints it: the
+/// error, then (through [`std::error::Error::source`]) its causes, each a `: `-separated part.
+#[derive(Debug, thiserror::Error)]
+pub enum ApiError {
+    /// The view cannot be set up for this mesh (no such array, a camera without a vertical, ...).
+    #[error(transparent)]
+    Framing(#[from] FramingError),
+    /// The scene could not be built (its cause is the source).
+    #[error("building the scene")]
+    Scene(#[source] SceneError),
+    /// A mesh file could not be read.
+    #[error(transparent)]
+    Read(#[from] ReadError),
+    /// A choice outside what the operation accepts (the message says which and why).
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// The demo scene's grid resolutions (cells per axis).
+pub const DEMO_RESOLUTIONS: std::ops::RangeInclusive<usize> = 8..=2048;
+
+/// The built-in demo scene's mesh (`meshshot render` without an input), `resolution` grid cells
+/// per axis ([`DEMO_RESOLUTIONS`]; the command line's default is 96).
+pub fn demo_mesh(resolution: usize) -> Result<Mesh, ApiError> {
+    if !DEMO_RESOLUTIONS.contains(&resolution) {
+        return Err(ApiError::Invalid(format!(
+            "resolution {resolution}: the demo scene's grid must have {} to {} cells per axis",
+            DEMO_RESOLUTIONS.start(),
+            DEMO_RESOLUTIONS.end()
+        )));
+    }
+    Ok(crate::framing::demo_mesh(resolution))
+}
+
+/// The scene and render options of a general render (`meshshot render`): the spec checked and
+/// framed on the mesh, then the mesh turned into device-space triangles.
+pub fn view_scene(mesh: &Mesh, spec: &ViewSpec) -> Result<(Scene, RenderOptions), ApiError> {
+    let (opts, render_opts) = general_options(mesh, spec)?;
+    let scene = build_scene(mesh, &opts).map_err(ApiError::Scene)?;
+    Ok((scene, render_opts))
+}
+
+/// A general render of `mesh` as `meshshot render` makes it, on the chosen path: the image, top
+/// row first (the framebuffer's rows flipped), the bytes the command line encodes.
+pub fn render_view(mesh: &Mesh, spec: &ViewSpec, path: RenderPath) -> Result<RgbImage, ApiError> {
+    let (scene, render_opts) = view_scene(mesh, spec)?;
+    Ok(RgbImage::from_framebuffer(&render(&scene, &render_opts, path)))
+}
+
+/// The course's projects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CourseProject {
+    /// Colour stripes, 1024x1350 (no input).
+    P1a,
+    /// 100 generated triangles (2016 edition), no depth test (no input).
+    P1b,
+    /// Pixel-space triangles, flat colour from `color_nodal`, 1786x1344.
+    P1c,
+    /// Pixel-space triangles, colour map, interpolation, z-buffer.
+    P1d,
+    /// 2016: per-pixel Phong, screen space; 2019/2021: the camera, no shading.
+    P1e,
+    /// The camera plus shading.
+    P1f,
+}
+
+crate::named::named_enum!(CourseProject, "course project", {
+    P1a => "1a",
+    P1b => "1b",
+    P1c => "1c",
+    P1d => "1d",
+    P1e => "1e",
+    P1f => "1f",
+});
+
+impl CourseProject {
+    /// True for the projects drawn from an input mesh (1C to 1F).
+    pub fn needs_input(self) -> bool {
+        !matches!(self, CourseProject::P1a | CourseProject::P1b)
+    }
+}
+
+/// A course image's choices (`meshshot course`'s options that decide pixels).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CourseSpec {
+    /// Which project.
+    pub project: CourseProject,
+    /// The edition whose rules 1E and 1F follow.
+    pub edition: Edition,
+    /// 1D only: 1 = vertex-0 colour, no depth test; 2 = with the z-buffer; 3 = the full 1D.
+    pub phase: u8,
+    /// 1E / 1F: the camera frame.
+    pub frame: i64,
+    /// 1E / 1F: frames on the camera path.
+    pub frames: i64,
+}
+
+impl Default for CourseSpec {
+    fn default() -> Self {
+        CourseSpec {
+            project: CourseProject::P1a,
+            edition: Edition::E2016,
+            phase: 3,
+            frame: 0,
+            frames: 1000,
+        }
+    }
+}
+
+/// The scene and render options of a course project drawn from a mesh (1B to 1F): `input` is
+/// the project's mesh (1C to 1F; 1B makes its own and ignores it). `None` for 1A, which has no
+/// scene ([`course_image`] draws it).
+pub fn course_scene(
+    spec: &CourseSpec,
+    input: Option<Mesh>,
+) -> Result<Option<(Mesh, SceneOptions, RenderOptions)>, ApiError> {
+    use CourseProject::*;
+    if !(1..=3).contains(&spec.phase) {
+        return Err(ApiError::Invalid(format!(
+            "phase {}: project 1d has phases 1, 2 and 3",
+            spec.phase
+        )));
+    }
+    if spec.frames < 1 {
+        return Err(ApiError::Invalid(format!(
+            "frames {}: the camera path needs at least 1 frame",
+            spec.frames
+        )));
+    }
+    if matches!(spec.project, P1e | P1f) && (spec.frame < 0 || spec.frame > spec.frames) {
+        return Err(ApiError::Invalid(format!(
+            "frame {} is outside 0..={}",
+            spec.frame, spec.frames
+        )));
+    }
+    let mesh = match (spec.project.needs_input(), input) {
+        (false, _) => None,
+        (true, Some(m)) => Some(m),
+        (true, None) => {
+            return Err(ApiError::Invalid(format!(
+                "course project {} needs an input mesh (the project's mesh)",
+                spec.project
+            )))
+        }
+    };
+    let mesh_of = |m: Option<Mesh>| m.expect("checked above: the project has its input");
+    Ok(Some(match spec.project {
+        P1a => return Ok(None),
+        P1b => (
+            course::project_1b_mesh(),
+            course::project_1b_options(),
+            course::no_depth_test(),
+        ),
+        P1c => {
+            let (o, r) = course::project_1c();
+            (mesh_of(mesh), o, r)
+        }
+        P1d => {
+            let (mut o, r) = course::project_1d(spec.phase);
+            let mesh = mesh_of(mesh);
+            o.colors = course::course_colors(&mesh);
+            (mesh, o, r)
+        }
+        P1e => {
+            let mesh = mesh_of(mesh);
+            let o = course::project_1e(&mesh, spec.edition, spec.frame, spec.frames);
+            (mesh, o, RenderOptions::default())
+        }
+        P1f => {
+            let mesh = mesh_of(mesh);
+            let o = course::project_1f(&mesh, spec.edition, spec.frame, spec.frames);
+            (mesh, o, RenderOptions::default())
+        }
+    }))
+}
+
+/// A course project's image as `meshshot course` makes it (top row first), on the chosen path.
+pub fn course_image(
+    spec: &CourseSpec,
+    input: Option<Mesh>,
+    path: RenderPath,
+) -> Result<RgbImage, ApiError> {
+    let fb = match course_scene(spec, input)? {
+        None => course::project_1a(),
+        Some((mesh, opts, render_opts)) => {
+            let scene = build_scene(&mesh, &opts).map_err(ApiError::Scene)?;
+            render(&scene, &render_opts, path)
+        }
+    };
+    Ok(RgbImage::from_framebuffer(&fb))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::framing::CameraSpec;
+
+    /// The message a front end prints: the error and its causes, `: `-separated.
+    fn chain(e: &dyn std::error::Error) -> String {
+        let mut s = e.to_string();
+        let mut cur = e.source();
+        while let Some(c) = cur {
+            s.push_str(&format!(": {c}"));
+            cur = c.source();
+        }
+        s
+    }
+
+    #[test]
+    fn render_view_is_the_flipped_framebuffer_of_the_general_path() {
+        let mesh = demo_mesh(8).unwrap();
+        let spec = ViewSpec {
+            width: 40,
+            height: 30,
+            ..ViewSpec::default()
+        };
+        let img = render_view(&mesh, &spec, RenderPath::Fast { threads: 2 }).unwrap();
+        let (opts, r) = general_options(&mesh, &spec).unwrap();
+        let fb = crate::render::render_plain(&build_scene(&mesh, &opts).unwrap(), &r);
+        assert_eq!((img.width, img.height), (40, 30));
+        // Row 0 of the image is the framebuffer's top row (its row 29).
+        for row in 0..30 {
+            for col in 0..40 {
+                assert_eq!(img.get(col, row), fb.get(col, 29 - row), "({col}, {row})");
+            }
+        }
+        assert!(fb.non_black() > 0, "the demo scene draws something");
+    }
+
+    #[test]
+    fn errors_read_as_the_command_line_prints_them() {
+        assert!(demo_mesh(7).is_err() && demo_mesh(2049).is_err() && demo_mesh(8).is_ok());
+        let mesh = demo_mesh(8).unwrap();
+        let spec = ViewSpec {
+            camera: CameraSpec::Explicit {
+                eye: [0.0, 0.0, 1.0],
+                focus: [0.0, 0.0, 1.0],
+                up: [0.0, 1.0, 0.0],
+                angle: 30.0,
+            },
+            ..ViewSpec::default()
+        };
+        let e = render_view(&mesh, &spec, RenderPath::Plain).unwrap_err();
+        assert_eq!(
+            chain(&e),
+            "the camera's eye and focus coincide (or are too close to tell apart)"
+        );
+        let e = course_image(&CourseSpec::default(), None, RenderPath::Plain);
+        assert!(e.is_ok(), "1a needs no input");
+        let spec = CourseSpec {
+            project: CourseProject::P1d,
+            ..CourseSpec::default()
+        };
+        let e = course_image(&spec, None, RenderPath::Plain).unwrap_err();
+        assert_eq!(
+            chain(&e),
+            "course project 1d needs an input mesh (the project's mesh)"
+        );
+    }
+
+    #[test]
+    fn course_1a_is_the_course_stripes() {
+        let img = course_image(&CourseSpec::default(), None, RenderPath::Plain).unwrap();
+        // SPEC §3: 27 stripes of 50 rows, stripe s = (L[s/9], L[(s/3)%3], L[s%3]) from the
+        // bottom; the image's top row is the last stripe's, (255, 255, 255).
+        assert_eq!((img.width, img.height), (1024, 1350));
+        assert_eq!(img.get(0, 0), [255, 255, 255]);
+        assert_eq!(img.get(1023, 1349), [0, 0, 0]);
+        // Row 1349 - 50 (the second stripe from the bottom): s = 1 -> (0, 0, 128).
+        assert_eq!(img.get(7, 1349 - 50), [0, 0, 128]);
+    }
+}

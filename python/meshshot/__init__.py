@@ -1,0 +1,246 @@
+"""meshshot: a fast, byte-exact CPU renderer for triangle meshes.
+
+Meshes in (a path, a ``meshshot.Mesh``, ``(points, triangles)`` arrays, a PyVista data set, a
+``trimesh.Trimesh``, a ``meshio.Mesh``), images out as numpy arrays of shape
+``(height, width, 3)``, dtype uint8, top row first (what ``matplotlib.pyplot.imshow`` and
+``PIL.Image.fromarray`` expect). The same options give the same bytes as ``meshshot render``.
+
+    >>> import meshshot
+    >>> image = meshshot.render(None, size=(320, 240))      # the demo scene
+    >>> image.shape, image.dtype
+    ((240, 320, 3), dtype('uint8'))
+"""
+
+import difflib as _difflib
+import os as _os
+import sys as _sys
+import warnings as _warnings
+
+import numpy as _np
+
+from . import _meshshot
+from ._adapt import as_mesh
+from ._errors import MeshshotError, MeshshotOSError, MeshshotWarning
+
+Mesh = _meshshot.Mesh
+__version__ = _meshshot.__version__
+
+#: Shading modes, colour maps and course editions by name.
+SHADING_MODES = tuple(_meshshot.SHADING_MODES)
+COLOR_MAPS = tuple(_meshshot.COLOR_MAPS)
+EDITIONS = tuple(_meshshot.EDITIONS)
+
+__all__ = [
+    "render",
+    "read",
+    "as_mesh",
+    "demo_mesh",
+    "save_png",
+    "course",
+    "Mesh",
+    "MeshshotError",
+    "MeshshotOSError",
+    "MeshshotWarning",
+    "SHADING_MODES",
+    "COLOR_MAPS",
+    "EDITIONS",
+    "__version__",
+]
+
+_RENDER_OPTIONS = (
+    "size", "camera", "shading", "color_by", "cmap", "color_map", "range", "light", "ka", "kd",
+    "ks", "alpha", "one_sided", "renormalize", "background", "resolution", "threads", "plain",
+    "output", "compression", "stats",
+)
+
+
+def _unknown_keywords(function, given, known):
+    """The TypeError for keywords a function does not take, naming every one of them."""
+    names = sorted(given)
+    hints = []
+    for n in names:
+        close = _difflib.get_close_matches(n, known, n=1)
+        if close:
+            hints.append(f"{n!r}: did you mean {close[0]!r}?")
+    listed = ", ".join(repr(n) for n in names)
+    message = f"{function}() got unexpected keyword argument{'s' if len(names) > 1 else ''} {listed}"
+    if hints:
+        message += " (" + "; ".join(hints) + ")"
+    return TypeError(message)
+
+
+def _count(name, value):
+    if isinstance(value, bool) or not isinstance(value, (int, _np.integer)):
+        raise TypeError(f"{name}: expected a whole number, got {type(value).__name__}")
+    if value < 0:
+        raise MeshshotError(f"{name} {value}: must be 0 or more")
+    return int(value)
+
+
+def _mesh_or_demo(mesh):
+    return None if mesh is None else as_mesh(mesh)
+
+
+def render(
+    mesh=None,
+    *,
+    size=(1000, 1000),
+    camera=None,
+    shading="phong",
+    color_by=None,
+    cmap=None,
+    range=None,
+    light=None,
+    ka=None,
+    kd=None,
+    ks=None,
+    alpha=None,
+    background=None,
+    threads=0,
+    one_sided=False,
+    renormalize=True,
+    resolution=96,
+    plain=False,
+    output=None,
+    compression="fast",
+    stats=False,
+    **more,
+):
+    """Renders a mesh as ``meshshot render`` does, with its defaults; returns the image.
+
+    mesh: a path (``str`` / ``os.PathLike``), a ``meshshot.Mesh``, ``(points, triangles)``
+        array-likes, a PyVista data set or MultiBlock, a ``trimesh.Trimesh``, a ``meshio.Mesh``;
+        ``None`` renders the built-in demo scene (``resolution`` grid cells per axis).
+    size: ``(width, height)`` or ``"WIDTHxHEIGHT"``, each 1 to 32768 (default 1000x1000).
+    camera: ``"orbit:FRAME/N"`` (the course's path scaled to the mesh; default ``orbit:0/1000``),
+        ``"eye=x,y,z:focus=x,y,z:up=x,y,z:angle=deg"``, or a dict ``{"eye": (x, y, z),
+        "focus": ..., "up": ... (default (0, 1, 0)), "angle": degrees (default 30)}``.
+    shading: ``"phong"`` (per pixel), ``"gouraud"`` (per vertex), ``"flat"`` or ``"none"``.
+    color_by: the point array to colour by (default: the first scalar, else a colour array).
+    cmap (alias color_map): ``"course"``, ``"viridis"`` or ``"gray"`` (default: course when the
+        data lies in [1, 6), else viridis).
+    range: ``(lo, hi)`` mapped onto the colour map (default: the data's range).
+    light: direction ``(x, y, z)`` towards the light (default: from the camera).
+    ka, kd, ks, alpha: ambient, diffuse, specular coefficients and specular exponent
+        (defaults 0.3, 0.7, 0.5, 20).
+    background: a colour name, ``"#rrggbb"``, ``"r,g,b"`` or ``(r, g, b)`` bytes (default black).
+    threads: worker threads, 0 = all cores (the image is the same for every count).
+    one_sided: one-sided diffuse ``max(0, L.N)`` instead of ``|L.N|``.
+    renormalize: renormalise interpolated normals per pixel (``False`` is the course's way).
+    plain: render on the plain (specification) path: the same bytes, one thread.
+    output: also write the image there, PNG or PNM by extension (``compression``: ``"fast"``,
+        ``"default"`` or ``"best"``), the bytes ``meshshot render -o`` writes.
+    stats: print the stage times and triangle counts to stderr, as ``--stats`` does.
+
+    Returns a ``(height, width, 3)`` uint8 array, top row first. Raises ``MeshshotError``
+    (a ``ValueError``; ``MeshshotOSError`` for files) with the message the command line prints,
+    and ``TypeError`` for keywords it does not take. The GIL is released while rendering.
+    """
+    if "color_map" in more:
+        if cmap is not None:
+            raise TypeError("render() got both 'cmap' and its alias 'color_map'")
+        cmap = more.pop("color_map")
+    if more:
+        raise _unknown_keywords("render", more, _RENDER_OPTIONS)
+    threads = _count("threads", threads)
+    resolution = _count("resolution", resolution)
+    m = _mesh_or_demo(mesh)
+    image, info = _meshshot._render(
+        m,
+        size=size,
+        camera=camera,
+        shading=shading,
+        color_by=color_by,
+        cmap=cmap,
+        range=range,
+        light=light,
+        ka=ka,
+        kd=kd,
+        ks=ks,
+        alpha=alpha,
+        one_sided=bool(one_sided),
+        renormalize=bool(renormalize),
+        background=background,
+        resolution=resolution,
+        threads=threads,
+        plain=bool(plain),
+    )
+    if output is not None:
+        save_png(image, output, compression=compression)
+    if stats:
+        print(
+            f"stats: setup {info['setup_ms']:.1f} ms, render {info['render_ms']:.1f} ms\n"
+            f"stats: {info['input_triangles']} triangles in the mesh, {info['behind_eye']} behind "
+            f"the eye, {info['nonfinite']} non-finite",
+            file=_sys.stderr,
+        )
+    if info["clamped_scalars"] > 0:
+        _warnings.warn(
+            f"{info['clamped_scalars']} point scalars outside the colour map's range were clamped",
+            MeshshotWarning,
+            stacklevel=2,
+        )
+    return image
+
+
+def read(path):
+    """Reads a mesh file (legacy VTK, STL, PLY, OBJ, the course's triangle text, ...: every
+    format ``meshshot`` reads) into a ``meshshot.Mesh``."""
+    return _meshshot.read(_os.fsdecode(_os.fspath(path)))
+
+
+def demo_mesh(resolution=96):
+    """The built-in demo scene's mesh (what ``render(None)`` draws)."""
+    return _meshshot.demo_mesh(_count("resolution", resolution))
+
+
+def save_png(image, path, *, compression="fast"):
+    """Writes a ``(height, width, 3)`` uint8 image (top row first) to ``path``: PNG, or binary
+    PNM for ``.pnm`` / ``.ppm``; atomically, the bytes ``meshshot render -o`` writes."""
+    a = _np.asarray(image)
+    if a.dtype != _np.uint8:
+        raise TypeError(f"image: expected dtype uint8, got {a.dtype}")
+    if a.ndim != 3 or a.shape[2] != 3:
+        raise MeshshotError(f"image: expected shape (height, width, 3), got {a.shape}")
+    _meshshot._save_image(_np.ascontiguousarray(a), _os.fsdecode(_os.fspath(path)), compression)
+
+
+def course(
+    project,
+    *,
+    edition="2016",
+    input=None,
+    frame=0,
+    frames=1000,
+    phase=3,
+    threads=0,
+    plain=False,
+    output=None,
+    compression="fast",
+    **more,
+):
+    """A course project's image, as ``meshshot course PROJECT`` makes it.
+
+    project: ``"1a"`` to ``"1f"``; edition: ``"2016"``, ``"2019"`` or ``"2021"`` (1E and 1F);
+    input: the project's mesh (1C to 1F; any mesh ``render`` accepts); frame / frames: the
+    camera frame on the course's path (1E, 1F); phase: 1D's step (1, 2 or 3).
+    Returns a ``(height, width, 3)`` uint8 array; ``output`` also writes it.
+    """
+    if more:
+        raise _unknown_keywords(
+            "course", more,
+            ("edition", "input", "frame", "frames", "phase", "threads", "plain", "output", "compression"),
+        )
+    image = _meshshot._course(
+        project,
+        edition=str(edition),
+        input=None if input is None else as_mesh(input),
+        frame=int(frame),
+        frames=int(frames),
+        phase=_count("phase", phase),
+        threads=_count("threads", threads),
+        plain=bool(plain),
+    )
+    if output is not None:
+        save_png(image, output, compression=compression)
+    return image
