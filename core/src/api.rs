@@ -57,7 +57,11 @@ pub fn view_scene(mesh: &Mesh, spec: &ViewSpec) -> Result<(Scene, RenderOptions)
 /// row first (the framebuffer's rows flipped), the bytes the command line encodes.
 pub fn render_view(mesh: &Mesh, spec: &ViewSpec, path: RenderPath) -> Result<RgbImage, ApiError> {
     let (scene, render_opts) = view_scene(mesh, spec)?;
-    Ok(RgbImage::from_framebuffer(&render(&scene, &render_opts, path)))
+    Ok(RgbImage::from_framebuffer(&render(
+        &scene,
+        &render_opts,
+        path,
+    )))
 }
 
 /// The course's projects.

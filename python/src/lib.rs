@@ -20,8 +20,8 @@ use meshshot_core::scene::ShadingMode;
 use meshshot_core::text::{Color, Size};
 use meshshot_core::Mesh;
 use numpy::ndarray::{Array2, Array3};
-use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
 use numpy::PyUntypedArrayMethods;
+use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString, PyTuple};
@@ -392,6 +392,20 @@ fn add_block(
             } else {
                 None
             };
+            // The type of each cell: given one by one, or by the section's rule.
+            let rule = match types {
+                Some(_) => (CellType::EMPTY, 0, CellType::EMPTY),
+                None => section_rule(&section).ok_or_else(|| {
+                    bad(
+                        py,
+                        format!(
+                            "{}: unknown cell section {section:?} (verts, lines, polys, strips)",
+                            w.name
+                        ),
+                    )
+                })?,
+            };
+            reserve(py, w, cells, 0, conn.len())?;
             let mut next_polyhedron = 0usize;
             let (mut i, mut c) = (0usize, 0usize);
             while i < conn.len() {
@@ -414,12 +428,8 @@ fn add_block(
                     pts.push(id(i + 1 + k, c).map_err(|e| to_py(py, &e))?);
                 }
                 let ty = match types {
-                    None => padded_type(&section, n).ok_or_else(|| {
-                        bad(
-                            py,
-                            format!("{}: unknown cell section {section:?} (verts, lines, polys, strips)", w.name),
-                        )
-                    })?,
+                    None if n == rule.1 => rule.0,
+                    None => rule.2,
                     Some(t) => CellType(*t.get(c).ok_or_else(|| {
                         bad(
                             py,
@@ -445,11 +455,7 @@ fn add_block(
                 if t.len() != c {
                     return Err(bad(
                         py,
-                        format!(
-                            "{}: cells: {} cell types for {c} cells",
-                            w.name,
-                            t.len()
-                        ),
+                        format!("{}: cells: {} cell types for {c} cells", w.name, t.len()),
                     ));
                 }
             }
@@ -465,23 +471,26 @@ fn add_block(
 
 /// Room for `n` more cells and `ids` more point ids, or the error that names the data set.
 fn reserve(py: Python<'_>, w: &Where<'_>, cells: &mut Cells, n: usize, ids: usize) -> PyResult<()> {
-    let fail = |_| bad(py, format!("{}: cells: {n} cells cannot be allocated", w.name));
+    let fail = |_| {
+        bad(
+            py,
+            format!("{}: cells: {n} cells cannot be allocated", w.name),
+        )
+    };
     cells.types.try_reserve(n).map_err(fail)?;
     cells.offsets.try_reserve(n).map_err(fail)?;
     cells.connectivity.try_reserve(ids).map_err(fail)?;
     Ok(())
 }
 
-/// The legacy POLYDATA rule: the section and the point count decide the type.
-fn padded_type(section: &str, n: usize) -> Option<CellType> {
-    Some(match (section, n) {
-        ("verts", 1) => CellType::VERTEX,
-        ("verts", _) => CellType::POLY_VERTEX,
-        ("lines", 2) => CellType::LINE,
-        ("lines", _) => CellType::POLY_LINE,
-        ("polys", 3) => CellType::TRIANGLE,
-        ("polys", _) => CellType::POLYGON,
-        ("strips", _) => CellType::TRIANGLE_STRIP,
+/// The legacy POLYDATA rule for a section: `(type, n, other)`: a cell of `n` points has `type`,
+/// any other `other` (VTK's legacy reader: 1 point a vertex, 2 a line, 3 a triangle).
+fn section_rule(section: &str) -> Option<(CellType, usize, CellType)> {
+    Some(match section {
+        "verts" => (CellType::VERTEX, 1, CellType::POLY_VERTEX),
+        "lines" => (CellType::LINE, 2, CellType::POLY_LINE),
+        "polys" => (CellType::TRIANGLE, 3, CellType::POLYGON),
+        "strips" => (CellType::TRIANGLE_STRIP, 0, CellType::TRIANGLE_STRIP),
         _ => return None,
     })
 }
@@ -603,8 +612,12 @@ fn data_arrays(
             .as_slice()
             .map_err(|e| bad(py, format!("{}: array {name:?}: {e}", w.name)))?;
         let mut v = Vec::new();
-        v.try_reserve_exact(slice.len())
-            .map_err(|_| bad(py, format!("{}: array {name:?} cannot be allocated", w.name)))?;
+        v.try_reserve_exact(slice.len()).map_err(|_| {
+            bad(
+                py,
+                format!("{}: array {name:?} cannot be allocated", w.name),
+            )
+        })?;
         v.extend_from_slice(slice);
         out.push(DataArray {
             name,
@@ -624,19 +637,32 @@ fn dataset_kind(s: &str) -> PyResult<DataSetKind> {
         "ImageData" => DataSetKind::ImageData,
         "RectilinearGrid" => DataSetKind::RectilinearGrid,
         "StructuredGrid" => DataSetKind::StructuredGrid,
-        other => return Err(PyTypeError::new_err(format!("unknown data set kind {other:?}"))),
+        other => {
+            return Err(PyTypeError::new_err(format!(
+                "unknown data set kind {other:?}"
+            )))
+        }
     })
 }
 
 /// One data set from its parts: `(kind, points (n, 3) float64 C-contiguous, dims or None,
 /// blocks, point_arrays, cell_arrays, field_arrays, block_name)`.
-fn dataset_of(py: Python<'_>, w: &Where<'_>, format: &str, set: &Bound<'_, PyTuple>) -> PyResult<DataSet> {
+fn dataset_of(
+    py: Python<'_>,
+    w: &Where<'_>,
+    format: &str,
+    set: &Bound<'_, PyTuple>,
+) -> PyResult<DataSet> {
     let kind = dataset_kind(&set.get_item(0)?.extract::<String>()?)?;
     let points: PyReadonlyArray2<f64> = set.get_item(1)?.extract()?;
     if points.shape()[1] != 3 {
         return Err(bad(
             py,
-            format!("{}: points: {} columns, expected 3 (x, y, z)", w.name, points.shape()[1]),
+            format!(
+                "{}: points: {} columns, expected 3 (x, y, z)",
+                w.name,
+                points.shape()[1]
+            ),
         ));
     }
     let flat = points
@@ -673,7 +699,13 @@ fn dataset_of(py: Python<'_>, w: &Where<'_>, format: &str, set: &Bound<'_, PyTup
     }
     let n_cells = ds.cell_count();
     ds.point_arrays = data_arrays(py, w, "point", set.get_item(4)?.cast::<PyList>()?, Some(n))?;
-    ds.cell_arrays = data_arrays(py, w, "cell", set.get_item(5)?.cast::<PyList>()?, Some(n_cells))?;
+    ds.cell_arrays = data_arrays(
+        py,
+        w,
+        "cell",
+        set.get_item(5)?.cast::<PyList>()?,
+        Some(n_cells),
+    )?;
     ds.field_arrays = data_arrays(py, w, "field", set.get_item(6)?.cast::<PyList>()?, None)?;
     Ok(ds)
 }
@@ -763,7 +795,10 @@ fn vec3_of(py: Python<'_>, what: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64;
         ))
     })?;
     if let Some(bad_value) = v.iter().find(|x| !x.is_finite()) {
-        return Err(bad(py, format!("{what}: {bad_value} is not a finite number")));
+        return Err(bad(
+            py,
+            format!("{what}: {bad_value} is not a finite number"),
+        ));
     }
     Ok(v)
 }
@@ -799,7 +834,10 @@ fn camera_of(py: Python<'_>, obj: Option<&Bound<'_, PyAny>>) -> PyResult<CameraS
                     .ok_or_else(|| {
                         bad(
                             py,
-                            format!("angle {} must be in (0, 180) degrees", v.repr().map(|r| r.to_string()).unwrap_or_default()),
+                            format!(
+                                "angle {} must be in (0, 180) degrees",
+                                v.repr().map(|r| r.to_string()).unwrap_or_default()
+                            ),
                         )
                     })?
             }
@@ -828,7 +866,9 @@ fn color_of(py: Python<'_>, what: &str, obj: &Bound<'_, PyAny>) -> PyResult<[u8;
     } else {
         return Err(PyTypeError::new_err(format!(
             "{what}: expected a colour name, \"#rrggbb\" or (r, g, b) bytes 0-255, got {}",
-            obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| type_name(obj))
+            obj.repr()
+                .map(|r| r.to_string())
+                .unwrap_or_else(|_| type_name(obj))
         )));
     };
     text.parse::<Color>().map(|c| c.0).map_err(|e| bad(py, e))
@@ -857,10 +897,16 @@ fn range_of(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {
         })?
     };
     if !lo.is_finite() || !hi.is_finite() {
-        return Err(bad(py, format!("range ({lo}, {hi}): both ends must be finite numbers")));
+        return Err(bad(
+            py,
+            format!("range ({lo}, {hi}): both ends must be finite numbers"),
+        ));
     }
     if hi <= lo {
-        return Err(bad(py, format!("range ({lo}, {hi}): hi must be larger than lo")));
+        return Err(bad(
+            py,
+            format!("range ({lo}, {hi}): hi must be larger than lo"),
+        ));
     }
     Ok((lo, hi))
 }
@@ -869,7 +915,11 @@ fn named_of<T: Named>(py: Python<'_>, what: &str, obj: &Bound<'_, PyAny>) -> PyR
     let s: String = obj.extract().map_err(|_| {
         PyTypeError::new_err(format!(
             "{what}: expected one of {}, got {}",
-            T::NAMES.iter().map(|(n, _)| format!("{n:?}")).collect::<Vec<_>>().join(", "),
+            T::NAMES
+                .iter()
+                .map(|(n, _)| format!("{n:?}"))
+                .collect::<Vec<_>>()
+                .join(", "),
             type_name(obj)
         ))
     })?;
@@ -930,7 +980,10 @@ fn _render<'py>(
             .filter(|c| !c.is_none())
             .map(|c| named_of::<MapName>(py, "cmap", c))
             .transpose()?,
-        range: range.filter(|r| !r.is_none()).map(|r| range_of(py, r)).transpose()?,
+        range: range
+            .filter(|r| !r.is_none())
+            .map(|r| range_of(py, r))
+            .transpose()?,
         light: light
             .filter(|l| !l.is_none())
             .map(|l| vec3_of(py, "light", l))
@@ -1052,10 +1105,7 @@ fn _raise_test_error(py: Python<'_>, which: &str) -> PyResult<()> {
     match which {
         "os" => Err(to_py(
             py,
-            &ReadError::io(
-                "nowhere.vtk",
-                std::io::Error::from_raw_os_error(2),
-            ),
+            &ReadError::io("nowhere.vtk", std::io::Error::from_raw_os_error(2)),
         )),
         "panic" => panic!("a deliberate panic in meshshot's extension"),
         _ => Err(bad(py, "a deliberate meshshot error")),
@@ -1075,7 +1125,10 @@ fn _meshshot(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add(
         "SHADING_MODES",
-        ShadingMode::NAMES.iter().map(|(n, _)| *n).collect::<Vec<_>>(),
+        ShadingMode::NAMES
+            .iter()
+            .map(|(n, _)| *n)
+            .collect::<Vec<_>>(),
     )?;
     m.add(
         "COLOR_MAPS",
