@@ -1021,7 +1021,9 @@ fn _render<'py>(
             scene.stats.input_triangles,
             scene.stats.behind_eye,
             scene.stats.nonfinite,
-            scene.stats.clamped_scalars,
+            // The documented count (an end value of the range is not clamped), not the scene's,
+            // which also counts scalars equal to the top of the range.
+            meshshot_core::framing::clamped_scalars(&mesh, &spec)?.map_or(0, |(n, _, _)| n),
         );
         Ok((img, stats))
     });

@@ -194,3 +194,20 @@ def test_writing_errors(tmp_path, cli):
         meshshot.save_png(img.astype(np.float32), tmp_path / "x.png")
     with pytest.raises(meshshot.MeshshotError, match="shape"):
         meshshot.save_png(img[:, :, 0], tmp_path / "x.png")
+
+
+def test_clamping_warns_only_outside_the_range(recwarn):
+    s = pv.Sphere(theta_resolution=12, phi_resolution=8).elevation()  # Elevation in [-0.5, 0.5]
+    meshshot.render(s, size=(20, 20))  # the data's own range clamps nothing
+    meshshot.render(s, size=(20, 20), range=(-0.5, 0.5))
+    assert not [w for w in recwarn if issubclass(w.category, meshshot.MeshshotWarning)]
+    outside = int(np.sum(np.abs(s.point_data["Elevation"]) > 0.25))
+    assert outside > 0
+    with pytest.warns(meshshot.MeshshotWarning, match=f"^{outside} point scalars outside the colour map's range were clamped$"):
+        meshshot.render(s, size=(20, 20), range=(-0.25, 0.25))
+
+
+def test_stats_go_to_stderr(capsys):
+    meshshot.render(None, size=(20, 20), resolution=8, stats=True)
+    err = capsys.readouterr().err
+    assert err.startswith("stats: setup ") and "triangles in the mesh" in err
