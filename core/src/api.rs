@@ -4,12 +4,15 @@
 //! everything between is here, so that the same options give the same bytes everywhere.
 
 use crate::course::{self, Edition};
+use crate::dataset::DataSet;
 use crate::framing::{general_options, FramingError, ViewSpec};
+use crate::io::image::ImageFormat;
 use crate::io::image::RgbImage;
 use crate::io::ReadError;
 use crate::render::{render, RenderOptions, RenderPath};
 use crate::scene::{build_scene, Scene, SceneError, SceneOptions};
 use crate::Mesh;
+use std::path::Path;
 
 /// Everything that can stop a front-end operation. Displayed as the command line prints it: the
 /// error, then (through [`std::error::Error::source`]) its causes, each a `: `-separated part.
@@ -27,6 +30,15 @@ pub enum ApiError {
     /// A choice outside what the operation accepts (the message says which and why).
     #[error("{0}")]
     Invalid(String),
+    /// A contour could not be made (`what`: the input and the array).
+    #[error("{what}")]
+    Contour {
+        /// The input and the array, e.g. `mesh.vtk: contour of "T"`.
+        what: String,
+        /// Why.
+        #[source]
+        source: crate::geometry::contour::ContourError,
+    },
 }
 
 /// The demo scene's grid resolutions (cells per axis).
@@ -62,6 +74,112 @@ pub fn render_view(mesh: &Mesh, spec: &ViewSpec, path: RenderPath) -> Result<Rgb
         &render_opts,
         path,
     )))
+}
+
+/// The folder part of a path (`.` for a bare file name).
+fn folder_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
+}
+
+/// An output image path, checked before any work: `.png`, `.pnm` or `.ppm`, in a folder that
+/// exists (no folder is created for an output file). The command line's rule and wording.
+pub fn check_image_output(path: &Path) -> Result<ImageFormat, ApiError> {
+    let format = ImageFormat::from_path(path).ok_or_else(|| {
+        ApiError::Invalid(format!(
+            "{}: unknown image format (the extension picks it: .png, .pnm or .ppm)",
+            path.display()
+        ))
+    })?;
+    let dir = folder_of(path);
+    if !dir.is_dir() {
+        return Err(ApiError::Invalid(format!(
+            "{}: the folder {} does not exist (meshshot creates no folder for an output file: create it first)",
+            path.display(),
+            dir.display()
+        )));
+    }
+    Ok(format)
+}
+
+/// Bytes one rendered pixel costs on its way to a file: the framebuffer (3 colour + 8 depth),
+/// the image in file order (3) and the encoded file (at most about 3).
+pub const BYTES_PER_PIXEL: u64 = 17;
+
+/// Refuses an image that cannot fit, before anything is allocated: its estimate against the
+/// memory available (Linux: MemAvailable) and against what the allocator grants (a fallible
+/// reservation, released at once), so that a huge size is an error, not an abort.
+pub fn check_image_memory(width: usize, height: usize) -> Result<(), ApiError> {
+    let bytes = (width as u64)
+        .saturating_mul(height as u64)
+        .saturating_mul(BYTES_PER_PIXEL);
+    let gb = |b: u64| b as f64 / 1e9;
+    if let Some(avail) = available_memory() {
+        if bytes > avail {
+            return Err(ApiError::Invalid(format!(
+                "a {width}x{height} image needs about {:.1} GB ({BYTES_PER_PIXEL} bytes per pixel), and {:.1} GB of memory is available: choose a smaller size",
+                gb(bytes),
+                gb(avail)
+            )));
+        }
+    }
+    let granted = usize::try_from(bytes).ok().and_then(|b| {
+        let mut v: Vec<u8> = Vec::new();
+        v.try_reserve_exact(b).ok()
+    });
+    if granted.is_none() {
+        return Err(ApiError::Invalid(format!(
+            "a {width}x{height} image needs about {:.1} GB ({BYTES_PER_PIXEL} bytes per pixel), which cannot be allocated here: choose a smaller size",
+            gb(bytes)
+        )));
+    }
+    Ok(())
+}
+
+/// MemAvailable from /proc/meminfo, in bytes (Linux only).
+fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// The isosurfaces of a point scalar of `sets` at `values` instead of their surface (`render
+/// --contour`): `array` names the scalar (`None`: the first one-component point array); `name`
+/// names the input in errors. An empty contour is an error.
+pub fn contour_mesh(
+    sets: &[DataSet],
+    name: &str,
+    array: Option<&str>,
+    values: &[f64],
+) -> Result<Mesh, ApiError> {
+    let array = match array {
+        Some(a) => a.to_string(),
+        None => sets
+            .iter()
+            .flat_map(|s| &s.point_arrays)
+            .find(|a| a.components == 1)
+            .map(|a| a.name.clone())
+            .ok_or_else(|| {
+                ApiError::Invalid(format!(
+                    "{name}: contour needs a point scalar, and it has none"
+                ))
+            })?,
+    };
+    let mesh = crate::geometry::contour::contour_datasets(sets, &array, values).map_err(|e| {
+        ApiError::Contour {
+            what: format!("{name}: contour of {array:?}"),
+            source: e,
+        }
+    })?;
+    if mesh.triangles.is_empty() && mesh.lines.is_empty() {
+        return Err(ApiError::Invalid(format!(
+            "{name}: the contour of {array:?} at {values:?} is empty (no cell crosses those values)"
+        )));
+    }
+    Ok(mesh)
 }
 
 /// The course's projects.

@@ -48,7 +48,7 @@ __all__ = [
 ]
 
 _RENDER_OPTIONS = (
-    "size", "camera", "shading", "color_by", "cmap", "color_map", "range", "light", "ka", "kd",
+    "contour", "contour_by", "size", "camera", "shading", "color_by", "cmap", "color_map", "range", "light", "ka", "kd",
     "ks", "alpha", "one_sided", "renormalize", "background", "resolution", "threads", "plain",
     "output", "compression", "stats",
 )
@@ -77,13 +77,34 @@ def _count(name, value):
     return int(value)
 
 
-def _mesh_or_demo(mesh):
-    return None if mesh is None else as_mesh(mesh)
+def _mesh_or_demo(mesh, contour, contour_by):
+    if contour is None:
+        if contour_by is not None:
+            raise MeshshotError("contour_by needs contour (the values of the isosurfaces)")
+        return None if mesh is None else as_mesh(mesh)
+    if mesh is None:
+        raise MeshshotError("contour needs an input mesh")
+    return as_mesh(mesh, contour=contour, contour_by=contour_by)
+
+
+def _empty_image_reason(info, camera_hint):
+    """Why nothing was drawn, as far as the scene knows (the command line's words)."""
+    n, behind, nonfinite = info["input_triangles"], info["behind_eye"], info["nonfinite"]
+    if n == 0:
+        return "the mesh has no triangles"
+    if behind + nonfinite >= n:
+        return f"of its {n} triangles, {behind} are behind the eye and {nonfinite} have non-finite coordinates"
+    return (
+        f"none of its {n} triangles covers a pixel centre ({behind} behind the eye, {nonfinite} non-finite): "
+        f"the camera looks away from the mesh or the mesh is too small to see{camera_hint}"
+    )
 
 
 def render(
     mesh=None,
     *,
+    contour=None,
+    contour_by=None,
     size=(1000, 1000),
     camera=None,
     shading="phong",
@@ -111,6 +132,9 @@ def render(
     mesh: a path (``str`` / ``os.PathLike``), a ``meshshot.Mesh``, ``(points, triangles)``
         array-likes, a PyVista data set or MultiBlock, a ``trimesh.Trimesh``, a ``meshio.Mesh``;
         ``None`` renders the built-in demo scene (``resolution`` grid cells per axis).
+    contour: values: draw the isosurfaces of a point scalar at them instead of the surface
+        (``contour_by`` names the scalar; default the first one-component point array). Needs
+        the data set itself: a path or a PyVista / meshio / trimesh object or arrays.
     size: ``(width, height)`` or ``"WIDTHxHEIGHT"``, each 1 to 32768 (default 1000x1000).
     camera: ``"orbit:FRAME/N"`` (the course's path scaled to the mesh; default ``orbit:0/1000``),
         ``"eye=x,y,z:focus=x,y,z:up=x,y,z:angle=deg"``, or a dict ``{"eye": (x, y, z),
@@ -144,7 +168,9 @@ def render(
         raise _unknown_keywords("render", more, _RENDER_OPTIONS)
     threads = _count("threads", threads)
     resolution = _count("resolution", resolution)
-    m = _mesh_or_demo(mesh)
+    if output is not None:
+        _meshshot._check_output(_os.fsdecode(_os.fspath(output)))
+    m = _mesh_or_demo(mesh, contour, contour_by)
     image, info = _meshshot._render(
         m,
         size=size,
@@ -174,13 +200,28 @@ def render(
             f"the eye, {info['nonfinite']} non-finite",
             file=_sys.stderr,
         )
-    if info["clamped_scalars"] > 0:
+    clamped = info["clamped_scalars"]
+    if clamped is not None and clamped[0] > 0:
+        n, lo, hi = clamped
         _warnings.warn(
-            f"{info['clamped_scalars']} point scalars outside the colour map's range were clamped",
+            f"{n} point scalars outside the colour map's range [{_rust_float(lo)}, {_rust_float(hi)}] were clamped",
+            MeshshotWarning,
+            stacklevel=2,
+        )
+    if info["covered_pixels"] == 0:
+        _warnings.warn(
+            "the image is empty (no pixel covered): " + _empty_image_reason(info, " (see camera)"),
             MeshshotWarning,
             stacklevel=2,
         )
     return image
+
+
+def _rust_float(v):
+    """A float as Rust's Display writes it (``1``, ``0.5``, ``1e-7`` -> ``0.0000001``)."""
+    if v == int(v) and abs(v) < 1e16:
+        return str(int(v))
+    return repr(v)
 
 
 def read(path):
@@ -197,6 +238,7 @@ def demo_mesh(resolution=96):
 def save_png(image, path, *, compression="fast"):
     """Writes a ``(height, width, 3)`` uint8 image (top row first) to ``path``: PNG, or binary
     PNM for ``.pnm`` / ``.ppm``; atomically, the bytes ``meshshot render -o`` writes."""
+    _meshshot._check_output(_os.fsdecode(_os.fspath(path)))
     a = _np.asarray(image)
     if a.dtype != _np.uint8:
         raise TypeError(f"image: expected dtype uint8, got {a.dtype}")

@@ -153,7 +153,7 @@ def _set(kind, points, blocks, point_arrays=(), cell_arrays=(), field_arrays=(),
     return (kind, points, dims, list(blocks), list(point_arrays), list(cell_arrays), list(field_arrays), name)
 
 
-def from_arrays(points, triangles, point_arrays=None, cell_arrays=None):
+def from_arrays(points, triangles, point_arrays=None, cell_arrays=None, contour=None, contour_by=None):
     """A mesh from ``(n, 3)`` points and ``(m, 3)`` triangle indices (rows of 4 or more corners
     are polygons, of 2 segments, of 1 points); arrays have one row per point / per row of
     ``triangles``."""
@@ -171,7 +171,7 @@ def from_arrays(points, triangles, point_arrays=None, cell_arrays=None):
         _plain_arrays(point_arrays, "point_arrays"),
         _plain_arrays(cell_arrays, "cell_arrays"),
     )
-    return _meshshot._build_mesh("<arrays>", "numpy arrays", [ds])
+    return _meshshot._build_mesh("<arrays>", "numpy arrays", [ds], contour, contour_by)
 
 
 # --- PyVista ------------------------------------------------------------------------------------
@@ -326,23 +326,32 @@ def _trimesh_set(t):
 # --- dispatch -----------------------------------------------------------------------------------
 
 
-def as_mesh(obj):
+def as_mesh(obj, *, contour=None, contour_by=None):
     """Any accepted mesh in, a ``meshshot.Mesh`` out: a ``meshshot.Mesh`` (as is), a path
     (``str`` / ``os.PathLike``: read by the library), a tuple ``(points, triangles)``, a PyVista
-    data set or MultiBlock, a ``meshio.Mesh``, or a ``trimesh.Trimesh``."""
+    data set or MultiBlock, a ``meshio.Mesh``, or a ``trimesh.Trimesh``. With ``contour``
+    values: the isosurfaces of the point scalar ``contour_by`` (default: the first one) instead
+    of the surface."""
+    values = None if contour is None else [float(v) for v in np.atleast_1d(np.asarray(contour, dtype=np.float64))]
+    extra = {"contour": values, "contour_by": contour_by}
     if isinstance(obj, _meshshot.Mesh):
+        if values is not None:
+            raise MeshshotError(
+                "contour needs the data set itself (a meshshot.Mesh holds only what is drawn): "
+                "pass the path, or the PyVista, meshio or trimesh object"
+            )
         return obj
     if isinstance(obj, (str, bytes, os.PathLike)):
-        return _meshshot.read(os.fsdecode(obj))
+        return _meshshot.read(os.fsdecode(obj), **extra)
     if isinstance(obj, (tuple, list)) and len(obj) == 2:
-        return from_arrays(obj[0], obj[1])
+        return from_arrays(obj[0], obj[1], **extra)
     if _is_pyvista(obj):
         sets = _pyvista_sets(obj)
-        return _meshshot._build_mesh(f"<PyVista {type(obj).__name__}>", f"PyVista {type(obj).__name__}", sets)
+        return _meshshot._build_mesh(f"<PyVista {type(obj).__name__}>", f"PyVista {type(obj).__name__}", sets, **extra)
     if _is_meshio(obj):
-        return _meshshot._build_mesh("<meshio Mesh>", "meshio Mesh (UNSTRUCTURED_GRID)", [_meshio_set(obj)])
+        return _meshshot._build_mesh("<meshio Mesh>", "meshio Mesh (UNSTRUCTURED_GRID)", [_meshio_set(obj)], **extra)
     if _is_trimesh(obj):
-        return _meshshot._build_mesh(f"<trimesh {type(obj).__name__}>", f"trimesh {type(obj).__name__}", [_trimesh_set(obj)])
+        return _meshshot._build_mesh(f"<trimesh {type(obj).__name__}>", f"trimesh {type(obj).__name__}", [_trimesh_set(obj)], **extra)
     hint = ""
     if hasattr(obj, "geometry") and hasattr(obj, "dump"):
         hint = " (a trimesh Scene: pass scene.to_geometry() or scene.dump(concatenate=True))"

@@ -10,7 +10,7 @@
 use meshshot_core::api::{self, ApiError, CourseProject, CourseSpec};
 use meshshot_core::course::Edition;
 use meshshot_core::dataset::{CellType, Cells, DataSet, DataSetKind};
-use meshshot_core::framing::{parse_vec3, CameraSpec, MapName, ViewSpec};
+use meshshot_core::framing::{parse_vec3, CameraSpec, FramingError, MapName, ViewSpec};
 use meshshot_core::io::image::{write_image, PngCompression, RgbImage};
 use meshshot_core::io::{Location, ReadError};
 use meshshot_core::mesh::{ArrayKind, DataArray, ScalarType};
@@ -92,7 +92,36 @@ fn to_py(py: Python<'_>, e: &(dyn std::error::Error + 'static)) -> PyErr {
 }
 
 fn api_err(py: Python<'_>, e: ApiError) -> PyErr {
-    to_py(py, &e)
+    match e {
+        ApiError::Framing(f) => framing_err(py, &f),
+        other => to_py(py, &other),
+    }
+}
+
+/// The keyword a view error is about (the command line names its flag the same way).
+fn framing_hint(e: &FramingError) -> Option<&'static str> {
+    Some(match e {
+        FramingError::NoSuchArray(_) => "color_by",
+        FramingError::EyeAtFocus | FramingError::UpParallel { .. } => "camera",
+        FramingError::BadNumber { name, .. } => match *name {
+            "ka" => "ka",
+            "kd" => "kd",
+            "ks" => "ks",
+            "alpha" => "alpha",
+            _ => "camera",
+        },
+        FramingError::BadLight(_) => "light",
+        FramingError::OutOfRange { .. } => "the input's coordinates, or camera",
+        FramingError::Empty => return None,
+    })
+}
+
+/// A view error as `HINT: message`, as the command line prints it (with keywords for flags).
+fn framing_err(py: Python<'_>, e: &FramingError) -> PyErr {
+    match framing_hint(e) {
+        Some(h) => bad(py, format!("{h}: {}", one_line(e))),
+        None => to_py(py, e),
+    }
 }
 
 fn bad(py: Python<'_>, message: impl Into<String>) -> PyErr {
@@ -712,34 +741,60 @@ fn dataset_of(
 
 /// A mesh from data sets given as arrays, through the geometry stage every file goes through
 /// (what is drawn equals what `meshshot render` draws from the same data in a file).
+/// With `contour` values, the isosurfaces of the point scalar `contour_by` (default: the first)
+/// instead of the surface, as `meshshot render --contour` makes them.
 #[pyfunction]
+#[pyo3(signature = (name, format, sets, contour=None, contour_by=None))]
 fn _build_mesh(
     py: Python<'_>,
     name: String,
     format: String,
     sets: &Bound<'_, PyList>,
+    contour: Option<Vec<f64>>,
+    contour_by: Option<String>,
 ) -> PyResult<PyMesh> {
     let w = Where { name: &name };
     let mut out = Vec::with_capacity(sets.len());
     for set in sets.iter() {
         out.push(dataset_of(py, &w, &format, set.cast::<PyTuple>()?)?);
     }
-    let mesh = py
-        .detach(|| meshshot_core::geometry::mesh_from_datasets(out, &name))
-        .map_err(|e| to_py(py, &e))?;
-    let mut mesh = mesh;
+    let mut mesh = match contour {
+        None => py
+            .detach(|| meshshot_core::geometry::mesh_from_datasets(out, &name))
+            .map_err(|e| to_py(py, &e))?,
+        Some(values) => py
+            .detach(|| api::contour_mesh(&out, &name, contour_by.as_deref(), &values))
+            .map_err(|e| api_err(py, e))?,
+    };
     mesh.format = format;
     Ok(PyMesh {
         mesh: Arc::new(mesh),
     })
 }
 
-/// `read(path) -> Mesh`: a mesh file, read as `meshshot info` and `meshshot render` read it.
+/// `read(path) -> Mesh`: a mesh file, read as `meshshot info` and `meshshot render` read it;
+/// with `contour` values, its isosurfaces instead (`render --contour`).
 #[pyfunction]
-fn read(py: Python<'_>, path: PathBuf) -> PyResult<PyMesh> {
-    let mesh = py
-        .detach(|| meshshot_core::io::read_mesh(&path))
-        .map_err(|e| to_py(py, &e))?;
+#[pyo3(signature = (path, contour=None, contour_by=None))]
+fn read(
+    py: Python<'_>,
+    path: PathBuf,
+    contour: Option<Vec<f64>>,
+    contour_by: Option<String>,
+) -> PyResult<PyMesh> {
+    let mesh = match contour {
+        None => py
+            .detach(|| meshshot_core::io::read_mesh(&path))
+            .map_err(|e| to_py(py, &e))?,
+        Some(values) => {
+            let sets = py
+                .detach(|| meshshot_core::io::read_datasets(&path))
+                .map_err(|e| to_py(py, &e))?;
+            let name = path.to_str().unwrap_or("input").to_string();
+            py.detach(|| api::contour_mesh(&sets, &name, contour_by.as_deref(), &values))
+                .map_err(|e| api_err(py, e))?
+        }
+    };
     Ok(PyMesh {
         mesh: Arc::new(mesh),
     })
@@ -999,6 +1054,9 @@ fn _render<'py>(
             None => defaults.background,
         },
     };
+    // What needs no mesh is checked first, as the command line does.
+    spec.validate().map_err(|e| framing_err(py, &e))?;
+    api::check_image_memory(spec.width, spec.height).map_err(|e| api_err(py, e))?;
     let mesh = mesh.map(|m| m.get().mesh.clone());
     let path = render_path(plain, threads);
     let outcome = py.detach(move || -> Result<_, ApiError> {
@@ -1012,22 +1070,22 @@ fn _render<'py>(
         let t2 = Instant::now();
         let fb = render(&scene, &render_opts, path);
         let t3 = Instant::now();
+        let covered = fb.depth.iter().filter(|&&d| d != -1.0).count();
         let img = RgbImage::from_framebuffer(&fb);
         let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
         let stats = (
-            ms(t0, t1),
-            ms(t1, t2),
-            ms(t2, t3),
-            scene.stats.input_triangles,
-            scene.stats.behind_eye,
-            scene.stats.nonfinite,
-            // The documented count (an end value of the range is not clamped), not the scene's,
-            // which also counts scalars equal to the top of the range.
-            meshshot_core::framing::clamped_scalars(&mesh, &spec)?.map_or(0, |(n, _, _)| n),
+            [ms(t0, t1), ms(t1, t2), ms(t2, t3)],
+            [
+                scene.stats.input_triangles,
+                scene.stats.behind_eye,
+                scene.stats.nonfinite,
+                covered,
+            ],
+            meshshot_core::framing::clamped_scalars(&mesh, &spec)?,
         );
         Ok((img, stats))
     });
-    let (img, (load_ms, setup_ms, render_ms, input, behind, nonfinite, clamped)) =
+    let (img, ([load_ms, setup_ms, render_ms], [input, behind, nonfinite, covered], clamped)) =
         outcome.map_err(|e| api_err(py, e))?;
     let info = PyDict::new(py);
     info.set_item("demo_ms", load_ms)?;
@@ -1036,6 +1094,8 @@ fn _render<'py>(
     info.set_item("input_triangles", input)?;
     info.set_item("behind_eye", behind)?;
     info.set_item("nonfinite", nonfinite)?;
+    info.set_item("covered_pixels", covered)?;
+    // `(count, lo, hi)`: the scalars outside the colour map's range (an end is inside).
     info.set_item("clamped_scalars", clamped)?;
     Ok((image_array(py, img)?, info))
 }
@@ -1068,6 +1128,14 @@ fn _save_image(
     };
     py.detach(|| write_image(&img, &path, compression))
         .map_err(|e| to_py(py, &e))
+}
+
+/// Checks an output image path before any work (extension, folder), as the command line does.
+#[pyfunction]
+fn _check_output(py: Python<'_>, path: PathBuf) -> PyResult<()> {
+    api::check_image_output(&path)
+        .map(|_| ())
+        .map_err(|e| api_err(py, e))
 }
 
 /// The course image behind `meshshot.course`.
@@ -1122,6 +1190,7 @@ fn _meshshot(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_build_mesh, m)?)?;
     m.add_function(wrap_pyfunction!(_render, m)?)?;
     m.add_function(wrap_pyfunction!(_save_image, m)?)?;
+    m.add_function(wrap_pyfunction!(_check_output, m)?)?;
     m.add_function(wrap_pyfunction!(_course, m)?)?;
     m.add_function(wrap_pyfunction!(_raise_test_error, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -2,6 +2,7 @@
 and a PNG decoder that is not meshshot's (Pillow)."""
 
 import os
+import re
 import subprocess
 from pathlib import Path
 
@@ -53,12 +54,21 @@ class Cli:
         return self.image("render", *args)[0]
 
     def error(self, *args):
-        """The one-line message of a failing command, without the `meshshot: error: ` prefix."""
+        """The one-line message of a failing command, as the Python package words it: without
+        the `meshshot: error: ` prefix (or, for a value the argument parser refused, clap's
+        `error: invalid value 'V' for '--flag <FLAG>': ` frame), flags named as keywords
+        (`--color-by` -> `color_by`)."""
         r = self.run(*args, check=False)
         assert r.returncode == 2, f"expected exit 2, got {r.returncode}: {r.stderr}"
         lines = [l for l in r.stderr.splitlines() if l.startswith("meshshot: error: ")]
-        assert len(lines) == 1, r.stderr
-        return lines[0][len("meshshot: error: "):]
+        if lines:
+            assert len(lines) == 1, r.stderr
+            message = lines[0][len("meshshot: error: "):]
+        else:
+            m = re.match(r"error: invalid value '.*' for '--[a-z-]+ <[A-Z_]+>': (.*)$", r.stderr.splitlines()[0])
+            assert m, r.stderr
+            message = m.group(1)
+        return re.sub(r"--([a-z][a-z-]*)", lambda f: f.group(1).replace("-", "_"), message)
 
 
 def decode_png(path):

@@ -188,8 +188,14 @@ def test_writing_errors(tmp_path, cli):
         meshshot.save_png(img, tmp_path / "x.jpg")
     want = cli.error("render", "--size", "8x8", "--resolution", "8", "-o", tmp_path / "x.jpg")
     assert str(e.value) == want
-    with pytest.raises(meshshot.MeshshotOSError):
-        meshshot.save_png(img, tmp_path / "no_such_dir" / "x.png")
+    missing = tmp_path / "no_such_dir" / "x.png"
+    want = cli.error("render", "--size", "8x8", "--resolution", "8", "-o", missing)
+    with pytest.raises(meshshot.MeshshotError) as e:
+        meshshot.save_png(img, missing)
+    assert str(e.value) == want
+    with pytest.raises(meshshot.MeshshotError) as e:
+        meshshot.render(None, size=(8, 8), resolution=8, output=missing)
+    assert str(e.value) == want
     with pytest.raises(TypeError, match="uint8"):
         meshshot.save_png(img.astype(np.float32), tmp_path / "x.png")
     with pytest.raises(meshshot.MeshshotError, match="shape"):
@@ -203,8 +209,24 @@ def test_clamping_warns_only_outside_the_range(recwarn):
     assert not [w for w in recwarn if issubclass(w.category, meshshot.MeshshotWarning)]
     outside = int(np.sum(np.abs(s.point_data["Elevation"]) > 0.25))
     assert outside > 0
-    with pytest.warns(meshshot.MeshshotWarning, match=f"^{outside} point scalars outside the colour map's range were clamped$"):
+    with pytest.warns(meshshot.MeshshotWarning) as w:
         meshshot.render(s, size=(20, 20), range=(-0.25, 0.25))
+    assert [str(x.message) for x in w] == [
+        f"{outside} point scalars outside the colour map's range [-0.25, 0.25] were clamped"
+    ]
+
+
+def test_an_empty_image_warns_with_the_cli_reason(cli, tmp_path):
+    path = tmp_path / "s.vtk"
+    pv.Sphere().save(path)
+    away = "eye=0,0,5:focus=0,0,10"
+    r = cli.run("render", path, "--size", "20x20", "--camera", away, "-o", tmp_path / "x.png")
+    want = [l[len("warning: "):] for l in r.stderr.splitlines() if l.startswith("warning: the image is empty")]
+    assert len(want) == 1, r.stderr
+    with pytest.warns(meshshot.MeshshotWarning) as w:
+        img = meshshot.render(path, size=(20, 20), camera=away)
+    assert not img.any()
+    assert [str(x.message) for x in w] == [want[0].replace("--camera", "camera")]
 
 
 def test_stats_go_to_stderr(capsys):

@@ -294,3 +294,41 @@ def test_output_file_has_the_cli_bytes(cli, sphere_file, tmp_path):
     cli_a = tmp_path / "cli-a.png"
     meshshot.save_png(meshshot.render(sphere_file, size=(160, 120)), again)
     assert again.read_bytes() == cli_a.read_bytes()
+
+
+def test_contours_equal_the_cli(cli, tmp_path):
+    img = pv.ImageData(dimensions=(14, 12, 10), spacing=(0.2, 0.2, 0.2), origin=(-1.3, -1.1, -0.9))
+    img.point_data["r"] = np.linalg.norm(img.points, axis=1).astype(np.float32)
+    img.point_data["x"] = img.points[:, 0].copy()
+    img.set_active_scalars("r")
+    path = tmp_path / "field.vtk"
+    img.save(path)
+    for kwargs, flags in (
+        ({"contour": [0.8]}, ["--contour", "0.8"]),
+        ({"contour": (0.5, 1.0), "contour_by": "r"}, ["--contour", "0.5,1.0", "--contour-by", "r"]),
+        ({"contour": 0.1, "contour_by": "x", "shading": "flat"}, ["--contour=0.1", "--contour-by", "x", "--shading", "flat"]),
+    ):
+        want = cli.render(path, *SMALL, *flags)
+        assert_same_image(meshshot.render(path, size=(160, 120), **kwargs), want)
+        assert_same_image(meshshot.render(img, size=(160, 120), **kwargs), want)
+
+
+def test_contour_errors_have_the_cli_message(cli, tmp_path):
+    img = pv.ImageData(dimensions=(5, 5, 5))
+    img.point_data["r"] = np.linalg.norm(img.points, axis=1)
+    path = tmp_path / "field.vtk"
+    img.save(path)
+    for kwargs, flags in (
+        ({"contour": [100.0]}, ["--contour", "100"]),
+        ({"contour": [1.0], "contour_by": "nope"}, ["--contour", "1", "--contour-by", "nope"]),
+    ):
+        want = cli.error("render", path, "--size", "20x20", *flags, "-o", tmp_path / "x.png")
+        with pytest.raises(meshshot.MeshshotError) as e:
+            meshshot.render(path, size=(20, 20), **kwargs)
+        assert str(e.value) == want
+    with pytest.raises(meshshot.MeshshotError, match="contour needs an input mesh"):
+        meshshot.render(None, contour=[1.0])
+    with pytest.raises(meshshot.MeshshotError, match="contour_by needs contour"):
+        meshshot.render(path, contour_by="r")
+    with pytest.raises(meshshot.MeshshotError, match="contour needs the data set itself"):
+        meshshot.render(meshshot.read(path), contour=[1.0])

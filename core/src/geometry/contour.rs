@@ -41,20 +41,39 @@ use std::hash::{BuildHasherDefault, Hasher};
 /// Why a contour could not be made.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ContourError {
+    /// The data set has no point array of that name.
     #[error("no point array named {name:?} (point arrays: {available})")]
-    NoSuchArray { name: String, available: String },
+    NoSuchArray {
+        /// The name asked for.
+        name: String,
+        /// The point arrays it has, quoted, comma-separated (`none` when there are none).
+        available: String,
+    },
+    /// The array is not a one-component scalar.
     #[error("point array {name:?} has {components} components; a contour needs a scalar (1)")]
-    NotScalar { name: String, components: usize },
+    NotScalar {
+        /// The array.
+        name: String,
+        /// Its components.
+        components: usize,
+    },
+    /// The array does not have one value per point.
     #[error("point array {name:?} has {tuples} values for {points} points")]
     WrongLength {
+        /// The array.
         name: String,
+        /// Its tuples.
         tuples: usize,
+        /// The data set's points.
         points: usize,
     },
+    /// No iso-value was given.
     #[error("no contour values given")]
     NoValues,
+    /// An iso-value is NaN or infinite.
     #[error("contour value {0} is not a finite number")]
     NonFiniteValue(f64),
+    /// More contour points than `u32` indices can name.
     #[error("the contour has more points than 32-bit indices can name")]
     TooLarge,
 }
