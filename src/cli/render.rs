@@ -16,12 +16,6 @@ use std::time::Instant;
 /// View options shared by `render` and `movie`.
 #[derive(clap::Args, Clone, Debug)]
 pub struct ViewArgs {
-    /// Width of drawn lines (line and poly-line cells, 1-D data) in pixels.
-    #[arg(long, value_name = "PX", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=64))]
-    pub line_width: u32,
-    /// Side of drawn points (vertex cells) in pixels.
-    #[arg(long, value_name = "PX", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=64))]
-    pub point_size: u32,
     /// Draw the isosurfaces of a point scalar at these values instead of the mesh's surface
     /// (image, structured and unstructured data; `--contour-by` names the scalar).
     #[arg(long, value_name = "VALUE[,VALUE...]", value_delimiter = ',', allow_negative_numbers = true)]
@@ -130,8 +124,6 @@ impl ViewArgs {
             two_sided: !self.one_sided,
             renormalize: self.renormalize,
             background: self.background.0,
-            line_width: self.line_width,
-            point_size: self.point_size,
         }
     }
 
