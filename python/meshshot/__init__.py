@@ -50,7 +50,7 @@ __all__ = [
 _RENDER_OPTIONS = (
     "contour", "contour_by", "size", "camera", "shading", "color_by", "cmap", "color_map", "range", "light", "ka", "kd",
     "ks", "alpha", "one_sided", "renormalize", "background", "resolution", "threads", "plain",
-    "output", "compression", "stats",
+    "output", "compression", "stats", "line_width", "point_size",
 )
 
 
@@ -120,6 +120,8 @@ def render(
     threads=0,
     one_sided=False,
     renormalize=True,
+    line_width=1,
+    point_size=1,
     resolution=96,
     plain=False,
     output=None,
@@ -151,6 +153,8 @@ def render(
     threads: worker threads, 0 = all cores (the image is the same for every count).
     one_sided: one-sided diffuse ``max(0, L.N)`` instead of ``|L.N|``.
     renormalize: renormalise interpolated normals per pixel (``False`` is the course's way).
+    line_width, point_size: pixels (1 to 64) of drawn segments (line cells) and points (vertex
+        cells).
     plain: render on the plain (specification) path: the same bytes, one thread.
     output: also write the image there, PNG or PNM by extension (``compression``: ``"fast"``,
         ``"default"`` or ``"best"``), the bytes ``meshshot render -o`` writes.
@@ -187,6 +191,8 @@ def render(
         one_sided=bool(one_sided),
         renormalize=bool(renormalize),
         background=background,
+        line_width=_count("line_width", line_width),
+        point_size=_count("point_size", point_size),
         resolution=resolution,
         threads=threads,
         plain=bool(plain),

@@ -1000,7 +1000,7 @@ fn image_array(py: Python<'_>, img: RgbImage) -> PyResult<Bound<'_, PyArray3<u8>
 /// image and a dict of what happened (stage times, triangle counts, clamped scalars).
 #[pyfunction]
 #[pyo3(signature = (mesh, *, size, camera, shading, color_by, cmap, range, light, ka, kd, ks,
-    alpha, one_sided, renormalize, background, resolution, threads, plain))]
+    alpha, one_sided, renormalize, background, line_width, point_size, resolution, threads, plain))]
 #[allow(clippy::too_many_arguments)]
 fn _render<'py>(
     py: Python<'py>,
@@ -1019,10 +1019,17 @@ fn _render<'py>(
     one_sided: bool,
     renormalize: bool,
     background: Option<&Bound<'py, PyAny>>,
+    line_width: u32,
+    point_size: u32,
     resolution: usize,
     threads: usize,
     plain: bool,
 ) -> PyResult<(Bound<'py, PyArray3<u8>>, Bound<'py, PyDict>)> {
+    for (name, px) in [("line_width", line_width), ("point_size", point_size)] {
+        if !(1..=64).contains(&px) {
+            return Err(bad(py, format!("{name} {px}: must be 1 to 64 pixels")));
+        }
+    }
     let defaults = ViewSpec::default();
     let size = size_of(py, size)?;
     let spec = ViewSpec {
@@ -1053,6 +1060,8 @@ fn _render<'py>(
             Some(b) => color_of(py, "background", b)?,
             None => defaults.background,
         },
+        line_width,
+        point_size,
     };
     // What needs no mesh is checked first, as the command line does.
     spec.validate().map_err(|e| framing_err(py, &e))?;

@@ -3,6 +3,7 @@
 wrong keywords and types are TypeErrors; bad arrays never crash the interpreter."""
 
 import errno
+import warnings
 import subprocess
 import sys
 
@@ -202,18 +203,27 @@ def test_writing_errors(tmp_path, cli):
         meshshot.save_png(img[:, :, 0], tmp_path / "x.png")
 
 
-def test_clamping_warns_only_outside_the_range(recwarn):
+def _cli_warnings(cli, *args):
+    r = cli.run(*args)
+    return [l[len("warning: "):] for l in r.stderr.splitlines() if l.startswith("warning: ")]
+
+
+def test_clamping_warnings_are_the_clis(cli, tmp_path, recwarn):
     s = pv.Sphere(theta_resolution=12, phi_resolution=8).elevation()  # Elevation in [-0.5, 0.5]
-    meshshot.render(s, size=(20, 20))  # the data's own range clamps nothing
+    path = tmp_path / "s.vtk"
+    s.save(path)
+    out = tmp_path / "x.png"
+    # The data's own range clamps nothing, on either side.
+    meshshot.render(s, size=(20, 20))
     meshshot.render(s, size=(20, 20), range=(-0.5, 0.5))
     assert not [w for w in recwarn if issubclass(w.category, meshshot.MeshshotWarning)]
-    outside = int(np.sum(np.abs(s.point_data["Elevation"]) > 0.25))
-    assert outside > 0
-    with pytest.warns(meshshot.MeshshotWarning) as w:
+    assert _cli_warnings(cli, "render", path, "--size", "20x20", "-o", out) == []
+    # A narrower range: the same warnings as the command line's (its words, its count).
+    want = _cli_warnings(cli, "render", path, "--size", "20x20", "--range=-0.25,0.25", "-o", out)
+    with warnings.catch_warnings(record=True) as got:
+        warnings.simplefilter("always")
         meshshot.render(s, size=(20, 20), range=(-0.25, 0.25))
-    assert [str(x.message) for x in w] == [
-        f"{outside} point scalars outside the colour map's range [-0.25, 0.25] were clamped"
-    ]
+    assert [str(w.message) for w in got if issubclass(w.category, meshshot.MeshshotWarning)] == want
 
 
 def test_an_empty_image_warns_with_the_cli_reason(cli, tmp_path):

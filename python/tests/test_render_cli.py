@@ -332,3 +332,21 @@ def test_contour_errors_have_the_cli_message(cli, tmp_path):
         meshshot.render(path, contour_by="r")
     with pytest.raises(meshshot.MeshshotError, match="contour needs the data set itself"):
         meshshot.render(meshshot.read(path), contour=[1.0])
+
+
+def test_lines_and_points_equal_the_cli(cli, tmp_path):
+    rng = np.random.default_rng(11)
+    pts = rng.random((40, 3))
+    lines = np.concatenate([[5, 0, 1, 2, 3, 4], [2, 5, 6], [3, 7, 8, 9]])
+    verts = np.concatenate([[1, i] for i in range(10, 40)])
+    mesh = pv.PolyData(pts, lines=lines, verts=verts)
+    mesh.point_data["s"] = pts[:, 0] * 4.0
+    path = tmp_path / "lp.vtk"
+    mesh.save(path)
+    for kwargs, flags in (
+        ({}, []),
+        ({"line_width": 3, "point_size": 5}, ["--line-width", "3", "--point-size", "5"]),
+    ):
+        assert_same_image(meshshot.render(mesh, size=(160, 120), **kwargs), cli.render(path, *SMALL, *flags))
+    with pytest.raises(meshshot.MeshshotError, match="line_width 0: must be 1 to 64"):
+        meshshot.render(mesh, line_width=0)
