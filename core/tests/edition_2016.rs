@@ -1,6 +1,10 @@
 //! The 2016 edition (per-pixel Phong) on world-space meshes we make ourselves (its input file is
-//! not available): 1E and 1F render, and the specular highlight sits where the mirror direction
-//! says; the component images add up to the full image wherever nothing clamps.
+//! not available): every pixel of 1E and 1F (each term) equals what the naive renderer of
+//! `independent/` (SPEC §5 and §7 written again, with a direct `powf`) gives; the specular
+//! highlight sits where the mirror direction says; the component images add up to the full
+//! image wherever nothing clamps.
+
+mod independent;
 
 use meshshot_core::camera::{get_camera, to_device};
 use meshshot_core::course::{project_1e, project_1f, with_term, Edition};
@@ -125,5 +129,77 @@ fn components_add_up_to_the_full_image_where_nothing_clamps() {
             }
         }
         assert!(compared > 100_000, "only {compared} channels compared");
+    }
+}
+
+/// The sphere as the naive renderer's input.
+fn sphere_input(mesh: &meshshot_core::Mesh) -> independent::Input {
+    let normals = mesh.point_normals().unwrap();
+    independent::Input {
+        positions: mesh.positions.clone(),
+        triangles: mesh
+            .triangles
+            .iter()
+            .map(|t| t.map(|i| i as usize))
+            .collect(),
+        scalars: Some(mesh.point_array("hardyglobal").unwrap().values.clone()),
+        normals: Some(
+            (0..normals.tuples())
+                .map(|i| {
+                    [
+                        normals.tuple(i)[0],
+                        normals.tuple(i)[1],
+                        normals.tuple(i)[2],
+                    ]
+                })
+                .collect(),
+        ),
+        ..independent::Input::default()
+    }
+}
+
+#[test]
+fn edition_2016_sphere_equals_the_naive_renderer_pixel_for_pixel() {
+    let mesh = sphere();
+    let inp = sphere_input(&mesh);
+    let terms = [
+        (ShadeTerm::Total, independent::Term::Total),
+        (ShadeTerm::Ambient, independent::Term::Ambient),
+        (ShadeTerm::Diffuse, independent::Term::Diffuse),
+        (ShadeTerm::Specular, independent::Term::Specular),
+    ];
+    let cases = [
+        (
+            project_1e(&mesh, Edition::E2016, 0, 1000),
+            independent::Rules::project_1e(2016, 0),
+        ),
+        (
+            project_1f(&mesh, Edition::E2016, 0, 1000),
+            independent::Rules::project_1f(2016, 0),
+        ),
+        (
+            project_1f(&mesh, Edition::E2016, 250, 1000),
+            independent::Rules::project_1f(2016, 250),
+        ),
+    ];
+    for (k, (opts, rules)) in cases.iter().enumerate() {
+        for (term, iterm) in terms {
+            let want = independent::render(&inp, &rules.with_term(iterm));
+            let scene = build_scene(&mesh, &with_term(opts, term)).unwrap();
+            for path in [RenderPath::Plain, RenderPath::Fast { threads: 2 }] {
+                let fb = render(&scene, &RenderOptions::default(), path);
+                let differing = (0..want.width * want.height)
+                    .filter(|&i| fb.rgb[3 * i..3 * i + 3] != want.rgb[3 * i..3 * i + 3])
+                    .count();
+                assert_eq!(differing, 0, "case {k} {term:?} {path:?}: pixels differ");
+            }
+            if term == ShadeTerm::Specular {
+                let lit = want.rgb.chunks_exact(3).filter(|p| p != &[0, 0, 0]).count();
+                assert!(
+                    lit > 1_000,
+                    "case {k}: only {lit} pixels with specular light"
+                );
+            }
+        }
     }
 }

@@ -460,3 +460,36 @@ fn a_colour_on_a_byte_boundary_gets_the_exact_powers_byte() {
     // Green 255 * 0.5 * 1.854147 = 236.40 -> 237; blue 255 * 0.25 * 1.854147 = 118.20 -> 119.
     assert_eq!(px(&fb, 6, 6), [101, 237, 119]);
 }
+
+#[test]
+fn a_wide_camera_image_keeps_square_pixels() {
+    // Beyond SPEC (whose images are square): at 2000x1000 the library keeps the vertical angle
+    // and scales x by 1/aspect, so a unit in the focus plane is still 32.98698 pixels both ways
+    // (x: 1000 * cot / 2 / 56.5685 = 32.98698; y: 500 * cot / 56.5685). Frame 0's triangle
+    // F + aU + bV at (0.2, 0.2), (3.2, 0.2), (0.2, 3.2) is then the 4950 pixels of the square
+    // case, moved right by 500: rows 507..=605, columns 1007..=1612 - r.
+    let u = [1.0, 0.0, 0.0];
+    let v = [
+        0.0,
+        std::f64::consts::FRAC_1_SQRT_2,
+        -std::f64::consts::FRAC_1_SQRT_2,
+    ];
+    let at = |a: f64, b: f64| {
+        [
+            a * u[0] + b * v[0],
+            a * u[1] + b * v[1],
+            a * u[2] + b * v[2],
+        ]
+    };
+    let mesh = mesh_of(&[tri([at(0.2, 0.2), at(3.2, 0.2), at(0.2, 3.2)], 2.0)]);
+    let opts = SceneOptions {
+        width: 2000,
+        ..course::project_1e(&mesh, Edition::E2021, 0, 1000)
+    };
+    let fb = draw(&mesh, &opts, &RenderOptions::default());
+    assert_eq!(fb.non_black(), 4950);
+    assert_ne!(px(&fb, 1007, 507), [0, 0, 0]);
+    assert_ne!(px(&fb, 1105, 507), [0, 0, 0]);
+    assert_eq!(px(&fb, 1106, 507), [0, 0, 0]);
+    assert_eq!(px(&fb, 1006, 507), [0, 0, 0]);
+}

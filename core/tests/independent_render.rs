@@ -244,3 +244,28 @@ fn edition_2019_1f_on_random_world_scenes() {
 fn edition_2021_1f_on_random_world_scenes() {
     check_1f(Edition::E2021, 2021, 60);
 }
+
+#[test]
+fn camera_of_every_frame_equals_the_naive_one_bit_for_bit() {
+    // SPEC §6 written again (`independent/camera.rs`): GetCamera's position and the Total matrix
+    // for each of the 1001 frames of the path, compared bit for bit.
+    use meshshot_core::camera::get_camera;
+    for frame in 0..=1000 {
+        let want = Camera::at(frame, 1000);
+        let cam = get_camera(frame, 1000);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(
+            bits(&cam.position),
+            bits(&want.o),
+            "frame {frame}: position"
+        );
+        let total = cam.total_transform(1000, 1000).0;
+        for (r, (got, exp)) in total.iter().zip(&want.total).enumerate() {
+            assert_eq!(
+                bits(got),
+                bits(exp),
+                "frame {frame}: Total row {r}: {got:?} vs {exp:?}"
+            );
+        }
+    }
+}

@@ -43,9 +43,11 @@ fn floats(s: &str) -> Vec<f64> {
         .collect()
 }
 
-fn check_2021_trace(rel: &str, input: &str, how: Printed) {
-    let Some(trace) = refdata(rel) else { return };
-    let Some(input) = refdata(input) else { return };
+/// Checks every printed value of a 2021-edition trace; returns how many printed specular values
+/// were not zero (the only ones that can tell the exponent and Ks apart), or `None` when skipped.
+fn check_2021_trace(rel: &str, input: &str, how: Printed) -> Option<usize> {
+    let trace = refdata(rel)?;
+    let input = refdata(input)?;
     let mesh = meshshot_core::io::read_mesh(&input).unwrap();
     let opts = project_1f(&mesh, Edition::E2021, 0, 1000);
     let cam = get_camera(0, 1000);
@@ -53,6 +55,7 @@ fn check_2021_trace(rel: &str, input: &str, how: Printed) {
     let normals = mesh.point_normals().unwrap();
     let text = std::fs::read_to_string(trace).unwrap();
     let (mut tri, mut vert, mut checked) = (0usize, 0usize, 0usize);
+    let mut nonzero_specular = 0;
     let mut comps = None;
     for line in text.lines() {
         let line = line.trim();
@@ -94,30 +97,45 @@ fn check_2021_trace(rel: &str, input: &str, how: Printed) {
                     for (o, p) in ours.iter().zip(printed) {
                         check(&what, *o, *p, how, 1.0);
                         checked += 1;
+                        if key == "Specular component is" && *p != 0.0 {
+                            nonzero_specular += 1;
+                        }
                     }
                 }
             }
         }
     }
-    println!("{rel}: {checked} values reproduced to the printed precision");
+    println!(
+        "{rel}: {checked} values reproduced to the printed precision, {nonzero_specular} of them \
+         non-zero specular terms"
+    );
     assert!(
         checked >= 10 * 3 * 14,
         "{rel}: only {checked} values checked"
     );
+    Some(nonzero_specular)
 }
 
 #[test]
 fn edition_2021_vertex_shading_matches_the_2021_trace() {
-    check_2021_trace(
+    // Printed with 6 significant digits, the trace's specular terms (as small as 5e-48) are not
+    // zero at 18 of its 30 vertices: those tell Ks 2.8 and alpha 50.5 apart from other values.
+    let nonzero = check_2021_trace(
         "2021/1f/first_ten_shading.txt",
         "2021/proj1f_geometry.vtk",
         Printed::Significant6,
     );
+    if let Some(n) = nonzero {
+        assert_eq!(n, 18, "non-zero specular values checked");
+    }
 }
 
 #[test]
 fn edition_2021_vertex_shading_matches_the_2023_trace() {
-    // The 2023 course worked from the rounded text file, as its answers did.
+    // The 2023 course worked from the rounded text file, as its answers did. Its trace prints 6
+    // decimals, so every specular term shows as 0.000000: this trace checks the light, view,
+    // L.N, diffuse, R and R.V; the specular's constants are checked by the 2021 trace above and
+    // by independent_hand.rs / independent_render.rs.
     check_2021_trace(
         "2023/1f/first_ten_shading.txt",
         "2023/ws_tris.txt",
