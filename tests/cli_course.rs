@@ -109,8 +109,10 @@ fn course_1a_and_1b_write_the_course_images() {
     assert_eq!(o.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&o.stdout).starts_with("0 of 1382400 pixels differ"));
     let o = meshshot(&["diff", a.to_str().unwrap(), b.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(2), "different sizes are an error");
-    assert!(stderr(&o).contains("different sizes"));
+    // Images of different sizes differ (status 1), and both sizes are named.
+    assert_eq!(o.status.code(), Some(1), "different sizes are a difference");
+    let said = format!("{}{}", String::from_utf8_lossy(&o.stdout), stderr(&o));
+    assert!(said.contains("1024x1350") && said.contains("1000x1000"), "{said}");
     // Each against its reference (refdata/README.md), decoded independently of meshshot.
     if let Some(reference) = refdata("2016/1a/allColors.png") {
         assert_same_pixels(&a, &reference);

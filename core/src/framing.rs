@@ -439,23 +439,40 @@ pub fn clamped_scalars(
     mesh: &Mesh,
     spec: &ViewSpec,
 ) -> Result<Option<(usize, f64, f64)>, FramingError> {
-    let ColorSource::Scalar {
-        name: Some(name),
-        map,
-        ..
-    } = color_source(mesh, spec)?
-    else {
+    // The values the colour map sees, and the map: a named point scalar (course-style) or any
+    // point / cell field by its component (magnitude by default).
+    let (array, component, map) = match color_source(mesh, spec)? {
+        ColorSource::Scalar {
+            name: Some(name),
+            map,
+            ..
+        } => (mesh.point_array(&name), Component::Magnitude, map),
+        ColorSource::Field {
+            name,
+            association,
+            component,
+            map,
+        } => {
+            let arrays = match association {
+                Association::Point => &mesh.point_arrays,
+                Association::Cell => &mesh.cell_arrays,
+            };
+            (arrays.iter().find(|a| a.name == name), component, map)
+        }
+        _ => return Ok(None),
+    };
+    let Some(array) = array else {
         return Ok(None);
     };
-    let Some(array) = mesh.point_array(&name) else {
-        return Ok(None);
-    };
+    if let Component::Index(k) = component {
+        if k >= array.components {
+            return Ok(None);
+        }
+    }
     let (lo, hi) = map.range();
-    let n = array
-        .values
-        .iter()
-        .step_by(array.components.max(1))
-        .filter(|v| v.is_nan() || **v < lo || **v > hi)
+    let n = (0..array.tuples())
+        .map(|t| component.value(array.tuple(t)))
+        .filter(|v| v.is_nan() || *v < lo || *v > hi)
         .count();
     Ok(Some((n, lo, hi)))
 }

@@ -342,8 +342,14 @@ fn render_mesh(mesh: &Mesh) -> Framebuffer {
 fn images_equal_images_of_vtk_readers_output() {
     let Some(dir) = generated() else { return };
     for case in cases(dir) {
-        let ours = io::read_mesh(&dir.join(format!("{}.{}", case.name, case.ext))).unwrap();
+        let mut ours = io::read_mesh(&dir.join(format!("{}.{}", case.name, case.ext))).unwrap();
         let theirs = io::read_mesh(&dir.join(format!("{}.vtk", case.name))).unwrap();
+        if case.ext == "ply" {
+            // meshshot draws a PLY file's `edge` elements as lines; vtkPLYReader ignores them,
+            // so VTK's file has none: compare the surfaces.
+            ours.lines.clear();
+            ours.line_cells.clear();
+        }
         let (a, b) = (render_mesh(&ours), render_mesh(&theirs));
         let covered =
             |fb: &Framebuffer| -> Vec<bool> { fb.rgb.chunks(3).map(|p| p != [0, 0, 0]).collect() };
