@@ -1,12 +1,32 @@
 //! Colour maps: a scalar in, an RGB triple in [0, 1] out (the course's map is one instance).
 
-/// A piecewise-linear colour map over ascending breakpoints.
+mod tables;
+
+/// How a scalar finds its colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme {
+    /// The course's rule (SPEC §4): linear between ascending breakpoints, colours as bytes.
+    Piecewise,
+    /// matplotlib's rule (`Colormap.__call__` after `Normalize`): over the range `[lo, hi]` of
+    /// the two breakpoints, `p = (v - lo) / (hi - lo)`, `x = p * N` (N table entries), `x == N`
+    /// becomes `N - 1`, and the colour is entry `trunc(x)`; colours are in [0, 1] as they are.
+    Binned,
+}
+
+/// A colour map: the course's piecewise-linear one or a matplotlib table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ColorMap {
-    /// Ascending breakpoints; `colors[i]` sits at `breakpoints[i]`.
+    /// Ascending breakpoints; `colors[i]` sits at `breakpoints[i]` ([`Scheme::Piecewise`]), or
+    /// the range `[lo, hi]` ([`Scheme::Binned`]).
     pub breakpoints: Vec<f64>,
-    /// Colours as bytes (the course writes them so), divided by 255 when mapped.
+    /// Colours as bytes (the course writes them so), divided by 255 when mapped
+    /// ([`Scheme::Piecewise`]), or the table's entries in [0, 1] ([`Scheme::Binned`]).
     pub colors: Vec<[f64; 3]>,
+    /// The lookup rule.
+    pub scheme: Scheme,
+    /// Binned maps only: `p` is computed on log10 of the value and of the range ends
+    /// (matplotlib's `LogNorm`); a value <= 0 is clamped to the low end.
+    pub log: bool,
 }
 
 /// What a scalar outside the map's range is.
@@ -43,35 +63,66 @@ impl ColorMap {
                 [107.0, 0.0, 0.0],
                 [224.0, 76.0, 76.0],
             ],
+            scheme: Scheme::Piecewise,
+            log: false,
         }
     }
 
-    /// A viridis approximation (9 stops of matplotlib's viridis) over [0, 1].
-    pub fn viridis() -> ColorMap {
-        let stops = [
-            [68.0, 1.0, 84.0],
-            [71.0, 44.0, 122.0],
-            [59.0, 81.0, 139.0],
-            [44.0, 113.0, 142.0],
-            [33.0, 144.0, 141.0],
-            [39.0, 173.0, 129.0],
-            [92.0, 200.0, 99.0],
-            [170.0, 220.0, 50.0],
-            [253.0, 231.0, 37.0],
-        ];
-        let n = stops.len() - 1;
-        ColorMap {
-            breakpoints: (0..=n).map(|i| i as f64 / n as f64).collect(),
-            colors: stops.to_vec(),
-        }
+    /// A matplotlib map by its name (`viridis`, `plasma`, `inferno`, `magma`, `cividis`,
+    /// `turbo`, `coolwarm`, `jet`, `gray`, each also reversed as `NAME_r`) over [0, 1]: the
+    /// published 256-entry table, looked up by matplotlib's rule (see [`Scheme::Binned`]).
+    pub fn matplotlib(name: &str) -> Option<ColorMap> {
+        let (base, reversed) = match name.strip_suffix("_r") {
+            Some(b) => (b, true),
+            None => (name, false),
+        };
+        let table: &[[f64; 3]; 256] = match (base, reversed) {
+            ("viridis", _) => &tables::VIRIDIS,
+            ("plasma", _) => &tables::PLASMA,
+            ("inferno", _) => &tables::INFERNO,
+            ("magma", _) => &tables::MAGMA,
+            ("cividis", _) => &tables::CIVIDIS,
+            ("turbo", _) => &tables::TURBO,
+            // matplotlib recomputes a reversed segmented map: its own table, not the reverse.
+            ("coolwarm", false) => &tables::COOLWARM,
+            ("coolwarm", true) => return Some(Self::binned(&tables::COOLWARM_R, false)),
+            ("jet", false) => &tables::JET,
+            ("jet", true) => return Some(Self::binned(&tables::JET_R, false)),
+            ("gray", false) => &tables::GRAY,
+            ("gray", true) => return Some(Self::binned(&tables::GRAY_R, false)),
+            _ => return None,
+        };
+        Some(Self::binned(table, reversed))
     }
 
-    /// Black to white over [0, 1].
-    pub fn gray() -> ColorMap {
+    fn binned(table: &[[f64; 3]], reversed: bool) -> ColorMap {
+        let mut colors = table.to_vec();
+        if reversed {
+            colors.reverse();
+        }
         ColorMap {
             breakpoints: vec![0.0, 1.0],
-            colors: vec![[0.0; 3], [255.0; 3]],
+            colors,
+            scheme: Scheme::Binned,
+            log: false,
         }
+    }
+
+    /// matplotlib's viridis.
+    pub fn viridis() -> ColorMap {
+        Self::binned(&tables::VIRIDIS, false)
+    }
+
+    /// matplotlib's gray (256 levels from black to white).
+    pub fn gray() -> ColorMap {
+        Self::binned(&tables::GRAY, false)
+    }
+
+    /// The same map on a log10 scale (matplotlib's `LogNorm`): see [`ColorMap::lookup`]. Only
+    /// for a binned map whose range is positive; the caller checks.
+    pub fn log_scaled(mut self) -> ColorMap {
+        self.log = true;
+        self
     }
 
     /// The same colours over a new range `[lo, hi]` (breakpoints moved linearly).
@@ -86,6 +137,8 @@ impl ColorMap {
                 .map(|&x| lo + (x - a) / span * (hi - lo))
                 .collect(),
             colors: self.colors.clone(),
+            scheme: self.scheme,
+            log: self.log,
         }
     }
 
@@ -97,7 +150,13 @@ impl ColorMap {
     /// Maps `v` (SPEC §4): for `lo <= v < hi`, `p = (v - lo) / (hi - lo)` and
     /// `channel = (from + p * (to - from)) / 255`. The course casts its scalar to `f32` first;
     /// callers do that (see [`crate::scene`]).
+    ///
+    /// A binned map follows [`Scheme::Binned`]: inside for `lo <= v <= hi`, clamped to the
+    /// first or last entry outside (NaN: the first).
     pub fn lookup(&self, v: f64) -> Lookup {
+        if self.scheme == Scheme::Binned {
+            return self.lookup_binned(v);
+        }
         let bp = &self.breakpoints;
         let last = bp.len() - 1;
         if v.is_nan() || v < bp[0] {
@@ -119,6 +178,49 @@ impl ColorMap {
             }
         }
         Lookup::Clamped(self.byte_color(last))
+    }
+
+    fn lookup_binned(&self, v: f64) -> Lookup {
+        let n = self.colors.len();
+        let (lo, hi) = self.range();
+        let first = self.colors[0];
+        let last = self.colors[n - 1];
+        if v.is_nan() {
+            return Lookup::Clamped(first);
+        }
+        // matplotlib's Normalize: `(v - vmin) / (vmax - vmin)`; LogNorm the same on log10s.
+        let p = if self.log {
+            if v <= 0.0 {
+                return Lookup::Clamped(first);
+            }
+            let (tl, th) = (lo.log10(), hi.log10());
+            (v.log10() - tl) / (th - tl)
+        } else {
+            (v - lo) / (hi - lo)
+        };
+        let mut x = p * n as f64;
+        if x == n as f64 {
+            x = (n - 1) as f64;
+        }
+        if x < 0.0 || x.is_nan() {
+            return Lookup::Clamped(first);
+        }
+        if x >= n as f64 {
+            return Lookup::Clamped(last);
+        }
+        Lookup::Inside(self.colors[x as usize])
+    }
+
+    /// The colour drawn for position `t` in [0, 1] along the map (a scalar bar's row), in [0, 1].
+    /// A binned map takes entry `trunc(t * N)` (the last for `t >= 1`), whatever its scale.
+    pub fn at_fraction(&self, t: f64) -> [f64; 3] {
+        let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+        if self.scheme == Scheme::Binned {
+            let n = self.colors.len();
+            return self.colors[((t * n as f64) as usize).min(n - 1)];
+        }
+        let (lo, hi) = self.range();
+        self.lookup(lo + t * (hi - lo)).color()
     }
 
     fn byte_color(&self, i: usize) -> [f64; 3] {

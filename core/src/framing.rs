@@ -6,7 +6,7 @@
 
 use crate::camera::{get_camera, Camera};
 use crate::color_map::ColorMap;
-use crate::math::{add, cross, length, normalize, scale, sub, Vec3};
+use crate::math::{add, cross, dot, length, normalize, scale, sub, Vec3};
 use crate::mesh::{ArrayKind, Mesh};
 use crate::render::RenderOptions;
 use crate::scene::{
@@ -110,14 +110,81 @@ pub fn parse_vec3(s: &str) -> Result<Vec3, String> {
     Ok(out)
 }
 
-/// Named colour maps.
+/// Named colour maps: the course's, and matplotlib's tables (each also reversed, `_r`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum MapName {
     /// The course's map over [1, 6) (rescaled to --range when given).
     Course,
     #[default]
     Viridis,
+    Plasma,
+    Inferno,
+    Magma,
+    Cividis,
+    Turbo,
+    Coolwarm,
+    Jet,
     Gray,
+    ViridisR,
+    PlasmaR,
+    InfernoR,
+    MagmaR,
+    CividisR,
+    TurboR,
+    CoolwarmR,
+    JetR,
+    GrayR,
+}
+
+impl MapName {
+    /// The map over [0, 1] (the course's over [1, 6)).
+    pub fn color_map(self) -> ColorMap {
+        use crate::named::Named;
+        match self {
+            MapName::Course => ColorMap::course(),
+            other => ColorMap::matplotlib(other.name()).expect("every map name has a table"),
+        }
+    }
+}
+
+/// Perspective (the course's) or orthographic (parallel) projection.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ProjectionKind {
+    #[default]
+    Perspective,
+    /// Parallel rays: a world length maps to the same pixels at every depth.
+    Orthographic,
+}
+
+/// The usual axis-aligned views, PyVista's conventions (`Plotter.view_xy()` ...): the first
+/// axis points right, the second up, the eye on the positive side of the third (`xy`: looking
+/// down -z with +y up). `iso` is PyVista's isometric view: the eye towards (1, 1, 1), +z up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ViewPreset {
+    Xy,
+    Xz,
+    Yz,
+    Yx,
+    Zx,
+    Zy,
+    Iso,
+}
+
+impl ViewPreset {
+    /// The direction from the focus to the eye, and the up vector (PyVista 0.4x, measured:
+    /// `view_xz` puts the eye at -y with +z up, `view_yz` at +x with +z up, `view_yx` at -z with
+    /// +x up, `view_zx` at +y with +x up, `view_zy` at -x with +y up).
+    pub fn eye_direction_and_up(self) -> (Vec3, Vec3) {
+        match self {
+            ViewPreset::Xy => ([0.0, 0.0, 1.0], [0.0, 1.0, 0.0]),
+            ViewPreset::Xz => ([0.0, -1.0, 0.0], [0.0, 0.0, 1.0]),
+            ViewPreset::Yz => ([1.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
+            ViewPreset::Yx => ([0.0, 0.0, -1.0], [1.0, 0.0, 0.0]),
+            ViewPreset::Zx => ([0.0, 1.0, 0.0], [1.0, 0.0, 0.0]),
+            ViewPreset::Zy => ([-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+            ViewPreset::Iso => ([1.0, 1.0, 1.0], [0.0, 0.0, 1.0]),
+        }
+    }
 }
 
 /// A general user's view choices.
@@ -142,6 +209,23 @@ pub struct ViewSpec {
     pub two_sided: bool,
     pub renormalize: bool,
     pub background: [u8; 3],
+    /// One colour for the whole mesh (bytes), overriding its data (`None`: colour by data).
+    pub color: Option<[u8; 3]>,
+    /// Map log10 of the scalars (matplotlib's `LogNorm`); needs a positive range.
+    pub log_scale: bool,
+    /// Perspective or orthographic.
+    pub projection: ProjectionKind,
+    /// Orthographic only: half the picture's height in world units (`None`: the mesh fits).
+    pub parallel_scale: Option<f64>,
+    /// An axis-aligned view framing the mesh, in place of `camera` (`None`: `camera`).
+    pub view: Option<ViewPreset>,
+    /// Magnification of the framed views (orbit and `view`): the camera moves `zoom` times
+    /// closer, or the parallel scale shrinks `zoom` times. 1: as framed.
+    pub zoom: f64,
+    /// Supersampling factor N (1 to 8): the picture is the N-times-larger render box-filtered.
+    pub ssaa: usize,
+    /// An RGBA picture whose alpha is 0 where no fragment landed (`background` gives their RGB).
+    pub transparent: bool,
 }
 
 impl Default for ViewSpec {
@@ -165,6 +249,14 @@ impl Default for ViewSpec {
             two_sided: true,
             renormalize: true,
             background: [0, 0, 0],
+            color: None,
+            log_scale: false,
+            projection: ProjectionKind::Perspective,
+            parallel_scale: None,
+            view: None,
+            zoom: 1.0,
+            ssaa: 1,
+            transparent: false,
         }
     }
 }
@@ -190,6 +282,14 @@ pub enum FramingError {
     },
     #[error("the light direction {0:?} has no direction (zero length, or too small or large to normalise)")]
     BadLight(Vec3),
+    #[error("the meshes together have more points than meshshot indexes (4294967295)")]
+    TooManyPoints,
+    #[error("an orthographic view draws a transformed mesh: build it with framing::prepare")]
+    NeedsPrepare,
+    #[error("a log scale needs a positive range, and the range is [{lo}, {hi}]")]
+    LogScale { lo: f64, hi: f64 },
+    #[error("the log scale is for matplotlib's maps, not the course's")]
+    LogScaleCourse,
     #[error("the mesh's coordinates are out of the range meshshot can frame (bounding box {lo:?} to {hi:?}): {why}")]
     OutOfRange {
         lo: Vec3,
@@ -220,7 +320,60 @@ pub fn orbit_camera(center: Vec3, radius: f64, frame: i64, frames: i64) -> Camer
 /// parallel to the view, an eye on the focus, or a mesh too large (beyond about 1e150, where the
 /// projection overflows) or too small (below about 1e-150, where squares underflow) to frame.
 pub fn camera_for(mesh: &Mesh, spec: &ViewSpec) -> Result<Camera, FramingError> {
-    match spec.camera {
+    let framed = spec.view.is_some() || matches!(spec.camera, CameraSpec::Orbit { .. });
+    let mut camera = camera_unzoomed(mesh, spec)?;
+    if framed && spec.zoom != 1.0 {
+        // The eye moves along the view line: distance / zoom, the clip planes with it.
+        let dist = length(sub(camera.position, camera.focus));
+        let dir = normalize(sub(camera.position, camera.focus));
+        let radius = (camera.far - dist) / 1.5;
+        let d = dist / spec.zoom;
+        camera.position = add(camera.focus, scale(dir, d));
+        camera.near = (d - radius * 1.5).max(d * 1e-3);
+        camera.far = d + radius * 1.5;
+        if !camera_is_sound(&camera) {
+            let (lo, hi) = mesh.bounds().ok_or(FramingError::Empty)?;
+            return Err(FramingError::OutOfRange {
+                lo,
+                hi,
+                why: "the zoomed camera's distances overflow or underflow",
+            });
+        }
+    }
+    Ok(camera)
+}
+
+fn camera_unzoomed(mesh: &Mesh, spec: &ViewSpec) -> Result<Camera, FramingError> {
+    let camera_spec = match spec.view {
+        Some(view) => {
+            let (lo, hi) = mesh.bounds().ok_or(FramingError::Empty)?;
+            let center = scale(add(lo, hi), 0.5);
+            let (dir, up) = view.eye_direction_and_up();
+            // The orbit's framing along the preset's direction (frame 0 of the orbit only
+            // supplies the distance rule; the eye is placed below).
+            let orbit = CameraSpec::Orbit {
+                frame: 0,
+                frames: 1000,
+            };
+            let base = camera_unzoomed(
+                mesh,
+                &ViewSpec {
+                    camera: orbit,
+                    view: None,
+                    ..spec.clone()
+                },
+            )?;
+            let dist = length(sub(base.position, base.focus));
+            return Ok(Camera {
+                position: add(center, scale(normalize(dir), dist)),
+                focus: center,
+                up,
+                ..base
+            });
+        }
+        None => spec.camera,
+    };
+    match camera_spec {
         CameraSpec::Orbit { frame, frames } => {
             let (lo, hi) = mesh.bounds().ok_or(FramingError::Empty)?;
             let center = scale(add(lo, hi), 0.5);
@@ -343,6 +496,28 @@ impl ViewSpec {
                 return Err(FramingError::BadLight(l));
             }
         }
+        let positive = |name: &'static str, value: f64, why: &'static str| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(FramingError::BadNumber { name, value, why })
+            }
+        };
+        positive("zoom", self.zoom, "the zoom must be a finite number > 0")?;
+        if let Some(ps) = self.parallel_scale {
+            positive(
+                "parallel_scale",
+                ps,
+                "the parallel scale must be a finite number > 0",
+            )?;
+        }
+        if !(1..=8).contains(&self.ssaa) {
+            return Err(FramingError::BadNumber {
+                name: "ssaa",
+                value: self.ssaa as f64,
+                why: "the supersampling factor must be 1 to 8",
+            });
+        }
         if let CameraSpec::Explicit { angle, .. } = self.camera {
             if !(angle > 0.0 && angle < 180.0) {
                 return Err(FramingError::BadNumber {
@@ -357,6 +532,9 @@ impl ViewSpec {
 }
 
 fn color_source(mesh: &Mesh, spec: &ViewSpec) -> Result<ColorSource, FramingError> {
+    if let Some(c) = spec.color {
+        return Ok(ColorSource::Constant(c.map(|b| b as f64 / 255.0)));
+    }
     let array = match &spec.color_by {
         Some(name) => Some(
             mesh.point_array(name)
@@ -377,19 +555,25 @@ fn color_source(mesh: &Mesh, spec: &ViewSpec) -> Result<ColorSource, FramingErro
         });
     }
     let data_range = array.range(0).unwrap_or((0.0, 1.0));
+    Ok(ColorSource::Scalar {
+        name: Some(array.name.clone()),
+        map: scalar_map(spec, data_range)?,
+        course: false,
+    })
+}
+
+/// The colour map a spec draws scalars of `data_range` with (its range: `spec.range`, else the
+/// data's; the course's map keeps [1, 6) unless a range is given).
+pub fn scalar_map(spec: &ViewSpec, data_range: (f64, f64)) -> Result<ColorMap, FramingError> {
     let in_course_range = data_range.0 >= 1.0 && data_range.1 < 6.0;
-    let map_name = spec
-        .color_map
-        .unwrap_or(if in_course_range && spec.range.is_none() {
+    let map_name = spec.color_map.unwrap_or(
+        if in_course_range && spec.range.is_none() && !spec.log_scale {
             MapName::Course
         } else {
             MapName::Viridis
-        });
-    let base = match map_name {
-        MapName::Course => ColorMap::course(),
-        MapName::Viridis => ColorMap::viridis(),
-        MapName::Gray => ColorMap::gray(),
-    };
+        },
+    );
+    let base = map_name.color_map();
     let map = match (spec.range, map_name) {
         (Some((lo, hi)), _) => base.rescaled(lo, hi),
         (None, MapName::Course) => base,
@@ -398,10 +582,28 @@ fn color_source(mesh: &Mesh, spec: &ViewSpec) -> Result<ColorSource, FramingErro
             base.rescaled(lo, if hi > lo { hi } else { lo + 1.0 })
         }
     };
-    Ok(ColorSource::Scalar {
-        name: Some(array.name.clone()),
-        map,
-        course: false,
+    if !spec.log_scale {
+        return Ok(map);
+    }
+    if map_name == MapName::Course {
+        return Err(FramingError::LogScaleCourse);
+    }
+    let (lo, hi) = map.range();
+    if !(lo > 0.0 && hi > lo) {
+        return Err(FramingError::LogScale { lo, hi });
+    }
+    Ok(map.log_scaled())
+}
+
+/// The scalar bar's subject: the colouring array's name and the map it is drawn with (`None`
+/// when the mesh is coloured by a solid colour or a colour array).
+pub fn scalar_bar_source(
+    mesh: &Mesh,
+    spec: &ViewSpec,
+) -> Result<Option<(String, ColorMap)>, FramingError> {
+    Ok(match color_source(mesh, spec)? {
+        ColorSource::Scalar { name, map, .. } => Some((name.unwrap_or_default(), map)),
+        _ => None,
     })
 }
 
@@ -434,15 +636,31 @@ pub fn clamped_scalars(
 }
 
 /// Scene and render options for a general render of `mesh`.
+///
+/// An orthographic spec draws a transformed copy of the mesh: use [`prepare`], which returns
+/// it with the options (this function refuses one).
 pub fn general_options(
     mesh: &Mesh,
     spec: &ViewSpec,
 ) -> Result<(SceneOptions, RenderOptions), FramingError> {
+    if spec.projection == ProjectionKind::Orthographic {
+        return Err(FramingError::NeedsPrepare);
+    }
+    general_options_at(mesh, spec, spec.width, spec.height)
+}
+
+/// [`general_options`] at a given image size (the supersampled one).
+fn general_options_at(
+    mesh: &Mesh,
+    spec: &ViewSpec,
+    width: usize,
+    height: usize,
+) -> Result<(SceneOptions, RenderOptions), FramingError> {
     spec.validate()?;
     let camera = camera_for(mesh, spec)?;
     let opts = SceneOptions {
-        width: spec.width,
-        height: spec.height,
+        width,
+        height,
         projection: Projection::Camera(camera),
         colors: color_source(mesh, spec)?,
         flat_color: false,
@@ -477,6 +695,119 @@ pub fn general_options(
     Ok((opts, render))
 }
 
+/// What [`prepare`] returns: the mesh to build the scene from (the input, or for an orthographic
+/// view its copy in device coordinates) and the options, at the rendered size (the picture's
+/// size times `ssaa`).
+#[derive(Debug, Clone)]
+pub struct Prepared<'a> {
+    pub mesh: std::borrow::Cow<'a, Mesh>,
+    pub scene: SceneOptions,
+    pub render: RenderOptions,
+}
+
+/// The mesh and options that render `spec`'s picture at `ssaa` times its size.
+///
+/// Orthographic: with the camera's frame `(u, v, w)` at eye `O`, far distance `f` and
+/// `s = (H / 2) / parallel_scale` (H the rendered height), point `P` goes to device
+/// `(W/2 + s·((P-O)·u), H/2 + s·((P-O)·v), s·((P-O)·w + f) - 1)` -- a rotation, a uniform scale
+/// and a shift, so normals keep their directions -- and is drawn with the identity projection;
+/// file normals `N` become `(N·u, N·v, N·w)`, the headlight is `(0, 0, 1)`, a fixed light is
+/// rotated like a normal, and the view direction is `(0, 0, 1)` everywhere. The default
+/// parallel scale is the perspective view's half-height at the focus, over `zoom`.
+pub fn prepare<'a>(mesh: &'a Mesh, spec: &ViewSpec) -> Result<Prepared<'a>, FramingError> {
+    spec.validate()?;
+    let width = spec.width * spec.ssaa;
+    let height = spec.height * spec.ssaa;
+    let (mut scene, render) = general_options_at(mesh, spec, width, height)?;
+    if spec.projection == ProjectionKind::Perspective {
+        return Ok(Prepared {
+            mesh: std::borrow::Cow::Borrowed(mesh),
+            scene,
+            render,
+        });
+    }
+    let Projection::Camera(camera) = scene.projection else {
+        unreachable!("general options use a camera")
+    };
+    let f = camera.frame();
+    let dist = length(sub(camera.position, camera.focus));
+    let framed = spec.view.is_some() || matches!(spec.camera, CameraSpec::Orbit { .. });
+    let half_height = match spec.parallel_scale {
+        Some(ps) if framed => ps / spec.zoom,
+        Some(ps) => ps,
+        // The zoom is already in the camera's distance.
+        None => dist * (camera.angle / 2.0).tan(),
+    };
+    let s = (height as f64 / 2.0) / half_height;
+    let (hw, hh) = (width as f64 / 2.0, height as f64 / 2.0);
+    let rotate = |n: Vec3| [dot(n, f.u), dot(n, f.v), dot(n, f.w)];
+    let mut out = mesh.clone();
+    for p in &mut out.positions {
+        let c = rotate(sub(*p, f.o));
+        *p = [hw + s * c[0], hh + s * c[1], s * (c[2] + camera.far) - 1.0];
+    }
+    for a in &mut out.point_arrays {
+        if a.kind == ArrayKind::Normals && a.components == 3 {
+            for t in a.values.chunks_exact_mut(3) {
+                let r = rotate([t[0], t[1], t[2]]);
+                t.copy_from_slice(&r);
+            }
+        }
+    }
+    scene.projection = Projection::Identity;
+    if let Some(l) = spec.light {
+        scene.lighting.light_dir = normalize(rotate(normalize(l)));
+    }
+    Ok(Prepared {
+        mesh: std::borrow::Cow::Owned(out),
+        scene,
+        render,
+    })
+}
+
+/// The meshes drawn together as one, in the order given: points appended, triangles, lines and
+/// vertices re-indexed, and each point array kept when every mesh has one of that name with the
+/// same components (a mesh that lacks it drops it). Cell arrays are dropped.
+pub fn combine(meshes: &[Mesh]) -> Result<Mesh, FramingError> {
+    let Some(first) = meshes.first() else {
+        return Err(FramingError::Empty);
+    };
+    if meshes.len() == 1 {
+        return Ok(first.clone());
+    }
+    let mut out = Mesh {
+        format: first.format.clone(),
+        ..Mesh::default()
+    };
+    for m in meshes {
+        let base = u32::try_from(out.positions.len())
+            .ok()
+            .filter(|b| b.checked_add(m.positions.len() as u32).is_some() && m.positions.len() < u32::MAX as usize)
+            .ok_or(FramingError::TooManyPoints)?;
+        out.positions.extend_from_slice(&m.positions);
+        out.triangles
+            .extend(m.triangles.iter().map(|t| t.map(|k| k + base)));
+        out.lines.extend(m.lines.iter().map(|l| l.map(|k| k + base)));
+        out.vertices.extend(m.vertices.iter().map(|k| k + base));
+    }
+    for a in &first.point_arrays {
+        let parts: Option<Vec<&crate::mesh::DataArray>> = meshes
+            .iter()
+            .map(|m| {
+                m.point_arrays
+                    .iter()
+                    .find(|b| b.name == a.name && b.components == a.components && b.kind == a.kind)
+            })
+            .collect();
+        if let Some(parts) = parts {
+            let mut merged = a.clone();
+            merged.values = parts.iter().flat_map(|p| p.values.iter().copied()).collect();
+            out.point_arrays.push(merged);
+        }
+    }
+    Ok(out)
+}
+
 /// The built-in demo scene's mesh: an isosurface of a smooth procedural field, made in memory.
 pub fn demo_mesh(resolution: usize) -> Mesh {
     crate::generate::isosurface(resolution)
@@ -485,7 +816,38 @@ pub fn demo_mesh(resolution: usize) -> Mesh {
 crate::named::named_enum!(MapName, "colour map", {
     Course => "course",
     Viridis => "viridis",
+    Plasma => "plasma",
+    Inferno => "inferno",
+    Magma => "magma",
+    Cividis => "cividis",
+    Turbo => "turbo",
+    Coolwarm => "coolwarm",
+    Jet => "jet",
     Gray => "gray",
+    ViridisR => "viridis_r",
+    PlasmaR => "plasma_r",
+    InfernoR => "inferno_r",
+    MagmaR => "magma_r",
+    CividisR => "cividis_r",
+    TurboR => "turbo_r",
+    CoolwarmR => "coolwarm_r",
+    JetR => "jet_r",
+    GrayR => "gray_r",
+});
+
+crate::named::named_enum!(ProjectionKind, "projection", {
+    Perspective => "perspective",
+    Orthographic => "orthographic",
+});
+
+crate::named::named_enum!(ViewPreset, "view", {
+    Xy => "xy",
+    Xz => "xz",
+    Yz => "yz",
+    Yx => "yx",
+    Zx => "zx",
+    Zy => "zy",
+    Iso => "iso",
 });
 
 #[cfg(test)]
