@@ -122,6 +122,8 @@ pub mod mesh;
 pub mod movie;
 pub mod named;
 pub mod normals;
+pub mod overlay;
+pub mod postprocess;
 pub mod raster;
 pub mod render;
 pub mod scene;

@@ -7,7 +7,7 @@ use crate::cli::render::{with_hint, ViewArgs};
 use anyhow::bail;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use meshshot_core::course::{self, Edition};
-use meshshot_core::framing::{general_options, CameraSpec};
+use meshshot_core::framing::{prepare, CameraSpec};
 use meshshot_core::io::image::PngCompression;
 use meshshot_core::movie::{
     run_movie, FramePattern, FrameRate, MovieError, MovieJob, MovieReport, NoProgress, Progress,
@@ -276,15 +276,18 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         if !matches!(spec0.camera, CameraSpec::Orbit { .. }) && !args.quiet {
             eprintln!("note: an explicit --camera does not move: every frame is the same image");
         }
+        if spec0.transparent {
+            bail!("--background transparent: movie frames are RGB; use a colour");
+        }
         // Fail on a bad option before starting the workers.
-        general_options(&mesh, &spec0).map_err(with_hint)?;
+        prepare(&mesh, &spec0).map_err(with_hint)?;
         let view = &args.view;
         run_movie(
             &job,
             |i| -> anyhow::Result<_> {
                 let spec = view.spec(Some((i, frames)));
-                let (opts, render_opts) = general_options(&mesh, &spec)?;
-                Ok((build_scene(&mesh, &opts)?, render_opts))
+                let prepared = prepare(&mesh, &spec)?;
+                Ok((build_scene(&prepared.mesh, &prepared.scene)?, prepared.render))
             },
             progress.as_ref(),
         )

@@ -5,13 +5,33 @@ use super::output::{check_image_memory, check_image_output, warn_if_empty};
 use super::stages::Stages;
 use anyhow::{bail, Context};
 use meshshot_core::framing::{
-    clamped_scalars, general_options, parse_vec3, CameraSpec, FramingError, MapName, ViewSpec,
+    clamped_scalars, combine, parse_vec3, prepare, scalar_bar_source, CameraSpec, FramingError,
+    MapName, ProjectionKind, ViewPreset, ViewSpec,
 };
 use meshshot_core::io::image::PngCompression;
+use meshshot_core::overlay::{text_color_for, BarPosition, Overlay, ScalarBar};
 use meshshot_core::scene::{build_scene, ShadingMode};
 use meshshot_core::text::{Color, Size};
 use std::path::PathBuf;
 use std::time::Instant;
+
+/// A background: a colour, or `transparent` (an RGBA PNG whose uncovered pixels have alpha 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Background {
+    Color(Color),
+    Transparent,
+}
+
+impl std::str::FromStr for Background {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Background, String> {
+        if s.trim().eq_ignore_ascii_case("transparent") {
+            return Ok(Background::Transparent);
+        }
+        s.parse().map(Background::Color)
+    }
+}
 
 /// View options shared by `render` and `movie`.
 #[derive(clap::Args, Clone, Debug)]
@@ -29,9 +49,30 @@ pub struct ViewArgs {
     /// Point array to colour by (default: the first scalar, else a colour array).
     #[arg(long, value_name = "ARRAY")]
     pub color_by: Option<String>,
-    /// Colour map (default: course when the data lies in [1, 6), else viridis).
+    /// Colour map (default: course when the data lies in [1, 6), else viridis): course, or
+    /// matplotlib's viridis, plasma, inferno, magma, cividis, turbo, coolwarm, jet, gray, each
+    /// also reversed (`viridis_r`, ...).
     #[arg(long, value_parser = super::named::<MapName>())]
     pub color_map: Option<MapName>,
+    /// Map log10 of the scalars (matplotlib's LogNorm); the range must be positive.
+    #[arg(long)]
+    pub log_scale: bool,
+    /// One colour for the whole mesh, overriding its data: a name, `#rrggbb` or `r,g,b`.
+    #[arg(long)]
+    pub color: Option<Color>,
+    /// Projection: perspective or orthographic.
+    #[arg(long, value_parser = super::named::<ProjectionKind>(), default_value = "perspective")]
+    pub projection: ProjectionKind,
+    /// Orthographic: half the picture's height in world units (default: the mesh fits).
+    #[arg(long)]
+    pub parallel_scale: Option<f64>,
+    /// An axis view framing the mesh, in place of --camera (PyVista's: xy looks down -z with +y
+    /// up; xz, yz, yx, zx, zy; iso).
+    #[arg(long, value_parser = super::named::<ViewPreset>())]
+    pub view: Option<ViewPreset>,
+    /// Magnification of the framed views (orbit cameras and --view): > 1 is closer.
+    #[arg(long, default_value_t = 1.0)]
+    pub zoom: f64,
     /// Scalar range mapped onto the colour map, `lo,hi` (default: the data's range).
     #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
     pub range: Option<(f64, f64)>,
@@ -57,9 +98,10 @@ pub struct ViewArgs {
     #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
     pub renormalize: bool,
     /// Background colour: `r,g,b` bytes, `#rrggbb` or a CSS colour name (black, white,
-    /// steelblue, ...).
+    /// steelblue, ...), or `transparent` (render only: an RGBA PNG, alpha 0 where nothing was
+    /// drawn).
     #[arg(long, default_value = "black")]
-    pub background: Color,
+    pub background: Background,
     /// Grid cells per axis of the demo isosurface (used when there is no input).
     #[arg(long, default_value_t = 96)]
     pub resolution: usize,
@@ -75,8 +117,16 @@ pub fn framing_hint(e: &FramingError) -> Option<&'static str> {
             "kd" => "--kd",
             "ks" => "--ks",
             "alpha" => "--alpha",
+            "zoom" => "--zoom",
+            "parallel_scale" => "--parallel-scale",
+            "ssaa" => "--ssaa",
             _ => "--camera",
         },
+        FramingError::LogScale { .. } | FramingError::LogScaleCourse => {
+            "--log-scale (and --range, --color-map)"
+        }
+        FramingError::TooManyPoints => "the inputs",
+        FramingError::NeedsPrepare => return None,
         FramingError::BadLight(_) => "--light",
         FramingError::OutOfRange { .. } => "the input's coordinates, or --camera",
         FramingError::Empty => return None,
@@ -116,7 +166,18 @@ impl ViewArgs {
             alpha: self.alpha,
             two_sided: !self.one_sided,
             renormalize: self.renormalize,
-            background: self.background.0,
+            background: match self.background {
+                Background::Color(c) => c.0,
+                Background::Transparent => [0, 0, 0],
+            },
+            color: self.color.map(|c| c.0),
+            log_scale: self.log_scale,
+            projection: self.projection,
+            parallel_scale: self.parallel_scale,
+            view: self.view,
+            zoom: self.zoom,
+            ssaa: 1,
+            transparent: self.background == Background::Transparent,
         }
     }
 
@@ -143,9 +204,9 @@ impl ViewArgs {
     after_help = "Examples:\n  meshshot render -o demo.png                       (the built-in demo scene)\n  meshshot render mesh.vtk -o out.png --size 1920x1080 --camera orbit:250/1000\n  meshshot render mesh.vtk -o out.png --camera eye=0,0,50:focus=0,0,0:up=0,1,0:angle=30 --shading gouraud"
 )]
 pub struct RenderArgs {
-    /// Input mesh (.vtk or the course's .txt triangle format; `-`: standard input). None: the
-    /// demo scene.
-    pub input: Option<PathBuf>,
+    /// Input meshes (any format `meshshot info` reads; `-`: standard input), drawn together in
+    /// the order given and framed as one. None: the demo scene.
+    pub input: Vec<PathBuf>,
     /// Output image (.png, .pnm or .ppm), in a folder that exists.
     #[arg(short, long, default_value = "meshshot.png")]
     pub output: PathBuf,
@@ -163,24 +224,94 @@ pub struct RenderArgs {
     /// Print the time of each stage and the triangle counts.
     #[arg(long)]
     pub stats: bool,
+    #[command(flatten)]
+    pub picture: PictureArgs,
+}
+
+/// The finishing options of `render`: anti-aliasing and annotations.
+#[derive(clap::Args, Clone, Debug)]
+pub struct PictureArgs {
+    /// Anti-aliasing: render N times larger and box-filter each NxN block (1 to 8).
+    #[arg(long, default_value_t = 1)]
+    pub ssaa: usize,
+    /// Draw a scalar bar: the colour map, its range, tick labels, the array's name.
+    #[arg(long)]
+    pub scalar_bar: bool,
+    /// Where the scalar bar goes: right or bottom.
+    #[arg(long, value_parser = super::named::<BarPosition>(), default_value = "right")]
+    pub scalar_bar_position: BarPosition,
+    /// Labelled values on the scalar bar (3 to 7).
+    #[arg(long, default_value_t = 5)]
+    pub scalar_bar_ticks: usize,
+    /// A title along the top edge.
+    #[arg(long)]
+    pub title: Option<String>,
+    /// Colour of the title and the scalar bar's text (default: black or white, whichever reads
+    /// on the background).
+    #[arg(long)]
+    pub text_color: Option<Color>,
+}
+
+impl PictureArgs {
+    fn validate(&self) -> anyhow::Result<()> {
+        if !(1..=8).contains(&self.ssaa) {
+            bail!("--ssaa must be 1 to 8");
+        }
+        if !(3..=7).contains(&self.scalar_bar_ticks) {
+            bail!("--scalar-bar-ticks must be 3 to 7");
+        }
+        Ok(())
+    }
 }
 
 pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
     // Everything that needs no mesh is checked before the (possibly long) read.
-    check_image_output(&args.output)?;
+    let format = check_image_output(&args.output)?;
     args.view.validate()?;
-    check_image_memory(args.view.size.width, args.view.size.height, 1)?;
+    args.picture.validate()?;
+    let transparent = args.view.background == Background::Transparent;
+    if transparent && format != meshshot_core::io::image::ImageFormat::Png {
+        bail!(
+            "{}: --background transparent needs a .png output (PNM has no alpha channel)",
+            args.output.display()
+        );
+    }
+    let ssaa = args.picture.ssaa;
+    check_image_memory(args.view.size.width * ssaa, args.view.size.height * ssaa, 1)?;
     let mut stages = Stages::default();
     let t = Instant::now();
-    let mesh = args.view.load(args.input.as_deref())?;
+    let mesh = if args.input.is_empty() {
+        args.view.load(None)?
+    } else {
+        let meshes = args
+            .input
+            .iter()
+            .map(|p| args.view.load(Some(p)))
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        combine(&meshes).map_err(with_hint)?
+    };
     stages.read = t.elapsed();
-    let spec = args.view.spec(None);
+    let spec = ViewSpec {
+        ssaa,
+        ..args.view.spec(None)
+    };
     let t = Instant::now();
-    let (opts, render_opts) = general_options(&mesh, &spec).map_err(with_hint)?;
-    let scene = build_scene(&mesh, &opts).context("building the scene")?;
+    let prepared = prepare(&mesh, &spec).map_err(with_hint)?;
+    let scene = build_scene(&prepared.mesh, &prepared.scene).context("building the scene")?;
     stages.setup = t.elapsed();
-    let fb = stages.render(&scene, &render_opts, args.plain, args.threads);
-    stages.write(&fb, &args.output, args.compression)?;
+    let fb = stages.render(&scene, &prepared.render, args.plain, args.threads);
+    let overlay = overlay_for(&args, &mesh, &spec)?;
+    if ssaa == 1 && !transparent && overlay.is_empty() {
+        stages.write(&fb, &args.output, args.compression)?;
+    } else {
+        let t = Instant::now();
+        let mut picture = meshshot_core::postprocess::finish(&fb, ssaa, transparent);
+        meshshot_core::overlay::draw(&mut picture, &overlay);
+        stages.encode = t.elapsed();
+        let t = Instant::now();
+        meshshot_core::io::image::write_picture(&picture, &args.output, args.compression)?;
+        stages.write = t.elapsed();
+    }
     if args.stats {
         eprintln!("{}", stages.report(&scene));
     }
@@ -194,6 +325,32 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
     warn_if_empty(&fb, &scene, " (see --camera)");
     eprintln!("wrote {}", args.output.display());
     Ok(0)
+}
+
+/// The title and scalar bar the options ask for.
+fn overlay_for(args: &RenderArgs, mesh: &meshshot_core::Mesh, spec: &ViewSpec) -> anyhow::Result<Overlay> {
+    let p = &args.picture;
+    let scalar_bar = if p.scalar_bar {
+        let Some((title, map)) = scalar_bar_source(mesh, spec).map_err(with_hint)? else {
+            bail!("--scalar-bar: the mesh is not coloured by a scalar (it has a solid colour or a colour array); see --color-by");
+        };
+        Some(ScalarBar {
+            title,
+            map,
+            position: p.scalar_bar_position,
+            ticks: p.scalar_bar_ticks,
+        })
+    } else {
+        None
+    };
+    Ok(Overlay {
+        title: p.title.clone(),
+        scalar_bar,
+        text_color: p
+            .text_color
+            .map(|c| c.0)
+            .unwrap_or_else(|| text_color_for(spec.background)),
+    })
 }
 
 /// `lo,hi` with lo < hi, both finite.

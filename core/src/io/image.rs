@@ -102,8 +102,33 @@ pub fn encode_png(
     compression: PngCompression,
     w: &mut dyn Write,
 ) -> Result<(), png::EncodingError> {
-    let mut enc = png::Encoder::new(w, img.width as u32, img.height as u32);
-    enc.set_color(png::ColorType::Rgb);
+    encode_png_bytes(img.width, img.height, 3, &img.rgb, compression, w)
+}
+
+/// Encodes a finished picture (RGB, or RGBA when it has an alpha channel) as PNG bytes.
+pub fn encode_png_picture(
+    pic: &crate::postprocess::Picture,
+    compression: PngCompression,
+    w: &mut dyn Write,
+) -> Result<(), png::EncodingError> {
+    encode_png_bytes(pic.width, pic.height, pic.channels, &pic.pixels, compression, w)
+}
+
+/// PNG of `channels` (3: RGB, 4: RGBA) 8-bit samples per pixel, top row first.
+fn encode_png_bytes(
+    width: usize,
+    height: usize,
+    channels: usize,
+    bytes: &[u8],
+    compression: PngCompression,
+    w: &mut dyn Write,
+) -> Result<(), png::EncodingError> {
+    let mut enc = png::Encoder::new(w, width as u32, height as u32);
+    enc.set_color(if channels == 4 {
+        png::ColorType::Rgba
+    } else {
+        png::ColorType::Rgb
+    });
     enc.set_depth(png::BitDepth::Eight);
     let (level, filter) = match compression {
         PngCompression::Fast => (png::Compression::Fast, png::FilterType::Sub),
@@ -114,7 +139,7 @@ pub fn encode_png(
     enc.set_filter(filter);
     enc.set_adaptive_filter(png::AdaptiveFilterType::NonAdaptive);
     let mut writer = enc.write_header()?;
-    writer.write_image_data(&img.rgb)?;
+    writer.write_image_data(bytes)?;
     writer.finish()
 }
 
@@ -429,3 +454,25 @@ crate::named::named_enum!(PngCompression, "PNG compression", {
     Default => "default",
     Best => "best",
 });
+
+/// Writes a finished picture to `path` atomically: PNG (RGB or RGBA), or PNM for an RGB one.
+pub fn write_picture(
+    pic: &crate::postprocess::Picture,
+    path: &Path,
+    compression: PngCompression,
+) -> Result<(), ImageError> {
+    let file = path.display().to_string();
+    let format = ImageFormat::from_path(path)
+        .ok_or_else(|| ImageError::UnknownFormat { file: file.clone() })?;
+    write_atomic(path, |w| match format {
+        ImageFormat::Png => encode_png_picture(pic, compression, w).map_err(std::io::Error::other),
+        ImageFormat::Pnm if pic.channels == 3 => {
+            write!(w, "P6\n{} {}\n255\n", pic.width, pic.height)?;
+            w.write_all(&pic.pixels)
+        }
+        ImageFormat::Pnm => Err(std::io::Error::other(
+            "PNM has no alpha channel: write a .png for a transparent background",
+        )),
+    })
+    .map_err(|source| ImageError::Io { file, source })
+}
