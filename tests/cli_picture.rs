@@ -28,7 +28,10 @@ fn vtk(points: &[[f64; 3]], tris: &[[usize; 3]], scalars: &[f64]) -> String {
     for t in tris {
         s += &format!("3 {} {} {}\n", t[0], t[1], t[2]);
     }
-    s += &format!("POINT_DATA {}\nSCALARS s double 1\nLOOKUP_TABLE default\n", points.len());
+    s += &format!(
+        "POINT_DATA {}\nSCALARS s double 1\nLOOKUP_TABLE default\n",
+        points.len()
+    );
     for v in scalars {
         s += &format!("{v}\n");
     }
@@ -37,7 +40,12 @@ fn vtk(points: &[[f64; 3]], tris: &[[usize; 3]], scalars: &[f64]) -> String {
 
 #[test]
 fn two_inputs_draw_what_one_file_with_both_draws() {
-    let a_pts = [[0.0, 0.0, 0.0], [2.0, 0.0, 0.5], [0.0, 2.0, 1.0], [2.0, 2.0, 0.0]];
+    let a_pts = [
+        [0.0, 0.0, 0.0],
+        [2.0, 0.0, 0.5],
+        [0.0, 2.0, 1.0],
+        [2.0, 2.0, 0.0],
+    ];
     let b_pts = [[1.0, 1.0, 1.5], [3.0, 1.0, 0.0], [1.0, 3.0, -0.5]];
     let a_tris = [[0, 1, 2], [1, 3, 2]];
     let b_tris = [[0, 1, 2]];
@@ -52,12 +60,29 @@ fn two_inputs_draw_what_one_file_with_both_draws() {
         .collect();
     let both_s: Vec<f64> = a_s.iter().chain(&b_s).copied().collect();
     std::fs::write(tmp("both.vtk"), vtk(&both_pts, &both_tris, &both_s)).unwrap();
-    for extra in [&[][..], &["--view", "iso", "--projection", "orthographic", "--ssaa", "2"][..]] {
+    for extra in [
+        &[][..],
+        &[
+            "--view",
+            "iso",
+            "--projection",
+            "orthographic",
+            "--ssaa",
+            "2",
+        ][..],
+    ] {
         let run = |inputs: &[&str], out: &str| {
             let out = tmp(out);
             let mut args: Vec<&str> = vec!["render"];
             args.extend(inputs);
-            args.extend(["-o", out.to_str().unwrap(), "--size", "120x90", "--color-map", "turbo"]);
+            args.extend([
+                "-o",
+                out.to_str().unwrap(),
+                "--size",
+                "120x90",
+                "--color-map",
+                "turbo",
+            ]);
             args.extend(extra);
             let o = meshshot(&args);
             assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -85,7 +110,10 @@ fn picture_options_refuse_what_cannot_be_drawn() {
         (vec!["--zoom", "0"], "--zoom"),
         (vec!["--projection", "fisheye"], "projection"),
         (vec!["--color-map", "rainbow"], "viridis_r"),
-        (vec!["--log-scale", "--range", "-1,3", "--color-map", "magma"], "--log-scale"),
+        (
+            vec!["--log-scale", "--range", "-1,3", "--color-map", "magma"],
+            "--log-scale",
+        ),
         (vec!["--color", "blu"], "colour"),
         (vec!["--color", "red", "--scalar-bar"], "--scalar-bar"),
     ] {
@@ -97,7 +125,17 @@ fn picture_options_refuse_what_cannot_be_drawn() {
         assert!(e.contains(says), "{args:?}: {e}");
     }
     let ppm = tmp("t.ppm");
-    let r = meshshot(&["render", "-o", ppm.to_str().unwrap(), "--background", "transparent", "--size", "40x30", "--resolution", "16"]);
+    let r = meshshot(&[
+        "render",
+        "-o",
+        ppm.to_str().unwrap(),
+        "--background",
+        "transparent",
+        "--size",
+        "40x30",
+        "--resolution",
+        "16",
+    ]);
     assert_eq!(r.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&r.stderr).contains(".png"));
 }

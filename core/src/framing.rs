@@ -782,12 +782,16 @@ pub fn combine(meshes: &[Mesh]) -> Result<Mesh, FramingError> {
     for m in meshes {
         let base = u32::try_from(out.positions.len())
             .ok()
-            .filter(|b| b.checked_add(m.positions.len() as u32).is_some() && m.positions.len() < u32::MAX as usize)
+            .filter(|b| {
+                b.checked_add(m.positions.len() as u32).is_some()
+                    && m.positions.len() < u32::MAX as usize
+            })
             .ok_or(FramingError::TooManyPoints)?;
         out.positions.extend_from_slice(&m.positions);
         out.triangles
             .extend(m.triangles.iter().map(|t| t.map(|k| k + base)));
-        out.lines.extend(m.lines.iter().map(|l| l.map(|k| k + base)));
+        out.lines
+            .extend(m.lines.iter().map(|l| l.map(|k| k + base)));
         out.vertices.extend(m.vertices.iter().map(|k| k + base));
     }
     for a in &first.point_arrays {
@@ -801,7 +805,10 @@ pub fn combine(meshes: &[Mesh]) -> Result<Mesh, FramingError> {
             .collect();
         if let Some(parts) = parts {
             let mut merged = a.clone();
-            merged.values = parts.iter().flat_map(|p| p.values.iter().copied()).collect();
+            merged.values = parts
+                .iter()
+                .flat_map(|p| p.values.iter().copied())
+                .collect();
             out.point_arrays.push(merged);
         }
     }

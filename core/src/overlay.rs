@@ -254,7 +254,9 @@ fn draw_bar(p: &mut Picture, bar: &ScalarBar, font: &FontRef<'static>, ink: [u8;
                 text.draw(p, label, (x0 + thick + tick_len + 2) as f32, baseline, ink);
             }
             let tw = text.width(&bar.title);
-            let tx = ((x0 + thick / 2) as f32 - tw / 2.0).min((w - 2) as f32 - tw).max(0.0);
+            let tx = ((x0 + thick / 2) as f32 - tw / 2.0)
+                .min((w - 2) as f32 - tw)
+                .max(0.0);
             text.draw(p, &bar.title, tx.round(), (y0 - asc / 2 - 2) as f32, ink);
         }
         BarPosition::Bottom => {

@@ -50,7 +50,11 @@ fn every_map_equals_matplotlib_at_many_values() {
         let name: MapName = f[0].parse().unwrap();
         let log = f[1] == "1";
         let v: f64 = f[2].parse().unwrap();
-        let want: [f64; 3] = [f[3].parse().unwrap(), f[4].parse().unwrap(), f[5].parse().unwrap()];
+        let want: [f64; 3] = [
+            f[3].parse().unwrap(),
+            f[4].parse().unwrap(),
+            f[5].parse().unwrap(),
+        ];
         let mut map = name.color_map().rescaled(0.5, 7.25);
         if log {
             map = map.log_scaled();
@@ -66,8 +70,5 @@ fn every_map_equals_matplotlib_at_many_values() {
 fn the_course_map_is_unchanged() {
     // SPEC §4 by hand: halfway between 3 (0,128,0) and 3.5 (255,255,0).
     let m = MapName::Course.color_map();
-    assert_eq!(
-        m.lookup(3.25).color(),
-        [127.5 / 255.0, 191.5 / 255.0, 0.0]
-    );
+    assert_eq!(m.lookup(3.25).color(), [127.5 / 255.0, 191.5 / 255.0, 0.0]);
 }

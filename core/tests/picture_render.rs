@@ -201,19 +201,27 @@ fn annotated(path: RenderPath) -> Picture {
 
 #[test]
 fn the_annotated_picture_matches_its_golden_image_on_every_path() {
-    let golden = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/picture_annotated.png");
+    let golden =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/picture_annotated.png");
     let pic = annotated(RenderPath::Plain);
     for path in [
         RenderPath::Fast { threads: 1 },
         RenderPath::Fast { threads: 2 },
         RenderPath::Fast { threads: 3 },
     ] {
-        assert!(annotated(path) == pic, "{path:?} differs from the plain path");
+        assert!(
+            annotated(path) == pic,
+            "{path:?} differs from the plain path"
+        );
     }
     if std::env::var_os("MESHSHOT_BLESS").is_some() {
         meshshot_core::io::image::write_picture(&pic, &golden, Default::default()).unwrap();
     }
     let want = meshshot_core::io::image::read_image(&golden).unwrap();
     assert_eq!((want.width, want.height), (pic.width, pic.height));
-    assert!(want.rgb == pic.pixels, "the annotated picture differs from {}", golden.display());
+    assert!(
+        want.rgb == pic.pixels,
+        "the annotated picture differs from {}",
+        golden.display()
+    );
 }

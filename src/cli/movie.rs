@@ -287,7 +287,10 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
             |i| -> anyhow::Result<_> {
                 let spec = view.spec(Some((i, frames)));
                 let prepared = prepare(&mesh, &spec)?;
-                Ok((build_scene(&prepared.mesh, &prepared.scene)?, prepared.render))
+                Ok((
+                    build_scene(&prepared.mesh, &prepared.scene)?,
+                    prepared.render,
+                ))
             },
             progress.as_ref(),
         )

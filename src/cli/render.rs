@@ -328,7 +328,11 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
 }
 
 /// The title and scalar bar the options ask for.
-fn overlay_for(args: &RenderArgs, mesh: &meshshot_core::Mesh, spec: &ViewSpec) -> anyhow::Result<Overlay> {
+fn overlay_for(
+    args: &RenderArgs,
+    mesh: &meshshot_core::Mesh,
+    spec: &ViewSpec,
+) -> anyhow::Result<Overlay> {
     let p = &args.picture;
     let scalar_bar = if p.scalar_bar {
         let Some((title, map)) = scalar_bar_source(mesh, spec).map_err(with_hint)? else {

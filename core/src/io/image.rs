@@ -111,7 +111,14 @@ pub fn encode_png_picture(
     compression: PngCompression,
     w: &mut dyn Write,
 ) -> Result<(), png::EncodingError> {
-    encode_png_bytes(pic.width, pic.height, pic.channels, &pic.pixels, compression, w)
+    encode_png_bytes(
+        pic.width,
+        pic.height,
+        pic.channels,
+        &pic.pixels,
+        compression,
+        w,
+    )
 }
 
 /// PNG of `channels` (3: RGB, 4: RGBA) 8-bit samples per pixel, top row first.
