@@ -10,7 +10,8 @@ use crate::math::{add, cross, dot, length, normalize, scale, sub, Vec3};
 use crate::mesh::{ArrayKind, Mesh};
 use crate::render::RenderOptions;
 use crate::scene::{
-    ColorSource, LightDirection, Projection, SceneOptions, ShadingMode, ViewDirection,
+    ArraySelector, Association, ColorSource, Component, LightDirection, Projection, SceneOptions,
+    ShadingMode, ViewDirection,
 };
 use crate::shade::{LightingParameters, ShadeTerm, Sidedness};
 
@@ -194,7 +195,9 @@ pub struct ViewSpec {
     pub height: usize,
     pub camera: CameraSpec,
     pub shading: ShadingMode,
-    /// Point array to colour by (`None`: the first scalar; a colour array is used as is).
+    /// Array to colour by, `NAME` or `NAME:x|y|z|N|magnitude` (see [`ArraySelector`]): a point
+    /// array of that name, else a cell array (`None`: the first point scalar; a colour array is
+    /// used as is unless a component is asked for; vectors by magnitude by default).
     pub color_by: Option<String>,
     /// `None`: the course's map when the data lies in [1, 6), else viridis.
     pub color_map: Option<MapName>,
@@ -226,6 +229,10 @@ pub struct ViewSpec {
     pub ssaa: usize,
     /// An RGBA picture whose alpha is 0 where no fragment landed (`background` gives their RGB).
     pub transparent: bool,
+    /// Width of segments in pixels.
+    pub line_width: u32,
+    /// Side of the square drawn for each point, in pixels.
+    pub point_size: u32,
 }
 
 impl Default for ViewSpec {
@@ -257,6 +264,8 @@ impl Default for ViewSpec {
             zoom: 1.0,
             ssaa: 1,
             transparent: false,
+            line_width: 1,
+            point_size: 1,
         }
     }
 }
@@ -265,7 +274,7 @@ impl Default for ViewSpec {
 /// never a program's options: a command line adds its own hints.
 #[derive(Debug, thiserror::Error)]
 pub enum FramingError {
-    #[error("the mesh has no point array named {0:?}")]
+    #[error("the mesh has no point or cell array named {0:?}")]
     NoSuchArray(String),
     #[error("the mesh has no finite points to frame")]
     Empty,
@@ -535,30 +544,48 @@ fn color_source(mesh: &Mesh, spec: &ViewSpec) -> Result<ColorSource, FramingErro
     if let Some(c) = spec.color {
         return Ok(ColorSource::Constant(c.map(|b| b as f64 / 255.0)));
     }
-    let array = match &spec.color_by {
-        Some(name) => Some(
-            mesh.point_array(name)
-                .ok_or_else(|| FramingError::NoSuchArray(name.clone()))?,
+    let (array, association, component, explicit) = match &spec.color_by {
+        Some(text) => {
+            let sel: ArraySelector = text
+                .parse()
+                .map_err(|_| FramingError::NoSuchArray(text.clone()))?;
+            let (assoc, a) = sel
+                .find(mesh)
+                .ok_or_else(|| FramingError::NoSuchArray(sel.name.clone()))?;
+            (
+                Some(a),
+                assoc,
+                sel.component,
+                sel.component != Component::Magnitude,
+            )
+        }
+        None => (
+            mesh.default_scalar().or_else(|| {
+                mesh.point_arrays
+                    .iter()
+                    .find(|a| a.kind == ArrayKind::ColorScalars && a.components >= 3)
+            }),
+            Association::Point,
+            Component::Magnitude,
+            false,
         ),
-        None => mesh.default_scalar().or_else(|| {
-            mesh.point_arrays
-                .iter()
-                .find(|a| a.kind == ArrayKind::ColorScalars && a.components >= 3)
-        }),
     };
     let Some(array) = array else {
         return Ok(ColorSource::Constant([0.8, 0.8, 0.8]));
     };
-    if array.kind == ArrayKind::ColorScalars && array.components >= 3 {
-        return Ok(ColorSource::PointColors {
-            name: array.name.clone(),
+    if array.kind == ArrayKind::ColorScalars && array.components >= 3 && !explicit {
+        let name = array.name.clone();
+        return Ok(match association {
+            Association::Point => ColorSource::PointColors { name },
+            Association::Cell => ColorSource::CellColors { name },
         });
     }
-    let data_range = array.range(0).unwrap_or((0.0, 1.0));
-    Ok(ColorSource::Scalar {
-        name: Some(array.name.clone()),
+    let data_range = component.range(array).unwrap_or((0.0, 1.0));
+    Ok(ColorSource::Field {
+        name: array.name.clone(),
+        association,
+        component,
         map: scalar_map(spec, data_range)?,
-        course: false,
     })
 }
 
@@ -602,7 +629,7 @@ pub fn scalar_bar_source(
     spec: &ViewSpec,
 ) -> Result<Option<(String, ColorMap)>, FramingError> {
     Ok(match color_source(mesh, spec)? {
-        ColorSource::Scalar { name, map, .. } => Some((name.unwrap_or_default(), map)),
+        ColorSource::Field { name, map, .. } => Some((name, map)),
         _ => None,
     })
 }
@@ -691,6 +718,8 @@ fn general_options_at(
     let render = RenderOptions {
         depth_test: true,
         background: spec.background,
+        line_width: spec.line_width,
+        point_size: spec.point_size,
     };
     Ok((opts, render))
 }

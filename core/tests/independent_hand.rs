@@ -391,14 +391,16 @@ fn gouraud_shading_of_the_2019_and_2021_editions_by_hand() {
     // (alpha 3.5: shade 0.613 -> 44, 135; Ks 2.4: 0.8776 -> 63, 193.)
     //
     // 2021: L = norm(O - F) = (0, 1, 1)/sqrt2, Ks 2.8, alpha 50.5, one-sided, R normalised.
-    // Normal (0, 0.8, 0.6): L.N = 1.4/sqrt2 = 0.989949; diffuse 0.989949 * 0.7 = 0.692965;
-    // R = 2 * 0.989949 * (0, 0.8, 0.6) - (0, .707107, .707107) = (0, 0.876812, 0.480833)
-    // (|R| = 1); R.V = 1.357645 / sqrt2 = 0.96; spec = 2.8 * 0.96^50.5 = 2.8 * 0.127262 =
-    // 0.356332; shade = 0.3 + 0.692965 + 0.356332 = 1.349297. 255 * 0.278431 * 1.349297 = 95.80
-    // -> 96; blue clamps at 1 -> 255. (alpha 50: spec 0.363680, 96.32 -> 97.)
+    // Normal (0, 0.88, 0.66) (length 1.1, as the file gives it): L.N = 1.54/sqrt2 = 1.088944;
+    // Kd * diffuse = 0.7 * 1.088944 = 0.762261; R = 2 * 1.088944 * (0, 0.88, 0.66) - L =
+    // (0, 1.209435, 0.730300), |R| = 1.412819, normalised (0, 0.856041, 0.516908);
+    // R.V = 1.372949 / sqrt2 = 0.970821; spec = 2.8 * 0.970821^50.5 = 2.8 * 0.224150 = 0.627620;
+    // shade = 0.3 + 0.762261 + 0.627620 = 1.689881. 255 * 0.278431 * 1.689881 = 119.98 -> 120;
+    // blue clamps at 1 -> 255. (alpha 50: spec 0.636981, 120.65 -> 121; R not normalised:
+    // R.V = 1.3716 and the pixel clamps to 255.)
     for (edition, normal, want) in [
         (Edition::E2019, [0.0, 1.0, 0.0], [61, 61, 187]),
-        (Edition::E2021, [0.0, 0.8, 0.6], [96, 96, 255]),
+        (Edition::E2021, [0.0, 0.88, 0.66], [120, 120, 255]),
     ] {
         let mut t = tri(frame0_triangle(3.0), 1.0);
         t.normal = normal;
@@ -420,4 +422,41 @@ fn edition_2016_1f_per_pixel_phong_looks_along_the_camera() {
     let opts = course::project_1f(&mesh, Edition::E2016, 0, 1000);
     let fb = draw(&mesh, &opts, &RenderOptions::default());
     assert_eq!(px(&fb, 540, 520), [67, 67, 205]);
+}
+
+#[test]
+fn a_colour_on_a_byte_boundary_gets_the_exact_powers_byte() {
+    // The library's per-pixel Phong avoids `pow` when a bracket around it gives the same bytes at
+    // both ends; at a byte boundary it must fall back to the exact power. Here the red channel is
+    // chosen (by bisection over f64) as the smallest c whose byte is 101 under SPEC §5's formula
+    // with the exact `powf`: 255 c shade - 1e-5 lies above 100 by less than 1e-12 relative, so any
+    // approximation of the power below it gives 100. Normal (0, 0, 1), 2016 1E: L.N = -0.8,
+    // diffuse 0.8, R.V = 0.8, shade = (0.3 + 0.7 * 0.8) + 5.3 * 0.8^7.5 (as above: 1.854147).
+    let spec = 5.3 * 0.8f64.powf(7.5);
+    let shade = 0.3 + 0.7 * 0.8 + spec;
+    let byte = |c: f64| (255.0 * (c * shade).min(1.0) - 1e-5).ceil();
+    let (mut lo, mut hi) = (100.0 / (255.0 * shade), 101.5 / (255.0 * shade));
+    assert_eq!((byte(lo), byte(hi)), (100.0, 102.0));
+    while f64::from_bits(lo.to_bits() + 1) < hi {
+        let mid = lo + (hi - lo) / 2.0;
+        if byte(mid) >= 101.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    assert_eq!((byte(lo), byte(hi)), (100.0, 101.0));
+    let c = hi;
+    let mut t = tri(
+        [[-9.9, -9.9, 0.0], [-9.1, -9.9, 0.0], [-9.9, -9.1, 0.0]],
+        1.0,
+    );
+    t.color = [c, 0.5, 0.25];
+    let mut mesh = mesh_of(&[t]);
+    // No scalar: the course's presets then take the colour array.
+    mesh.point_arrays.remove(0);
+    let opts = course::project_1e(&mesh, Edition::E2016, 0, 1000);
+    let fb = draw(&mesh, &opts, &RenderOptions::default());
+    // Green 255 * 0.5 * 1.854147 = 236.40 -> 237; blue 255 * 0.25 * 1.854147 = 118.20 -> 119.
+    assert_eq!(px(&fb, 6, 6), [101, 237, 119]);
 }

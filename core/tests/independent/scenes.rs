@@ -52,9 +52,9 @@ fn corners(rng: &mut Rng, w: f64, h: f64, sizes: &[f64], snap: bool) -> [[f64; 2
             cx + rng.range(-0.5, 0.5) * size,
             cy + rng.range(-0.5, 0.5) * size,
         ];
-        for k in 0..2 {
+        for v in q.iter_mut() {
             if snap && rng.chance(0.3) {
-                q[k] = q[k].round() + rng.pick(&NEAR_INTEGER);
+                *v = v.round() + rng.pick(&NEAR_INTEGER);
             }
         }
     }
