@@ -46,19 +46,40 @@ print(c.GetOutput().GetNumberOfCells())
         .args(["-c", script, d])
         .output()
         .expect("run python");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let vtk_cells: usize = String::from_utf8_lossy(&out.stdout).trim().parse().unwrap();
     assert!(vtk_cells > 1000, "VTK's contour has {vtk_cells} cells");
     let camera = "eye=40,30,50:focus=0,0,0:up=0,1,0:angle=30";
     let ours = format!("{d}/ours.png");
     let theirs = format!("{d}/theirs.png");
     let o = meshshot(&[
-        "render", &format!("{d}/wavelet.vti"), "--contour", "150", "--contour-by", "RTData",
-        "--camera", camera, "--size", "400x400", "-o", &ours,
+        "render",
+        &format!("{d}/wavelet.vti"),
+        "--contour",
+        "150",
+        "--contour-by",
+        "RTData",
+        "--camera",
+        camera,
+        "--size",
+        "400x400",
+        "-o",
+        &ours,
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let o = meshshot(&[
-        "render", &format!("{d}/contour.vtk"), "--camera", camera, "--size", "400x400", "-o", &theirs,
+        "render",
+        &format!("{d}/contour.vtk"),
+        "--camera",
+        camera,
+        "--size",
+        "400x400",
+        "-o",
+        &theirs,
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let (a, b) = (coverage(ours.as_ref()), coverage(theirs.as_ref()));
@@ -87,7 +108,14 @@ fn contour_needs_an_input_and_a_scalar() {
         "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 1 4\n3 0 1 2\n",
     )
     .unwrap();
-    let o = meshshot(&["render", f.to_str().unwrap(), "--contour", "1", "-o", dir.join("x.png").to_str().unwrap()]);
+    let o = meshshot(&[
+        "render",
+        f.to_str().unwrap(),
+        "--contour",
+        "1",
+        "-o",
+        dir.join("x.png").to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("needs a point scalar"), "{err}");

@@ -127,9 +127,9 @@ fn blend(p: &mut Picture, x: i64, y: i64, color: [u8; 3], a: u8) {
     }
     let i = p.channels * (y as usize * p.width + x as usize);
     let a = a as u32;
-    for c in 0..3 {
-        let d = p.pixels[i + c] as u32;
-        p.pixels[i + c] = ((color[c] as u32 * a + d * (255 - a) + 127) / 255) as u8;
+    for (byte, &src) in p.pixels[i..i + 3].iter_mut().zip(&color) {
+        let d = *byte as u32;
+        *byte = ((src as u32 * a + d * (255 - a) + 127) / 255) as u8;
     }
     if p.channels == 4 {
         let d = p.pixels[i + 3] as u32;

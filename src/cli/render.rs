@@ -44,7 +44,12 @@ pub struct ViewArgs {
     pub point_size: u32,
     /// Draw the isosurfaces of a point scalar at these values instead of the mesh's surface
     /// (image, structured and unstructured data; `--contour-by` names the scalar).
-    #[arg(long, value_name = "VALUE[,VALUE...]", value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "VALUE[,VALUE...]",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
     pub contour: Option<Vec<f64>>,
     /// The point scalar `--contour` uses (default: the first one-component point array).
     #[arg(long, value_name = "ARRAY", requires = "contour")]
