@@ -134,7 +134,8 @@ fn orthographic_axis_views_project_as_worked_by_hand() {
     // around the bounding box's centre (right/up 0, the depth shift does not matter). The
     // square spans columns 10..90; the marker columns 70..86 and, from the top, rows 14..30.
     // Each view: (right, up, toward the eye) in world axes, PyVista's conventions.
-    let views: [(ViewPreset, fn([f64; 3]) -> [f64; 3]); 6] = [
+    type ToWorld = fn([f64; 3]) -> [f64; 3];
+    let views: [(ViewPreset, ToWorld); 6] = [
         (ViewPreset::Xy, |[r, u, e]| [r, u, e]),
         (ViewPreset::Xz, |[r, u, e]| [r, -e, u]),
         (ViewPreset::Yz, |[r, u, e]| [e, r, u]),
