@@ -6,7 +6,9 @@ use crate::io::image::RgbImage;
 /// How two images differ.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct DiffReport {
+    /// Width in pixels of both images (they must be the same size).
     pub width: usize,
+    /// Height in pixels of both images.
     pub height: usize,
     /// Pixels compared (width x height).
     pub compared: usize,
@@ -21,6 +23,7 @@ pub struct DiffReport {
 }
 
 impl DiffReport {
+    /// True when no pixel differs: the images are byte-for-byte equal.
     pub fn identical(&self) -> bool {
         self.differing == 0
     }

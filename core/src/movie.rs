@@ -42,83 +42,174 @@ pub type BoxError = Box<dyn std::error::Error + Send + Sync>;
 /// fields, never a program's options: a command line adds its own hints.
 #[derive(Debug, thiserror::Error)]
 pub enum MovieError {
+    /// A frame file-name pattern that [`FramePattern::parse`] rejects.
     #[error("frame pattern {pattern:?}: {message}")]
-    BadPattern { pattern: String, message: String },
+    BadPattern {
+        /// The pattern as given.
+        pattern: String,
+        /// What is wrong with it (no `%d` field, two fields, an unknown extension, ...).
+        message: String,
+    },
+    /// [`MovieJob::frames`] is below 1.
     #[error("a movie needs at least 1 frame on its camera path (got {frames})")]
-    NoFrames { frames: i64 },
+    NoFrames {
+        /// The job's frame count.
+        frames: i64,
+    },
     #[error(
         "the range {first}..={last} must lie in 0..={} (the movie's {frames} frames) with first <= last",
         frames - 1
     )]
-    BadRange { first: i64, last: i64, frames: i64 },
+    /// The sub-range `first..=last` is empty or leaves `0..frames`.
+    BadRange {
+        /// First frame of the range.
+        first: i64,
+        /// Last frame of the range (inclusive).
+        last: i64,
+        /// Frames on the camera path.
+        frames: i64,
+    },
+    /// A [`Shard`] whose index is not in `0..count`.
     #[error("shard {index}/{count}: need 0 <= index < count")]
-    BadShard { index: i64, count: i64 },
+    BadShard {
+        /// The shard's index.
+        index: i64,
+        /// The number of shards.
+        count: i64,
+    },
+    /// `resume` was asked for with an APNG or ffmpeg sink.
     #[error("resuming works with frame sequences only (an APNG or a video is written whole, atomically)")]
     ResumeNeedsSequence,
+    /// A shard was asked for with an APNG or ffmpeg sink.
     #[error("sharding works with frame sequences only: render the shards as frame files, then encode the sequence")]
     ShardNeedsSequence,
     #[error("an APNG holds at most {max} frames, and the job has {frames}", max = u32::MAX)]
-    TooManyFrames { frames: u64 },
+    /// More frames than an APNG's 32-bit frame count holds (or a frame rate whose delay does
+    /// not fit the APNG's 16-bit fields).
+    TooManyFrames {
+        /// The frames the job would write.
+        frames: u64,
+    },
     #[error("{file}: an animated PNG is a PNG file: name it .png or .apng")]
-    ApngExtension { file: String },
+    /// An APNG sink's file name ends neither in `.png` nor in `.apng`.
+    ApngExtension {
+        /// The APNG file.
+        file: String,
+    },
     #[error("{file}: the folder {folder} does not exist (create it first)")]
-    NoFolder { file: String, folder: String },
+    /// The folder an output goes into (or a sequence folder's parent) does not exist.
+    NoFolder {
+        /// The output file or folder.
+        file: String,
+        /// The missing folder.
+        folder: String,
+    },
     #[error("cannot start {threads} worker threads: {message}")]
-    Threads { threads: usize, message: String },
+    /// The worker thread pool could not be built.
+    Threads {
+        /// Worker threads asked for (after `0` became the core count).
+        threads: usize,
+        /// The pool builder's error.
+        message: String,
+    },
+    /// Reading a folder, creating it, removing a stale temporary, or writing / renaming an
+    /// output file failed.
     #[error("{file}")]
     Io {
+        /// The file or folder concerned.
         file: String,
+        /// The operating system's error.
         #[source]
         source: std::io::Error,
     },
+    /// The caller's scene function failed for a frame.
     #[error("frame {frame}")]
     Scene {
+        /// The frame whose scene was asked for.
         frame: i64,
+        /// The scene function's error.
         #[source]
         source: BoxError,
     },
+    /// Writing one file of a frame sequence failed.
     #[error("frame {frame}")]
     WriteFrame {
+        /// The frame being written.
         frame: i64,
+        /// The image writer's error (it names the file).
         #[source]
         source: ImageError,
     },
     #[error("frame {frame}: encoding PNG for {file}: {message}")]
+    /// Encoding a frame as PNG (for an APNG) failed.
     Encode {
+        /// The frame being encoded.
         frame: i64,
+        /// The APNG file it was meant for.
         file: String,
+        /// The encoder's error.
         message: String,
     },
     #[error("frame {frame}: writing {file}")]
+    /// Appending a frame to the APNG file failed.
     WriteMovie {
+        /// The frame being appended.
         frame: i64,
+        /// The APNG file.
         file: String,
+        /// The write error.
         #[source]
         source: std::io::Error,
     },
     #[error("frame {frame} is {got_w}x{got_h}, but the movie {file} is {want_w}x{want_h}")]
+    /// A frame for a video has another size than the first frame (a video has one size).
     SizeChanged {
+        /// The frame of the wrong size.
         frame: i64,
+        /// The video file.
         file: String,
+        /// That frame's width in pixels.
         got_w: usize,
+        /// That frame's height in pixels.
         got_h: usize,
+        /// The video's width (the first frame's).
         want_w: usize,
+        /// The video's height (the first frame's).
         want_h: usize,
     },
     #[error("{}: install it (apt-get install ffmpeg), name another ffmpeg program, or write a frame sequence", ffmpeg_missing(bin))]
-    FfmpegNotFound { bin: PathBuf },
+    /// The ffmpeg program could not be started because it does not exist.
+    FfmpegNotFound {
+        /// The program asked for (`ffmpeg` means: looked up on `PATH`).
+        bin: PathBuf,
+    },
     #[error("{file}: H.264 (yuv420p) needs an even width and height, and the frames are {width}x{height}: choose an even size, or write a frame sequence or an APNG")]
+    /// A video's frames have an odd width or height, which yuv420p cannot hold.
     OddSize {
+        /// The video file.
         file: String,
+        /// The frame width in pixels.
         width: usize,
+        /// The frame height in pixels.
         height: usize,
     },
     #[error("{file}: {message}")]
-    Ffmpeg { file: String, message: String },
-    #[error("{file}: the writer stopped after {written} of {total} frames")]
-    Incomplete {
+    /// ffmpeg could not be run, its input pipe broke, or it exited with a failure.
+    Ffmpeg {
+        /// The video file.
         file: String,
+        /// What went wrong, with ffmpeg's own error output when it wrote any.
+        message: String,
+    },
+    #[error("{file}: the writer stopped after {written} of {total} frames")]
+    /// The APNG or ffmpeg writer got fewer frames than planned (a worker stopped early); the
+    /// partial file is not kept.
+    Incomplete {
+        /// The APNG or video file.
+        file: String,
+        /// Frames the writer got.
         written: u64,
+        /// Frames it was to get.
         total: u64,
     },
 }
@@ -134,7 +225,10 @@ fn ffmpeg_missing(bin: &Path) -> String {
 /// Frames per second of an APNG or a video, as a fraction `num / den` (`29.97` is 2997/100).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FrameRate {
+    /// Frames (the numerator); parsing (`str::parse`) reduces the fraction and keeps both
+    /// parts below 65536.
     pub num: u32,
+    /// Seconds (the denominator); 1 for a whole rate.
     pub den: u32,
 }
 
@@ -331,6 +425,7 @@ impl FramePattern {
         (self.name(frame) == name).then_some(frame)
     }
 
+    /// The image format the pattern's extension picks (PNG, or PNM for `.pnm` / `.ppm`).
     pub fn format(&self) -> ImageFormat {
         self.format
     }
@@ -344,7 +439,9 @@ impl FramePattern {
 /// Shard `index` of `count`: the frames with `frame % count == index`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
+    /// Which shard this is, in `0..count`.
     pub index: i64,
+    /// How many shards the frames are split into (at least 1).
     pub count: i64,
 }
 
@@ -368,6 +465,7 @@ impl Shard {
         Ok(Shard { index, count })
     }
 
+    /// Does `frame` belong to this shard? (Negative frames count modulo `count` as well.)
     pub fn contains(&self, frame: i64) -> bool {
         frame.rem_euclid(self.count) == self.index
     }
@@ -378,15 +476,28 @@ impl Shard {
 pub enum Sink {
     /// One image file per frame, `dir/pattern(frame)`. `dir` is created when missing (its parent
     /// must exist).
-    Sequence { dir: PathBuf, pattern: FramePattern },
+    Sequence {
+        /// The folder the frame files go into.
+        dir: PathBuf,
+        /// The frame file names (and, by their extension, the image format).
+        pattern: FramePattern,
+    },
     /// One animated PNG (`.png` or `.apng`), frames in order, written atomically; its folder
     /// must exist.
-    Apng { path: PathBuf, fps: FrameRate },
+    Apng {
+        /// The APNG file.
+        path: PathBuf,
+        /// Playback rate, stored as each frame's delay.
+        fps: FrameRate,
+    },
     /// Raw RGB frames, in order, piped to `bin` (ffmpeg) encoding H.264 into `path` (its folder
     /// must exist).
     Ffmpeg {
+        /// The video file; ffmpeg picks the container by its extension.
         path: PathBuf,
+        /// The ffmpeg program: a path, or a bare name looked up on `PATH`.
         bin: PathBuf,
+        /// Frame rate, passed to ffmpeg as `-r`.
         fps: FrameRate,
     },
     /// Render and drop every frame (no encoding, no files): for measuring.
@@ -405,13 +516,17 @@ impl Sink {
 pub struct MovieJob {
     /// Frames on the camera path (`N` of `GetCamera(i, N)`): the movie is frames `0..N`.
     pub frames: i64,
-    /// The sub-range to make, inclusive.
+    /// The first frame of the sub-range to make.
     pub first: i64,
+    /// The last frame of the sub-range to make (inclusive).
     pub last: i64,
+    /// Make only this shard's frames of the range (sequences only); `None`: all of them.
     pub shard: Option<Shard>,
     /// Skip frames whose file already exists (sequences only).
     pub resume: bool,
+    /// Where the frames go.
     pub sink: Sink,
+    /// PNG compression effort for PNG frame files and APNG frames (ignored for PNM and ffmpeg).
     pub compression: PngCompression,
     /// Worker threads, one frame each (0 = all cores).
     pub threads: usize,
@@ -513,22 +628,29 @@ impl MovieJob {
 pub struct MovieReport {
     /// Frames in the range and the shard.
     pub planned: usize,
+    /// Frames rendered and handed to the sink by this run.
     pub rendered: usize,
     /// Frames skipped because their file existed (`resume`).
     pub skipped: usize,
     /// Stale temporary files of earlier, interrupted (dead) runs removed at the start.
     pub removed_temps: usize,
+    /// Worker threads used (`MovieJob::threads`, with 0 resolved to the core count).
     pub threads: usize,
+    /// Wall-clock time of the whole run, preparation included.
     pub wall: Duration,
-    /// Summed over the workers: building scenes, rendering, encoding + writing frames.
+    /// Time the workers spent building scenes, summed over the workers.
     pub scene: Duration,
+    /// Time the workers spent rendering, summed over the workers.
     pub render: Duration,
+    /// Time the workers spent encoding and writing frames (sequence files, or APNG/raw frame
+    /// payloads for the writer), summed over the workers.
     pub encode: Duration,
     /// The ordered sink's writer thread, busy (not waiting for frames): assembling the APNG /
     /// feeding ffmpeg, and finishing the file.
     pub write: Duration,
-    /// Frame size (of the last frame made; 0x0 when none was).
+    /// Frame width in pixels (of the last frame made; 0 when none was).
     pub width: usize,
+    /// Frame height in pixels (of the last frame made; 0 when none was).
     pub height: usize,
 }
 

@@ -5,7 +5,9 @@
 /// An image size in pixels, 1 to 32768 on each side (written `WIDTHxHEIGHT`, e.g. `1920x1080`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Size {
+    /// Width in pixels, 1 to [`MAX_SIDE`].
     pub width: usize,
+    /// Height in pixels, 1 to [`MAX_SIDE`].
     pub height: usize,
 }
 

@@ -41,11 +41,15 @@ crate::named::named_enum!(TraceFormat, "trace format", {
 /// Errors writing a trace.
 #[derive(Debug, thiserror::Error)]
 pub enum TraceError {
+    /// The chosen trace format has no form for the trace asked for.
     #[error("the {format} trace format has no {what} (the course printed none)")]
     Unsupported {
+        /// The trace format's name (`meshshot`, `2021`, ...).
         format: &'static str,
+        /// The kind of trace it lacks.
         what: &'static str,
     },
+    /// Writing trace lines to the output failed.
     #[error("writing the trace")]
     Io(#[from] std::io::Error),
 }

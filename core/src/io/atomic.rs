@@ -82,6 +82,7 @@ impl TempFile {
         Ok((TempFile { path, armed: true }, file))
     }
 
+    /// Where the temporary file is (hidden, in the target's folder), e.g. to hand to ffmpeg.
     pub fn path(&self) -> &Path {
         &self.path
     }

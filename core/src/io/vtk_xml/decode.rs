@@ -14,7 +14,9 @@ use std::ops::Range;
 /// A decoding error: what went wrong and the file byte offset where.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct DecodeError {
+    /// Byte offset in the file (for base64: of the character) where the problem was found.
     pub offset: usize,
+    /// What is wrong, for a reader error's message.
     pub message: String,
 }
 
@@ -28,8 +30,11 @@ fn fail<T>(offset: usize, message: impl Into<String>) -> Result<T, DecodeError> 
 /// The block compressors VTK writes (`compressor=` of `<VTKFile>`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Compressor {
+    /// `vtkZLibDataCompressor`: each block a zlib stream.
     ZLib,
+    /// `vtkLZ4DataCompressor`: each block raw LZ4 (no frame header).
     Lz4,
+    /// `vtkLZMADataCompressor`: each block an `.xz` stream.
     Lzma,
 }
 
@@ -59,7 +64,9 @@ impl Compressor {
 pub struct Encoding {
     /// `header_type="UInt64"` (else UInt32).
     pub header_u64: bool,
+    /// `byte_order="BigEndian"` (else LittleEndian): the order of header words and values.
     pub big_endian: bool,
+    /// The `compressor=` attribute; `None`: the binary data is not compressed.
     pub compressor: Option<Compressor>,
 }
 
@@ -109,8 +116,11 @@ pub fn scalar_type(name: &str, header_u64: bool) -> Option<ScalarType> {
 pub enum Source<'a> {
     /// Raw bytes `file[pos..end]` (appended raw data).
     Raw {
+        /// The whole file.
         file: &'a [u8],
+        /// Offset of the next byte to read.
         pos: usize,
+        /// Offset just past the last byte of this source.
         end: usize,
     },
     /// Base64 text in these byte ranges of the file (inline binary, or appended base64).
@@ -721,7 +731,9 @@ pub fn to_i64(raw: &[u8], ty: ScalarType, big_endian: bool) -> Result<Vec<i64>, 
 /// A point id that is out of range: its index and value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct BadId {
+    /// Position of the id in the array (0-based, in values, not bytes).
     pub index: usize,
+    /// The id as stored (negative ids keep their sign).
     pub value: i128,
 }
 
@@ -782,10 +794,13 @@ pub fn to_ids(
     })
 }
 
-/// One ASCII number that is not valid for its type: its index and file offset.
+/// An ASCII array that cannot be read: a number not valid for its type, or fewer numbers than
+/// the array declares.
 #[derive(Debug)]
 pub struct AsciiError {
+    /// Byte offset of the bad token in the file (for too few numbers: the end of the text).
     pub offset: usize,
+    /// What is wrong, for a reader error's message.
     pub message: String,
 }
 
@@ -798,6 +813,7 @@ pub struct Tokens<'a> {
 }
 
 impl<'a> Tokens<'a> {
+    /// The tokens of the text in `ranges` of `file` (an element's character data ranges).
     pub fn new(file: &'a [u8], ranges: &'a [Range<usize>]) -> Tokens<'a> {
         Tokens {
             file,

@@ -17,7 +17,9 @@ use std::ops::Range;
 /// An element: its name, attributes, children and its own character data (not its children's).
 #[derive(Debug, Clone)]
 pub struct Element {
+    /// The tag name as written (e.g. `DataArray`; case-sensitive).
     pub name: String,
+    /// Attributes in the order written, values with entities and character references decoded.
     pub attrs: Vec<(String, String)>,
     /// Indices into [`Document::elements`], in document order.
     pub children: Vec<usize>,
@@ -37,7 +39,7 @@ impl Element {
     }
 }
 
-/// Where the payload of a raw `<AppendedData>` section is.
+/// Where the payload of an `<AppendedData>` section (raw or base64) is.
 #[derive(Debug, Clone, Copy)]
 pub struct Appended {
     /// The element (its index in [`Document::elements`]).
@@ -51,14 +53,19 @@ pub struct Appended {
 /// A parsed document: every element in document order (`0` is the root).
 #[derive(Debug, Clone)]
 pub struct Document {
+    /// All elements in document order; parents refer to children by index.
     pub elements: Vec<Element>,
+    /// The `<AppendedData>` section, when the file has one; for a raw one, parsing stopped at
+    /// its `_` marker.
     pub appended: Option<Appended>,
 }
 
 /// A tokenizer error: what, and the byte offset where it was found.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct XmlError {
+    /// Byte offset in the file where the problem was found.
     pub offset: usize,
+    /// What is wrong, for a reader error's message.
     pub message: String,
 }
 
