@@ -19,12 +19,22 @@ use crate::shade::{LightingParameters, ShadeTerm, Sidedness};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum CameraSpec {
     /// Frame `frame` of `frames` on the course's path, scaled to the mesh's bounding sphere.
-    Orbit { frame: i64, frames: i64 },
+    Orbit {
+        /// Position on the path, `0..=frames` (0 and `frames` are the same place, one turn apart).
+        frame: i64,
+        /// Frames in one trip round the path (>= 1; default 1000), eased in and out at the ends.
+        frames: i64,
+    },
     /// An explicit camera; `angle` is the vertical field of view in degrees.
     Explicit {
+        /// The camera's position, in world coordinates.
         eye: Vec3,
+        /// The point the camera looks at (centre of the picture); must differ from `eye`.
         focus: Vec3,
+        /// Which way is up in the picture; need not be unit length or perpendicular to the view,
+        /// but must not be zero or parallel to `focus - eye`. Parsed default (0, 1, 0).
         up: Vec3,
+        /// Vertical field of view in degrees, in (0, 180). Parsed default 30.
         angle: f64,
     },
 }
@@ -117,23 +127,41 @@ pub enum MapName {
     /// The course's map over [1, 6) (rescaled to --range when given).
     Course,
     #[default]
+    /// matplotlib's `viridis` (the default for data outside [1, 6)).
     Viridis,
+    /// matplotlib's `plasma`.
     Plasma,
+    /// matplotlib's `inferno`.
     Inferno,
+    /// matplotlib's `magma`.
     Magma,
+    /// matplotlib's `cividis` (designed to read the same under colour-vision deficiency).
     Cividis,
+    /// Google's `turbo` as matplotlib tabulates it (a smoother `jet`).
     Turbo,
+    /// matplotlib's `coolwarm`: diverging blue to red through grey.
     Coolwarm,
+    /// matplotlib's `jet`: blue, cyan, yellow, red.
     Jet,
+    /// matplotlib's `gray`: black to white.
     Gray,
+    /// `viridis_r`: [`MapName::Viridis`] reversed.
     ViridisR,
+    /// `plasma_r`: [`MapName::Plasma`] reversed.
     PlasmaR,
+    /// `inferno_r`: [`MapName::Inferno`] reversed.
     InfernoR,
+    /// `magma_r`: [`MapName::Magma`] reversed.
     MagmaR,
+    /// `cividis_r`: [`MapName::Cividis`] reversed.
     CividisR,
+    /// `turbo_r`: [`MapName::Turbo`] reversed.
     TurboR,
+    /// `coolwarm_r`: [`MapName::Coolwarm`] reversed.
     CoolwarmR,
+    /// `jet_r`: [`MapName::Jet`] reversed.
     JetR,
+    /// `gray_r`: [`MapName::Gray`] reversed.
     GrayR,
 }
 
@@ -151,6 +179,7 @@ impl MapName {
 /// Perspective (the course's) or orthographic (parallel) projection.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ProjectionKind {
+    /// The course's pinhole camera: farther things are smaller (the default).
     #[default]
     Perspective,
     /// Parallel rays: a world length maps to the same pixels at every depth.
@@ -162,12 +191,19 @@ pub enum ProjectionKind {
 /// down -z with +y up). `iso` is PyVista's isometric view: the eye towards (1, 1, 1), +z up.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ViewPreset {
+    /// `xy`: looking down -z, +x right, +y up.
     Xy,
+    /// `xz`: the eye at -y, +x right, +z up.
     Xz,
+    /// `yz`: the eye at +x, +y right, +z up.
     Yz,
+    /// `yx`: the eye at -z, +y right, +x up.
     Yx,
+    /// `zx`: the eye at +y, +z right, +x up.
     Zx,
+    /// `zy`: the eye at -x, +z right, +y up.
     Zy,
+    /// `iso`: the eye towards (1, 1, 1) from the centre, +z up.
     Iso,
 }
 
@@ -191,9 +227,13 @@ impl ViewPreset {
 /// A general user's view choices.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ViewSpec {
+    /// Picture width in pixels (default 1000); the render itself is `ssaa` times larger.
     pub width: usize,
+    /// Picture height in pixels (default 1000); the field of view is vertical.
     pub height: usize,
+    /// Where the camera is (default: frame 0 of a 1000-frame orbit); ignored when `view` is set.
     pub camera: CameraSpec,
+    /// Flat, Gouraud, Phong or none (colour only); default Phong.
     pub shading: ShadingMode,
     /// Array to colour by, `NAME` or `NAME:x|y|z|N|magnitude` (see [`ArraySelector`]): a point
     /// array of that name, else a cell array (`None`: the first point scalar; a colour array is
@@ -205,12 +245,20 @@ pub struct ViewSpec {
     pub range: Option<(f64, f64)>,
     /// Light direction `L` (pointing towards the light); `None` = from the camera (headlight).
     pub light: Option<Vec3>,
+    /// Ambient weight `Ka`: the shade every lit surface gets (finite, >= 0; default 0.3).
     pub ka: f64,
+    /// Diffuse weight `Kd`, times `L.N` (finite, >= 0; default 0.7).
     pub kd: f64,
+    /// Specular weight `Ks`, times `(R.V)^alpha` (finite, >= 0; default 0.5).
     pub ks: f64,
+    /// Specular exponent: larger gives smaller, sharper highlights (finite, >= 0; default 20).
     pub alpha: f64,
+    /// Diffuse from `|L.N|`, lighting back faces too (default), rather than `max(0, L.N)`.
     pub two_sided: bool,
+    /// Renormalise interpolated normals at every pixel (default true; the course does not,
+    /// which darkens the middle of large triangles).
     pub renormalize: bool,
+    /// RGB bytes of the pixels no fragment covers (default black).
     pub background: [u8; 3],
     /// One colour for the whole mesh (bytes), overriding its data (`None`: colour by data).
     pub color: Option<[u8; 3]>,
@@ -275,34 +323,59 @@ impl Default for ViewSpec {
 #[derive(Debug, thiserror::Error)]
 pub enum FramingError {
     #[error("the mesh has no point or cell array named {0:?}")]
+    /// `color_by` names no point or cell array of the mesh (or does not parse); the name.
     NoSuchArray(String),
     #[error("the mesh has no finite points to frame")]
+    /// No mesh was given, or none of its points is finite, so there is nothing to frame.
     Empty,
     #[error("the camera's eye and focus coincide (or are too close to tell apart)")]
+    /// An explicit camera's eye equals its focus (or is so close the view direction is zero).
     EyeAtFocus,
     #[error("the camera's up vector {up:?} is zero or parallel to its view direction: the picture would have no vertical")]
-    UpParallel { up: Vec3 },
+    /// An explicit camera's up vector is zero or parallel to the view direction.
+    UpParallel {
+        /// The up vector given.
+        up: Vec3,
+    },
+    /// A number no picture can come from (see [`ViewSpec::validate`]).
     #[error("{name} = {value}: {why}")]
     BadNumber {
-        /// The field: `ka`, `kd`, `ks`, `alpha`, `angle`.
+        /// The field: `ka`, `kd`, `ks`, `alpha`, `zoom`, `parallel_scale`, `ssaa` or `angle`.
         name: &'static str,
+        /// The value refused.
         value: f64,
+        /// The rule it breaks.
         why: &'static str,
     },
     #[error("the light direction {0:?} has no direction (zero length, or too small or large to normalise)")]
+    /// The light direction is not finite, or normalises to zero; the vector given.
     BadLight(Vec3),
     #[error("the meshes together have more points than meshshot indexes (4294967295)")]
+    /// [`combine`]'s meshes together have more points than a `u32` index can address.
     TooManyPoints,
     #[error("an orthographic view draws a transformed mesh: build it with framing::prepare")]
+    /// [`general_options`] was asked for an orthographic view, which only [`prepare`] builds.
     NeedsPrepare,
     #[error("a log scale needs a positive range, and the range is [{lo}, {hi}]")]
-    LogScale { lo: f64, hi: f64 },
+    /// `log_scale` with a range that is not positive and increasing.
+    LogScale {
+        /// The range's low end.
+        lo: f64,
+        /// The range's high end.
+        hi: f64,
+    },
     #[error("the log scale is for matplotlib's maps, not the course's")]
+    /// `log_scale` with the course's map, which is defined over [1, 6) only.
     LogScaleCourse,
     #[error("the mesh's coordinates are out of the range meshshot can frame (bounding box {lo:?} to {hi:?}): {why}")]
+    /// The mesh is too large, too small or too far out for the camera's arithmetic (see
+    /// [`HUGE_RADIUS`], [`TINY_RADIUS`]).
     OutOfRange {
+        /// The bounding box's low corner (finite points only).
         lo: Vec3,
+        /// The bounding box's high corner.
         hi: Vec3,
+        /// Which limit it passes.
         why: &'static str,
     },
 }
@@ -746,8 +819,11 @@ fn general_options_at(
 /// size times `ssaa`).
 #[derive(Debug, Clone)]
 pub struct Prepared<'a> {
+    /// The mesh to draw: borrowed for perspective, an owned device-space copy for orthographic.
     pub mesh: std::borrow::Cow<'a, Mesh>,
+    /// Scene options at the rendered size (`Projection::Identity` for orthographic).
     pub scene: SceneOptions,
+    /// Depth test, background, line width and point size.
     pub render: RenderOptions,
 }
 

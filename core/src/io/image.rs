@@ -9,8 +9,11 @@ use std::path::Path;
 /// An RGB8 image in file order: row 0 is the **top** row.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct RgbImage {
+    /// Pixels per row.
     pub width: usize,
+    /// Rows.
     pub height: usize,
+    /// `width * height * 3` bytes: R, G, B per pixel, rows top to bottom, each left to right.
     pub rgb: Vec<u8>,
 }
 
@@ -24,6 +27,8 @@ impl RgbImage {
         }
     }
 
+    /// The RGB bytes at column `col` (from the left) and row `row` (from the top). Panics when
+    /// the pixel is outside the image.
     #[inline]
     pub fn get(&self, col: usize, row: usize) -> [u8; 3] {
         let i = 3 * (row * self.width + col);
@@ -44,23 +49,47 @@ pub fn flip_rows(rgb: &[u8], width: usize, height: usize) -> Vec<u8> {
 /// Errors reading or writing an image file.
 #[derive(Debug, thiserror::Error)]
 pub enum ImageError {
+    /// The file could not be read, or written (and renamed into place).
     #[error("{file}")]
     Io {
+        /// The path, as displayed.
         file: String,
+        /// What the system said.
         #[source]
         source: std::io::Error,
     },
+    /// A PNG that is malformed, or whose header claims more pixels than its data could hold.
     #[error("{file}: PNG: {message}")]
-    Png { file: String, message: String },
+    Png {
+        /// The path, as displayed.
+        file: String,
+        /// The decoder's complaint, or why the header's size is refused.
+        message: String,
+    },
+    /// A PNM whose header or pixel data is malformed or truncated.
     #[error("{file}: PNM header: {message}")]
-    Pnm { file: String, message: String },
+    Pnm {
+        /// The path, as displayed.
+        file: String,
+        /// What is wrong: a header field, the maxval (only 255), or a pixel sample.
+        message: String,
+    },
+    /// Neither PNG nor PNM: by extension when writing, by the first bytes when reading.
     #[error("{file}: unknown image format (expected .png or .pnm/.ppm)")]
-    UnknownFormat { file: String },
+    UnknownFormat {
+        /// The path, as displayed.
+        file: String,
+    },
+    /// The pixel buffer could not be allocated.
     #[error("{file}: a {width}x{height} image needs {bytes} bytes, which cannot be allocated")]
     TooLarge {
+        /// The path, as displayed.
         file: String,
+        /// Width in pixels, from the header.
         width: usize,
+        /// Height in pixels, from the header.
         height: usize,
+        /// The buffer size asked for.
         bytes: usize,
     },
 }
@@ -68,7 +97,9 @@ pub enum ImageError {
 /// The image file formats meshshot writes and reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ImageFormat {
+    /// PNG: 8-bit RGB (or RGBA for a transparent picture).
     Png,
+    /// Binary PNM (`P6`) when written; P6, P5, P3 and P2 are read.
     Pnm,
 }
 
@@ -93,6 +124,7 @@ pub enum PngCompression {
     Fast,
     /// zlib level 6 with the Paeth filter: about half the size, ~15x slower.
     Default,
+    /// The png crate's highest zlib level with the Paeth filter: the smallest files, the slowest.
     Best,
 }
 
