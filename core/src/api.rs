@@ -60,9 +60,11 @@ pub fn demo_mesh(resolution: usize) -> Result<Mesh, ApiError> {
 /// The scene and render options of a general render (`meshshot render`): the spec checked and
 /// framed on the mesh, then the mesh turned into device-space triangles.
 pub fn view_scene(mesh: &Mesh, spec: &ViewSpec) -> Result<(Scene, RenderOptions), ApiError> {
-    let (opts, render_opts) = general_options(mesh, spec)?;
-    let scene = build_scene(mesh, &opts).map_err(ApiError::Scene)?;
-    Ok((scene, render_opts))
+    // As the command line: `prepare` gives the perspective scene of `general_options`, or the
+    // mesh moved into pixel space for an orthographic view.
+    let prepared = crate::framing::prepare(mesh, spec)?;
+    let scene = build_scene(&prepared.mesh, &prepared.scene).map_err(ApiError::Scene)?;
+    Ok((scene, prepared.render))
 }
 
 /// A general render of `mesh` as `meshshot render` makes it, on the chosen path: the image, top

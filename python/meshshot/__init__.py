@@ -50,7 +50,8 @@ __all__ = [
 _RENDER_OPTIONS = (
     "contour", "contour_by", "size", "camera", "shading", "color_by", "cmap", "color_map", "range", "light", "ka", "kd",
     "ks", "alpha", "one_sided", "renormalize", "background", "resolution", "threads", "plain",
-    "output", "compression", "stats", "line_width", "point_size",
+    "output", "compression", "stats", "line_width", "point_size", "color", "log_scale",
+    "projection", "parallel_scale", "view", "zoom",
 )
 
 
@@ -127,6 +128,12 @@ def render(
     output=None,
     compression="fast",
     stats=False,
+    color=None,
+    log_scale=False,
+    projection=None,
+    parallel_scale=None,
+    view=None,
+    zoom=1.0,
     **more,
 ):
     """Renders a mesh as ``meshshot render`` does, with its defaults; returns the image.
@@ -143,8 +150,10 @@ def render(
         "focus": ..., "up": ... (default (0, 1, 0)), "angle": degrees (default 30)}``.
     shading: ``"phong"`` (per pixel), ``"gouraud"`` (per vertex), ``"flat"`` or ``"none"``.
     color_by: the point array to colour by (default: the first scalar, else a colour array).
-    cmap (alias color_map): ``"course"``, ``"viridis"`` or ``"gray"`` (default: course when the
-        data lies in [1, 6), else viridis).
+    cmap (alias color_map): ``"course"``, or matplotlib's ``"viridis"``, ``"plasma"``,
+        ``"inferno"``, ``"magma"``, ``"cividis"``, ``"turbo"``, ``"coolwarm"``, ``"jet"``,
+        ``"gray"``, each also reversed (``"_r"``) (default: course when the data lies in [1, 6),
+        else viridis).
     range: ``(lo, hi)`` mapped onto the colour map (default: the data's range).
     light: direction ``(x, y, z)`` towards the light (default: from the camera).
     ka, kd, ks, alpha: ambient, diffuse, specular coefficients and specular exponent
@@ -159,6 +168,14 @@ def render(
     output: also write the image there, PNG or PNM by extension (``compression``: ``"fast"``,
         ``"default"`` or ``"best"``), the bytes ``meshshot render -o`` writes.
     stats: print the stage times and triangle counts to stderr, as ``--stats`` does.
+    color: one colour for the whole mesh, overriding its data (a name, ``"#rrggbb"``, ``(r, g, b)``).
+    log_scale: map log10 of the scalars (the range must be positive).
+    projection: ``"perspective"`` (default) or ``"orthographic"`` (``parallel_scale``: half the
+        picture's height in world units; default: the mesh fits).
+    view: an axis view in place of ``camera``: ``"xy"``, ``"xz"``, ``"yz"``, ``"yx"``, ``"zx"``,
+        ``"zy"``, ``"iso"`` (PyVista's conventions); ``zoom`` > 1 is closer.
+    (Not yet from Python: the command line's ``--ssaa``, ``--background transparent``,
+    ``--scalar-bar`` and ``--title``.)
 
     Returns a ``(height, width, 3)`` uint8 array, top row first. Raises ``MeshshotError``
     (a ``ValueError``; ``MeshshotOSError`` for files) with the message the command line prints,
@@ -196,6 +213,12 @@ def render(
         resolution=resolution,
         threads=threads,
         plain=bool(plain),
+        color=color,
+        log_scale=bool(log_scale),
+        projection=projection,
+        parallel_scale=None if parallel_scale is None else float(parallel_scale),
+        view=view,
+        zoom=float(zoom),
     )
     if output is not None:
         save_png(image, output, compression=compression)

@@ -10,7 +10,9 @@
 use meshshot_core::api::{self, ApiError, CourseProject, CourseSpec};
 use meshshot_core::course::Edition;
 use meshshot_core::dataset::{CellType, Cells, DataSet, DataSetKind};
-use meshshot_core::framing::{parse_vec3, CameraSpec, FramingError, MapName, ViewSpec};
+use meshshot_core::framing::{
+    parse_vec3, CameraSpec, FramingError, MapName, ProjectionKind, ViewPreset, ViewSpec,
+};
 use meshshot_core::io::image::{write_image, PngCompression, RgbImage};
 use meshshot_core::io::{Location, ReadError};
 use meshshot_core::mesh::{ArrayKind, DataArray, ScalarType};
@@ -112,7 +114,10 @@ fn framing_hint(e: &FramingError) -> Option<&'static str> {
         },
         FramingError::BadLight(_) => "light",
         FramingError::OutOfRange { .. } => "the input's coordinates, or camera",
-        FramingError::Empty => return None,
+        FramingError::LogScale { .. } | FramingError::LogScaleCourse => "log_scale",
+        FramingError::Empty | FramingError::TooManyPoints | FramingError::NeedsPrepare => {
+            return None
+        }
     })
 }
 
@@ -1000,7 +1005,8 @@ fn image_array(py: Python<'_>, img: RgbImage) -> PyResult<Bound<'_, PyArray3<u8>
 /// image and a dict of what happened (stage times, triangle counts, clamped scalars).
 #[pyfunction]
 #[pyo3(signature = (mesh, *, size, camera, shading, color_by, cmap, range, light, ka, kd, ks,
-    alpha, one_sided, renormalize, background, line_width, point_size, resolution, threads, plain))]
+    alpha, one_sided, renormalize, background, line_width, point_size, resolution, threads, plain,
+    color=None, log_scale=false, projection=None, parallel_scale=None, view=None, zoom=1.0))]
 #[allow(clippy::too_many_arguments)]
 fn _render<'py>(
     py: Python<'py>,
@@ -1024,6 +1030,12 @@ fn _render<'py>(
     resolution: usize,
     threads: usize,
     plain: bool,
+    color: Option<&Bound<'py, PyAny>>,
+    log_scale: bool,
+    projection: Option<&Bound<'py, PyAny>>,
+    parallel_scale: Option<f64>,
+    view: Option<&Bound<'py, PyAny>>,
+    zoom: f64,
 ) -> PyResult<(Bound<'py, PyArray3<u8>>, Bound<'py, PyDict>)> {
     for (name, px) in [("line_width", line_width), ("point_size", point_size)] {
         if !(1..=64).contains(&px) {
@@ -1062,6 +1074,22 @@ fn _render<'py>(
         },
         line_width,
         point_size,
+        color: match color.filter(|c| !c.is_none()) {
+            Some(c) => Some(color_of(py, "color", c)?),
+            None => None,
+        },
+        log_scale,
+        projection: match projection.filter(|p| !p.is_none()) {
+            Some(p) => named_of::<ProjectionKind>(py, "projection", p)?,
+            None => ProjectionKind::default(),
+        },
+        parallel_scale,
+        view: view
+            .filter(|v| !v.is_none())
+            .map(|v| named_of::<ViewPreset>(py, "view", v))
+            .transpose()?,
+        zoom,
+        ..defaults
     };
     // What needs no mesh is checked first, as the command line does.
     spec.validate().map_err(|e| framing_err(py, &e))?;
