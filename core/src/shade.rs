@@ -242,6 +242,220 @@ pub fn pow_bounds(x: f64, alpha: f64) -> Option<(f64, f64)> {
     Some((result * (1.0 - 1e-12), result * (1.0 + 1e-12)))
 }
 
+/// [`phong_pixel`] for 4 pixels at once (AVX2 `f64` lanes): the constants of one shader, made
+/// once per render, and [`PhongLanes::pixels_avx2`].
+///
+/// Each lane does the scalar code's IEEE operations in its order (separate multiplies and adds,
+/// a true divide, `sqrt`, `roundpd` for `ceil`); `min`/`max` put the constant second, so that a
+/// NaN lane gets what Rust's `f64::min`/`max` give (the constant). A lane whose power bracket
+/// is not conclusive (or out of the bracket's domain, or with a negative/NaN colour, or a NaN
+/// `R.V`) is recomputed by [`phong_pixel`] itself.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhongLanes {
+    params: LightingParameters,
+    light: Vec3,
+    view: Vec3,
+    term: ShadeTerm,
+    renormalize: bool,
+    /// `Some` when [`pow_bounds`] applies to `alpha` and `Ks >= 0` (else every lane with a
+    /// positive `R.V` goes to the scalar code).
+    pow: Option<PowPlan>,
+}
+
+/// [`pow_bounds`] for one `alpha`: `x^k` by squaring, times `sqrt(x)` when `half`, valid for
+/// `x` in `[x_min, x_max)` (the binary exponents `e` with `(|e| + 1)(k + 1) <= 900`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PowPlan {
+    k: u32,
+    half: bool,
+    x_min: f64,
+    x_max: f64,
+}
+
+impl PhongLanes {
+    /// The lanes' constants for `phong_pixel(params, n', light, view, term, c)`, where `n'` is
+    /// the pixel's normal, normalised first when `renormalize` (as [`crate::math::normalize`]).
+    pub fn new(
+        params: LightingParameters,
+        light: Vec3,
+        view: Vec3,
+        term: ShadeTerm,
+        renormalize: bool,
+    ) -> PhongLanes {
+        let alpha = params.alpha;
+        let twice = alpha * 2.0;
+        let pow = ((1.5..=400.0).contains(&alpha) && twice == twice.trunc() && params.ks >= 0.0)
+            .then(|| {
+                let k = alpha as u32;
+                // (|e| + 1)(k + 1) <= 900  <=>  |e| <= floor(900 / (k + 1)) - 1 = e_max, and
+                // |e| <= e_max  <=>  2^-e_max <= x < 2^(e_max + 1) (subnormals excluded).
+                let e_max = (900 / (k + 1)) as i32 - 1;
+                PowPlan {
+                    k,
+                    half: (twice as u32) & 1 == 1,
+                    x_min: 2f64.powi(-e_max),
+                    x_max: 2f64.powi(e_max + 1),
+                }
+            });
+        PhongLanes {
+            params,
+            light,
+            view,
+            term,
+            renormalize,
+            pow,
+        }
+    }
+
+    /// One pixel through the scalar definition.
+    #[inline]
+    pub fn pixel(&self, n: Vec3, c: [f64; 3]) -> [u8; 3] {
+        let n = if self.renormalize { normalize(n) } else { n };
+        phong_pixel(&self.params, n, self.light, self.view, self.term, c)
+    }
+
+    /// Four pixels: `v[k][lane]` holds, per lane, the colour (`k` = 0, 1, 2) and the normal
+    /// (`k` = 3, 4, 5). The same bytes as [`PhongLanes::pixel`] lane by lane.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub unsafe fn pixels_avx2(&self, v: &[[f64; 4]; 6]) -> [[u8; 3]; 4] {
+        use std::arch::x86_64::*;
+        let p = &self.params;
+        let set1 = |x: f64| _mm256_set1_pd(x);
+        // SAFETY (loads and stores below): every pointer is to a 4-element array.
+        let ld = |a: &[f64; 4]| unsafe { _mm256_loadu_pd(a.as_ptr()) };
+        let (zero, one) = (_mm256_setzero_pd(), set1(1.0));
+        let dot3 = |a: [__m256d; 3], b: [__m256d; 3]| {
+            _mm256_add_pd(
+                _mm256_add_pd(_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1])),
+                _mm256_mul_pd(a[2], b[2]),
+            )
+        };
+        // `math::normalize`: a / |a|, zero when |a| is 0 or not finite.
+        let normalize4 = |a: [__m256d; 3]| {
+            let len = _mm256_sqrt_pd(dot3(a, a));
+            let ok = _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_NEQ_OQ>(len, zero),
+                _mm256_cmp_pd::<_CMP_LT_OQ>(len, set1(f64::INFINITY)),
+            );
+            a.map(|x| _mm256_and_pd(ok, _mm256_div_pd(x, len)))
+        };
+        let c = [ld(&v[0]), ld(&v[1]), ld(&v[2])];
+        let mut n = [ld(&v[3]), ld(&v[4]), ld(&v[5])];
+        if self.renormalize {
+            n = normalize4(n);
+        }
+        let l = self.light.map(set1);
+        // phong_parts.
+        let l_dot_n = dot3(l, n);
+        let diffuse = match p.diffuse {
+            Sidedness::TwoSided => _mm256_andnot_pd(set1(-0.0), l_dot_n),
+            // `max(0)`: NaN gives the second operand, 0, as `f64::max` does.
+            Sidedness::OneSided => _mm256_max_pd(l_dot_n, zero),
+        };
+        let two_ldn = _mm256_mul_pd(set1(2.0), l_dot_n);
+        let mut r = [0, 1, 2].map(|k| _mm256_sub_pd(_mm256_mul_pd(two_ldn, n[k]), l[k]));
+        if p.normalize_reflection {
+            r = normalize4(r);
+        }
+        let r_dot_v = dot3(r, self.view.map(set1));
+        let ambient = set1(p.ka);
+        let diffuse = _mm256_mul_pd(set1(p.kd), diffuse);
+        let base = _mm256_add_pd(ambient, diffuse);
+        // `shaded_byte` per channel, as floats (integers in 0..=255): min(1, c s), 255 x,
+        // ceil441, clamp (no NaN is left after `min`).
+        let bytes = |shade: __m256d| {
+            c.map(|ck| {
+                let x = _mm256_min_pd(_mm256_mul_pd(ck, shade), one);
+                let x = _mm256_sub_pd(_mm256_mul_pd(set1(255.0), x), set1(0.00001));
+                let x = _mm256_round_pd::<{ _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC }>(x);
+                _mm256_min_pd(_mm256_max_pd(x, zero), set1(255.0))
+            })
+        };
+        let with_specular = |s: __m256d| match self.term {
+            ShadeTerm::Total => bytes(_mm256_add_pd(base, s)),
+            ShadeTerm::Specular => bytes(s),
+            ShadeTerm::Ambient => bytes(ambient),
+            ShadeTerm::Diffuse => bytes(diffuse),
+        };
+        // Lanes done here (all ones) or left to the scalar code.
+        let (out, done) = if matches!(self.term, ShadeTerm::Ambient | ShadeTerm::Diffuse) {
+            (with_specular(zero), _mm256_cmp_pd::<_CMP_EQ_OQ>(zero, zero))
+        } else {
+            // R.V <= 0: no power, s = 0. R.V > 0: the bracket [Ks lo, Ks hi].
+            let no_power = _mm256_cmp_pd::<_CMP_LE_OQ>(r_dot_v, zero);
+            match self.pow {
+                None => (with_specular(zero), no_power),
+                Some(plan) => {
+                    let x = r_dot_v;
+                    let mut result = one;
+                    let mut b = x;
+                    let mut j = plan.k;
+                    while j > 0 {
+                        if j & 1 == 1 {
+                            result = _mm256_mul_pd(result, b);
+                        }
+                        b = _mm256_mul_pd(b, b);
+                        j >>= 1;
+                    }
+                    if plan.half {
+                        result = _mm256_mul_pd(result, _mm256_sqrt_pd(x));
+                    }
+                    let ks = set1(p.ks);
+                    let lo = _mm256_mul_pd(result, set1(1.0 - 1e-12));
+                    let hi = _mm256_mul_pd(result, set1(1.0 + 1e-12));
+                    let s_lo = _mm256_blendv_pd(_mm256_mul_pd(ks, lo), zero, no_power);
+                    let s_hi = _mm256_blendv_pd(_mm256_mul_pd(ks, hi), zero, no_power);
+                    let at_lo = with_specular(s_lo);
+                    let at_hi = with_specular(s_hi);
+                    let same = _mm256_and_pd(
+                        _mm256_and_pd(
+                            _mm256_cmp_pd::<_CMP_EQ_OQ>(at_lo[0], at_hi[0]),
+                            _mm256_cmp_pd::<_CMP_EQ_OQ>(at_lo[1], at_hi[1]),
+                        ),
+                        _mm256_cmp_pd::<_CMP_EQ_OQ>(at_lo[2], at_hi[2]),
+                    );
+                    let c_ok = _mm256_and_pd(
+                        _mm256_and_pd(
+                            _mm256_cmp_pd::<_CMP_GE_OQ>(c[0], zero),
+                            _mm256_cmp_pd::<_CMP_GE_OQ>(c[1], zero),
+                        ),
+                        _mm256_cmp_pd::<_CMP_GE_OQ>(c[2], zero),
+                    );
+                    let x_ok = _mm256_and_pd(
+                        _mm256_cmp_pd::<_CMP_GE_OQ>(x, set1(plan.x_min)),
+                        _mm256_cmp_pd::<_CMP_LT_OQ>(x, set1(plan.x_max)),
+                    );
+                    let bracketed = _mm256_and_pd(same, _mm256_and_pd(c_ok, x_ok));
+                    (at_lo, _mm256_or_pd(no_power, bracketed))
+                }
+            }
+        };
+        let mut ch = [[0i32; 4]; 3];
+        for (k, o) in out.iter().enumerate() {
+            // SAFETY: 4 i32 into a [i32; 4].
+            unsafe { _mm_storeu_si128(ch[k].as_mut_ptr().cast(), _mm256_cvttpd_epi32(*o)) };
+        }
+        let done = _mm256_movemask_pd(done);
+        let mut px = [[0u8; 3]; 4];
+        for (lane, px) in px.iter_mut().enumerate() {
+            *px = if done & (1 << lane) != 0 {
+                [ch[0][lane] as u8, ch[1][lane] as u8, ch[2][lane] as u8]
+            } else {
+                self.pixel(
+                    [v[3][lane], v[4][lane], v[5][lane]],
+                    [v[0][lane], v[1][lane], v[2][lane]],
+                )
+            };
+        }
+        px
+    }
+}
+
 /// The course's pixel rule for a shaded colour: `ceil441(255 * min(1, c * shade))`, clamped to
 /// a byte (interpolation can overshoot [0, 1] by rounding).
 #[inline]

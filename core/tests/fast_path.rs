@@ -919,3 +919,148 @@ fn odd_size_image_with_lines_and_points() {
         }
     }
 }
+
+/// `PhongLanes::pixels_avx2` against the scalar definition (`phong_pixel` through
+/// `PhongLanes::pixel`), lane by lane, on inputs built to reach every lane rule: byte boundaries
+/// inside the power's bracket (the lane falls back to `pow`), NaN and infinite normals and
+/// colours, negative colours, `R.V` at and around 0, huge and tiny `R.V` (outside the bracket's
+/// domain), a non-half-integer alpha and a negative `Ks` (no bracket), every term and option.
+#[test]
+fn phong_lanes_match_the_scalar_rule() {
+    use meshshot_core::shade::{pow_bounds, shade, PhongLanes};
+    if !std::arch::is_x86_feature_detected!("avx2") {
+        println!("skipped: this CPU has no AVX2 (the lanes are not used here)");
+        return;
+    }
+    let mut seed = 0x853c49e6748fea9bu64;
+    let mut rnd = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let specials = [
+        f64::NAN,
+        f64::INFINITY,
+        -f64::INFINITY,
+        0.0,
+        -0.0,
+        1e300,
+        1e-300,
+        -1.0,
+        5e-324,
+    ];
+    let terms = [
+        ShadeTerm::Total,
+        ShadeTerm::Ambient,
+        ShadeTerm::Diffuse,
+        ShadeTerm::Specular,
+    ];
+    let (mut fallbacks_forced, mut checked) = (0u64, 0u64);
+    let mut reported = false;
+    for case in 0..40_000usize {
+        let base_ks = [5.3, 2.3, 2.8, 0.5, -1.0, 0.0][case % 6];
+        let alpha = [7.5, 2.5, 50.5, 7.3, 1.5, 399.5, 3.0][(case / 6) % 7];
+        let params = LightingParameters {
+            alpha,
+            ks: base_ks,
+            normalize_reflection: case % 3 == 0,
+            diffuse: if case % 2 == 0 {
+                Sidedness::TwoSided
+            } else {
+                Sidedness::OneSided
+            },
+            ..LightingParameters::default()
+        };
+        let term = terms[(case / 42) % 4];
+        let renormalize = (case / 168) % 2 == 1;
+        let view = [0.3, -0.2, -0.9];
+        let mut v = [[0.0f64; 4]; 6];
+        for lane in 0..4 {
+            let kind = (rnd() * 10.0) as usize;
+            let mut n = [rnd() - 0.5, rnd() - 0.5, rnd() - 0.5];
+            let mut c = [
+                (rnd() * 255.0).floor() / 255.0,
+                rnd(),
+                (rnd() * 64.0).floor() / 64.0,
+            ];
+            match kind {
+                0 => n[lane % 3] = specials[(rnd() * 9.0) as usize],
+                1 => c[lane % 3] = specials[(rnd() * 9.0) as usize],
+                2 => n = [n[0] * 1e-160, n[1] * 1e-160, n[2] * 1e-160],
+                3 => n = [n[0] * 1e3, n[1] * 1e3, n[2] * 1e3],
+                _ => {}
+            }
+            for k in 0..3 {
+                v[k][lane] = c[k];
+                v[3 + k][lane] = n[k];
+            }
+        }
+        // Half the cases: Ks chosen so that lane 0's specular byte boundary falls inside its
+        // bracket (the lane must go to `pow`).
+        let mut params = params;
+        if case % 2 == 1 && base_ks > 0.0 {
+            let n0 = [v[3][0], v[4][0], v[5][0]];
+            let n0 = if renormalize {
+                meshshot_core::math::normalize(n0)
+            } else {
+                n0
+            };
+            let x = shade(&params, n0, params.light_dir, view).r_dot_v;
+            let c0 = v[0][0];
+            if x > 0.0 && c0 > 0.0 && pow_bounds(x, alpha).is_some() {
+                let s = x.powf(alpha);
+                let k = (rnd() * 200.0).floor() + 1.0;
+                let target = (k + 0.00001) / 255.0 / c0;
+                params.ks = match term {
+                    ShadeTerm::Total => {
+                        let p = shade(&params, n0, params.light_dir, view);
+                        (target - (p.ambient + p.diffuse)) / s
+                    }
+                    _ => target / s,
+                };
+                if params.ks > 0.0 {
+                    fallbacks_forced += 1;
+                }
+            }
+        }
+        let lanes = PhongLanes::new(params, params.light_dir, view, term, renormalize);
+        // SAFETY: AVX2 checked above.
+        let got = unsafe { lanes.pixels_avx2(&v) };
+        for lane in 0..4 {
+            let n = [v[3][lane], v[4][lane], v[5][lane]];
+            let c = [v[0][lane], v[1][lane], v[2][lane]];
+            let want = lanes.pixel(n, c);
+            assert_eq!(
+                got[lane], want,
+                "case {case} lane {lane}: n {n:?} c {c:?} {params:?} {term:?} renorm {renormalize}"
+            );
+            // And the definition itself: `shaded_byte` of `shade`'s term.
+            let nn = if renormalize {
+                meshshot_core::math::normalize(n)
+            } else {
+                n
+            };
+            // (Only for finite inputs: with an infinite or NaN value `phong_pixel` and `shade`
+            // may disagree, which the lanes do not change; both raster paths use the former.)
+            let s = shade(&params, nn, params.light_dir, view).term(term);
+            let def = c.map(|ck| meshshot_core::shade::shaded_byte(ck, s));
+            let finite = n.iter().chain(&c).all(|x| x.is_finite());
+            if finite {
+                assert_eq!(
+                    want, def,
+                    "case {case} lane {lane}: n {n:?} c {c:?} {params:?}"
+                );
+            } else if want != def && !reported {
+                reported = true;
+                println!("note: phong_pixel {want:?} != shade's bytes {def:?} at n {n:?} c {c:?} {params:?} {term:?}");
+            }
+            checked += 1;
+        }
+    }
+    assert!(
+        fallbacks_forced > 1000,
+        "only {fallbacks_forced} forced fallbacks"
+    );
+    assert_eq!(checked, 160_000);
+}

@@ -9,14 +9,13 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 
 use super::front::{Bins, Span};
-use super::kernels::{
-    avx2_or_portable, depth_test_set, depth_test_span, init_fill, lock, prefetch, row_span,
-};
+use super::kernels::{depth_test_set, depth_test_span, init_fill, lock, prefetch, row_span};
 use super::{Exec, Geometry, Isa};
 use crate::raster::plain::{lerp_attrs, SegmentSetup};
 use crate::raster::{
     Attrs, DeviceScene, PixelShader, RasterVertex, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS,
 };
+use crate::shade::PhongLanes;
 
 /// Writes pixel `i` of a band's output: `Some(attrs)` for a covered pixel, `None` for the
 /// background. Inlined into the bands' code (a closure would not be, and would lose AVX2's
@@ -35,12 +34,44 @@ pub(super) trait PixelWriter<O>: Sync {
             self.write(out, k, None);
         }
     }
+
+    /// `Some` when this writer's triangle pixels are the Phong colour bytes these lanes compute
+    /// (then the AVX2 pass 2 shades them 4 at a time and hands them to [`Self::write_rgb`]).
+    #[inline(always)]
+    fn phong_lanes(&self) -> Option<&PhongLanes> {
+        None
+    }
+
+    /// Pixel `i`'s colour bytes, computed by [`Self::phong_lanes`] (only called when that is
+    /// `Some`).
+    #[inline(always)]
+    fn write_rgb(&self, out: &mut O, i: usize, c: [u8; 3]) {
+        let _ = (out, i, c);
+    }
 }
 
 /// Colour bytes: the shader's, or the background.
 pub(super) struct RgbWriter {
-    pub(super) shader: PixelShader,
-    pub(super) bg: [u8; 3],
+    shader: PixelShader,
+    bg: [u8; 3],
+    /// The shader 4 lanes wide, when it is Phong.
+    lanes: Option<PhongLanes>,
+}
+
+impl RgbWriter {
+    pub(super) fn new(shader: PixelShader, bg: [u8; 3]) -> RgbWriter {
+        let lanes = match shader {
+            PixelShader::Phong {
+                params,
+                light,
+                view,
+                term,
+                renormalize,
+            } => Some(PhongLanes::new(params, light, view, term, renormalize)),
+            _ => None,
+        };
+        RgbWriter { shader, bg, lanes }
+    }
 }
 
 impl PixelWriter<&mut [MaybeUninit<u8>]> for RgbWriter {
@@ -58,6 +89,18 @@ impl PixelWriter<&mut [MaybeUninit<u8>]> for RgbWriter {
     #[inline(always)]
     fn write_unlit(&self, out: &mut &mut [MaybeUninit<u8>], i: usize, attrs: &Attrs) {
         let c = PixelShader::Unlit.color_of(attrs);
+        out[3 * i].write(c[0]);
+        out[3 * i + 1].write(c[1]);
+        out[3 * i + 2].write(c[2]);
+    }
+
+    #[inline(always)]
+    fn phong_lanes(&self) -> Option<&PhongLanes> {
+        self.lanes.as_ref()
+    }
+
+    #[inline(always)]
+    fn write_rgb(&self, out: &mut &mut [MaybeUninit<u8>], i: usize, c: [u8; 3]) {
         out[3 * i].write(c[0]);
         out[3 * i + 1].write(c[1]);
         out[3 * i + 2].write(c[2]);
@@ -208,7 +251,7 @@ pub(super) fn band_phase<O: Send, W: PixelWriter<O>>(
 }
 
 #[inline(always)]
-fn render_band_impl<O, W: PixelWriter<O>>(
+fn render_band_impl<const AVX: bool, O, W: PixelWriter<O>>(
     job: &BandJob<'_, W>,
     band: usize,
     depth: &mut [MaybeUninit<f64>],
@@ -236,9 +279,13 @@ fn render_band_impl<O, W: PixelWriter<O>>(
     macro_rules! pass2_for {
         ($n:literal, $slots:ty) => {
             if scene.cell_colors.is_some() {
-                pass2::<_, $n, $slots, true>(scene, geo, band_rows, ids, depth, runs, out, write)
+                pass2::<AVX, _, $n, $slots, true>(
+                    scene, geo, band_rows, ids, depth, runs, out, write,
+                )
             } else {
-                pass2::<_, $n, $slots, false>(scene, geo, band_rows, ids, depth, runs, out, write)
+                pass2::<AVX, _, $n, $slots, false>(
+                    scene, geo, band_rows, ids, depth, runs, out, write,
+                )
             }
         };
     }
@@ -255,15 +302,36 @@ fn render_band_impl<O, W: PixelWriter<O>>(
     }
 }
 
-avx2_or_portable! {
-    /// Band `band`: pass 1 into `depth` and the scratch's ids, then pass 2 into `out`.
-    fn render_band<O, W: PixelWriter<O>>(
-        job: &BandJob<'_, W>,
-        band: usize,
-        depth: &mut [MaybeUninit<f64>],
-        scratch: &mut Scratch,
-        out: &mut O,
-    ) -> BandStats => render_band_impl;
+/// Band `band`: pass 1 into `depth` and the scratch's ids, then pass 2 into `out`; compiled
+/// twice as `avx2_or_portable!` does, the AVX2 copy with pass 2's 4-lane Phong shading.
+#[inline]
+fn render_band<O, W: PixelWriter<O>>(
+    isa: Isa,
+    job: &BandJob<'_, W>,
+    band: usize,
+    depth: &mut [MaybeUninit<f64>],
+    scratch: &mut Scratch,
+    out: &mut O,
+) -> BandStats {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx2")]
+        unsafe fn avx2<O, W: PixelWriter<O>>(
+            job: &BandJob<'_, W>,
+            band: usize,
+            depth: &mut [MaybeUninit<f64>],
+            scratch: &mut Scratch,
+            out: &mut O,
+        ) -> BandStats {
+            render_band_impl::<true, O, W>(job, band, depth, scratch, out)
+        }
+        if isa == Isa::Avx2 {
+            // SAFETY: `Isa::Avx2` is only chosen when the CPU has AVX2 (`Isa::resolve`).
+            return unsafe { avx2(job, band, depth, scratch, out) };
+        }
+    }
+    let _ = isa;
+    render_band_impl::<false, O, W>(job, band, depth, scratch, out)
 }
 
 /// Which rows of the image a band holds.
@@ -456,7 +524,7 @@ const PREFETCH_POINTS: usize = 6;
 /// covered pixels.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pass2<O, const N: usize, S: Slots<N>, const CELL: bool>(
+fn pass2<const AVX: bool, O, const N: usize, S: Slots<N>, const CELL: bool>(
     scene: &DeviceScene,
     geo: Geometry,
     b: BandRows,
@@ -502,6 +570,12 @@ fn pass2<O, const N: usize, S: Slots<N>, const CELL: bool>(
     let tris = &scene.triangles;
     let points = &scene.points;
     let nt = tris.len();
+    // The AVX2 copy shades Phong pixels 4 at a time: pixels of short runs wait in `queue` until
+    // 4 are there, 4 pixels of one run go straight through.
+    #[cfg(target_arch = "x86_64")]
+    let lanes = if AVX { write.phong_lanes() } else { None };
+    #[cfg(target_arch = "x86_64")]
+    let mut queue = Queue::default();
     for k in 0..runs.len() {
         if let Some(ahead) = runs.get(k + PREFETCH_TRI).filter(|r| r.id as usize <= nt) {
             prefetch(&tris[ahead.id as usize - 1]);
@@ -524,6 +598,12 @@ fn pass2<O, const N: usize, S: Slots<N>, const CELL: bool>(
         }
         let e = RowEnds::<N>::new::<S, CELL>(scene, run.id, (b.row0 + run.row as usize) as f64);
         let base = run.row as usize * w;
+        #[cfg(target_arch = "x86_64")]
+        if let (Some(lanes), Some(e6)) = (lanes, e.six()) {
+            // SAFETY: `lanes` is only `Some` in the AVX2 copy (`AVX`).
+            unsafe { queue.run_avx2(lanes, &e6, base, run.c0, run.c1, out, write) };
+            continue;
+        }
         for c in run.c0..=run.c1 {
             let i = base + c as usize;
             // The plain path's `t` and `a + t (b - a)` for every slot the shader reads; z is
@@ -541,7 +621,145 @@ fn pass2<O, const N: usize, S: Slots<N>, const CELL: bool>(
             write.write(out, i, Some(&attrs));
         }
     }
+    #[cfg(target_arch = "x86_64")]
+    if let Some(lanes) = lanes {
+        // SAFETY: as above.
+        unsafe { queue.flush_avx2(lanes, out, write) };
+    }
     kept
+}
+
+impl RowEnds<6> {
+    /// The pixel at column `c`'s 6 slots (the plain path's `t`, then `a + t (b - a)`).
+    #[inline(always)]
+    fn at(&self, c: u32) -> [f64; 6] {
+        let t = if self.dx != 0.0 {
+            (c as f64 - self.xl) / self.dx
+        } else {
+            0.0
+        };
+        std::array::from_fn(|k| self.l[k] + t * (self.r[k] - self.l[k]))
+    }
+}
+
+impl<const N: usize> RowEnds<N> {
+    /// These ends as Phong's 6 slots (colour, normal), when `N` is 6.
+    #[inline(always)]
+    fn six(&self) -> Option<RowEnds<6>> {
+        Some(RowEnds {
+            xl: self.xl,
+            dx: self.dx,
+            l: self.l.as_slice().try_into().ok()?,
+            r: self.r.as_slice().try_into().ok()?,
+        })
+    }
+}
+
+/// Phong pixels waiting for a full batch of 4: `v[slot][lane]` and each lane's pixel index.
+#[cfg(target_arch = "x86_64")]
+#[derive(Default)]
+struct Queue {
+    len: usize,
+    idx: [usize; 4],
+    v: [[f64; 4]; 6],
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Queue {
+    /// Shades the run `c0..=c1` of the row starting at pixel `base`, ends `e`.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn run_avx2<O>(
+        &mut self,
+        lanes: &PhongLanes,
+        e: &RowEnds<6>,
+        base: usize,
+        c0: u32,
+        c1: u32,
+        out: &mut O,
+        write: &impl PixelWriter<O>,
+    ) {
+        use std::arch::x86_64::*;
+        let mut c = c0;
+        while c <= c1 {
+            if self.len == 0 && c1 - c >= 3 {
+                // 4 pixels of this run: `t` and the slots 4 lanes wide, the same operations.
+                let cols = _mm256_set_pd(
+                    f64::from(c + 3),
+                    f64::from(c + 2),
+                    f64::from(c + 1),
+                    f64::from(c),
+                );
+                let t = if e.dx != 0.0 {
+                    _mm256_div_pd(
+                        _mm256_sub_pd(cols, _mm256_set1_pd(e.xl)),
+                        _mm256_set1_pd(e.dx),
+                    )
+                } else {
+                    _mm256_setzero_pd()
+                };
+                let mut v = [[0.0; 4]; 6];
+                for (k, v) in v.iter_mut().enumerate() {
+                    let (l, r) = (e.l[k], e.r[k]);
+                    let x =
+                        _mm256_add_pd(_mm256_set1_pd(l), _mm256_mul_pd(t, _mm256_set1_pd(r - l)));
+                    // SAFETY: 4 f64 into a [f64; 4].
+                    unsafe { _mm256_storeu_pd(v.as_mut_ptr(), x) };
+                }
+                // SAFETY: the caller's AVX2.
+                let px = unsafe { lanes.pixels_avx2(&v) };
+                let i = base + c as usize;
+                for (k, px) in px.iter().enumerate() {
+                    write.write_rgb(out, i + k, *px);
+                }
+                c += 4;
+                continue;
+            }
+            let s = e.at(c);
+            for (k, s) in s.iter().enumerate() {
+                self.v[k][self.len] = *s;
+            }
+            self.idx[self.len] = base + c as usize;
+            self.len += 1;
+            if self.len == 4 {
+                // SAFETY: the caller's AVX2.
+                unsafe { self.flush_avx2(lanes, out, write) };
+            }
+            c += 1;
+        }
+    }
+
+    /// Shades the waiting pixels (the empty lanes repeat lane 0) and empties the queue.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    unsafe fn flush_avx2<O>(
+        &mut self,
+        lanes: &PhongLanes,
+        out: &mut O,
+        write: &impl PixelWriter<O>,
+    ) {
+        if self.len == 0 {
+            return;
+        }
+        for lane in self.len..4 {
+            for k in 0..6 {
+                self.v[k][lane] = self.v[k][0];
+            }
+        }
+        // SAFETY: the caller's AVX2.
+        let px = unsafe { lanes.pixels_avx2(&self.v) };
+        for (lane, px) in px.iter().enumerate().take(self.len) {
+            write.write_rgb(out, self.idx[lane], *px);
+        }
+        self.len = 0;
+    }
 }
 
 /// A run won by a segment or a point: each pixel's attributes as the plain path computes them

@@ -350,10 +350,7 @@ impl Renderer {
         rgb.reserve(3 * w * h);
         depth.clear();
         depth.reserve(w * h);
-        let write = RgbWriter {
-            shader: scene.shader,
-            bg: opts.background,
-        };
+        let write = RgbWriter::new(scene.shader, opts.background);
         let stats = self.run(scene, opts, t0, write, |geo| {
             let outs: Vec<&mut [MaybeUninit<u8>]> = rgb.spare_capacity_mut()[..3 * w * h]
                 .chunks_mut(3 * geo.band_px().max(1))
