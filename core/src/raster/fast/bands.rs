@@ -684,52 +684,45 @@ impl Queue {
         write: &impl PixelWriter<O>,
     ) {
         use std::arch::x86_64::*;
+        let lane_ids = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
+        let (xl, dx) = (_mm256_set1_pd(e.xl), _mm256_set1_pd(e.dx));
         let mut c = c0;
         while c <= c1 {
-            if self.len == 0 && c1 - c >= 3 {
-                // 4 pixels of this run: `t` and the slots 4 lanes wide, the same operations.
-                let cols = _mm256_set_pd(
-                    f64::from(c + 3),
-                    f64::from(c + 2),
-                    f64::from(c + 1),
-                    f64::from(c),
-                );
-                let t = if e.dx != 0.0 {
-                    _mm256_div_pd(
-                        _mm256_sub_pd(cols, _mm256_set1_pd(e.xl)),
-                        _mm256_set1_pd(e.dx),
-                    )
-                } else {
-                    _mm256_setzero_pd()
-                };
-                let mut v = [[0.0; 4]; 6];
-                for (k, v) in v.iter_mut().enumerate() {
-                    let (l, r) = (e.l[k], e.r[k]);
-                    let x =
-                        _mm256_add_pd(_mm256_set1_pd(l), _mm256_mul_pd(t, _mm256_set1_pd(r - l)));
-                    // SAFETY: 4 f64 into a [f64; 4].
-                    unsafe { _mm256_storeu_pd(v.as_mut_ptr(), x) };
+            // The next `take` pixels of the run go to lanes `len..len + take`: lane `j` gets
+            // column `c + j - len`, its `t` and slots computed 4 lanes wide with the scalar
+            // code's operations (the other lanes keep what they hold).
+            let len = self.len;
+            let take = ((c1 - c) as usize + 1).min(4 - len);
+            let first = f64::from(c) - len as f64;
+            let cols = _mm256_add_pd(_mm256_set1_pd(first), lane_ids);
+            let t = if e.dx != 0.0 {
+                _mm256_div_pd(_mm256_sub_pd(cols, xl), dx)
+            } else {
+                _mm256_setzero_pd()
+            };
+            let mask = _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_GE_OQ>(lane_ids, _mm256_set1_pd(len as f64)),
+                _mm256_cmp_pd::<_CMP_LT_OQ>(lane_ids, _mm256_set1_pd((len + take) as f64)),
+            );
+            for (k, q) in self.v.iter_mut().enumerate() {
+                let (l, r) = (e.l[k], e.r[k]);
+                let x = _mm256_add_pd(_mm256_set1_pd(l), _mm256_mul_pd(t, _mm256_set1_pd(r - l)));
+                // SAFETY: 4 f64 from and into a [f64; 4].
+                unsafe {
+                    let old = _mm256_loadu_pd(q.as_ptr());
+                    _mm256_storeu_pd(q.as_mut_ptr(), _mm256_blendv_pd(old, x, mask));
                 }
-                // SAFETY: the caller's AVX2.
-                let px = unsafe { lanes.pixels_avx2(&v) };
-                let i = base + c as usize;
-                for (k, px) in px.iter().enumerate() {
-                    write.write_rgb(out, i + k, *px);
-                }
-                c += 4;
-                continue;
             }
-            let s = e.at(c);
-            for (k, s) in s.iter().enumerate() {
-                self.v[k][self.len] = *s;
+            let i = base + c as usize;
+            for j in 0..take {
+                self.idx[len + j] = i + j;
             }
-            self.idx[self.len] = base + c as usize;
-            self.len += 1;
+            self.len += take;
+            c += take as u32;
             if self.len == 4 {
                 // SAFETY: the caller's AVX2.
                 unsafe { self.flush_avx2(lanes, out, write) };
             }
-            c += 1;
         }
     }
 
