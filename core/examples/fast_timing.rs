@@ -136,12 +136,13 @@ fn main() {
         };
         let s = &times[0];
         println!(
-            "{name}: tris {} build_scene {build_ms:.2} ms | fast total {:.2} ms (setup {:.2} raster {:.2} shade {:.2}) | culled {} rasterized {} frags {} kept {} covered {}",
+            "{name}: tris {} build_scene {build_ms:.2} ms | fast total {:.2} ms (setup {:.2} raster {:.2} shade {:.2}) | minor faults {} | culled {} rasterized {} frags {} kept {} covered {}",
             scene.triangles.len(),
             ms(&|s| s.total),
             ms(&|s| s.setup),
             ms(&|s| s.raster),
             ms(&|s| s.shade),
+            times.last().map_or(0, |s| s.minor_faults),
             s.triangles_culled,
             s.triangles_rasterized,
             s.fragments_tested,

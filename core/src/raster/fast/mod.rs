@@ -23,7 +23,11 @@
 //!   pixel re-derives its winning fragment's attributes exactly as the plain path does
 //!   (`row_intercepts` on the winner, then `a + t (b - a)` with the same `t`), for the slots the
 //!   shader reads, and calls the scene's one shading function, [`crate::raster::PixelShader::color_of`].
-//!   Neighbouring pixels of a row won by the same triangle share the row's two ends.
+//!   Neighbouring pixels of a row won by the same triangle share the row's two ends. With AVX2
+//!   and Phong shading, pixels go 4 to a batch (a run's next pixels fill the free lanes, so
+//!   one-pixel runs share a batch too): `t`, the slots and Phong's terms 4 lanes wide
+//!   ([`crate::shade::PhongLanes`]), the lanes the power's bracket cannot decide by the scalar
+//!   [`crate::shade::phong_pixel`].
 //!
 //! # Why the order of fragments does not matter
 //! With the depth test, the plain path keeps a fragment when `z >= zbuf`, so the depth buffer is
@@ -46,7 +50,8 @@
 //! Nothing lives in the process: a [`Renderer`] holds the front end's point array and record
 //! lists (page faults on fresh memory cost about 2 µs per 4 KB page on the machines measured,
 //! more than filling the lists; at most 512 MB of lists are kept), each worker's band scratch,
-//! and its rayon pool. Dropping it (or [`Renderer::release_memory`]) frees them. The
+//! the shade map's depth buffer, and its rayon pool; [`FastStats::minor_faults`] shows what is
+//! left. Dropping it (or [`Renderer::release_memory`]) frees them. The
 //! framebuffer is the caller's: [`Renderer::render`] reuses the one it is given.
 
 mod bands;
@@ -168,6 +173,10 @@ pub struct FastStats {
     /// Fragments generated and depth-tested, of every primitive (the plain path's number of
     /// fragments).
     pub fragments_tested: u64,
+    /// Minor page faults of the process during the call (`getrusage`'s `ru_minflt`; 0 where
+    /// that is not available): mostly first touches of fresh memory, about 2 µs each. Counts
+    /// the faults of every thread of the process, the caller's other work included.
+    pub minor_faults: u64,
     /// Fragments that are visible in the final image (covered pixels). The plain path may write
     /// more than these (a pixel can be overwritten); which of those writes happen depends on the
     /// order, the final winners do not.
@@ -246,6 +255,8 @@ pub struct Renderer {
     isa: Isa,
     front: FrontPools,
     scratch: ScratchPool,
+    /// [`Renderer::render_shade_map`]'s depth buffer (the colour render uses the framebuffer's).
+    map_depth: std::sync::Mutex<Vec<f64>>,
 }
 
 impl std::fmt::Debug for Renderer {
@@ -299,6 +310,7 @@ impl Renderer {
             isa: Isa::resolve(config.simd),
             front: FrontPools::default(),
             scratch: ScratchPool::default(),
+            map_depth: std::sync::Mutex::default(),
         }
     }
 
@@ -321,6 +333,7 @@ impl Renderer {
     pub fn release_memory(&self) {
         self.front.clear();
         self.scratch.clear();
+        *kernels::lock(&self.map_depth) = Vec::new();
     }
 
     /// Renders `scene` into `fb`, which is resized to the scene and fully overwritten; its
@@ -387,7 +400,10 @@ impl Renderer {
             return super::plain::render_shade_map(scene, opts);
         }
         let n = scene.width * scene.height;
-        let mut depth: Vec<f64> = Vec::with_capacity(n);
+        // The depth buffer is scratch here: kept by the renderer for the next map.
+        let mut depth = std::mem::take(&mut *kernels::lock(&self.map_depth));
+        depth.clear();
+        depth.reserve(n);
         let mut shade: Vec<f32> = Vec::with_capacity(n);
         let write = ShadeWriter {
             shader: scene.shader,
@@ -400,6 +416,7 @@ impl Renderer {
         });
         // SAFETY: as in `render`, every pixel was written.
         unsafe { shade.set_len(n) };
+        *kernels::lock(&self.map_depth) = depth;
         shade
     }
 
@@ -413,6 +430,7 @@ impl Renderer {
         write: W,
         buffers: impl FnOnce(Geometry) -> (&'b mut [MaybeUninit<f64>], Vec<O>) + Send,
     ) -> FastStats {
+        let faults0 = minor_faults();
         let band_height = if self.config.band_height == 0 {
             auto_band_height(scene.height)
         } else {
@@ -460,8 +478,22 @@ impl Renderer {
             st
         });
         st.total = t0.elapsed();
+        st.minor_faults = minor_faults().saturating_sub(faults0);
         st
     }
+}
+
+/// The process's minor page faults so far (0 where `getrusage` is not available).
+fn minor_faults() -> u64 {
+    #[cfg(unix)]
+    {
+        // SAFETY: `getrusage` fills the zeroed struct it is given and reads nothing else.
+        let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+        if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut usage) } == 0 {
+            return u64::try_from(usage.ru_minflt).unwrap_or(0);
+        }
+    }
+    0
 }
 
 /// The image split into bands.
