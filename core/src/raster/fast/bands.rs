@@ -629,19 +629,7 @@ fn pass2<const AVX: bool, O, const N: usize, S: Slots<N>, const CELL: bool>(
     kept
 }
 
-impl RowEnds<6> {
-    /// The pixel at column `c`'s 6 slots (the plain path's `t`, then `a + t (b - a)`).
-    #[inline(always)]
-    fn at(&self, c: u32) -> [f64; 6] {
-        let t = if self.dx != 0.0 {
-            (c as f64 - self.xl) / self.dx
-        } else {
-            0.0
-        };
-        std::array::from_fn(|k| self.l[k] + t * (self.r[k] - self.l[k]))
-    }
-}
-
+#[cfg(target_arch = "x86_64")]
 impl<const N: usize> RowEnds<N> {
     /// These ends as Phong's 6 slots (colour, normal), when `N` is 6.
     #[inline(always)]
