@@ -112,7 +112,10 @@ fn course_1a_and_1b_write_the_course_images() {
     // Images of different sizes differ (status 1), and both sizes are named.
     assert_eq!(o.status.code(), Some(1), "different sizes are a difference");
     let said = format!("{}{}", String::from_utf8_lossy(&o.stdout), stderr(&o));
-    assert!(said.contains("1024x1350") && said.contains("1000x1000"), "{said}");
+    assert!(
+        said.contains("1024x1350") && said.contains("1000x1000"),
+        "{said}"
+    );
     // Each against its reference (refdata/README.md), decoded independently of meshshot.
     if let Some(reference) = refdata("2016/1a/allColors.png") {
         assert_same_pixels(&a, &reference);

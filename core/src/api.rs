@@ -5,7 +5,7 @@
 
 use crate::course::{self, Edition};
 use crate::dataset::DataSet;
-use crate::framing::{general_options, FramingError, ViewSpec};
+use crate::framing::{FramingError, ViewSpec};
 use crate::io::image::ImageFormat;
 use crate::io::image::RgbImage;
 use crate::io::ReadError;
@@ -330,7 +330,7 @@ pub fn course_image(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::framing::CameraSpec;
+    use crate::framing::{general_options, CameraSpec};
 
     /// The message a front end prints: the error and its causes, `: `-separated.
     fn chain(e: &dyn std::error::Error) -> String {
