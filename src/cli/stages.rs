@@ -110,8 +110,13 @@ impl Stages {
         ));
         if let Some(f) = &self.fast {
             s.push_str(&format!(
-                "; {} rasterized, {} culled (no pixel centre covered); {} fragments tested, {} kept",
-                f.triangles_rasterized, f.triangles_culled, f.fragments_tested, f.fragments_kept
+                "; {} rasterized, {} culled (no pixel centre covered); {} fragments tested, {} kept; \
+                 {} minor page faults in the render",
+                f.triangles_rasterized,
+                f.triangles_culled,
+                f.fragments_tested,
+                f.fragments_kept,
+                f.minor_faults
             ));
         }
         s
