@@ -95,8 +95,8 @@ def test_view_errors_have_the_cli_message(cli, sphere_file, kwargs, flags):
 
 def test_unknown_keywords_are_type_errors_naming_them():
     with pytest.raises(TypeError) as e:
-        meshshot.render(None, size=(8, 8), kaa=1, zoom=2)
-    assert "'kaa'" in str(e.value) and "'zoom'" in str(e.value) and "did you mean 'ka'" in str(e.value)
+        meshshot.render(None, size=(8, 8), kaa=1, shadows=2)
+    assert "'kaa'" in str(e.value) and "'shadows'" in str(e.value) and "did you mean 'ka'" in str(e.value)
     with pytest.raises(TypeError, match="'shadng'"):
         meshshot.render(None, shadng="flat")
     with pytest.raises(TypeError, match="'cmap' and its alias 'color_map'"):
@@ -115,8 +115,8 @@ def test_bad_option_values():
         meshshot.render(None, size=10, **small)
     with pytest.raises(meshshot.MeshshotError, match="unknown shading mode 'glossy'"):
         meshshot.render(None, size=(8, 8), shading="glossy", **small)
-    with pytest.raises(meshshot.MeshshotError, match="unknown colour map 'jet'"):
-        meshshot.render(None, size=(8, 8), cmap="jet", **small)
+    with pytest.raises(meshshot.MeshshotError, match="unknown colour map 'jett'"):
+        meshshot.render(None, size=(8, 8), cmap="jett", **small)
     with pytest.raises(meshshot.MeshshotError, match="hi must be larger than lo"):
         meshshot.render(None, size=(8, 8), range=(1, 1), **small)
     with pytest.raises(meshshot.MeshshotError, match="is not a byte"):
