@@ -204,3 +204,30 @@ fn a_file_with_nothing_to_draw_is_an_error_saying_what_it_holds() {
     assert!(err.contains("16 points, no cells"), "{err}");
     assert!(!dir.join("o.vtk").exists());
 }
+
+#[test]
+fn color_by_a_missing_array_lists_the_arrays_there_are() {
+    let dir = temp_dir("colorby");
+    let path = dir.join("t.vtk");
+    std::fs::write(
+        &path,
+        "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n\
+         0 0 0 1 0 0 0 1 0\nPOLYGONS 1 4\n3 0 1 2\nCELL_DATA 1\nSCALARS region int\n\
+         LOOKUP_TABLE default\n7\nPOINT_DATA 3\nSCALARS temp float\nLOOKUP_TABLE default\n1 2 3\n",
+    )
+    .unwrap();
+    let out = meshshot(&[
+        std::ffi::OsStr::new("render"),
+        path.as_os_str(),
+        std::ffi::OsStr::new("--color-by"),
+        std::ffi::OsStr::new("pressure"),
+        std::ffi::OsStr::new("-o"),
+        dir.join("x.png").as_os_str(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(r#"no point or cell array named "pressure" (point arrays: "temp"; cell arrays: "region")"#),
+        "{err}"
+    );
+}

@@ -322,8 +322,9 @@ impl Default for ViewSpec {
 /// never a program's options: a command line adds its own hints.
 #[derive(Debug, thiserror::Error)]
 pub enum FramingError {
-    #[error("the mesh has no point or cell array named {0:?}")]
-    /// `color_by` names no point or cell array of the mesh (or does not parse); the name.
+    #[error("the mesh has no point or cell array named {0}")]
+    /// `color_by` names no point or cell array of the mesh (or does not parse): the name, quoted,
+    /// followed by the arrays the mesh has.
     NoSuchArray(String),
     #[error("the mesh has no finite points to frame")]
     /// No mesh was given, or none of its points is finite, so there is nothing to frame.
@@ -621,10 +622,10 @@ fn color_source(mesh: &Mesh, spec: &ViewSpec) -> Result<ColorSource, FramingErro
         Some(text) => {
             let sel: ArraySelector = text
                 .parse()
-                .map_err(|_| FramingError::NoSuchArray(text.clone()))?;
+                .map_err(|_| FramingError::NoSuchArray(with_arrays(text, mesh)))?;
             let (assoc, a) = sel
                 .find(mesh)
-                .ok_or_else(|| FramingError::NoSuchArray(sel.name.clone()))?;
+                .ok_or_else(|| FramingError::NoSuchArray(with_arrays(&sel.name, mesh)))?;
             (
                 Some(a),
                 assoc,
@@ -750,6 +751,23 @@ pub fn clamped_scalars(
         .filter(|v| v.is_nan() || *v < lo || *v > hi)
         .count();
     Ok(Some((n, lo, hi)))
+}
+
+/// `"name" (point arrays: "a", "b"; cell arrays: none)`: what `--color-by` could have named.
+fn with_arrays(name: &str, mesh: &Mesh) -> String {
+    let list = |arrays: &[crate::mesh::DataArray]| {
+        if arrays.is_empty() {
+            "none".to_string()
+        } else {
+            let names: Vec<String> = arrays.iter().map(|a| format!("{:?}", a.name)).collect();
+            names.join(", ")
+        }
+    };
+    format!(
+        "{name:?} (point arrays: {}; cell arrays: {})",
+        list(&mesh.point_arrays),
+        list(&mesh.cell_arrays)
+    )
 }
 
 /// Scene and render options for a general render of `mesh`.
