@@ -10,6 +10,20 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::sync::{Mutex, Once};
 
+/// A relative `MESHSHOT_REFDATA` is taken from the workspace root (where the README runs
+/// `cargo test`), not from the package folder cargo runs each test binary in.
+fn refdata_dir(dir: PathBuf) -> PathBuf {
+    if dir.is_absolute() {
+        return dir;
+    }
+    let manifest = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = manifest
+        .ancestors()
+        .find(|d| d.join("Cargo.lock").is_file())
+        .unwrap_or(manifest);
+    root.join(dir)
+}
+
 /// The reference file `rel` under `$MESHSHOT_REFDATA`, or `None` (with a printed note) when the
 /// variable is unset. When it is set and the file is missing, the test fails: with the variable
 /// set this never returns `None`, so a golden test cannot skip.
@@ -25,7 +39,7 @@ pub fn refdata(rel: &str) -> Option<PathBuf> {
             None
         }
         Some(dir) => {
-            let p = PathBuf::from(dir).join(rel);
+            let p = refdata_dir(PathBuf::from(dir)).join(rel);
             assert!(
                 p.is_file(),
                 "MESHSHOT_REFDATA is set but {} is missing",
