@@ -36,6 +36,9 @@ __all__ = [
     "as_mesh",
     "demo_mesh",
     "save_png",
+    "save",
+    "diff",
+    "frames",
     "course",
     "Mesh",
     "MeshshotError",
@@ -195,7 +198,7 @@ def render(
     image, info = _meshshot._render(
         m,
         size=size,
-        camera=camera,
+        camera=_camera_position(camera),
         shading=shading,
         color_by=color_by,
         cmap=cmap,
@@ -244,6 +247,89 @@ def render(
             stacklevel=2,
         )
     return image
+
+
+def _camera_position(camera):
+    """PyVista's camera position ``[(eye), (focus), (up)]`` as the dict ``_render`` takes; any
+    other value unchanged."""
+    if isinstance(camera, (list, tuple)) and len(camera) == 3 and all(
+        isinstance(c, (list, tuple, _np.ndarray)) and len(c) == 3 for c in camera
+    ):
+        eye, focus, up = camera
+        return {"eye": tuple(eye), "focus": tuple(focus), "up": tuple(up)}
+    return camera
+
+
+def frames(mesh, n, **options):
+    """Yields the ``n`` images of the orbit path around ``mesh`` (``camera="orbit:i/n"`` for
+    ``i`` in ``0..n``), each as ``render(mesh, camera=..., **options)`` would make it; the mesh
+    is converted once. The same frames as ``meshshot movie --frames n``."""
+    n = _count("n", n)
+    if "camera" in options:
+        raise TypeError("frames(): the camera is the orbit path; do not pass camera=")
+    m = mesh if mesh is None or isinstance(mesh, Mesh) or isinstance(mesh, (str, _os.PathLike)) else as_mesh(mesh)
+    if isinstance(m, (str, _os.PathLike)) and options.get("contour") is None:
+        m = read(m)
+    for i in range(n):
+        yield render(m, camera=f"orbit:{i}/{n}", **options)
+
+
+def save(path, image, *, compression="fast"):
+    """Writes ``image`` to ``path`` (PNG, or PNM for ``.pnm`` / ``.ppm``), atomically: the
+    argument order of the issue's API; the same as ``save_png(image, path)``."""
+    save_png(image, path, compression=compression)
+
+
+class DiffReport:
+    """What ``diff`` found, as ``meshshot diff`` reports it: ``differing`` pixels of ``total``,
+    the ``largest`` channel difference and ``where`` (column, row from the top) it first occurs."""
+
+    def __init__(self, differing, total, largest, where, width, height):
+        self.differing, self.total, self.largest = differing, total, largest
+        self.where, self.width, self.height = where, width, height
+
+    @property
+    def identical(self):
+        return self.differing == 0
+
+    def __repr__(self):
+        if self.differing == 0:
+            return f"0 of {self.total} pixels differ ({self.width}x{self.height})"
+        return (
+            f"{self.differing} of {self.total} pixels differ ({self.width}x{self.height}); "
+            f"largest channel difference {self.largest} at {self.where}"
+        )
+
+
+def _image_array(x, what):
+    if isinstance(x, (str, _os.PathLike)):
+        try:
+            from PIL import Image  # decoding files needs Pillow; arrays need nothing
+        except ImportError as e:
+            raise MeshshotError(f"{what}: reading image files needs Pillow (pip install pillow)") from e
+        return _np.asarray(Image.open(_os.fspath(x)).convert("RGB"))
+    a = _np.asarray(x)
+    if a.dtype != _np.uint8 or a.ndim != 3 or a.shape[2] not in (3, 4):
+        raise MeshshotError(f"{what}: expected a (height, width, 3) uint8 image, got {a.dtype} {a.shape}")
+    return a[:, :, :3]
+
+
+def diff(a, b):
+    """Compares two images (arrays as ``render`` returns them, or image files) pixel by pixel.
+    Images of different sizes differ: the report has ``differing == total`` of the larger."""
+    x, y = _image_array(a, "a"), _image_array(b, "b")
+    if x.shape != y.shape:
+        h, w = max(x.shape[0], y.shape[0]), max(x.shape[1], y.shape[1])
+        return DiffReport(h * w, h * w, 255, (0, 0), w, h)
+    d = _np.abs(x.astype(_np.int16) - y.astype(_np.int16))
+    per_pixel = d.max(axis=2)
+    differing = int(_np.count_nonzero(per_pixel))
+    largest = int(per_pixel.max()) if differing else 0
+    where = None
+    if differing:
+        r, c = _np.unravel_index(int(_np.argmax(per_pixel == largest)), per_pixel.shape)
+        where = (int(c), int(r))
+    return DiffReport(differing, per_pixel.size, largest, where, x.shape[1], x.shape[0])
 
 
 def _rust_float(v):
