@@ -12,14 +12,21 @@ import meshshot
 def test_other_threads_run_while_rendering():
     mesh = meshshot.demo_mesh(64)
     meshshot.render(mesh, size=(64, 64))  # warm up
-    t0 = time.perf_counter()
-    meshshot.render(mesh, size=(1600, 1600), threads=1)
-    alone = time.perf_counter() - t0
+    # A render long enough for the check to mean something, however fast the machine: the side
+    # grows until one render alone takes 0.1 s (at most 8000 px).
+    side = 1600
+    while True:
+        t0 = time.perf_counter()
+        meshshot.render(mesh, size=(side, side), threads=1)
+        alone = time.perf_counter() - t0
+        if alone > 0.1 or side >= 8000:
+            break
+        side = min(8000, side * 2)
     done = threading.Event()
     stamps = []
 
     def work():
-        meshshot.render(mesh, size=(1600, 1600), threads=1)
+        meshshot.render(mesh, size=(side, side), threads=1)
         done.set()
 
     worker = threading.Thread(target=work)
