@@ -360,7 +360,9 @@ fn decode_pnm(bytes: &[u8], file: &str) -> Result<RgbImage, ImageError> {
         }
     } else {
         pos += 1; // the single whitespace byte after maxval
-        let data = &bytes[pos..pos + samples];
+        let data = bytes
+            .get(pos..pos.saturating_add(samples))
+            .ok_or_else(|| bad("the header must end with one whitespace byte before the pixels"))?;
         if grey {
             for &v in data {
                 rgb.extend_from_slice(&[v, v, v]);
@@ -405,6 +407,16 @@ fn pnm_number(bytes: &[u8], pos: &mut usize) -> Result<usize, String> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_binary_pnm_that_ends_at_its_maxval_is_an_error_not_a_panic() {
+        // Found by the fuzzer: a comment, a 2x0 image, and no byte after "255".
+        let e = decode_image(b"P5#0R3\n2 0\n255", "f")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("one whitespace byte"), "{e}");
+        assert!(decode_image(b"P5 2 0 255\n", "f").is_ok());
+    }
+
     use super::*;
 
     fn sample() -> RgbImage {
