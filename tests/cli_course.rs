@@ -331,6 +331,8 @@ fn course_mode_rejects_scalars_outside_the_colour_map_naming_the_point() {
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
     assert!(e.contains("point 1") && e.contains("6.5"), "{e}");
+    // The scene-stage error names the file it came from.
+    assert!(e.contains(p.to_str().unwrap()), "{e}");
     // General rendering clamps with a warning instead.
     let o = meshshot(&[
         "render",

@@ -255,7 +255,10 @@ pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
     }
     opts.keep_vertex_shading = args.trace.is_some() && opts.shading != ShadingMode::None;
     let t = Instant::now();
-    let scene = build_scene(&mesh, &opts).context("building the scene")?;
+    let scene = build_scene(&mesh, &opts).with_context(|| match &args.input {
+        Some(p) => format!("{}: building the scene", p.display()),
+        None => "building the scene".to_string(),
+    })?;
     stages.setup = t.elapsed();
     if scene.stats.behind_eye + scene.stats.nonfinite > 0 {
         eprintln!(

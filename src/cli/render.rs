@@ -321,7 +321,14 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
     };
     let t = Instant::now();
     let prepared = prepare(&mesh, &spec).map_err(with_hint)?;
-    let scene = build_scene(&prepared.mesh, &prepared.scene).context("building the scene")?;
+    let scene = build_scene(&prepared.mesh, &prepared.scene).with_context(|| {
+        let names: Vec<String> = args.input.iter().map(|p| p.display().to_string()).collect();
+        if names.is_empty() {
+            "building the scene".to_string()
+        } else {
+            format!("{}: building the scene", names.join(", "))
+        }
+    })?;
     stages.setup = t.elapsed();
     let fb = stages.render(&scene, &prepared.render, args.plain, args.threads);
     let overlay = overlay_for(&args, &mesh, &spec)?;
