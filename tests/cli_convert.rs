@@ -3,6 +3,8 @@
 //! format keeps colours and normals, the same coverage where it cannot) and, when
 //! `MESHSHOT_PYTHON` is set, by reading it back with VTK's own readers.
 
+// The library tests' helpers (one copy for both packages).
+#[path = "../core/tests/common/mod.rs"]
 mod common;
 use common::refdata;
 

@@ -1,6 +1,8 @@
 //! CLI tests of `course`, `render` and `diff`: exit codes, outputs, one-line errors; 1C on a file
 //! we make; course-mode colour-map errors.
 
+// The library tests' helpers (one copy for both packages).
+#[path = "../core/tests/common/mod.rs"]
 mod common;
 
 use common::refdata;

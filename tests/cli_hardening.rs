@@ -4,6 +4,8 @@
 //! errors are said once; memory limits give an error with the estimate instead of an abort; a
 //! signal leaves no temporary file; the course's own trace text comes out line for line.
 
+// The library tests' helpers (one copy for both packages).
+#[path = "../core/tests/common/mod.rs"]
 mod common;
 
 use common::refdata;

@@ -2,6 +2,8 @@
 //! course` of the same frame, shards that partition the movie, a killed run resumed to the same
 //! frames, an APNG, progress lines, and clear errors (exit 2) out.
 
+// The library tests' helpers (one copy for both packages).
+#[path = "../core/tests/common/mod.rs"]
 mod common;
 
 use meshshot_core::io::image::{read_image, RgbImage};

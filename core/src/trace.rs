@@ -154,22 +154,7 @@ pub fn render_traced(
         let tri = scene.triangle(i);
         sink.tracing = traced.contains(&id);
         if sink.tracing {
-            let corners: Vec<String> = tri
-                .iter()
-                .map(|v| {
-                    let a = &v.attrs;
-                    format!(
-                        "({:.6}, {:.6}, {:.6}) / ({:.6}, {:.6}, {:.6})",
-                        v.x,
-                        v.y,
-                        a[ATTR_Z],
-                        a[ATTR_R],
-                        a[ATTR_R + 1],
-                        a[ATTR_R + 2]
-                    )
-                })
-                .collect();
-            sink.emit(format_args!("Triangle {id}: {}\n", corners.join(", ")));
+            sink.emit(format_args!("Triangle {id}: {}\n", corners_text(&tri)));
             if let Some(vs) = &scene.vertex_shading {
                 for (k, &p) in scene.triangles[i].iter().enumerate() {
                     let s = vs[p as usize];
@@ -423,22 +408,7 @@ fn render_traced_2023(
             continue;
         }
         writeln!(out, "Working on triangle {id}")?;
-        let corners: Vec<String> = tri
-            .iter()
-            .map(|v| {
-                let a = &v.attrs;
-                format!(
-                    "({:.6}, {:.6}, {:.6}) / ({:.6}, {:.6}, {:.6})",
-                    v.x,
-                    v.y,
-                    a[ATTR_Z],
-                    a[ATTR_R],
-                    a[ATTR_R + 1],
-                    a[ATTR_R + 2]
-                )
-            })
-            .collect();
-        writeln!(out, "Triangle: {}", corners.join(", "))?;
+        writeln!(out, "Triangle: {}", corners_text(&tri))?;
         if !tri.iter().all(|v| v.is_finite()) {
             continue;
         }
@@ -489,4 +459,24 @@ pub fn parse_range(s: &str) -> Result<Range<usize>, String> {
         let n: usize = s.trim().parse().map_err(|_| bad())?;
         Ok(n..n + 1)
     }
+}
+
+/// A triangle's corners as the trace prints them: `(x, y, z) / (r, g, b)`, 6 decimals, `, `-joined.
+fn corners_text(tri: &[crate::raster::RasterVertex; 3]) -> String {
+    let corners: Vec<String> = tri
+        .iter()
+        .map(|v| {
+            let a = &v.attrs;
+            format!(
+                "({:.6}, {:.6}, {:.6}) / ({:.6}, {:.6}, {:.6})",
+                v.x,
+                v.y,
+                a[ATTR_Z],
+                a[ATTR_R],
+                a[ATTR_R + 1],
+                a[ATTR_R + 2]
+            )
+        })
+        .collect();
+    corners.join(", ")
 }
