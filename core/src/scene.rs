@@ -1155,6 +1155,7 @@ pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError
             flat_color: opts.flat_color,
             cell_colors,
             shader: pixel_shader(opts, &lighting),
+            opacity: None,
         },
         source_ids,
         vertex_shading,

@@ -164,6 +164,10 @@ pub struct DeviceScene {
     /// How a triangle fragment's attributes become the pixel's colour (segments and points are
     /// unlit).
     pub shader: PixelShader,
+    /// Per primitive, in id order (every triangle, then every segment, then every point; length
+    /// [`DeviceScene::primitives`]), its opacity in `[0, 1]`. `None`: every primitive opaque,
+    /// the z-buffer rule. (The blending rule for `Some` is defined by the raster stage.)
+    pub opacity: Option<Vec<f64>>,
 }
 
 impl DeviceScene {
