@@ -109,6 +109,7 @@ pub mod api;
 pub mod bench;
 pub mod camera;
 pub mod color_map;
+pub mod composite;
 pub mod course;
 pub mod dataset;
 pub mod diff;

@@ -48,6 +48,13 @@ pub(super) trait PixelWriter<O>: Sync {
     fn write_rgb(&self, out: &mut O, i: usize, c: [u8; 3]) {
         let _ = (out, i, c);
     }
+
+    /// The band's winning ids (0: uncovered), after pass 2; kept only by writers that return
+    /// them ([`super::Renderer::render_with_ids`]).
+    #[inline(always)]
+    fn winners(&self, out: &mut O, ids: &[u32]) {
+        let _ = (out, ids);
+    }
 }
 
 /// Colour bytes: the shader's, or the background.
@@ -294,6 +301,7 @@ fn render_band_impl<const AVX: bool, O, W: PixelWriter<O>>(
         PixelShader::Interpolated => pass2_for!(4, InterpolatedSlots),
         PixelShader::Phong { .. } => pass2_for!(6, PhongSlots),
     };
+    job.write.winners(out, ids);
     BandStats {
         raster: t1 - t0,
         shade: t1.elapsed(),

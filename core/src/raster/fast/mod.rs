@@ -385,6 +385,58 @@ impl Renderer {
         stats
     }
 
+    /// [`Renderer::render`], also filling `ids` (resized to `width * height`, row by row like
+    /// the framebuffer) with each pixel's winning primitive id in the scene's one order
+    /// (triangle `i` is `i + 1`, then segments, then points; 0: uncovered): the visibility key
+    /// `(z, id)` that sort-last compositing ([`crate::composite`]) merges across ranks. The
+    /// framebuffer's bytes are [`Renderer::render`]'s. A scene of 4 billion primitives or more
+    /// (whose ids do not fit) renders on the plain path and gets every id 0.
+    pub fn render_with_ids(
+        &self,
+        scene: &DeviceScene,
+        opts: &RenderOptions,
+        fb: &mut Framebuffer,
+        ids: &mut Vec<u32>,
+    ) -> FastStats {
+        let t0 = Instant::now();
+        let (w, h) = (scene.width, scene.height);
+        if scene.primitives() >= u32::MAX as usize {
+            ids.clear();
+            ids.resize(w * h, 0);
+            return self.render(scene, opts, fb);
+        }
+        let (mut rgb, mut depth) = (std::mem::take(&mut fb.rgb), std::mem::take(&mut fb.depth));
+        rgb.clear();
+        rgb.reserve(3 * w * h);
+        depth.clear();
+        depth.reserve(w * h);
+        ids.clear();
+        ids.reserve(w * h);
+        let write = WinnerWriter(RgbWriter::new(scene.shader, opts.background));
+        let stats = self.run(scene, opts, t0, write, |geo| {
+            let band_px = geo.band_px().max(1);
+            let outs: Vec<(&mut [MaybeUninit<u8>], &mut [MaybeUninit<u32>])> = rgb
+                .spare_capacity_mut()[..3 * w * h]
+                .chunks_mut(3 * band_px)
+                .zip(ids.spare_capacity_mut()[..w * h].chunks_mut(band_px))
+                .collect();
+            (&mut depth.spare_capacity_mut()[..w * h], outs)
+        });
+        // SAFETY: as in `render`; every band also copied its ids (`WinnerWriter::winners`).
+        unsafe {
+            rgb.set_len(3 * w * h);
+            depth.set_len(w * h);
+            ids.set_len(w * h);
+        }
+        *fb = Framebuffer {
+            width: w,
+            height: h,
+            rgb,
+            depth,
+        };
+        stats
+    }
+
     /// [`Renderer::render`] into a new framebuffer.
     pub fn render_new(&self, scene: &DeviceScene, opts: &RenderOptions) -> Framebuffer {
         let mut fb = Framebuffer::new(0, 0);
@@ -480,6 +532,45 @@ impl Renderer {
         st.total = t0.elapsed();
         st.minor_faults = minor_faults().saturating_sub(faults0);
         st
+    }
+}
+
+/// [`RgbWriter`]'s colour bytes, and the band's winning ids beside them.
+struct WinnerWriter(RgbWriter);
+
+type RgbAndIds<'a> = (&'a mut [MaybeUninit<u8>], &'a mut [MaybeUninit<u32>]);
+
+impl PixelWriter<RgbAndIds<'_>> for WinnerWriter {
+    #[inline(always)]
+    fn write(&self, out: &mut RgbAndIds<'_>, i: usize, attrs: Option<&super::Attrs>) {
+        self.0.write(&mut out.0, i, attrs);
+    }
+
+    #[inline(always)]
+    fn write_unlit(&self, out: &mut RgbAndIds<'_>, i: usize, attrs: &super::Attrs) {
+        self.0.write_unlit(&mut out.0, i, attrs);
+    }
+
+    #[inline(always)]
+    fn background(&self, out: &mut RgbAndIds<'_>, i: usize, n: usize) {
+        self.0.background(&mut out.0, i, n);
+    }
+
+    #[inline(always)]
+    fn phong_lanes(&self) -> Option<&crate::shade::PhongLanes> {
+        self.0.phong_lanes()
+    }
+
+    #[inline(always)]
+    fn write_rgb(&self, out: &mut RgbAndIds<'_>, i: usize, c: [u8; 3]) {
+        self.0.write_rgb(&mut out.0, i, c);
+    }
+
+    #[inline(always)]
+    fn winners(&self, out: &mut RgbAndIds<'_>, ids: &[u32]) {
+        for (o, &id) in out.1.iter_mut().zip(ids) {
+            o.write(id);
+        }
     }
 }
 
