@@ -88,6 +88,9 @@ fn main() {
     keep_freed_memory();
     clean_up_on_signals();
     let cli = Cli::parse();
+    // Under mpirun/srun (the `mpi` feature): MPI up until the exit code is agreed on.
+    #[cfg(feature = "mpi")]
+    let mpi = cli::distributed::start();
     let result = match cli.command {
         Command::Course(a) => cli::course::run(a),
         Command::Render(a) => cli::render::run(a),
@@ -98,6 +101,10 @@ fn main() {
         Command::Movie(a) => cli::movie::run(a),
         Command::Bench(a) => cli::bench::run(a),
     };
+    #[cfg(feature = "mpi")]
+    let result = cli::distributed::finish(result);
+    #[cfg(feature = "mpi")]
+    drop(mpi);
     match result {
         Ok(code) => std::process::exit(code),
         Err(e) => {

@@ -304,6 +304,19 @@ pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
             };
             fb
         }
+        #[cfg(feature = "mpi")]
+        None => match super::distributed::render_stage(
+            &mut stages,
+            &scene,
+            &render_opts,
+            args.plain,
+            args.threads,
+            args.stats,
+        )? {
+            Some(fb) => fb,
+            None => return Ok(0), // another rank of an MPI job: rank 0 writes the image
+        },
+        #[cfg(not(feature = "mpi"))]
         None => stages.render(&scene, &render_opts, args.plain, args.threads),
     };
     stages.write(&fb, &output, args.compression)?;

@@ -4,6 +4,8 @@ pub mod bench;
 pub mod convert;
 pub mod course;
 pub mod diff;
+#[cfg(feature = "mpi")]
+pub mod distributed;
 pub mod generate;
 pub mod info;
 pub mod movie;

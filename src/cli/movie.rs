@@ -204,6 +204,14 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         frames: args.frames,
         first: args.first.unwrap_or(0),
         last: args.last.unwrap_or(args.frames - 1),
+        #[cfg(feature = "mpi")]
+        shard: super::distributed::movie_shard(args.shard.is_some())?
+            .map(|(index, count)| Shard {
+                index: index as i64,
+                count: count as i64,
+            })
+            .or(args.shard),
+        #[cfg(not(feature = "mpi"))]
         shard: args.shard,
         resume: args.resume,
         sink,

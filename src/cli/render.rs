@@ -330,6 +330,19 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
         }
     })?;
     stages.setup = t.elapsed();
+    #[cfg(feature = "mpi")]
+    let Some(fb) = super::distributed::render_stage(
+        &mut stages,
+        &scene,
+        &prepared.render,
+        args.plain,
+        args.threads,
+        args.stats,
+    )?
+    else {
+        return Ok(0); // another rank of an MPI job: rank 0 writes the image
+    };
+    #[cfg(not(feature = "mpi"))]
     let fb = stages.render(&scene, &prepared.render, args.plain, args.threads);
     let overlay = overlay_for(&args, &mesh, &spec)?;
     if ssaa == 1 && !transparent && overlay.is_empty() {
