@@ -31,7 +31,11 @@ fn meshshot(args: &[&str]) -> Output {
 
 fn run_ok(args: &[&str]) {
     let o = meshshot(args);
-    assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
 }
 
 /// `mpirun --oversubscribe -n ranks meshshot args...`, killed after [`TIMEOUT`].
@@ -117,12 +121,30 @@ fn course_2021_mesh_in_course_mode_matches_on_1_to_4_ranks() {
         return;
     };
     let one = tmp("1f_one.pnm");
-    run_ok(&["course", "1f", "--edition", "2021", "--input", s(&input), "-o", s(&one)]);
+    run_ok(&[
+        "course",
+        "1f",
+        "--edition",
+        "2021",
+        "--input",
+        s(&input),
+        "-o",
+        s(&one),
+    ]);
     for ranks in 1..=4 {
         let out = tmp(&format!("1f_p{ranks}.pnm"));
         mpirun_ok(
             ranks,
-            &["course", "1f", "--edition", "2021", "--input", s(&input), "-o", s(&out)],
+            &[
+                "course",
+                "1f",
+                "--edition",
+                "2021",
+                "--input",
+                s(&input),
+                "-o",
+                s(&out),
+            ],
         );
         same_bytes(&one, &out);
     }
@@ -130,7 +152,10 @@ fn course_2021_mesh_in_course_mode_matches_on_1_to_4_ranks() {
     let ours = meshshot_core::io::image::read_image(&one).unwrap();
     let theirs = meshshot_core::io::image::read_image(&answer).unwrap();
     assert_eq!((ours.width, ours.height), (theirs.width, theirs.height));
-    assert!(ours.rgb == theirs.rgb, "the 1F image differs from the course's answer");
+    assert!(
+        ours.rgb == theirs.rgb,
+        "the 1F image differs from the course's answer"
+    );
 }
 
 /// VTK writes a torus as one `.vtu` and as a `.pvtu` of 4 pieces (`vtkExtractUnstructuredGridPiece`
@@ -167,12 +192,26 @@ p.SetNumberOfPieces(4); p.SetStartPiece(0); p.SetEndPiece(3); p.Write()
         assert!(dir.join(format!("pieces_{k}.vtu")).is_file(), "piece {k}");
     }
     let whole = dir.join("whole.png");
-    run_ok(&["render", s(&dir.join("whole.vtu")), "-o", s(&whole), "--size", "300x300"]);
+    run_ok(&[
+        "render",
+        s(&dir.join("whole.vtu")),
+        "-o",
+        s(&whole),
+        "--size",
+        "300x300",
+    ]);
     for ranks in 1..=4 {
         let out = dir.join(format!("pieces_p{ranks}.png"));
         mpirun_ok(
             ranks,
-            &["render", s(&dir.join("pieces.pvtu")), "-o", s(&out), "--size", "300x300"],
+            &[
+                "render",
+                s(&dir.join("pieces.pvtu")),
+                "-o",
+                s(&out),
+                "--size",
+                "300x300",
+            ],
         );
         same_bytes(&whole, &out);
     }
@@ -199,7 +238,14 @@ fn equal_depths_across_ranks_keep_the_tie_rule() {
     std::fs::write(&b, square(1.0, 5.5)).unwrap();
     for (first, second) in [(&a, &b), (&b, &a)] {
         let one = tmp("tie_one.pnm");
-        let view = ["--size", "200x150", "--camera", "eye=1.5,1,8:focus=1.5,1,0", "--range", "1,6"];
+        let view = [
+            "--size",
+            "200x150",
+            "--camera",
+            "eye=1.5,1,8:focus=1.5,1,0",
+            "--range",
+            "1,6",
+        ];
         let mut args = vec!["render", s(first), s(second), "-o", s(&one)];
         args.extend(view);
         run_ok(&args);
@@ -282,7 +328,11 @@ fn an_unreadable_piece_ends_every_rank_with_one_message() {
         let o = mpirun(ranks, &["render", s(&input), "-o", s(&out)]);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success(), "P = {ranks}: {err}");
-        assert_eq!(err.matches("meshshot: error:").count(), 1, "P = {ranks}: {err}");
+        assert_eq!(
+            err.matches("meshshot: error:").count(),
+            1,
+            "P = {ranks}: {err}"
+        );
         assert!(err.contains("p2.vtp"), "P = {ranks}: {err}");
         assert!(!out.exists(), "P = {ranks}: a partial output was left");
     }

@@ -156,27 +156,24 @@ pub fn share_of_scene(scene: &DeviceScene, rank: usize, ranks: usize) -> (Device
         segments: scene.segments[sr.clone()].to_vec(),
         dots: scene.dots[dr.clone()].to_vec(),
         flat_color: scene.flat_color,
-        cell_colors: scene.cell_colors.as_ref().map(|c| crate::raster::CellColors {
-            triangles: c.triangles[tr.clone()].to_vec(),
-            segments: c.segments[sr.clone()].to_vec(),
-            dots: c.dots[dr.clone()].to_vec(),
-        }),
+        cell_colors: scene
+            .cell_colors
+            .as_ref()
+            .map(|c| crate::raster::CellColors {
+                triangles: c.triangles[tr.clone()].to_vec(),
+                segments: c.segments[sr.clone()].to_vec(),
+                dots: c.dots[dr.clone()].to_vec(),
+            }),
         shader: scene.shader,
         opacity,
     };
     let mut map = IdMap::default();
     let mut local = 1u64;
-    for (range, global_base) in [
-        (tr, 1u64),
-        (sr, 1 + nt as u64),
-        (dr, 1 + (nt + ns) as u64),
-    ] {
+    for (range, global_base) in [(tr, 1u64), (sr, 1 + nt as u64), (dr, 1 + (nt + ns) as u64)] {
         if !range.is_empty() {
             // The fast path renders scenes of fewer than u32::MAX primitives; beyond that the
             // ids are all 0 and no run matters.
-            if let (Ok(local_first), Ok(len)) =
-                (u32::try_from(local), u32::try_from(range.len()))
-            {
+            if let (Ok(local_first), Ok(len)) = (u32::try_from(local), u32::try_from(range.len())) {
                 map.runs.push(IdRun {
                     local_first,
                     len,
@@ -275,7 +272,7 @@ pub fn radix_factors(ranks: usize, max_k: usize) -> Vec<usize> {
     let mut n = ranks.max(1);
     let mut f = 2;
     while f * f <= n {
-        while n % f == 0 {
+        while n.is_multiple_of(f) {
             primes.push(f);
             n /= f;
         }
@@ -324,10 +321,7 @@ pub fn composite(
             .filter(|&j| j != digit)
             .map(|j| (members[j], partial.encode(part(&region, j, k))))
             .collect();
-        let from: Vec<usize> = (0..k)
-            .filter(|&j| j != digit)
-            .map(|j| members[j])
-            .collect();
+        let from: Vec<usize> = (0..k).filter(|&j| j != digit).map(|j| members[j]).collect();
         let mine = part(&region, digit, k);
         let got = transport.exchange(send, &from)?;
         for (msg, &peer) in got.iter().zip(&from) {

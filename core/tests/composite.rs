@@ -15,7 +15,12 @@ use meshshot_core::Framebuffer;
 
 /// Renders `scene` split over `ranks` simulated ranks, composited with groups of at most
 /// `max_k`: rank 0's image.
-fn distributed(scene: &DeviceScene, opts: &RenderOptions, ranks: usize, max_k: usize) -> Framebuffer {
+fn distributed(
+    scene: &DeviceScene,
+    opts: &RenderOptions,
+    ranks: usize,
+    max_k: usize,
+) -> Framebuffer {
     let factors = radix_factors(ranks, max_k);
     let transports = LocalTransport::job(ranks);
     let results: Vec<Option<Framebuffer>> = std::thread::scope(|s| {
@@ -31,13 +36,16 @@ fn distributed(scene: &DeviceScene, opts: &RenderOptions, ranks: usize, max_k: u
                     let mut ids = Vec::new();
                     renderer.render_with_ids(&share, opts, &mut fb, &mut ids);
                     let mut partial = Partial::new(fb, &ids, &map).expect("partial");
-                    let owned =
-                        composite(&mut partial, &mut t, &factors, opts.depth_test).expect("composite");
+                    let owned = composite(&mut partial, &mut t, &factors, opts.depth_test)
+                        .expect("composite");
                     gather(partial, owned, &mut t, &factors).expect("gather")
                 })
             })
             .collect();
-        handles.into_iter().map(|h| h.join().expect("rank thread")).collect()
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("rank thread"))
+            .collect()
     });
     let mut it = results.into_iter();
     let root = it.next().flatten().expect("rank 0 has the image");
@@ -46,7 +54,11 @@ fn distributed(scene: &DeviceScene, opts: &RenderOptions, ranks: usize, max_k: u
 }
 
 fn assert_same(name: &str, want: &Framebuffer, got: &Framebuffer) {
-    assert_eq!((want.width, want.height), (got.width, got.height), "{name}: size");
+    assert_eq!(
+        (want.width, want.height),
+        (got.width, got.height),
+        "{name}: size"
+    );
     for i in 0..want.width * want.height {
         let (a, b) = (&want.rgb[3 * i..3 * i + 3], &got.rgb[3 * i..3 * i + 3]);
         assert!(
@@ -154,7 +166,11 @@ fn exactly_equal_depths_across_ranks_keep_the_one_process_tie_rule() {
         assert!(want.non_black() > 500);
         for ranks in 1..=7 {
             let got = distributed(&scene, &opts, ranks, 2);
-            assert_same(&format!("ties, depth test {depth_test}, P = {ranks}"), &want, &got);
+            assert_same(
+                &format!("ties, depth test {depth_test}, P = {ranks}"),
+                &want,
+                &got,
+            );
         }
     }
 }
@@ -198,7 +214,11 @@ fn render_with_ids_reports_the_winner_of_every_pixel() {
         covered += 1;
         // Unlit: each channel is ceil441(255 c), which for c = m / 255 is m.
         let c = color_of(id as usize - 1);
-        let expect = [(c[0] * 255.0).round() as u8, (c[1] * 255.0).round() as u8, 128];
+        let expect = [
+            (c[0] * 255.0).round() as u8,
+            (c[1] * 255.0).round() as u8,
+            128,
+        ];
         assert_eq!(px, expect, "pixel {i}: id {id}");
     }
     assert!(covered > 1000, "covered {covered}");
@@ -243,15 +263,31 @@ fn id_map_and_shares_by_hand() {
     };
     let (share, map) = share_of_scene(&scene, 1, 3);
     assert_eq!(
-        (share.triangles.len(), share.segments.len(), share.dots.len()),
+        (
+            share.triangles.len(),
+            share.segments.len(),
+            share.dots.len()
+        ),
         (3, 1, 1)
     );
     assert_eq!(
         map.runs,
         vec![
-            IdRun { local_first: 1, len: 3, global_first: 4 },
-            IdRun { local_first: 4, len: 1, global_first: 12 },
-            IdRun { local_first: 5, len: 1, global_first: 16 },
+            IdRun {
+                local_first: 1,
+                len: 3,
+                global_first: 4
+            },
+            IdRun {
+                local_first: 4,
+                len: 1,
+                global_first: 12
+            },
+            IdRun {
+                local_first: 5,
+                len: 1,
+                global_first: 16
+            },
         ]
     );
     let globals: Vec<u64> = (0..=6).map(|l| map.global(l)).collect();

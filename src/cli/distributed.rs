@@ -57,7 +57,12 @@ pub fn start() -> Guard {
         return Guard(None);
     };
     let world = universe.world();
-    JOB.with(|j| *j.borrow_mut() = Some(Job { world, agreed: false }));
+    JOB.with(|j| {
+        *j.borrow_mut() = Some(Job {
+            world,
+            agreed: false,
+        })
+    });
     Guard(Some(universe))
 }
 
@@ -298,7 +303,9 @@ fn distributed_render(
 fn gather_times(world: &SimpleCommunicator, mine: Times) -> Vec<Times> {
     let mut all = vec![0.0f64; 4 * world.size() as usize];
     world.all_gather_into(&mine[..], &mut all[..]);
-    all.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect()
+    all.chunks_exact(4)
+        .map(|c| [c[0], c[1], c[2], c[3]])
+        .collect()
 }
 
 /// `movie`'s frames split over the ranks: rank `r` of `P` renders the frames of `--shard r/P`

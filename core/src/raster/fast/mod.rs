@@ -415,8 +415,7 @@ impl Renderer {
         let write = WinnerWriter(RgbWriter::new(scene.shader, opts.background));
         let stats = self.run(scene, opts, t0, write, |geo| {
             let band_px = geo.band_px().max(1);
-            let outs: Vec<(&mut [MaybeUninit<u8>], &mut [MaybeUninit<u32>])> = rgb
-                .spare_capacity_mut()[..3 * w * h]
+            let outs: Vec<RgbAndIds<'_>> = rgb.spare_capacity_mut()[..3 * w * h]
                 .chunks_mut(3 * band_px)
                 .zip(ids.spare_capacity_mut()[..w * h].chunks_mut(band_px))
                 .collect();
