@@ -28,8 +28,9 @@ const MAX_K: usize = 2;
 /// The job this process belongs to (main thread only: MPI is initialised single-threaded).
 struct Job {
     world: SimpleCommunicator,
-    /// Whether this run passed its one agreement on failures ([`checkpoint`]).
-    agreed: bool,
+    /// Whether an agreement ([`checkpoint`]) found a failure: every rank has stopped, no
+    /// agreement follows.
+    stopped: bool,
 }
 
 thread_local! {
@@ -60,7 +61,7 @@ pub fn start() -> Guard {
     JOB.with(|j| {
         *j.borrow_mut() = Some(Job {
             world,
-            agreed: false,
+            stopped: false,
         })
     });
     Guard(Some(universe))
@@ -87,18 +88,21 @@ impl std::fmt::Display for ReportedByRankZero {
 
 impl std::error::Error for ReportedByRankZero {}
 
-/// The one agreement of a run: every rank says whether it got here without an error; when one
-/// did not, the lowest failing rank's message goes to rank 0, which returns it, and every other
-/// rank returns [`ReportedByRankZero`]. Every rank calls it exactly once per run (before the
-/// render's collective steps, or from [`finish`] when it never got there), so no rank waits for
-/// one that has given up.
-fn checkpoint(world: &SimpleCommunicator, mine: Result<(), String>) -> anyhow::Result<()> {
+/// An agreement on failures: every rank says whether it got here without an error; when one
+/// did not, the lowest failing rank's message goes to rank 0, which returns it, every other
+/// rank returns [`ReportedByRankZero`], and the job is stopped. Runs call the same sequence of
+/// agreements on every rank (one before each collective step, and a last one in [`finish`]);
+/// a rank that fails skips to [`finish`], whose agreement meets the others' next one, so no
+/// rank waits for one that has given up.
+fn checkpoint(job: &mut Job, mine: Result<(), String>) -> anyhow::Result<()> {
+    let world = &job.world;
     let ok = u8::from(mine.is_ok());
     let mut all = vec![0u8; world.size() as usize];
     world.all_gather_into(&ok, &mut all[..]);
     let Some(failed) = all.iter().position(|&o| o == 0) else {
         return Ok(());
     };
+    job.stopped = true;
     let rank = world.rank() as usize;
     let message = mine.err().unwrap_or_default();
     match (rank, failed) {
@@ -119,29 +123,20 @@ fn checkpoint(world: &SimpleCommunicator, mine: Result<(), String>) -> anyhow::R
 /// joins it now (with its error, or its success); an error another rank had becomes exit code
 /// 2 without a message, so that it is printed once.
 pub fn finish(result: anyhow::Result<i32>) -> anyhow::Result<i32> {
-    let pending = JOB.with(|j| {
+    let result = JOB.with(|j| {
         let mut j = j.borrow_mut();
-        let job = j.as_mut()?;
-        let pending = !job.agreed;
-        job.agreed = true;
-        Some(pending)
-    });
-    let result = match pending {
-        None | Some(false) => result,
-        Some(true) => {
-            let mine = match &result {
-                Ok(_) => Ok(()),
-                Err(e) => Err(chain(e)),
-            };
-            let agreed = JOB.with(|j| {
-                let j = j.borrow();
-                let job = j.as_ref().expect("checked above");
-                checkpoint(&job.world, mine)
-            });
-            // Rank 0 gets the failing rank's message (its own included) to print.
-            agreed.and(result)
+        match j.as_mut() {
+            Some(job) if !job.stopped => {
+                let mine = match &result {
+                    Ok(_) => Ok(()),
+                    Err(e) => Err(chain(e)),
+                };
+                // Rank 0 gets the failing rank's message (its own included) to print.
+                checkpoint(job, mine).and(result)
+            }
+            _ => result,
         }
-    };
+    });
     match result {
         Err(e) if e.is::<ReportedByRankZero>() => Ok(2),
         other => other,
@@ -219,6 +214,21 @@ pub fn render_stage(
     threads: usize,
     stats: bool,
 ) -> anyhow::Result<Option<Framebuffer>> {
+    render_stage_of(stages, scene, opts, plain, threads, stats, None)
+}
+
+/// [`render_stage`] for a scene that is already this rank's share when `pieces` is `Some`
+/// (built from [`read_share`]'s mesh), else the whole scene, of which the rank draws an even
+/// range of primitives.
+pub fn render_stage_of(
+    stages: &mut Stages,
+    scene: &Scene,
+    opts: &RenderOptions,
+    plain: bool,
+    threads: usize,
+    stats: bool,
+    pieces: Option<&PieceShare>,
+) -> anyhow::Result<Option<Framebuffer>> {
     let in_job = JOB.with(|j| j.borrow().is_some());
     if !in_job {
         return Ok(Some(stages.render(scene, opts, plain, threads)));
@@ -230,30 +240,49 @@ pub fn render_stage(
             Err("--plain renders in one process (the plain path reports no winner ids to composite): run it without mpirun".to_string())
         } else if scene.opacity.is_some() && job.world.size() > 1 {
             Err("translucent primitives do not composite by depth alone: render them in one process".to_string())
+        } else if pieces.is_some()
+            && scene.stats.dropped_segments + scene.stats.dropped_points > 0
+        {
+            Err("a .pvtu/.pvtp whose lines or vertices reach behind the eye: render it in one process (or move the camera)".to_string())
         } else {
             Ok(())
         };
-        job.agreed = true;
-        checkpoint(&job.world, mine)?;
-        distributed_render(&job.world, stages, scene, opts, plain, threads, stats)
+        checkpoint(job, mine)?;
+        let view = Views { scene, pieces };
+        distributed_render(&job.world, stages, view, opts, plain, threads, stats)
     })
+}
+
+/// A scene and, when it is already this rank's share, where its pieces sit.
+struct Views<'a> {
+    scene: &'a Scene,
+    pieces: Option<&'a PieceShare>,
 }
 
 fn distributed_render(
     world: &SimpleCommunicator,
     stages: &mut Stages,
-    scene: &Scene,
+    view: Views<'_>,
     opts: &RenderOptions,
     plain: bool,
     threads: usize,
     stats: bool,
 ) -> anyhow::Result<Option<Framebuffer>> {
     let (rank, ranks) = (world.rank() as usize, world.size() as usize);
+    let scene = view.scene;
     if ranks == 1 {
         return Ok(Some(stages.render(scene, opts, plain, threads)));
     }
     let t = Instant::now();
-    let (share, map) = share_of_scene(scene, rank, ranks);
+    let split;
+    let (share, map) = match view.pieces {
+        Some(p) => (&scene.device, p.id_map(scene)),
+        None => {
+            let (share, map) = share_of_scene(scene, rank, ranks);
+            split = share;
+            (&split, map)
+        }
+    };
     let renderer = Renderer::new(RendererConfig {
         threads,
         ..RendererConfig::default()
@@ -261,8 +290,7 @@ fn distributed_render(
     .unwrap_or_else(|_| Renderer::single_threaded(Simd::Auto));
     let mut fb = Framebuffer::new(0, 0);
     let mut ids = Vec::new();
-    stages.fast = Some(renderer.render_with_ids(&share, opts, &mut fb, &mut ids));
-    drop(share);
+    stages.fast = Some(renderer.render_with_ids(share, opts, &mut fb, &mut ids));
     let mut partial = Partial::new(fb, &ids, &map)?;
     drop(ids);
     let render = t.elapsed();
@@ -318,5 +346,239 @@ pub fn movie_shard(given: bool) -> anyhow::Result<Option<(usize, usize)>> {
             bail!("--shard: under mpirun the ranks split the frames themselves; leave it out")
         }
         Some(rs) => Ok(Some(rs)),
+    }
+}
+
+/// Where a rank's pieces of a parallel summary file sit among all the pieces: per piece, its
+/// first triangle, segment and point in this rank's mesh, how many, and the first one's index
+/// in the whole file's mesh.
+#[derive(Debug, Default)]
+pub struct PieceShare {
+    /// Per piece of this rank, per kind (triangles, segments, points): `(local first, count,
+    /// global first)`, pieces in increasing order.
+    runs: Vec<[(usize, usize, u64); 3]>,
+    /// Triangles and segments of the whole file's mesh.
+    totals: [u64; 2],
+}
+
+/// Under a job of several ranks, for one `.pvtu`/`.pvtp` input (and no `--contour`): this rank's
+/// pieces only (piece `i` goes to rank `i % P`), appended, and two unreferenced points that make
+/// the mesh's bounds and colouring range the whole file's (agreed by allreduce), so that
+/// `prepare` frames it as one process frames the whole. `None` otherwise (every rank then
+/// reads every input and keeps an even range of the scene's primitives).
+pub fn read_share(
+    inputs: &[std::path::PathBuf],
+    view: &super::render::ViewArgs,
+) -> anyhow::Result<Option<(meshshot_core::Mesh, PieceShare)>> {
+    let [input] = inputs else { return Ok(None) };
+    let summary = input
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("pvtu") || e.eq_ignore_ascii_case("pvtp"));
+    if !summary || view.contour.is_some() {
+        return Ok(None);
+    }
+    JOB.with(|j| {
+        let mut j = j.borrow_mut();
+        let Some(job) = j.as_mut() else {
+            return Ok(None);
+        };
+        let (rank, ranks) = (job.world.rank() as usize, job.world.size() as usize);
+        if ranks == 1 {
+            return Ok(None);
+        }
+        let read = read_my_pieces(input, rank, ranks);
+        checkpoint(job, read.as_ref().map(|_| ()).map_err(chain))?;
+        let (pieces, n_pieces) = read?;
+        let spec = view.spec(None);
+        frame_globally(&job.world, pieces, n_pieces, &spec).map(Some)
+    })
+}
+
+/// This rank's pieces of `summary` (`(piece index, mesh)`), and the number of pieces.
+fn read_my_pieces(
+    summary: &std::path::Path,
+    rank: usize,
+    ranks: usize,
+) -> anyhow::Result<(Vec<(usize, meshshot_core::Mesh)>, usize)> {
+    use anyhow::Context;
+    let name = summary.display().to_string();
+    let bytes = meshshot_core::io::read_file_bytes(summary)?;
+    let doc = meshshot_core::io::vtk_xml::xml::parse(&bytes)
+        .map_err(|e| anyhow::anyhow!("{name}: at byte {}: {}", e.offset, e.message))?;
+    let sources: Vec<&str> = doc
+        .elements
+        .iter()
+        .filter(|e| e.name == "Piece")
+        .filter_map(|e| e.attr("Source"))
+        .collect();
+    if sources.is_empty() {
+        bail!("{name}: a parallel summary file with no <Piece Source=...>");
+    }
+    let dir = summary.parent().unwrap_or(std::path::Path::new("."));
+    let mut mine = Vec::new();
+    for (i, src) in sources.iter().enumerate().filter(|(i, _)| i % ranks == rank) {
+        let path = dir.join(src);
+        let sets = meshshot_core::io::read_datasets(&path)
+            .with_context(|| format!("{name}: Piece {i} Source=\"{src}\""))?;
+        let meshes: Vec<meshshot_core::Mesh> = sets
+            .into_iter()
+            .map(meshshot_core::geometry::mesh_of)
+            .collect();
+        let mesh = if meshes.is_empty() {
+            meshshot_core::Mesh::default()
+        } else {
+            meshshot_core::framing::combine(&meshes).map_err(super::render::with_hint)?
+        };
+        mine.push((i, mesh));
+    }
+    Ok((mine, sources.len()))
+}
+
+/// The rank's pieces appended, with the whole file's bounds and colour range as two extra
+/// points, and where its primitives sit in the whole file's order.
+fn frame_globally(
+    world: &SimpleCommunicator,
+    pieces: Vec<(usize, meshshot_core::Mesh)>,
+    n_pieces: usize,
+    spec: &meshshot_core::framing::ViewSpec,
+) -> anyhow::Result<(meshshot_core::Mesh, PieceShare)> {
+    use meshshot_core::scene::{ArraySelector, Component};
+    use mpi::collective::SystemOperation;
+    // Per piece: triangles, segments, points (each rank fills its own), summed over the ranks.
+    let mut counts = vec![0u64; 3 * n_pieces];
+    for (i, m) in &pieces {
+        counts[3 * i] = m.triangles.len() as u64;
+        counts[3 * i + 1] = m.lines.len() as u64;
+        counts[3 * i + 2] = m.vertices.len() as u64;
+    }
+    let mut all = vec![0u64; 3 * n_pieces];
+    world.all_reduce_into(&counts[..], &mut all[..], SystemOperation::sum());
+    let mut before = vec![[0u64; 3]; n_pieces + 1];
+    for i in 0..n_pieces {
+        for k in 0..3 {
+            before[i + 1][k] = before[i][k] + all[3 * i + k];
+        }
+    }
+    let totals = [before[n_pieces][0], before[n_pieces][1]];
+    let meshes: Vec<meshshot_core::Mesh> = pieces.iter().map(|(_, m)| m.clone()).collect();
+    let mut share = PieceShare {
+        totals,
+        ..PieceShare::default()
+    };
+    let mut at = [0usize; 3];
+    for (i, m) in &pieces {
+        let n = [m.triangles.len(), m.lines.len(), m.vertices.len()];
+        share.runs.push(std::array::from_fn(|k| (at[k], n[k], before[*i][k])));
+        for k in 0..3 {
+            at[k] += n[k];
+        }
+    }
+    drop(pieces);
+    let mut mesh = match meshes.len() {
+        0 => meshshot_core::Mesh::default(),
+        _ => meshshot_core::framing::combine(&meshes).map_err(super::render::with_hint)?,
+    };
+    drop(meshes);
+    // The whole file's bounds.
+    let (lo, hi) = mesh
+        .bounds()
+        .unwrap_or(([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]));
+    let (mut glo, mut ghi) = ([0.0f64; 3], [0.0f64; 3]);
+    world.all_reduce_into(&lo[..], &mut glo[..], SystemOperation::min());
+    world.all_reduce_into(&hi[..], &mut ghi[..], SystemOperation::max());
+    // The colouring array and its range over every rank (a point array, as one process
+    // chooses it; cell data cannot be framed this way).
+    let chosen: Option<(String, Component)> = match (&spec.color, &spec.color_by) {
+        (Some(_), _) => None,
+        (None, Some(text)) => {
+            let sel: ArraySelector = text
+                .parse()
+                .map_err(|_| anyhow::anyhow!("--color-by {text:?}: not an array selector"))?;
+            match mesh.point_array(&sel.name) {
+                Some(_) => Some((sel.name, sel.component)),
+                None if mesh.positions.is_empty() => None,
+                None => bail!(
+                    "--color-by {text:?}: under mpirun a .pvtu/.pvtp is coloured by point arrays only (no such point array in this rank's pieces)"
+                ),
+            }
+        }
+        (None, None) => mesh
+            .default_scalar()
+            .map(|a| (a.name.clone(), Component::Magnitude)),
+    };
+    let local = chosen
+        .as_ref()
+        .and_then(|(n, c)| mesh.point_array(n).and_then(|a| c.range(a)))
+        .unwrap_or((f64::INFINITY, f64::NEG_INFINITY));
+    let (mut rlo, mut rhi) = (0.0f64, 0.0f64);
+    world.all_reduce_into(&local.0, &mut rlo, SystemOperation::min());
+    world.all_reduce_into(&local.1, &mut rhi, SystemOperation::max());
+    if glo.iter().zip(&ghi).all(|(a, b)| a <= b) {
+        let n = mesh.positions.len();
+        mesh.positions.push(glo);
+        mesh.positions.push(ghi);
+        for a in &mut mesh.point_arrays {
+            if a.tuples() != n || a.components == 0 {
+                continue;
+            }
+            let c = a.components;
+            let mut proxy = |v: f64| {
+                let mut t = vec![0.0; c];
+                match chosen.as_ref() {
+                    Some((name, comp)) if *name == a.name && rlo <= rhi => match comp {
+                        Component::Index(k) if *k < c => t[*k] = v,
+                        Component::Index(_) => {}
+                        // |v| = v for a magnitude; the value itself for one component.
+                        Component::Magnitude => t[0] = v,
+                    },
+                    _ => {}
+                }
+                a.values.extend_from_slice(&t);
+            };
+            proxy(rlo);
+            proxy(rhi);
+        }
+    }
+    Ok((mesh, share))
+}
+
+impl PieceShare {
+    /// The id map of a scene built from this rank's mesh: its surviving triangles (by
+    /// `source_ids`), then its segments and points (none dropped; checked by the caller).
+    fn id_map(&self, scene: &Scene) -> meshshot_core::composite::IdMap {
+        use meshshot_core::composite::{IdMap, IdRun};
+        let mut map = IdMap::default();
+        let mut push = |local: u32, global: u64| match map.runs.last_mut() {
+            Some(r) if r.local_first + r.len == local && r.global_first + u64::from(r.len) == global => {
+                r.len += 1
+            }
+            _ => map.runs.push(IdRun {
+                local_first: local,
+                len: 1,
+                global_first: global,
+            }),
+        };
+        let global_of = |kind: usize, m: usize| -> u64 {
+            let k = self
+                .runs
+                .partition_point(|r| r[kind].0 + r[kind].1 <= m);
+            let (first, _, global) = self.runs[k][kind];
+            global + (m - first) as u64
+        };
+        let mut local = 1u32;
+        for &m in &scene.source_ids {
+            push(local, 1 + global_of(0, m as usize));
+            local += 1;
+        }
+        for j in 0..scene.segments.len() {
+            push(local, 1 + self.totals[0] + global_of(1, j));
+            local += 1;
+        }
+        for d in 0..scene.dots.len() {
+            push(local, 1 + self.totals[0] + self.totals[1] + global_of(2, d));
+            local += 1;
+        }
+        map
     }
 }

@@ -304,7 +304,14 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
     check_image_memory(args.view.size.width * ssaa, args.view.size.height * ssaa, 1)?;
     let mut stages = Stages::default();
     let t = Instant::now();
-    let mesh = if args.input.is_empty() {
+    // Under mpirun, a .pvtu/.pvtp: this rank's pieces only, framed as the whole file.
+    #[cfg(feature = "mpi")]
+    let (pieces, share) = super::distributed::read_share(&args.input, &args.view)?.unzip();
+    #[cfg(not(feature = "mpi"))]
+    let pieces: Option<meshshot_core::Mesh> = None;
+    let mesh = if let Some(mesh) = pieces {
+        mesh
+    } else if args.input.is_empty() {
         args.view.load(None)?
     } else {
         let meshes = args
@@ -331,13 +338,14 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
     })?;
     stages.setup = t.elapsed();
     #[cfg(feature = "mpi")]
-    let Some(fb) = super::distributed::render_stage(
+    let Some(fb) = super::distributed::render_stage_of(
         &mut stages,
         &scene,
         &prepared.render,
         args.plain,
         args.threads,
         args.stats,
+        share.as_ref(),
     )?
     else {
         return Ok(0); // another rank of an MPI job: rank 0 writes the image
