@@ -1,7 +1,7 @@
 //! `meshshot` under `mpirun --oversubscribe -n P` (P = 1..4, the `mpi` feature): the image
 //! rank 0 writes is byte-identical to the one-process image for the generated meshes, for the
 //! course's 2021 mesh in course mode (and equals the course's answer), and for a `.pvtu` that
-//! VTK wrote in 4 pieces against VTK's whole `.vtu`; `movie` splits the frames over the ranks;
+//! VTK wrote in 4 pieces (each rank reading its pieces) against VTK's whole `.vtu`; `movie` splits the frames over the ranks;
 //! a piece that cannot be read ends every rank with one message and no output. Every `mpirun`
 //! runs under a 120 s timeout (killed and failed past it).
 #![cfg(feature = "mpi")]
@@ -159,7 +159,7 @@ fn course_2021_mesh_in_course_mode_matches_on_1_to_4_ranks() {
 }
 
 /// VTK writes a torus as one `.vtu` and as a `.pvtu` of 4 pieces (`vtkExtractUnstructuredGridPiece`
-/// feeding `vtkXMLPUnstructuredGridWriter`); the pieces under 1..4 ranks give the whole file's
+/// feeding `vtkXMLPUnstructuredGridWriter`); the pieces under 1..4 and 6 ranks give the whole file's
 /// one-process image. The mesh holds its normals, so the points that pieces duplicate shade the same.
 #[test]
 fn vtk_pvtu_in_4_pieces_matches_its_whole_vtu_on_1_to_4_ranks() {
@@ -191,29 +191,47 @@ p.SetNumberOfPieces(4); p.SetStartPiece(0); p.SetEndPiece(3); p.Write()
     for k in 0..4 {
         assert!(dir.join(format!("pieces_{k}.vtu")).is_file(), "piece {k}");
     }
-    let whole = dir.join("whole.png");
-    run_ok(&[
-        "render",
-        s(&dir.join("whole.vtu")),
-        "-o",
-        s(&whole),
-        "--size",
-        "300x300",
-    ]);
-    for ranks in 1..=4 {
-        let out = dir.join(format!("pieces_p{ranks}.png"));
-        mpirun_ok(
-            ranks,
-            &[
-                "render",
-                s(&dir.join("pieces.pvtu")),
-                "-o",
-                s(&out),
-                "--size",
-                "300x300",
-            ],
-        );
-        same_bytes(&whole, &out);
+    // Ranks 1..4, and 6 (two ranks without a piece; radix-k rounds of 2 and 3); then a view
+    // whose framing needs the whole file's bounds and colour range on every rank.
+    let views: [&[&str]; 2] = [
+        &["--size", "300x300", "--threads", "1"],
+        &[
+            "--size",
+            "240x200",
+            "--threads",
+            "1",
+            "--projection",
+            "orthographic",
+            "--view",
+            "xz",
+            "--scalar-bar",
+            "--color-by",
+            "Normals:2",
+        ],
+    ];
+    let (vtu, pvtu) = (dir.join("whole.vtu"), dir.join("pieces.pvtu"));
+    for (v, view) in views.iter().enumerate() {
+        let whole = dir.join(format!("whole_{v}.png"));
+        let mut args = vec!["render", s(&vtu), "-o", s(&whole)];
+        args.extend_from_slice(view);
+        run_ok(&args);
+        let ranks: &[usize] = if v == 0 { &[1, 2, 3, 4, 6] } else { &[3] };
+        for &n in ranks {
+            let out = dir.join(format!("pieces_{v}_p{n}.png"));
+            let mut args = vec!["render", s(&pvtu), "-o", s(&out), "--stats"];
+            args.extend_from_slice(view);
+            let err = mpirun_ok(n, &args);
+            same_bytes(&whole, &out);
+            if n == 2 {
+                // Rank 0 read pieces 0 and 2 only: 2 x 5041 of the torus's 20164 triangles
+                // (VTK splits the cells evenly, in order).
+                assert!(err.contains("stats: ranks: 2"), "{err}");
+                assert!(
+                    err.contains("stats: 10082 triangles in the mesh"),
+                    "rank 0 did not read half the pieces: {err}"
+                );
+            }
+        }
     }
 }
 

@@ -417,7 +417,11 @@ fn read_my_pieces(
     }
     let dir = summary.parent().unwrap_or(std::path::Path::new("."));
     let mut mine = Vec::new();
-    for (i, src) in sources.iter().enumerate().filter(|(i, _)| i % ranks == rank) {
+    for (i, src) in sources
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| i % ranks == rank)
+    {
         let path = dir.join(src);
         let sets = meshshot_core::io::read_datasets(&path)
             .with_context(|| format!("{name}: Piece {i} Source=\"{src}\""))?;
@@ -469,7 +473,9 @@ fn frame_globally(
     let mut at = [0usize; 3];
     for (i, m) in &pieces {
         let n = [m.triangles.len(), m.lines.len(), m.vertices.len()];
-        share.runs.push(std::array::from_fn(|k| (at[k], n[k], before[*i][k])));
+        share
+            .runs
+            .push(std::array::from_fn(|k| (at[k], n[k], before[*i][k])));
         for k in 0..3 {
             at[k] += n[k];
         }
@@ -550,7 +556,10 @@ impl PieceShare {
         use meshshot_core::composite::{IdMap, IdRun};
         let mut map = IdMap::default();
         let mut push = |local: u32, global: u64| match map.runs.last_mut() {
-            Some(r) if r.local_first + r.len == local && r.global_first + u64::from(r.len) == global => {
+            Some(r)
+                if r.local_first + r.len == local
+                    && r.global_first + u64::from(r.len) == global =>
+            {
                 r.len += 1
             }
             _ => map.runs.push(IdRun {
@@ -560,9 +569,7 @@ impl PieceShare {
             }),
         };
         let global_of = |kind: usize, m: usize| -> u64 {
-            let k = self
-                .runs
-                .partition_point(|r| r[kind].0 + r[kind].1 <= m);
+            let k = self.runs.partition_point(|r| r[kind].0 + r[kind].1 <= m);
             let (first, _, global) = self.runs[k][kind];
             global + (m - first) as u64
         };
