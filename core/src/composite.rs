@@ -126,10 +126,11 @@ pub fn even_range(n: usize, rank: usize, ranks: usize) -> std::ops::Range<usize>
     at(rank)..at(rank + 1)
 }
 
-/// Rank `rank`'s share of a whole scene: every point (so normals, colours and shades are the
-/// one-process scene's), and an even contiguous range of its triangles, of its segments and
-/// of its points drawn, with their per-primitive colours, face shades and opacities; and the
-/// map from the share's local ids to the whole scene's ids.
+/// Rank `rank`'s share of a whole scene: an even contiguous range of its triangles, of its
+/// segments and of its points drawn, with their per-primitive colours, face shades and
+/// opacities, and the points they use (copied whole, so normals, colours and shades are the
+/// one-process scene's; renumbered in order of first use); and the map from the share's local
+/// ids to the whole scene's ids.
 pub fn share_of_scene(scene: &DeviceScene, rank: usize, ranks: usize) -> (DeviceScene, IdMap) {
     let (nt, ns, nd) = (
         scene.triangles.len(),
@@ -147,14 +148,36 @@ pub fn share_of_scene(scene: &DeviceScene, rank: usize, ranks: usize) -> (Device
         out.extend_from_slice(&o[nt + ns + dr.start..nt + ns + dr.end]);
         out
     });
+    // Only the points the share draws: copying all of them cost more than rendering the share
+    // (1M points of 80 bytes against a 2M-triangle torus split in two).
+    let mut remap = vec![u32::MAX; scene.points.len()];
+    let mut points = Vec::new();
+    let mut take = |k: u32| -> u32 {
+        let r = &mut remap[k as usize];
+        if *r == u32::MAX {
+            *r = points.len() as u32;
+            points.push(scene.points[k as usize]);
+        }
+        *r
+    };
+    let triangles: Vec<[u32; 3]> = scene.triangles[tr.clone()]
+        .iter()
+        .map(|t| t.map(&mut take))
+        .collect();
+    let segments: Vec<[u32; 2]> = scene.segments[sr.clone()]
+        .iter()
+        .map(|s| s.map(&mut take))
+        .collect();
+    let dots: Vec<u32> = scene.dots[dr.clone()].iter().map(|&k| take(k)).collect();
+    drop(remap);
     let share = DeviceScene {
         width: scene.width,
         height: scene.height,
-        points: scene.points.clone(),
-        triangles: scene.triangles[tr.clone()].to_vec(),
+        points,
+        triangles,
         face_shade: scene.face_shade.as_ref().map(|f| f[tr.clone()].to_vec()),
-        segments: scene.segments[sr.clone()].to_vec(),
-        dots: scene.dots[dr.clone()].to_vec(),
+        segments,
+        dots,
         flat_color: scene.flat_color,
         cell_colors: scene
             .cell_colors

@@ -199,8 +199,9 @@ impl Transport for MpiTransport<'_> {
     }
 }
 
-/// Per rank: render, wait for the slowest render, composite and gather times (seconds).
-type Times = [f64; 4];
+/// Per rank: taking its share of the scene, render (with the winners' ids), wait for the
+/// slowest render, composite and gather times (seconds).
+type Times = [f64; 7];
 
 /// The render stage of `render` and `course`: outside a job, [`Stages::render`]; in one, this
 /// rank's share rendered with its winners' ids, composited and gathered. Returns the image on
@@ -283,6 +284,9 @@ fn distributed_render(
             (&split, map)
         }
     };
+    let share_time = t.elapsed();
+    let t = Instant::now();
+    let cpu0 = cpu_time();
     let renderer = Renderer::new(RendererConfig {
         threads,
         ..RendererConfig::default()
@@ -294,6 +298,7 @@ fn distributed_render(
     let mut partial = Partial::new(fb, &ids, &map)?;
     drop(ids);
     let render = t.elapsed();
+    let render_cpu = cpu_time().saturating_sub(cpu0);
     // The slowest rank's render is everyone's wait: timed apart, so that the composite's time
     // is the exchange's own.
     let t = Instant::now();
@@ -302,25 +307,38 @@ fn distributed_render(
     let factors = radix_factors(ranks, MAX_K);
     let mut transport = MpiTransport(world);
     let t = Instant::now();
+    let cpu1 = cpu_time();
     let owned = composite(&mut partial, &mut transport, &factors, opts.depth_test)?;
     let composite_time = t.elapsed();
+    let composite_cpu = cpu_time().saturating_sub(cpu1);
     let t = Instant::now();
     let image = gather(partial, owned, &mut transport, &factors)?;
     let gather_time = t.elapsed();
     // The stage's time as one process would see it: render, composite and gather.
-    stages.render = render + wait + composite_time + gather_time;
-    let times: Times =
-        [render, wait, composite_time, gather_time].map(|d: Duration| d.as_secs_f64());
+    stages.render = share_time + render + wait + composite_time + gather_time;
+    let times: Times = [
+        share_time,
+        render,
+        render_cpu,
+        wait,
+        composite_time,
+        composite_cpu,
+        gather_time,
+    ]
+    .map(|d: Duration| d.as_secs_f64());
     let all = gather_times(world, times);
     if stats && rank == 0 {
         eprintln!("stats: ranks: {ranks} (radix-k rounds {factors:?})");
         for (r, t) in all.iter().enumerate() {
             eprintln!(
-                "stats: rank {r}: render {:.1} ms, wait {:.1} ms, composite {:.1} ms, gather {:.1} ms",
+                "stats: rank {r}: share {:.1} ms, render {:.1} ms (cpu {:.1} ms), wait {:.1} ms, composite {:.1} ms (cpu {:.1} ms), gather {:.1} ms",
                 t[0] * 1e3,
                 t[1] * 1e3,
                 t[2] * 1e3,
-                t[3] * 1e3
+                t[3] * 1e3,
+                t[4] * 1e3,
+                t[5] * 1e3,
+                t[6] * 1e3
             );
         }
     }
@@ -329,11 +347,22 @@ fn distributed_render(
 
 /// Every rank's times, on every rank.
 fn gather_times(world: &SimpleCommunicator, mine: Times) -> Vec<Times> {
-    let mut all = vec![0.0f64; 4 * world.size() as usize];
+    let mut all = vec![0.0f64; 7 * world.size() as usize];
     world.all_gather_into(&mine[..], &mut all[..]);
-    all.chunks_exact(4)
-        .map(|c| [c[0], c[1], c[2], c[3]])
+    all.chunks_exact(7)
+        .map(|c| std::array::from_fn(|k| c[k]))
         .collect()
+}
+
+/// CPU time of the process so far (every thread; zero where the clock is missing): on a
+/// machine with fewer cores than ranks, the wall time of a render is mostly waiting for a core.
+fn cpu_time() -> Duration {
+    // SAFETY: clock_gettime fills the timespec it is given.
+    let mut ts: libc::timespec = unsafe { std::mem::zeroed() };
+    if unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) } != 0 {
+        return Duration::ZERO;
+    }
+    Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
 }
 
 /// `movie`'s frames split over the ranks: rank `r` of `P` renders the frames of `--shard r/P`
