@@ -199,8 +199,8 @@ impl Transport for MpiTransport<'_> {
     }
 }
 
-/// Per rank: taking its share of the scene, render (with the winners' ids), wait for the
-/// slowest render, composite and gather times (seconds).
+/// Per rank, in seconds: taking its share of the scene, render (with the winners' ids) wall
+/// and CPU time, wait for the slowest render, composite wall and CPU time, gather.
 type Times = [f64; 7];
 
 /// The render stage of `render` and `course`: outside a job, [`Stages::render`]; in one, this
