@@ -103,7 +103,7 @@ fn generated_meshes_render_byte_identical_on_1_to_4_ranks() {
             if ranks > 1 {
                 assert!(err.contains(&format!("stats: ranks: {ranks}")), "{err}");
                 for r in 0..ranks {
-                    assert!(err.contains(&format!("stats: rank {r}: render ")), "{err}");
+                    assert!(err.contains(&format!("stats: rank {r}: share ")), "{err}");
                 }
             }
             // One "wrote" line: only rank 0 writes.
