@@ -191,7 +191,8 @@ p.SetNumberOfPieces(4); p.SetStartPiece(0); p.SetEndPiece(3); p.Write()
     for k in 0..4 {
         assert!(dir.join(format!("pieces_{k}.vtu")).is_file(), "piece {k}");
     }
-    // Ranks 1..4, and 6 (two ranks without a piece; radix-k rounds of 2 and 3); then a view
+    // Ranks 1..4, and 6 (more ranks than pieces: every rank reads the whole file; radix-k
+    // rounds of 2 and 3); then a view
     // whose framing needs the whole file's bounds and colour range on every rank.
     let views: [&[&str]; 2] = [
         &["--size", "300x300", "--threads", "1"],

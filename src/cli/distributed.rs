@@ -123,24 +123,34 @@ fn checkpoint(job: &mut Job, mine: Result<(), String>) -> anyhow::Result<()> {
 /// joins it now (with its error, or its success); an error another rank had becomes exit code
 /// 2 without a message, so that it is printed once.
 pub fn finish(result: anyhow::Result<i32>) -> anyhow::Result<i32> {
-    let result = JOB.with(|j| {
+    JOB.with(|j| {
         let mut j = j.borrow_mut();
-        match j.as_mut() {
-            Some(job) if !job.stopped => {
-                let mine = match &result {
-                    Ok(_) => Ok(()),
-                    Err(e) => Err(chain(e)),
-                };
-                // Rank 0 gets the failing rank's message (its own included) to print.
-                checkpoint(job, mine).and(result)
-            }
-            _ => result,
+        let Some(job) = j.as_mut() else {
+            return result;
+        };
+        let result = if job.stopped {
+            result
+        } else {
+            let mine = match &result {
+                Ok(_) => Ok(()),
+                Err(e) => Err(chain(e)),
+            };
+            // Rank 0 gets the failing rank's message (its own included) to print.
+            checkpoint(job, mine).and(result)
+        };
+        if !job.stopped {
+            return result; // no agreed failure (an error after the last agreement is local)
         }
-    });
-    match result {
-        Err(e) if e.is::<ReportedByRankZero>() => Ok(2),
-        other => other,
-    }
+        // Every rank is here. Rank 0 prints before any rank exits: mpirun ends the whole job
+        // when the first rank exits with an error, and might cut rank 0 short.
+        if let Err(e) = &result {
+            if !e.is::<ReportedByRankZero>() {
+                eprintln!("meshshot: error: {}", chain(e));
+            }
+        }
+        job.world.barrier();
+        Ok(2)
+    })
 }
 
 /// The error and its causes on one line, as `main` prints them.
@@ -416,21 +426,32 @@ pub fn read_share(
         if ranks == 1 {
             return Ok(None);
         }
-        let read = read_my_pieces(input, rank, ranks);
+        let sources = piece_sources(input);
+        checkpoint(job, sources.as_ref().map(|_| ()).map_err(chain))?;
+        let sources = sources?;
+        if sources.len() < ranks {
+            // A rank without a piece could not know the arrays to frame: every rank reads
+            // the whole file instead (the same choice everywhere: the same summary).
+            return Ok(None);
+        }
+        let read = read_my_pieces(input, &sources, rank, ranks);
         checkpoint(job, read.as_ref().map(|_| ()).map_err(chain))?;
-        let (pieces, n_pieces) = read?;
+        let mine = read?;
         let spec = view.spec(None);
-        frame_globally(&job.world, pieces, n_pieces, &spec).map(Some)
+        frame_globally(&job.world, mine, &spec).map(Some)
     })
 }
 
-/// This rank's pieces of `summary` (`(piece index, mesh)`), and the number of pieces.
-fn read_my_pieces(
-    summary: &std::path::Path,
-    rank: usize,
-    ranks: usize,
-) -> anyhow::Result<(Vec<(usize, meshshot_core::Mesh)>, usize)> {
-    use anyhow::Context;
+/// What a rank read: the number of pieces, its pieces' indices and primitive counts
+/// (triangles, segments, points), and its pieces appended in order.
+struct MyPieces {
+    n_pieces: usize,
+    counts: Vec<(usize, [usize; 3])>,
+    mesh: meshshot_core::Mesh,
+}
+
+/// The `Source` of every `<Piece>` of a parallel summary file, in order.
+fn piece_sources(summary: &std::path::Path) -> anyhow::Result<Vec<String>> {
     let name = summary.display().to_string();
     let bytes = meshshot_core::io::read_file_bytes(summary)?;
     let doc = meshshot_core::io::vtk_xml::xml::parse(&bytes)
@@ -444,8 +465,22 @@ fn read_my_pieces(
     if sources.is_empty() {
         bail!("{name}: a parallel summary file with no <Piece Source=...>");
     }
+    Ok(sources.into_iter().map(str::to_string).collect())
+}
+
+/// This rank's pieces of `summary` (of `sources`): every fallible step of the share is here,
+/// before the agreement that precedes the collective steps.
+fn read_my_pieces(
+    summary: &std::path::Path,
+    sources: &[String],
+    rank: usize,
+    ranks: usize,
+) -> anyhow::Result<MyPieces> {
+    use anyhow::Context;
+    let name = summary.display().to_string();
     let dir = summary.parent().unwrap_or(std::path::Path::new("."));
-    let mut mine = Vec::new();
+    let mut meshes = Vec::new();
+    let mut counts = Vec::new();
     for (i, src) in sources
         .iter()
         .enumerate()
@@ -454,54 +489,94 @@ fn read_my_pieces(
         let path = dir.join(src);
         let sets = meshshot_core::io::read_datasets(&path)
             .with_context(|| format!("{name}: Piece {i} Source=\"{src}\""))?;
-        let meshes: Vec<meshshot_core::Mesh> = sets
-            .into_iter()
-            .map(meshshot_core::geometry::mesh_of)
-            .collect();
-        let mesh = if meshes.is_empty() {
-            meshshot_core::Mesh::default()
-        } else {
-            meshshot_core::framing::combine(&meshes).map_err(super::render::with_hint)?
-        };
-        mine.push((i, mesh));
+        let before = meshes.len();
+        meshes.extend(sets.into_iter().map(meshshot_core::geometry::mesh_of));
+        let piece = &meshes[before..];
+        let n = |f: fn(&meshshot_core::Mesh) -> usize| piece.iter().map(f).sum::<usize>();
+        counts.push((
+            i,
+            [
+                n(|m| m.triangles.len()),
+                n(|m| m.lines.len()),
+                n(|m| m.vertices.len()),
+            ],
+        ));
     }
-    Ok((mine, sources.len()))
+    let mesh = match meshes.len() {
+        0 => meshshot_core::Mesh::default(),
+        _ => meshshot_core::framing::combine(&meshes).map_err(super::render::with_hint)?,
+    };
+    Ok(MyPieces {
+        n_pieces: sources.len(),
+        counts,
+        mesh,
+    })
 }
 
-/// The rank's pieces appended, with the whole file's bounds and colour range as two extra
-/// points, and where its primitives sit in the whole file's order.
+/// The colouring array one process would choose on this rank's mesh (a point array) and the
+/// component it maps; `Err` when it would colour by something a share cannot frame.
+fn chosen_array(
+    mesh: &meshshot_core::Mesh,
+    spec: &meshshot_core::framing::ViewSpec,
+) -> Result<Option<(String, meshshot_core::scene::Component)>, String> {
+    use meshshot_core::scene::{ArraySelector, Component};
+    match (&spec.color, &spec.color_by) {
+        (Some(_), _) => Ok(None),
+        (None, Some(text)) => {
+            let Ok(sel) = text.parse::<ArraySelector>() else {
+                return Ok(None); // `prepare` reports it, on every rank alike
+            };
+            match mesh.point_array(&sel.name) {
+                Some(_) => Ok(Some((sel.name, sel.component))),
+                None if mesh.positions.is_empty() => Ok(None),
+                None => Err(format!(
+                    "--color-by {text:?}: under mpirun a .pvtu/.pvtp is coloured by point arrays only (no such point array in this rank's pieces)"
+                )),
+            }
+        }
+        (None, None) => Ok(mesh
+            .default_scalar()
+            .map(|a| (a.name.clone(), Component::Magnitude))),
+    }
+}
+
+/// The rank's mesh with the whole file's bounds and colour range as two extra points, and
+/// where its primitives sit in the whole file's order. Every rank runs the same collective
+/// steps; a rank-specific refusal is returned after them (the next agreement reports it).
 fn frame_globally(
     world: &SimpleCommunicator,
-    pieces: Vec<(usize, meshshot_core::Mesh)>,
-    n_pieces: usize,
+    mine: MyPieces,
     spec: &meshshot_core::framing::ViewSpec,
 ) -> anyhow::Result<(meshshot_core::Mesh, PieceShare)> {
-    use meshshot_core::scene::{ArraySelector, Component};
+    use meshshot_core::scene::Component;
     use mpi::collective::SystemOperation;
+    use std::hash::{Hash, Hasher};
+    let MyPieces {
+        n_pieces,
+        counts,
+        mut mesh,
+    } = mine;
     // Per piece: triangles, segments, points (each rank fills its own), summed over the ranks.
-    let mut counts = vec![0u64; 3 * n_pieces];
-    for (i, m) in &pieces {
-        counts[3 * i] = m.triangles.len() as u64;
-        counts[3 * i + 1] = m.lines.len() as u64;
-        counts[3 * i + 2] = m.vertices.len() as u64;
+    let mut local = vec![0u64; 3 * n_pieces];
+    for (i, c) in &counts {
+        for k in 0..3 {
+            local[3 * i + k] = c[k] as u64;
+        }
     }
     let mut all = vec![0u64; 3 * n_pieces];
-    world.all_reduce_into(&counts[..], &mut all[..], SystemOperation::sum());
+    world.all_reduce_into(&local[..], &mut all[..], SystemOperation::sum());
     let mut before = vec![[0u64; 3]; n_pieces + 1];
     for i in 0..n_pieces {
         for k in 0..3 {
             before[i + 1][k] = before[i][k] + all[3 * i + k];
         }
     }
-    let totals = [before[n_pieces][0], before[n_pieces][1]];
-    let meshes: Vec<meshshot_core::Mesh> = pieces.iter().map(|(_, m)| m.clone()).collect();
     let mut share = PieceShare {
-        totals,
+        totals: [before[n_pieces][0], before[n_pieces][1]],
         ..PieceShare::default()
     };
     let mut at = [0usize; 3];
-    for (i, m) in &pieces {
-        let n = [m.triangles.len(), m.lines.len(), m.vertices.len()];
+    for (i, n) in &counts {
         share
             .runs
             .push(std::array::from_fn(|k| (at[k], n[k], before[*i][k])));
@@ -509,12 +584,6 @@ fn frame_globally(
             at[k] += n[k];
         }
     }
-    drop(pieces);
-    let mut mesh = match meshes.len() {
-        0 => meshshot_core::Mesh::default(),
-        _ => meshshot_core::framing::combine(&meshes).map_err(super::render::with_hint)?,
-    };
-    drop(meshes);
     // The whole file's bounds.
     let (lo, hi) = mesh
         .bounds()
@@ -522,33 +591,37 @@ fn frame_globally(
     let (mut glo, mut ghi) = ([0.0f64; 3], [0.0f64; 3]);
     world.all_reduce_into(&lo[..], &mut glo[..], SystemOperation::min());
     world.all_reduce_into(&hi[..], &mut ghi[..], SystemOperation::max());
-    // The colouring array and its range over every rank (a point array, as one process
-    // chooses it; cell data cannot be framed this way).
-    let chosen: Option<(String, Component)> = match (&spec.color, &spec.color_by) {
-        (Some(_), _) => None,
-        (None, Some(text)) => {
-            let sel: ArraySelector = text
-                .parse()
-                .map_err(|_| anyhow::anyhow!("--color-by {text:?}: not an array selector"))?;
-            match mesh.point_array(&sel.name) {
-                Some(_) => Some((sel.name, sel.component)),
-                None if mesh.positions.is_empty() => None,
-                None => bail!(
-                    "--color-by {text:?}: under mpirun a .pvtu/.pvtp is coloured by point arrays only (no such point array in this rank's pieces)"
-                ),
-            }
-        }
-        (None, None) => mesh
-            .default_scalar()
-            .map(|a| (a.name.clone(), Component::Magnitude)),
+    // The colouring array, the same on every rank that has points, and its range over all.
+    let chosen = chosen_array(&mesh, spec);
+    let array = chosen.clone().unwrap_or(None);
+    let signature = if mesh.positions.is_empty() {
+        0
+    } else {
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        format!("{array:?}").hash(&mut h);
+        h.finish() | 1
     };
-    let local = chosen
+    let mut signatures = vec![0u64; world.size() as usize];
+    world.all_gather_into(&signature, &mut signatures[..]);
+    let range = array
         .as_ref()
         .and_then(|(n, c)| mesh.point_array(n).and_then(|a| c.range(a)))
         .unwrap_or((f64::INFINITY, f64::NEG_INFINITY));
     let (mut rlo, mut rhi) = (0.0f64, 0.0f64);
-    world.all_reduce_into(&local.0, &mut rlo, SystemOperation::min());
-    world.all_reduce_into(&local.1, &mut rhi, SystemOperation::max());
+    world.all_reduce_into(&range.0, &mut rlo, SystemOperation::min());
+    world.all_reduce_into(&range.1, &mut rhi, SystemOperation::max());
+    // Collective steps done: refusals now.
+    if let Err(e) = chosen {
+        bail!("{e}");
+    }
+    let mut seen = signatures.iter().filter(|&&s| s != 0);
+    if let Some(first) = seen.next() {
+        if seen.any(|s| s != first) {
+            bail!(
+                "the pieces disagree on the array to colour by (their point arrays differ): render the file in one process, or name one with --color-by"
+            );
+        }
+    }
     if glo.iter().zip(&ghi).all(|(a, b)| a <= b) {
         let n = mesh.positions.len();
         mesh.positions.push(glo);
@@ -560,7 +633,7 @@ fn frame_globally(
             let c = a.components;
             let mut proxy = |v: f64| {
                 let mut t = vec![0.0; c];
-                match chosen.as_ref() {
+                match array.as_ref() {
                     Some((name, comp)) if *name == a.name && rlo <= rhi => match comp {
                         Component::Index(k) if *k < c => t[*k] = v,
                         Component::Index(_) => {}
