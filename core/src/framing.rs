@@ -13,7 +13,7 @@ use crate::scene::{
     ArraySelector, Association, ColorSource, Component, LightDirection, Projection, SceneOptions,
     ShadingMode, ViewDirection,
 };
-use crate::shade::{LightingParameters, ShadeTerm, Sidedness};
+use crate::shade::{LightingParameters, LightingPreset, ShadeTerm, Sidedness};
 
 /// Where the camera is.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -245,6 +245,9 @@ pub struct ViewSpec {
     pub range: Option<(f64, f64)>,
     /// Light direction `L` (pointing towards the light); `None` = from the camera (headlight).
     pub light: Option<Vec3>,
+    /// Which lights: one headlight (default; `light` moves it) or VTK's three-point kit fixed
+    /// to the camera (see [`crate::shade`]; not together with `light`).
+    pub lighting: LightingPreset,
     /// Ambient weight `Ka`: the shade every lit surface gets (finite, >= 0; default 0.3).
     pub ka: f64,
     /// Diffuse weight `Kd`, times `L.N` (finite, >= 0; default 0.7).
@@ -297,6 +300,7 @@ impl Default for ViewSpec {
             color_map: None,
             range: None,
             light: None,
+            lighting: LightingPreset::Headlight,
             ka: 0.3,
             kd: 0.7,
             ks: 0.5,
@@ -351,6 +355,9 @@ pub enum FramingError {
     #[error("the light direction {0:?} has no direction (zero length, or too small or large to normalise)")]
     /// The light direction is not finite, or normalises to zero; the vector given.
     BadLight(Vec3),
+    #[error("a light direction and three-point lighting together: the kit's lights are fixed to the camera (give one of them)")]
+    /// `light` and [`LightingPreset::ThreePoint`] were both given.
+    LightWithKit,
     #[error("the meshes together have more points than meshshot indexes (4294967295)")]
     /// [`combine`]'s meshes together have more points than a `u32` index can address.
     TooManyPoints,
@@ -578,6 +585,9 @@ impl ViewSpec {
             if !l.iter().all(|v| v.is_finite()) || normalize(l) == [0.0; 3] {
                 return Err(FramingError::BadLight(l));
             }
+        }
+        if self.light.is_some() && self.lighting == LightingPreset::ThreePoint {
+            return Err(FramingError::LightWithKit);
         }
         let positive = |name: &'static str, value: f64, why: &'static str| {
             if value.is_finite() && value > 0.0 {
@@ -813,10 +823,10 @@ fn general_options_at(
             },
             normalize_reflection: true,
         },
-        light: if spec.light.is_some() {
-            LightDirection::Fixed
-        } else {
-            LightDirection::FromCamera
+        light: match (spec.light, spec.lighting) {
+            (Some(_), _) => LightDirection::Fixed,
+            (None, LightingPreset::Headlight) => LightDirection::FromCamera,
+            (None, LightingPreset::ThreePoint) => LightDirection::ThreePoint,
         },
         view: ViewDirection::TowardEye,
         term: ShadeTerm::Total,

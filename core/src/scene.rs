@@ -10,7 +10,7 @@ use crate::mesh::{ArrayKind, DataArray, Mesh};
 use crate::raster::{
     CellColors, DeviceScene, RasterVertex, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS,
 };
-use crate::shade::{shade, LightingParameters, ShadeComponents, ShadeTerm};
+use crate::shade::{shade_lights, three_point_lights, LightingParameters, Lights, ShadeComponents, ShadeTerm};
 use rayon::prelude::*;
 
 pub use crate::raster::PixelShader;
@@ -245,6 +245,9 @@ pub enum LightDirection {
     Fixed,
     /// `L = norm(O - F)`, recomputed for each camera (2021 edition; a headlight).
     FromCamera,
+    /// VTK's three-point light kit, fixed to the camera ([`crate::shade`]'s module docs); with
+    /// no camera (pixel space) the device frame is the camera's.
+    ThreePoint,
 }
 
 /// Everything that turns a mesh into a scene.
@@ -817,7 +820,7 @@ impl<'a> Normals<'a> {
 struct Lighting {
     /// The eye of a camera projection.
     eye: Option<Vec3>,
-    light: Vec3,
+    lights: Lights,
     /// The view direction where one constant is used (and per pixel).
     constant_view: Vec3,
     toward_eye: bool,
@@ -831,9 +834,16 @@ impl Lighting {
         };
         Lighting {
             eye,
-            light: match opts.light {
-                LightDirection::Fixed => opts.lighting.light_dir,
-                LightDirection::FromCamera => toward_eye,
+            lights: match opts.light {
+                LightDirection::Fixed => Lights::one(opts.lighting.light_dir),
+                LightDirection::FromCamera => Lights::one(toward_eye),
+                LightDirection::ThreePoint => match opts.projection {
+                    Projection::Camera(c) => {
+                        let f = c.frame();
+                        three_point_lights(f.u, f.v, f.w)
+                    }
+                    _ => three_point_lights([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]),
+                },
             },
             constant_view: match opts.view {
                 ViewDirection::Constant(v) => v,
@@ -901,7 +911,8 @@ fn point_pass(
         attrs[ATTR_SHADE] = 1.0;
         if per_vertex {
             let view = lighting.view_at(mesh.positions[i]);
-            attrs[ATTR_SHADE] = shade(&opts.lighting, n, lighting.light, view).term(opts.term);
+            attrs[ATTR_SHADE] =
+                shade_lights(&opts.lighting, n, &lighting.lights, view).term(opts.term);
         }
         let v = RasterVertex { x, y, attrs };
         let flags = if clamped { PT_CLAMPED } else { 0 }
@@ -1063,10 +1074,10 @@ fn face_shades(
             [a[0] + b[0] + c[0], a[1] + b[1] + c[1], a[2] + b[2] + c[2]],
             1.0 / 3.0,
         );
-        shade(
+        shade_lights(
             &opts.lighting,
             n,
-            lighting.light,
+            &lighting.lights,
             lighting.view_at(centroid),
         )
         .term(opts.term)
@@ -1081,7 +1092,7 @@ fn pixel_shader(opts: &SceneOptions, lighting: &Lighting) -> PixelShader {
         ShadingMode::Flat | ShadingMode::Gouraud => PixelShader::Interpolated,
         ShadingMode::Phong => PixelShader::Phong {
             params: opts.lighting,
-            light: lighting.light,
+            lights: lighting.lights,
             view: lighting.constant_view,
             term: opts.term,
             renormalize: opts.renormalize,
@@ -1122,7 +1133,7 @@ pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError
     let vertex_shading = opts.keep_vertex_shading.then(|| {
         map_indices(mesh.positions.len(), |i| {
             let view = lighting.view_at(mesh.positions[i]);
-            shade(&opts.lighting, normals.at(i), lighting.light, view)
+            shade_lights(&opts.lighting, normals.at(i), &lighting.lights, view)
         })
     });
     let (triangles, source_ids) = triangle_pass(mesh, opts, &pass, &mut stats)?;

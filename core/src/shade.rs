@@ -1,5 +1,26 @@
-//! Phong lighting: a normal, a light and a view direction in, the ambient, diffuse, specular and
-//! total shade out (one pure function, used by every image and every component image).
+//! Phong lighting: a normal, the lights and a view direction in, the ambient, diffuse, specular
+//! and total shade out (one pure function, used by every image and every component image).
+//!
+//! # Several lights
+//! The one formula is the course's Phong (ambient + diffuse, two- or one-sided, + one-sided
+//! specular), summed over the lights `i = 1..n` in their order (key, fill, back):
+//! `Ka + Σ_i I_i (Kd·diffuse_i + Ks·specular_i)`, evaluated in f64 exactly as
+//! `((((Ka + I_1·(Kd·diffuse_1)) + I_1·(Ks·specular_1)) + I_2·(Kd·diffuse_2)) + ...)`, where
+//! `diffuse_i` and `specular_i = max(0, R_i.V)^alpha` (0 when `R_i.V <= 0`) are the course's
+//! terms for light `i` alone. The diffuse component is `I_1·(Kd·diffuse_1) + I_2·(..) + ...`
+//! and the specular one `I_1·(Ks·specular_1) + ...`, left to right. One light of intensity 1
+//! (the headlight, `--light`, the course) gives exactly the course's `(Ka + Kd·diffuse) +
+//! Ks·specular`, since `1·x = x` in IEEE arithmetic.
+//!
+//! # The three-point light kit
+//! [`LightingPreset::ThreePoint`] is VTK's `vtkLightKit` (Rendering/Core/vtkLightKit.cxx, its
+//! constructor and `Update`): camera lights placed by `vtkLight::SetDirectionAngle(elevation,
+//! azimuth)`, i.e. towards `(cos e sin a, sin e, cos e cos a)` in camera space (x right, y up,
+//! z towards the viewer): the key light at (50°, 10°) with intensity 0.75, the fill light at
+//! (-75°, -10°) with 0.75 / KeyToFillRatio 3 = 0.25, the back light at (0°, 110°) with
+//! 0.75 / KeyToBackRatio 3.5. All lights are white: the kit's warmth (colour temperature) is
+//! ignored. VTK's kit also adds a headlight (0.75 / KeyToHeadRatio 3) and a second back light
+//! mirrored at azimuth -110°; this kit has the three lights above only.
 
 use crate::math::{dot, normalize, Vec3};
 
@@ -44,6 +65,108 @@ impl Default for LightingParameters {
             normalize_reflection: false,
         }
     }
+}
+
+/// One light: the direction `L` towards it (unit length) and its intensity `I` (>= 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Light {
+    /// Direction towards the light.
+    pub direction: Vec3,
+    /// Intensity: the light's diffuse and specular terms are multiplied by it.
+    pub intensity: f64,
+}
+
+/// The most lights a scene has (the three-point kit's three).
+pub const MAX_LIGHTS: usize = 3;
+
+/// The lights of a scene, 1 to [`MAX_LIGHTS`], in the order their terms are summed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lights {
+    list: [Light; MAX_LIGHTS],
+    len: usize,
+}
+
+impl Lights {
+    /// One light of intensity 1 in direction `l` (the course's single light).
+    pub fn one(l: Vec3) -> Lights {
+        let light = Light {
+            direction: l,
+            intensity: 1.0,
+        };
+        Lights {
+            list: [light; MAX_LIGHTS],
+            len: 1,
+        }
+    }
+
+    /// The lights given, in order; `None` for none or more than [`MAX_LIGHTS`].
+    pub fn new(lights: &[Light]) -> Option<Lights> {
+        let first = *lights.first()?;
+        if lights.len() > MAX_LIGHTS {
+            return None;
+        }
+        let mut list = [first; MAX_LIGHTS];
+        list[..lights.len()].copy_from_slice(lights);
+        Some(Lights {
+            list,
+            len: lights.len(),
+        })
+    }
+
+    /// The lights in order.
+    pub fn as_slice(&self) -> &[Light] {
+        &self.list[..self.len]
+    }
+
+    /// The direction of the only light when there is one of intensity 1 (the course's case,
+    /// which the 4-lane Phong shades).
+    pub fn single(&self) -> Option<Vec3> {
+        (self.len == 1 && self.list[0].intensity == 1.0).then_some(self.list[0].direction)
+    }
+}
+
+/// Lighting presets: which lights a general render has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LightingPreset {
+    /// One light of intensity 1 at the camera (or the direction `--light` gives).
+    #[default]
+    Headlight,
+    /// VTK's light kit: key, fill and back light fixed to the camera (see the module docs).
+    ThreePoint,
+}
+
+crate::named::named_enum!(LightingPreset, "lighting preset", {
+    Headlight => "headlight",
+    ThreePoint => "three-point",
+});
+
+/// The three-point kit's `(elevation, azimuth)` in degrees and intensity, key, fill, back.
+pub const THREE_POINT_KIT: [(f64, f64, f64); 3] = [
+    (50.0, 10.0, 0.75),
+    (-75.0, -10.0, 0.75 / 3.0),
+    (0.0, 110.0, 0.75 / 3.5),
+];
+
+/// `vtkLight::SetDirectionAngle`'s direction towards the light, in camera space (x right,
+/// y up, z towards the viewer): `(cos e sin a, sin e, cos e cos a)`.
+pub fn camera_light_direction(elevation_deg: f64, azimuth_deg: f64) -> Vec3 {
+    let (e, a) = (elevation_deg.to_radians(), azimuth_deg.to_radians());
+    [e.cos() * a.sin(), e.sin(), e.cos() * a.cos()]
+}
+
+/// The three-point kit for a camera whose frame is `u` (right), `v` (up), `w` (towards the
+/// viewer): each camera-space direction `(x, y, z)` becomes `normalize(x·u + y·v + z·w)`
+/// (summed in that order per component).
+pub fn three_point_lights(u: Vec3, v: Vec3, w: Vec3) -> Lights {
+    let light = |(elevation, azimuth, intensity): (f64, f64, f64)| {
+        let c = camera_light_direction(elevation, azimuth);
+        let d = [0, 1, 2].map(|k| c[0] * u[k] + c[1] * v[k] + c[2] * w[k]);
+        Light {
+            direction: normalize(d),
+            intensity,
+        }
+    };
+    Lights::new(&THREE_POINT_KIT.map(light)).expect("three lights")
 }
 
 /// The terms of the Phong model at one point, each already weighted by its constant.
@@ -111,6 +234,105 @@ pub fn shade(params: &LightingParameters, n: Vec3, l: Vec3, v: Vec3) -> ShadeCom
         l_dot_n: p.l_dot_n,
         reflection: p.reflection,
         r_dot_v: p.r_dot_v,
+    }
+}
+
+/// Phong at one point for several lights, summed as the module docs say: `n` the normal, `v` the
+/// view direction. The reported `l_dot_n`, `reflection` and `r_dot_v` are the first light's.
+/// For one light of intensity 1 the same as [`shade`].
+pub fn shade_lights(params: &LightingParameters, n: Vec3, lights: &Lights, v: Vec3) -> ShadeComponents {
+    let mut out = ShadeComponents::default();
+    for (i, light) in lights.as_slice().iter().enumerate() {
+        let p = phong_parts(params, n, light.direction, v);
+        let specular = if p.r_dot_v > 0.0 {
+            params.ks * p.r_dot_v.powf(params.alpha)
+        } else {
+            0.0
+        };
+        let (d, s) = (light.intensity * p.diffuse, light.intensity * specular);
+        if i == 0 {
+            out = ShadeComponents {
+                ambient: p.ambient,
+                diffuse: d,
+                specular: s,
+                total: p.ambient + d + s,
+                l_dot_n: p.l_dot_n,
+                reflection: p.reflection,
+                r_dot_v: p.r_dot_v,
+            };
+        } else {
+            out.diffuse += d;
+            out.specular += s;
+            out.total = out.total + d + s;
+        }
+    }
+    out
+}
+
+/// [`phong_pixel`] for several lights: exactly `shaded_byte(c_k, shade_lights(..).term(term))`
+/// per channel, mostly without `pow`.
+///
+/// Why it is exact: with `Ks >= 0`, every `I_i >= 0` and `c >= 0`, the bytes are a monotone
+/// function of each light's power `p_i = (R_i.V)^alpha` (every step of the sum in the module
+/// docs, the products and the byte rule never decrease when one `p_i` grows). So when each
+/// `p_i` lies in [`pow_bounds`]'s bracket and the bytes at all the lower ends equal those at all
+/// the upper ends, they are the bytes. Otherwise (or outside the bracket's domain) the
+/// definition is evaluated with `pow`.
+#[inline]
+pub fn phong_pixel_lights(
+    params: &LightingParameters,
+    n: Vec3,
+    lights: &Lights,
+    v: Vec3,
+    term: ShadeTerm,
+    c: [f64; 3],
+) -> [u8; 3] {
+    if let Some(l) = lights.single() {
+        return phong_pixel(params, n, l, v, term, c);
+    }
+    let bytes = |shade: f64| {
+        [
+            shaded_byte(c[0], shade),
+            shaded_byte(c[1], shade),
+            shaded_byte(c[2], shade),
+        ]
+    };
+    let exact = || bytes(shade_lights(params, n, lights, v).term(term));
+    let monotone = params.ks >= 0.0
+        && params.ks.is_finite()
+        && c.iter().all(|&k| k >= 0.0)
+        && lights.as_slice().iter().all(|l| l.intensity >= 0.0);
+    if !monotone || matches!(term, ShadeTerm::Ambient | ShadeTerm::Diffuse) {
+        return exact();
+    }
+    // The sums of the module docs at the lower and the upper ends of every bracket.
+    let (mut total, mut specular) = ([params.ka; 2], [0.0; 2]);
+    for (i, light) in lights.as_slice().iter().enumerate() {
+        let p = phong_parts(params, n, light.direction, v);
+        let (lo, hi) = if p.r_dot_v > 0.0 {
+            match pow_bounds(p.r_dot_v, params.alpha) {
+                Some(b) => b,
+                None => return exact(),
+            }
+        } else {
+            (0.0, 0.0)
+        };
+        let d = light.intensity * p.diffuse;
+        for (k, pw) in [lo, hi].into_iter().enumerate() {
+            let s = light.intensity * (params.ks * pw);
+            total[k] = total[k] + d + s;
+            specular[k] = if i == 0 { s } else { specular[k] + s };
+        }
+    }
+    let at = |k: usize| match term {
+        ShadeTerm::Specular => bytes(specular[k]),
+        _ => bytes(total[k]),
+    };
+    let at_lo = at(0);
+    if at_lo == at(1) {
+        at_lo
+    } else {
+        exact()
     }
 }
 

@@ -244,6 +244,13 @@ pub fn write_vertex_shading_trace(
     let light = match opts.light {
         LightDirection::Fixed => opts.lighting.light_dir,
         LightDirection::FromCamera => toward_eye,
+        // The course's traces have one light.
+        LightDirection::ThreePoint => {
+            return Err(TraceError::Unsupported {
+                format: crate::named::Named::name(format),
+                what: "shading trace of three-point lighting (the course's traces have one light)",
+            })
+        }
     };
     let view_of = |p: Vec3| match (opts.view, eye) {
         (ViewDirection::TowardEye, Some((o, _))) => normalize(sub(o, p)),

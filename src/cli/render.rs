@@ -11,6 +11,7 @@ use meshshot_core::framing::{
 use meshshot_core::io::image::PngCompression;
 use meshshot_core::overlay::{text_color_for, BarPosition, Overlay, ScalarBar};
 use meshshot_core::scene::{build_scene, ShadingMode};
+use meshshot_core::shade::LightingPreset;
 use meshshot_core::text::{Color, Size};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -97,6 +98,10 @@ pub struct ViewArgs {
     /// Light direction `x,y,z` pointing towards the light, not zero (default: from the camera).
     #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
     pub light: Option<[f64; 3]>,
+    /// Lights: `headlight` (one light at the camera; --light moves it) or `three-point` (VTK's
+    /// light kit: key, fill and back light fixed to the camera).
+    #[arg(long, value_parser = super::named::<LightingPreset>(), default_value = "headlight")]
+    pub lighting: LightingPreset,
     /// Ambient coefficient (a finite number >= 0).
     #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
     pub ka: f64,
@@ -146,6 +151,7 @@ pub fn framing_hint(e: &FramingError) -> Option<&'static str> {
         FramingError::TooManyPoints => "the inputs",
         FramingError::NeedsPrepare => return None,
         FramingError::BadLight(_) => "--light",
+        FramingError::LightWithKit => "--light or --lighting",
         FramingError::OutOfRange { .. } => "the input's coordinates, or --camera",
         FramingError::Empty => return None,
     })
@@ -178,6 +184,7 @@ impl ViewArgs {
             color_map: self.color_map,
             range: self.range,
             light: self.light,
+            lighting: self.lighting,
             ka: self.ka,
             kd: self.kd,
             ks: self.ks,

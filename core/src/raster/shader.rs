@@ -3,7 +3,7 @@
 
 use super::{Attrs, ATTR_NX, ATTR_R, ATTR_SHADE};
 use crate::math::{normalize, Vec3};
-use crate::shade::{shade, LightingParameters, ShadeComponents, ShadeTerm};
+use crate::shade::{shade_lights, LightingParameters, Lights, ShadeComponents, ShadeTerm};
 
 /// How each pixel's colour is computed from its interpolated attributes.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,8 +16,8 @@ pub enum PixelShader {
     Phong {
         /// The material and the light's constants.
         params: LightingParameters,
-        /// The light direction `L`.
-        light: Vec3,
+        /// The lights (their directions `L` and intensities).
+        lights: Lights,
         /// The (constant) view direction `V`.
         view: Vec3,
         /// Which term the image shows.
@@ -44,13 +44,13 @@ impl PixelShader {
         match self {
             PixelShader::Phong {
                 params,
-                light,
+                lights,
                 view,
                 term,
                 renormalize,
             } => {
                 let n = fragment_normal(attrs, *renormalize);
-                Some((shade(params, n, *light, *view), *term))
+                Some((shade_lights(params, n, lights, *view), *term))
             }
             _ => None,
         }
@@ -59,7 +59,7 @@ impl PixelShader {
     /// The pixel's bytes.
     #[inline(always)]
     pub fn color_of(&self, attrs: &Attrs) -> [u8; 3] {
-        use crate::shade::{color_byte, phong_pixel, shaded_byte};
+        use crate::shade::{color_byte, phong_pixel_lights, shaded_byte};
         let c = [attrs[ATTR_R], attrs[ATTR_R + 1], attrs[ATTR_R + 2]];
         match self {
             PixelShader::Unlit => [color_byte(c[0]), color_byte(c[1]), color_byte(c[2])],
@@ -73,14 +73,15 @@ impl PixelShader {
             }
             PixelShader::Phong {
                 params,
-                light,
+                lights,
                 view,
                 term,
                 renormalize,
             } => {
                 let n = fragment_normal(attrs, *renormalize);
-                // The same bytes as shading with `shade` (see `phong_pixel`), mostly without pow.
-                phong_pixel(params, n, *light, *view, *term, c)
+                // The same bytes as shading with `shade_lights` (see `phong_pixel_lights`),
+                // mostly without pow.
+                phong_pixel_lights(params, n, lights, *view, *term, c)
             }
         }
     }

@@ -61,13 +61,16 @@ pub(super) struct RgbWriter {
 impl RgbWriter {
     pub(super) fn new(shader: PixelShader, bg: [u8; 3]) -> RgbWriter {
         let lanes = match shader {
+            // Several lights: the scalar `color_of` (the lanes shade one light).
             PixelShader::Phong {
                 params,
-                light,
+                lights,
                 view,
                 term,
                 renormalize,
-            } => Some(PhongLanes::new(params, light, view, term, renormalize)),
+            } => lights
+                .single()
+                .map(|light| PhongLanes::new(params, light, view, term, renormalize)),
             _ => None,
         };
         RgbWriter { shader, bg, lanes }
