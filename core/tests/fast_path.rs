@@ -360,7 +360,8 @@ struct RandomOptions {
     one_sided: bool,
     normalize_reflection: bool,
     ks_alpha: (f64, f64),
-    light_from_camera: bool,
+    /// 0: fixed, 1: from the camera, 2: the three-point kit (several lights, the scalar path).
+    light_kind: u8,
     view_toward_eye: bool,
     with_normals: bool,
     depth_test: bool,
@@ -395,7 +396,7 @@ fn random_options() -> impl Strategy<Value = RandomOptions> {
             prop_oneof![Just((5.3, 7.5)), Just((2.8, 50.5)), Just((2.3, 2.5))],
         ),
         (
-            any::<bool>(),
+            0u8..3,
             any::<bool>(),
             any::<bool>(),
             prop::bool::weighted(0.75),
@@ -406,7 +407,7 @@ fn random_options() -> impl Strategy<Value = RandomOptions> {
             |(
                 (projection, frame, colors, flat_color),
                 (shading, term, renormalize, one_sided, normalize_reflection, ks_alpha),
-                (light_from_camera, view_toward_eye, with_normals, depth_test),
+                (light_kind, view_toward_eye, with_normals, depth_test),
                 (line_width, point_size),
             )| RandomOptions {
                 projection,
@@ -419,7 +420,7 @@ fn random_options() -> impl Strategy<Value = RandomOptions> {
                 one_sided,
                 normalize_reflection,
                 ks_alpha,
-                light_from_camera,
+                light_kind,
                 view_toward_eye,
                 with_normals,
                 depth_test,
@@ -490,10 +491,10 @@ fn scene_options(m: &RandomMesh, o: &RandomOptions) -> SceneOptions {
             normalize_reflection: o.normalize_reflection,
             ..LightingParameters::default()
         },
-        light: if o.light_from_camera {
-            LightDirection::FromCamera
-        } else {
-            LightDirection::Fixed
+        light: match o.light_kind {
+            0 => LightDirection::Fixed,
+            1 => LightDirection::FromCamera,
+            _ => LightDirection::ThreePoint,
         },
         view: if o.view_toward_eye {
             ViewDirection::TowardEye
