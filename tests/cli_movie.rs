@@ -384,3 +384,85 @@ fn errors_are_clear() {
         "/nonexistent/mesh.vtk",
     );
 }
+
+/// A PNG's colour type, size and bytes as stored (RGBA stays RGBA).
+fn png_pixels(path: &Path) -> (png::ColorType, u32, u32, Vec<u8>) {
+    let mut reader = png::Decoder::new(std::fs::File::open(path).unwrap())
+        .read_info()
+        .unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    (info.color_type, info.width, info.height, buf)
+}
+
+/// Supersampling, a transparent background, a scalar bar, a title, a text colour and the
+/// three-point lights: movie frame k (a sequence and an APNG) is `render --camera orbit:k/N`
+/// byte for byte.
+#[test]
+fn finished_frames_equal_render_with_ssaa_transparency_and_overlay() {
+    let dir = tmp("finished");
+    let (seq, apng) = (dir.join("seq"), dir.join("movie.png"));
+    let opts = [
+        "--ssaa",
+        "3",
+        "--background",
+        "transparent",
+        "--scalar-bar",
+        "--title",
+        "Frame",
+        "--text-color",
+        "red",
+        "--lighting",
+        "three-point",
+    ];
+    let mut args = vec!["movie", "-q", "--frames", "8", "--first", "2", "--last", "5"];
+    args.extend(SMALL);
+    args.extend(opts);
+    ok(&[&args[..], &["-o", s(&seq)]].concat());
+    ok(&[&args[..], &["--apng", s(&apng), "--threads", "2"]].concat());
+    let mut reader = png::Decoder::new(std::fs::File::open(&apng).unwrap())
+        .read_info()
+        .unwrap();
+    assert_eq!(reader.info().animation_control.unwrap().num_frames, 4);
+    let mut buf = vec![0; reader.output_buffer_size()];
+    for i in 2..6 {
+        let png = dir.join(format!("render{i}.png"));
+        let camera = format!("orbit:{i}/8");
+        let mut r = vec!["render", "-o", s(&png), "--camera", &camera];
+        r.extend(SMALL);
+        r.extend(opts);
+        ok(&r);
+        let want = png_pixels(&png);
+        assert_eq!((want.0, want.1, want.2), (png::ColorType::Rgba, 64, 48));
+        let got = png_pixels(&seq.join(format!("frame{i:04}.png")));
+        assert!(got == want, "sequence frame {i}");
+        let info = reader.next_frame(&mut buf).unwrap();
+        assert_eq!(info.color_type, png::ColorType::Rgba);
+        assert!(buf[..info.buffer_size()] == want.3[..], "APNG frame {i}");
+    }
+    // Some pixels are see-through, some opaque, some (the filtered edges) in between.
+    let alpha: Vec<u8> = png_pixels(&seq.join("frame0002.png"))
+        .3
+        .chunks(4)
+        .map(|p| p[3])
+        .collect();
+    assert!(alpha.contains(&0) && alpha.contains(&255));
+    assert!(alpha.iter().any(|&a| a > 0 && a < 255));
+    // Frames without alpha are refused before anything is rendered.
+    let o = dir.join("pnm");
+    fails(
+        &["movie", "--background", "transparent", "--pattern", "f%d.pnm", "-o", s(&o)],
+        "transparent frames need PNG: a PNM frame sequence",
+    );
+    let mp4 = dir.join("m.mp4");
+    fails(
+        &["movie", "--background", "transparent", "--ffmpeg", s(&mp4)],
+        "transparent frames need PNG: the ffmpeg video",
+    );
+    fails(
+        &["movie", "-o", s(&o), "--course", "1f", "--ssaa", "2"],
+        "cannot be used with",
+    );
+    fails(&["movie", "-o", s(&o), "--ssaa", "9"], "--ssaa must be 1 to 8");
+}

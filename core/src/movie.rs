@@ -20,11 +20,20 @@
 //! [`crate::io::atomic`]); a live run's temporaries are left alone. Two runs writing the same
 //! frames of one folder at once both succeed: each frame file is renamed into place whole, and
 //! the last rename wins (the frames are the same bytes). Give concurrent runs disjoint shards.
+//!
+//! # Finishing frames
+//! [`run_movie_finished`] finishes every frame as a picture is finished
+//! ([`crate::postprocess::finish`], then [`crate::overlay::draw`]), in the frame's worker: the
+//! scene is rendered at `ssaa` times the picture's size, box-filtered down, given an alpha
+//! channel when transparent (PNG sequences and APNG frames are then RGBA; PNM frames and ffmpeg
+//! videos are refused, having no alpha), and annotated. Frame `k` is then byte for byte the
+//! picture `render` makes with frame `k`'s camera and the same options.
 
 use crate::io::atomic::{temp_owner_is_gone, temp_target, TempFile};
 use crate::io::image::{
     encode_png, write_image, ImageError, ImageFormat, PngCompression, RgbImage,
 };
+use crate::overlay::Overlay;
 use crate::raster::fast::{Renderer, Simd};
 use crate::render::RenderOptions;
 use crate::scene::Scene;
@@ -38,6 +47,42 @@ use std::time::{Duration, Instant};
 /// Any error a frame's scene function returns.
 pub type BoxError = Box<dyn std::error::Error + Send + Sync>;
 
+/// What is done to every rendered frame before it is encoded (see the module docs).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FrameFinish {
+    /// The scenes are rendered at this many times the picture's size (1, or 0: as rendered).
+    pub ssaa: usize,
+    /// An RGBA picture whose alpha is the coverage (PNG sequences and APNG only).
+    pub transparent: bool,
+    /// The title and scalar bar drawn on every frame.
+    pub overlay: Overlay,
+}
+
+impl FrameFinish {
+    /// Nothing to do: the frame is the framebuffer as rendered.
+    fn is_identity(&self) -> bool {
+        self.ssaa <= 1 && !self.transparent && self.overlay.is_empty()
+    }
+
+    /// Checks that the job's sink can hold these frames (transparent frames need PNG).
+    pub fn validate_for(&self, job: &MovieJob) -> Result<(), MovieError> {
+        if !self.transparent {
+            return Ok(());
+        }
+        match &job.sink {
+            Sink::Ffmpeg { path, .. } => Err(MovieError::NoAlpha {
+                what: format!("the ffmpeg video {} (H.264 frames are RGB)", path.display()),
+            }),
+            Sink::Sequence { pattern, .. } if pattern.format() != ImageFormat::Png => {
+                Err(MovieError::NoAlpha {
+                    what: format!("a PNM frame sequence ({})", pattern.as_str()),
+                })
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
 /// Errors of a movie; each names the frame and the file concerned. The messages name the job's
 /// fields, never a program's options: a command line adds its own hints.
 #[derive(Debug, thiserror::Error)]
@@ -49,6 +94,12 @@ pub enum MovieError {
         pattern: String,
         /// What is wrong with it (no `%d` field, two fields, an unknown extension, ...).
         message: String,
+    },
+    /// Transparent frames asked of a sink without an alpha channel.
+    #[error("transparent frames need PNG: {what} has no alpha channel (use PNG frames or an APNG, or a background colour)")]
+    NoAlpha {
+        /// The sink that cannot hold them.
+        what: String,
     },
     /// [`MovieJob::frames`] is below 1.
     #[error("a movie needs at least 1 frame on its camera path (got {frames})")]
@@ -916,6 +967,8 @@ impl Timers {
 /// Builds, renders and (for sequences) writes one frame; for ordered sinks, returns its payload.
 struct FrameMaker<'a, F> {
     job: &'a MovieJob,
+    /// What is done to each rendered frame before encoding.
+    finish: &'a FrameFinish,
     frame_scene: &'a F,
     timers: Timers,
     /// One-thread renderers, one per worker at a time: each frame takes one and gives it back,
@@ -947,6 +1000,9 @@ where
         }
         let t_render = t.elapsed() - t_scene;
         drop(scene);
+        if !self.finish.is_identity() {
+            return self.make_finished(frame, &fb, t, t_scene, t_render);
+        }
         self.timers.width.store(fb.width, Ordering::Relaxed);
         self.timers.height.store(fb.height, Ordering::Relaxed);
         let payload = match &self.job.sink {
@@ -984,6 +1040,55 @@ where
     }
 }
 
+impl<F> FrameMaker<'_, F> {
+    /// The rest of [`FrameMaker::make`] when the frame is finished first: the picture (RGB or
+    /// RGBA) encoded for the sink.
+    fn make_finished(
+        &self,
+        frame: i64,
+        fb: &crate::Framebuffer,
+        t: Instant,
+        t_scene: Duration,
+        t_render: Duration,
+    ) -> Result<Option<Payload>, MovieError> {
+        let mut picture = crate::postprocess::finish(fb, self.finish.ssaa, self.finish.transparent);
+        crate::overlay::draw(&mut picture, &self.finish.overlay);
+        self.timers.width.store(picture.width, Ordering::Relaxed);
+        self.timers.height.store(picture.height, Ordering::Relaxed);
+        let payload = match &self.job.sink {
+            Sink::Discard => None,
+            Sink::Sequence { dir, pattern } => {
+                let path = dir.join(pattern.name(frame));
+                crate::io::image::write_picture(&picture, &path, self.job.compression)
+                    .map_err(|source| MovieError::WriteFrame { frame, source })?;
+                None
+            }
+            Sink::Apng { path, .. } => {
+                let mut png = Vec::with_capacity(picture.pixels.len() / 4);
+                let encode_err = |message: String| MovieError::Encode {
+                    frame,
+                    file: path.display().to_string(),
+                    message,
+                };
+                crate::io::image::encode_png_picture(&picture, self.job.compression, &mut png)
+                    .map_err(|e| encode_err(e.to_string()))?;
+                let (ihdr, idat) = png_ihdr_and_idat(&png).map_err(encode_err)?;
+                Some(Payload::Png { ihdr, idat })
+            }
+            // RGB: `validate_for` refuses transparent video frames.
+            Sink::Ffmpeg { .. } => Some(Payload::Raw {
+                width: picture.width,
+                height: picture.height,
+                rgb: picture.pixels,
+            }),
+        };
+        Timers::add(&self.timers.scene, t_scene);
+        Timers::add(&self.timers.render, t_render);
+        Timers::add(&self.timers.encode, t.elapsed() - t_scene - t_render);
+        Ok(payload)
+    }
+}
+
 /// Makes the movie: every frame of `job` through `frame_scene` (the scene and render options
 /// of frame `i`), rendered, encoded and written to the job's sink.
 pub fn run_movie<F, E>(
@@ -995,8 +1100,24 @@ where
     F: Fn(i64) -> Result<(Scene, RenderOptions), E> + Sync,
     E: Into<BoxError>,
 {
+    run_movie_finished(job, &FrameFinish::default(), frame_scene, progress)
+}
+
+/// [`run_movie`] with every frame finished by `finish` (supersampling, transparency, overlay;
+/// see the module docs): `frame_scene` gives scenes at `finish.ssaa` times the picture's size.
+pub fn run_movie_finished<F, E>(
+    job: &MovieJob,
+    finish: &FrameFinish,
+    frame_scene: F,
+    progress: &dyn Progress,
+) -> Result<MovieReport, MovieError>
+where
+    F: Fn(i64) -> Result<(Scene, RenderOptions), E> + Sync,
+    E: Into<BoxError>,
+{
     let t0 = Instant::now();
     job.validate()?;
+    finish.validate_for(job)?;
     let prepared = prepare_sink(job)?;
     let planned = job.planned_frames() as usize;
     let skipped = prepared.done.len();
@@ -1022,7 +1143,7 @@ where
         })?;
     // Ordered sinks: set up the writer first, so a missing ffmpeg fails before any render.
     let mut writer = match job.sink.is_ordered() && total > 0 {
-        true => Some(OrderedWriter::open(job, total, &frame_scene)?),
+        true => Some(OrderedWriter::open(job, total, &frame_scene, finish.ssaa.max(1))?),
         false => None,
     };
     progress.start(total, skipped);
@@ -1031,6 +1152,7 @@ where
         let frames = Box::new(job.planned().filter(move |f| !done.contains(f)));
         let maker = FrameMaker {
             job,
+            finish,
             frame_scene: &frame_scene,
             timers: Timers::default(),
             renderers: Mutex::new(Vec::new()),
@@ -1221,7 +1343,13 @@ struct FfmpegWriter {
 }
 
 impl OrderedWriter {
-    fn open<F, E>(job: &MovieJob, total: usize, frame_scene: &F) -> Result<Self, MovieError>
+    /// `ssaa`: the scenes' sides are this many times the frames'.
+    fn open<F, E>(
+        job: &MovieJob,
+        total: usize,
+        frame_scene: &F,
+        ssaa: usize,
+    ) -> Result<Self, MovieError>
     where
         F: Fn(i64) -> Result<(Scene, RenderOptions), E> + Sync,
         E: Into<BoxError>,
@@ -1245,7 +1373,7 @@ impl OrderedWriter {
                     frame: job.first,
                     source: e.into(),
                 })?;
-                let (width, height) = (scene.width, scene.height);
+                let (width, height) = (scene.width / ssaa, scene.height / ssaa);
                 drop(scene);
                 FfmpegWriter::start(path, bin, *fps, width, height, job.first)
                     .map(OrderedWriter::Ffmpeg)

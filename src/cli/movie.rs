@@ -3,15 +3,15 @@
 
 use crate::cli::output::{check_file_folder, check_image_memory};
 
-use crate::cli::render::{with_hint, ViewArgs};
+use crate::cli::render::{overlay_for, with_hint, Background, PictureArgs, ViewArgs};
 use anyhow::bail;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use meshshot_core::course::{self, Edition};
-use meshshot_core::framing::{prepare, CameraSpec};
+use meshshot_core::framing::{prepare, CameraSpec, ViewSpec};
 use meshshot_core::io::image::PngCompression;
 use meshshot_core::movie::{
-    run_movie, FramePattern, FrameRate, MovieError, MovieJob, MovieReport, NoProgress, Progress,
-    Shard, Sink,
+    run_movie, run_movie_finished, FrameFinish, FramePattern, FrameRate, MovieError, MovieJob,
+    MovieReport, NoProgress, Progress, Shard, Sink,
 };
 use meshshot_core::render::RenderOptions;
 use meshshot_core::scene::build_scene;
@@ -54,7 +54,8 @@ pub struct MovieArgs {
     /// --frames N`, pixel for pixel.
     #[arg(long, value_enum, conflicts_with_all = [
         "size", "camera", "shading", "color_by", "color_map", "range", "light", "ka", "kd",
-        "ks", "alpha", "one_sided", "renormalize", "background", "resolution",
+        "ks", "alpha", "one_sided", "renormalize", "background", "resolution", "lighting",
+        "ssaa", "scalar_bar", "title", "text_color",
     ])]
     pub course: Option<CourseMovie>,
     /// With --course: the edition whose rules 1E/1F follow (default 2016).
@@ -123,6 +124,9 @@ pub struct MovieArgs {
     pub no_output: bool,
     #[command(flatten)]
     pub view: ViewArgs,
+    /// Anti-aliasing, scalar bar, title: each frame finished as `render` finishes its picture.
+    #[command(flatten)]
+    pub picture: PictureArgs,
 }
 
 /// An indicatif bar on a terminal.
@@ -211,10 +215,20 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         threads: args.threads,
     };
     job.validate().map_err(movie_hint)?;
+    let transparent = args.view.background == Background::Transparent && args.course.is_none();
+    // The overlay needs the mesh; whether the sink takes alpha is known now.
+    FrameFinish {
+        transparent,
+        ..FrameFinish::default()
+    }
+    .validate_for(&job)
+    .map_err(movie_hint)?;
     check_movie_outputs(&job)?;
     if args.course.is_none() {
         args.view.validate()?;
+        args.picture.validate()?;
     }
+    let ssaa = args.picture.ssaa;
     let (w, h) = match args.course {
         Some(_) => (1000, 1000),
         None => (args.view.size.width, args.view.size.height),
@@ -223,7 +237,7 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
         n => n,
     };
-    check_image_memory(w, h, workers)?;
+    check_image_memory(w * ssaa, h * ssaa, workers)?;
 
     let progress: Box<dyn Progress> = if args.quiet {
         Box::new(NoProgress)
@@ -272,20 +286,26 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         .map_err(movie_hint)?
     } else {
         let mesh = args.view.load(input.as_deref())?;
-        let spec0 = args.view.spec(Some((0, frames)));
+        let spec_of = |i: i64| ViewSpec {
+            ssaa,
+            ..args.view.spec(Some((i, frames)))
+        };
+        let spec0 = spec_of(0);
         if !matches!(spec0.camera, CameraSpec::Orbit { .. }) && !args.quiet {
             eprintln!("note: an explicit --camera does not move: every frame is the same image");
         }
-        if spec0.transparent {
-            bail!("--background transparent: movie frames are RGB; use a colour");
-        }
         // Fail on a bad option before starting the workers.
         prepare(&mesh, &spec0).map_err(with_hint)?;
-        let view = &args.view;
-        run_movie(
+        let finish = FrameFinish {
+            ssaa,
+            transparent,
+            overlay: overlay_for(&args.picture, &mesh, &spec0)?,
+        };
+        run_movie_finished(
             &job,
+            &finish,
             |i| -> anyhow::Result<_> {
-                let spec = view.spec(Some((i, frames)));
+                let spec = spec_of(i);
                 let prepared = prepare(&mesh, &spec)?;
                 Ok((
                     build_scene(&prepared.mesh, &prepared.scene)?,
@@ -316,6 +336,7 @@ fn movie_hint(e: MovieError) -> anyhow::Error {
         MovieError::OddSize { .. } => Some("--size"),
         MovieError::BadPattern { .. } => Some("--pattern"),
         MovieError::Threads { .. } => Some("--threads"),
+        MovieError::NoAlpha { .. } => Some("--background (or --pattern, --apng)"),
         _ => None,
     };
     match hint {

@@ -284,7 +284,8 @@ pub struct PictureArgs {
 }
 
 impl PictureArgs {
-    fn validate(&self) -> anyhow::Result<()> {
+    /// The numbers' ranges (before any file is read).
+    pub fn validate(&self) -> anyhow::Result<()> {
         if !(1..=8).contains(&self.ssaa) {
             bail!("--ssaa must be 1 to 8");
         }
@@ -338,7 +339,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
     })?;
     stages.setup = t.elapsed();
     let fb = stages.render(&scene, &prepared.render, args.plain, args.threads);
-    let overlay = overlay_for(&args, &mesh, &spec)?;
+    let overlay = overlay_for(&args.picture, &mesh, &spec)?;
     if ssaa == 1 && !transparent && overlay.is_empty() {
         stages.write(&fb, &args.output, args.compression)?;
     } else {
@@ -365,13 +366,12 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
     Ok(0)
 }
 
-/// The title and scalar bar the options ask for.
-fn overlay_for(
-    args: &RenderArgs,
+/// The title and scalar bar the options ask for (`render` and `movie`).
+pub fn overlay_for(
+    p: &PictureArgs,
     mesh: &meshshot_core::Mesh,
     spec: &ViewSpec,
 ) -> anyhow::Result<Overlay> {
-    let p = &args.picture;
     let scalar_bar = if p.scalar_bar {
         let Some((title, map)) = scalar_bar_source(mesh, spec).map_err(with_hint)? else {
             bail!("--scalar-bar: the mesh is not coloured by a scalar (it has a solid colour or a colour array); see --color-by");
