@@ -54,7 +54,8 @@ _RENDER_OPTIONS = (
     "contour", "contour_by", "size", "camera", "shading", "color_by", "cmap", "color_map", "range", "light", "ka", "kd",
     "ks", "alpha", "one_sided", "renormalize", "background", "resolution", "threads", "plain",
     "output", "compression", "stats", "line_width", "point_size", "color", "log_scale",
-    "projection", "parallel_scale", "view", "zoom",
+    "projection", "parallel_scale", "view", "zoom", "ssaa", "transparent", "scalar_bar",
+    "scalar_bar_position", "scalar_bar_ticks", "title", "text_color", "lighting",
 )
 
 
@@ -137,6 +138,14 @@ def render(
     parallel_scale=None,
     view=None,
     zoom=1.0,
+    ssaa=1,
+    transparent=False,
+    scalar_bar=False,
+    scalar_bar_position="right",
+    scalar_bar_ticks=5,
+    title=None,
+    text_color=None,
+    lighting="headlight",
     **more,
 ):
     """Renders a mesh as ``meshshot render`` does, with its defaults; returns the image.
@@ -177,10 +186,18 @@ def render(
         picture's height in world units; default: the mesh fits).
     view: an axis view in place of ``camera``: ``"xy"``, ``"xz"``, ``"yz"``, ``"yx"``, ``"zx"``,
         ``"zy"``, ``"iso"`` (PyVista's conventions); ``zoom`` > 1 is closer.
-    (Not yet from Python: the command line's ``--ssaa``, ``--background transparent``,
-    ``--scalar-bar`` and ``--title``.)
+    lighting: ``"headlight"`` (one light at the camera, or where ``light`` points) or
+        ``"three-point"`` (VTK's light kit: key, fill and back light fixed to the camera).
+    ssaa: anti-aliasing, 1 to 8: render N times larger and box-filter each NxN block.
+    transparent: an RGBA image whose alpha is 0 where nothing was drawn (``background`` gives
+        those pixels' RGB), as ``--background transparent``.
+    scalar_bar: draw the colour map's bar with its range and the array's name
+        (``scalar_bar_position``: ``"right"`` or ``"bottom"``; ``scalar_bar_ticks``: 3 to 7).
+    title: text along the top edge; text_color: its colour and the bar's (default black or
+        white, whichever reads on the background).
 
-    Returns a ``(height, width, 3)`` uint8 array, top row first. Raises ``MeshshotError``
+    Returns a ``(height, width, 3)`` uint8 array, top row first (``(height, width, 4)`` when
+    ``transparent``). Raises ``MeshshotError``
     (a ``ValueError``; ``MeshshotOSError`` for files) with the message the command line prints,
     and ``TypeError`` for keywords it does not take. The GIL is released while rendering.
     """
@@ -222,6 +239,14 @@ def render(
         parallel_scale=None if parallel_scale is None else float(parallel_scale),
         view=view,
         zoom=float(zoom),
+        ssaa=_count("ssaa", ssaa),
+        transparent=bool(transparent),
+        scalar_bar=bool(scalar_bar),
+        scalar_bar_position=scalar_bar_position,
+        scalar_bar_ticks=_count("scalar_bar_ticks", scalar_bar_ticks),
+        title=None if title is None else str(title),
+        text_color=text_color,
+        lighting=lighting,
     )
     if output is not None:
         save_png(image, output, compression=compression)
@@ -352,13 +377,15 @@ def demo_mesh(resolution=96):
 
 def save_png(image, path, *, compression="fast"):
     """Writes a ``(height, width, 3)`` uint8 image (top row first) to ``path``: PNG, or binary
-    PNM for ``.pnm`` / ``.ppm``; atomically, the bytes ``meshshot render -o`` writes."""
+    PNM for ``.pnm`` / ``.ppm``; atomically, the bytes ``meshshot render -o`` writes. A
+    ``(height, width, 4)`` image (``transparent=True``) is written as an RGBA PNG (PNM has no
+    alpha channel)."""
     _meshshot._check_output(_os.fsdecode(_os.fspath(path)))
     a = _np.asarray(image)
     if a.dtype != _np.uint8:
         raise TypeError(f"image: expected dtype uint8, got {a.dtype}")
-    if a.ndim != 3 or a.shape[2] != 3:
-        raise MeshshotError(f"image: expected shape (height, width, 3), got {a.shape}")
+    if a.ndim != 3 or a.shape[2] not in (3, 4):
+        raise MeshshotError(f"image: expected shape (height, width, 3) or (height, width, 4), got {a.shape}")
     _meshshot._save_image(_np.ascontiguousarray(a), _os.fsdecode(_os.fspath(path)), compression)
 
 

@@ -80,6 +80,14 @@ def render(
     parallel_scale: Optional[float] = ...,
     view: Optional[str] = ...,
     zoom: float = ...,
+    ssaa: int = ...,
+    transparent: bool = ...,
+    scalar_bar: bool = ...,
+    scalar_bar_position: str = ...,
+    scalar_bar_ticks: int = ...,
+    title: Optional[str] = ...,
+    text_color: Optional[Color] = ...,
+    lighting: str = ...,
     **more: Any,
 ) -> Image: ...
 def frames(mesh: Any, n: int, **options: Any) -> Iterator[Image]: ...

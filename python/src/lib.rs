@@ -13,7 +13,10 @@ use meshshot_core::dataset::{CellType, Cells, DataSet, DataSetKind};
 use meshshot_core::framing::{
     parse_vec3, CameraSpec, FramingError, MapName, ProjectionKind, ViewPreset, ViewSpec,
 };
-use meshshot_core::io::image::{write_image, PngCompression, RgbImage};
+use meshshot_core::io::image::{write_image, write_picture, PngCompression, RgbImage};
+use meshshot_core::overlay::{text_color_for, BarPosition, Overlay, ScalarBar};
+use meshshot_core::postprocess::Picture;
+use meshshot_core::shade::LightingPreset;
 use meshshot_core::io::{Location, ReadError};
 use meshshot_core::mesh::{ArrayKind, DataArray, ScalarType};
 use meshshot_core::named::Named;
@@ -110,9 +113,13 @@ fn framing_hint(e: &FramingError) -> Option<&'static str> {
             "kd" => "kd",
             "ks" => "ks",
             "alpha" => "alpha",
+            "zoom" => "zoom",
+            "parallel_scale" => "parallel_scale",
+            "ssaa" => "ssaa",
             _ => "camera",
         },
         FramingError::BadLight(_) => "light",
+        FramingError::LightWithKit => "light or lighting",
         FramingError::OutOfRange { .. } => "the input's coordinates, or camera",
         FramingError::LogScale { .. } | FramingError::LogScaleCourse => "log_scale",
         FramingError::Empty | FramingError::TooManyPoints | FramingError::NeedsPrepare => {
@@ -1001,12 +1008,21 @@ fn image_array(py: Python<'_>, img: RgbImage) -> PyResult<Bound<'_, PyArray3<u8>
     Ok(PyArray3::from_owned_array(py, arr))
 }
 
+/// A top-row-first picture as a `(height, width, channels)` uint8 array, without copying.
+fn picture_array(py: Python<'_>, p: Picture) -> PyResult<Bound<'_, PyArray3<u8>>> {
+    let arr = Array3::from_shape_vec((p.height, p.width, p.channels), p.pixels)
+        .map_err(|e| bad(py, format!("image: {e}")))?;
+    Ok(PyArray3::from_owned_array(py, arr))
+}
+
 /// The render behind `meshshot.render` (the package's wrapper documents the options): the
 /// image and a dict of what happened (stage times, triangle counts, clamped scalars).
 #[pyfunction]
 #[pyo3(signature = (mesh, *, size, camera, shading, color_by, cmap, range, light, ka, kd, ks,
     alpha, one_sided, renormalize, background, line_width, point_size, resolution, threads, plain,
-    color=None, log_scale=false, projection=None, parallel_scale=None, view=None, zoom=1.0))]
+    color=None, log_scale=false, projection=None, parallel_scale=None, view=None, zoom=1.0,
+    ssaa=1, transparent=false, scalar_bar=false, scalar_bar_position=None, scalar_bar_ticks=5,
+    title=None, text_color=None, lighting=None))]
 #[allow(clippy::too_many_arguments)]
 fn _render<'py>(
     py: Python<'py>,
@@ -1036,7 +1052,32 @@ fn _render<'py>(
     parallel_scale: Option<f64>,
     view: Option<&Bound<'py, PyAny>>,
     zoom: f64,
+    ssaa: usize,
+    transparent: bool,
+    scalar_bar: bool,
+    scalar_bar_position: Option<&Bound<'py, PyAny>>,
+    scalar_bar_ticks: usize,
+    title: Option<String>,
+    text_color: Option<&Bound<'py, PyAny>>,
+    lighting: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(Bound<'py, PyArray3<u8>>, Bound<'py, PyDict>)> {
+    if !(1..=8).contains(&ssaa) {
+        return Err(bad(py, format!("ssaa {ssaa}: must be 1 to 8")));
+    }
+    if !(3..=7).contains(&scalar_bar_ticks) {
+        return Err(bad(
+            py,
+            format!("scalar_bar_ticks {scalar_bar_ticks}: must be 3 to 7"),
+        ));
+    }
+    let position = match scalar_bar_position.filter(|p| !p.is_none()) {
+        Some(p) => named_of::<BarPosition>(py, "scalar_bar_position", p)?,
+        None => BarPosition::Right,
+    };
+    let text_color = match text_color.filter(|c| !c.is_none()) {
+        Some(c) => Some(color_of(py, "text_color", c)?),
+        None => None,
+    };
     for (name, px) in [("line_width", line_width), ("point_size", point_size)] {
         if !(1..=64).contains(&px) {
             return Err(bad(py, format!("{name} {px}: must be 1 to 64 pixels")));
@@ -1089,11 +1130,17 @@ fn _render<'py>(
             .map(|v| named_of::<ViewPreset>(py, "view", v))
             .transpose()?,
         zoom,
+        ssaa,
+        transparent,
+        lighting: match lighting.filter(|l| !l.is_none()) {
+            Some(l) => named_of::<LightingPreset>(py, "lighting", l)?,
+            None => LightingPreset::default(),
+        },
         ..defaults
     };
     // What needs no mesh is checked first, as the command line does.
     spec.validate().map_err(|e| framing_err(py, &e))?;
-    api::check_image_memory(spec.width, spec.height).map_err(|e| api_err(py, e))?;
+    api::check_image_memory(spec.width * ssaa, spec.height * ssaa).map_err(|e| api_err(py, e))?;
     let mesh = mesh.map(|m| m.get().mesh.clone());
     let path = render_path(plain, threads);
     let outcome = py.detach(move || -> Result<_, ApiError> {
@@ -1108,7 +1155,42 @@ fn _render<'py>(
         let fb = render(&scene, &render_opts, path);
         let t3 = Instant::now();
         let covered = fb.depth.iter().filter(|&&d| d != -1.0).count();
-        let img = RgbImage::from_framebuffer(&fb);
+        // As `meshshot render`: the plain image, or the finished picture (filtered down by
+        // `ssaa`, RGBA when transparent, the title and scalar bar drawn on it).
+        let bar = match scalar_bar {
+            false => None,
+            true => match meshshot_core::framing::scalar_bar_source(&mesh, &spec)? {
+                Some((title, map)) => Some(ScalarBar {
+                    title,
+                    map,
+                    position,
+                    ticks: scalar_bar_ticks,
+                }),
+                None => {
+                    return Err(ApiError::Invalid(
+                        "scalar_bar: the mesh is not coloured by a scalar (it has a solid colour or a colour array); see color_by".into(),
+                    ))
+                }
+            },
+        };
+        let overlay = Overlay {
+            title,
+            scalar_bar: bar,
+            text_color: text_color.unwrap_or_else(|| text_color_for(spec.background)),
+        };
+        let img = if ssaa == 1 && !transparent && overlay.is_empty() {
+            let img = RgbImage::from_framebuffer(&fb);
+            Picture {
+                width: img.width,
+                height: img.height,
+                channels: 3,
+                pixels: img.rgb,
+            }
+        } else {
+            let mut picture = meshshot_core::postprocess::finish(&fb, ssaa, transparent);
+            meshshot_core::overlay::draw(&mut picture, &overlay);
+            picture
+        };
         let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
         let stats = (
             [ms(t0, t1), ms(t1, t2), ms(t2, t3)],
@@ -1134,10 +1216,10 @@ fn _render<'py>(
     info.set_item("covered_pixels", covered)?;
     // `(count, lo, hi)`: the scalars outside the colour map's range (an end is inside).
     info.set_item("clamped_scalars", clamped)?;
-    Ok((image_array(py, img)?, info))
+    Ok((picture_array(py, img)?, info))
 }
 
-/// `save_image(image, path, compression)`: a `(height, width, 3)` uint8 C-contiguous array
+/// `save_image(image, path, compression)`: a `(height, width, 3 or 4)` uint8 C-contiguous array
 /// (top row first) written as PNG or PNM by the extension, atomically, as the CLI writes it.
 #[pyfunction]
 #[pyo3(signature = (image, path, compression="fast"))]
@@ -1149,19 +1231,31 @@ fn _save_image(
 ) -> PyResult<()> {
     let compression = PngCompression::from_name(compression).map_err(|e| bad(py, e.to_string()))?;
     let shape = image.shape().to_vec();
-    if shape[2] != 3 {
+    if shape[2] != 3 && shape[2] != 4 {
         return Err(bad(
             py,
-            format!("image: {} channels, expected 3 (RGB)", shape[2]),
+            format!("image: {} channels, expected 3 (RGB) or 4 (RGBA)", shape[2]),
         ));
+    }
+    let bytes = image
+        .as_slice()
+        .map_err(|e| bad(py, format!("image: {e}")))?
+        .to_vec();
+    if shape[2] == 4 {
+        let pic = Picture {
+            width: shape[1],
+            height: shape[0],
+            channels: 4,
+            pixels: bytes,
+        };
+        return py
+            .detach(|| write_picture(&pic, &path, compression))
+            .map_err(|e| to_py(py, &e));
     }
     let img = RgbImage {
         width: shape[1],
         height: shape[0],
-        rgb: image
-            .as_slice()
-            .map_err(|e| bad(py, format!("image: {e}")))?
-            .to_vec(),
+        rgb: bytes,
     };
     py.detach(|| write_image(&img, &path, compression))
         .map_err(|e| to_py(py, &e))
