@@ -416,7 +416,9 @@ fn finished_frames_equal_render_with_ssaa_transparency_and_overlay() {
         "--lighting",
         "three-point",
     ];
-    let mut args = vec!["movie", "-q", "--frames", "8", "--first", "2", "--last", "5"];
+    let mut args = vec![
+        "movie", "-q", "--frames", "8", "--first", "2", "--last", "5",
+    ];
     args.extend(SMALL);
     args.extend(opts);
     ok(&[&args[..], &["-o", s(&seq)]].concat());
@@ -452,7 +454,15 @@ fn finished_frames_equal_render_with_ssaa_transparency_and_overlay() {
     // Frames without alpha are refused before anything is rendered.
     let o = dir.join("pnm");
     fails(
-        &["movie", "--background", "transparent", "--pattern", "f%d.pnm", "-o", s(&o)],
+        &[
+            "movie",
+            "--background",
+            "transparent",
+            "--pattern",
+            "f%d.pnm",
+            "-o",
+            s(&o),
+        ],
         "transparent frames need PNG: a PNM frame sequence",
     );
     let mp4 = dir.join("m.mp4");
@@ -464,5 +474,8 @@ fn finished_frames_equal_render_with_ssaa_transparency_and_overlay() {
         &["movie", "-o", s(&o), "--course", "1f", "--ssaa", "2"],
         "cannot be used with",
     );
-    fails(&["movie", "-o", s(&o), "--ssaa", "9"], "--ssaa must be 1 to 8");
+    fails(
+        &["movie", "-o", s(&o), "--ssaa", "9"],
+        "--ssaa must be 1 to 8",
+    );
 }

@@ -1143,7 +1143,12 @@ where
         })?;
     // Ordered sinks: set up the writer first, so a missing ffmpeg fails before any render.
     let mut writer = match job.sink.is_ordered() && total > 0 {
-        true => Some(OrderedWriter::open(job, total, &frame_scene, finish.ssaa.max(1))?),
+        true => Some(OrderedWriter::open(
+            job,
+            total,
+            &frame_scene,
+            finish.ssaa.max(1),
+        )?),
         false => None,
     };
     progress.start(total, skipped);

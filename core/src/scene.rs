@@ -10,7 +10,9 @@ use crate::mesh::{ArrayKind, DataArray, Mesh};
 use crate::raster::{
     CellColors, DeviceScene, RasterVertex, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS,
 };
-use crate::shade::{shade_lights, three_point_lights, LightingParameters, Lights, ShadeComponents, ShadeTerm};
+use crate::shade::{
+    shade_lights, three_point_lights, LightingParameters, Lights, ShadeComponents, ShadeTerm,
+};
 use rayon::prelude::*;
 
 pub use crate::raster::PixelShader;

@@ -240,7 +240,12 @@ pub fn shade(params: &LightingParameters, n: Vec3, l: Vec3, v: Vec3) -> ShadeCom
 /// Phong at one point for several lights, summed as the module docs say: `n` the normal, `v` the
 /// view direction. The reported `l_dot_n`, `reflection` and `r_dot_v` are the first light's.
 /// For one light of intensity 1 the same as [`shade`].
-pub fn shade_lights(params: &LightingParameters, n: Vec3, lights: &Lights, v: Vec3) -> ShadeComponents {
+pub fn shade_lights(
+    params: &LightingParameters,
+    n: Vec3,
+    lights: &Lights,
+    v: Vec3,
+) -> ShadeComponents {
     let mut out = ShadeComponents::default();
     for (i, light) in lights.as_slice().iter().enumerate() {
         let p = phong_parts(params, n, light.direction, v);

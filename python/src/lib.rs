@@ -14,14 +14,14 @@ use meshshot_core::framing::{
     parse_vec3, CameraSpec, FramingError, MapName, ProjectionKind, ViewPreset, ViewSpec,
 };
 use meshshot_core::io::image::{write_image, write_picture, PngCompression, RgbImage};
-use meshshot_core::overlay::{text_color_for, BarPosition, Overlay, ScalarBar};
-use meshshot_core::postprocess::Picture;
-use meshshot_core::shade::LightingPreset;
 use meshshot_core::io::{Location, ReadError};
 use meshshot_core::mesh::{ArrayKind, DataArray, ScalarType};
 use meshshot_core::named::Named;
+use meshshot_core::overlay::{text_color_for, BarPosition, Overlay, ScalarBar};
+use meshshot_core::postprocess::Picture;
 use meshshot_core::render::{render, RenderPath};
 use meshshot_core::scene::ShadingMode;
+use meshshot_core::shade::LightingPreset;
 use meshshot_core::text::{Color, Size};
 use meshshot_core::Mesh;
 use numpy::ndarray::{Array2, Array3};
