@@ -1136,7 +1136,6 @@ fn _render<'py>(
             Some(l) => named_of::<LightingPreset>(py, "lighting", l)?,
             None => LightingPreset::default(),
         },
-        ..defaults
     };
     // What needs no mesh is checked first, as the command line does.
     spec.validate().map_err(|e| framing_err(py, &e))?;
