@@ -479,3 +479,49 @@ fn finished_frames_equal_render_with_ssaa_transparency_and_overlay() {
         "--ssaa must be 1 to 8",
     );
 }
+
+/// An ffmpeg video of supersampled, annotated frames: the stand-in ffmpeg (it copies its stdin
+/// to its last argument) gets each frame's RGB bytes, top row first, equal to `render` of that
+/// frame, and is told the picture's size, not the render's.
+#[cfg(unix)]
+#[test]
+fn ffmpeg_gets_the_finished_frames() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tmp("ffmpeg-finished");
+    let bin = dir.join("fake-ffmpeg");
+    let args_file = dir.join("args.txt");
+    let script = format!(
+        "#!/bin/sh\nfor a; do out=\"$a\"; done\necho \"$@\" > \"{}\"\ncat > \"$out\"\n",
+        args_file.display()
+    );
+    std::fs::write(&bin, script).unwrap();
+    std::fs::set_permissions(&bin, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let mp4 = dir.join("m.mp4");
+    let opts = [
+        "--ssaa",
+        "2",
+        "--title",
+        "T",
+        "--scalar-bar",
+        "--lighting",
+        "three-point",
+    ];
+    let mut args = vec!["movie", "-q", "--frames", "3", "--ffmpeg", s(&mp4)];
+    args.extend(["--ffmpeg-bin", s(&bin)]);
+    args.extend(SMALL);
+    args.extend(opts);
+    ok(&args);
+    let mut want = Vec::new();
+    for i in 0..3 {
+        let png = dir.join(format!("render{i}.png"));
+        let camera = format!("orbit:{i}/3");
+        let mut r = vec!["render", "-o", s(&png), "--camera", &camera];
+        r.extend(SMALL);
+        r.extend(opts);
+        ok(&r);
+        want.extend(read_image(&png).unwrap().rgb);
+    }
+    assert!(std::fs::read(&mp4).unwrap() == want);
+    let told = std::fs::read_to_string(&args_file).unwrap();
+    assert!(told.contains("-s 64x48"), "{told}");
+}
