@@ -481,6 +481,9 @@ pub fn pow_bounds(x: f64, alpha: f64) -> Option<(f64, f64)> {
 pub struct PhongLanes {
     params: LightingParameters,
     light: Vec3,
+    /// Several lights (`None`: the one light `light`, intensity 1), shaded by
+    /// [`PhongLanes::pixels_avx2`] as [`phong_pixel_lights`] does.
+    lights: Option<Lights>,
     view: Vec3,
     term: ShadeTerm,
     renormalize: bool,
@@ -527,6 +530,7 @@ impl PhongLanes {
         PhongLanes {
             params,
             light,
+            lights: None,
             view,
             term,
             renormalize,
@@ -534,11 +538,197 @@ impl PhongLanes {
         }
     }
 
+    /// The lanes' constants for `phong_pixel_lights(params, n', lights, view, term, c)` (for
+    /// one light of intensity 1 the same as [`PhongLanes::new`]).
+    pub fn with_lights(
+        params: LightingParameters,
+        lights: Lights,
+        view: Vec3,
+        term: ShadeTerm,
+        renormalize: bool,
+    ) -> PhongLanes {
+        if let Some(light) = lights.single() {
+            return PhongLanes::new(params, light, view, term, renormalize);
+        }
+        let mut lanes = PhongLanes::new(
+            params,
+            lights.as_slice()[0].direction,
+            view,
+            term,
+            renormalize,
+        );
+        lanes.lights = Some(lights);
+        // The bracket's monotonicity needs finite Ks and intensities >= 0 (else: scalar code).
+        let monotone = params.ks.is_finite()
+            && lights
+                .as_slice()
+                .iter()
+                .all(|l| l.intensity >= 0.0 && l.intensity.is_finite());
+        if !monotone {
+            lanes.pow = None;
+        }
+        lanes
+    }
+
     /// One pixel through the scalar definition.
     #[inline]
     pub fn pixel(&self, n: Vec3, c: [f64; 3]) -> [u8; 3] {
         let n = if self.renormalize { normalize(n) } else { n };
-        phong_pixel(&self.params, n, self.light, self.view, self.term, c)
+        match &self.lights {
+            Some(lights) => phong_pixel_lights(&self.params, n, lights, self.view, self.term, c),
+            None => phong_pixel(&self.params, n, self.light, self.view, self.term, c),
+        }
+    }
+
+    /// [`PhongLanes::pixels_avx2`] for several lights: each lane brackets every light's power
+    /// as [`phong_pixel_lights`] does and sums the module docs' order at both ends; a lane
+    /// whose ends differ in a byte, or with any power outside the bracket's domain, a
+    /// negative or NaN colour, or a component term, goes to [`PhongLanes::pixel`].
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    unsafe fn pixels_avx2_lights(&self, lights: &Lights, v: &[[f64; 4]; 6]) -> [[u8; 3]; 4] {
+        use std::arch::x86_64::*;
+        let p = &self.params;
+        let set1 = |x: f64| _mm256_set1_pd(x);
+        // SAFETY (loads and stores below): every pointer is to a 4-element array.
+        let ld = |a: &[f64; 4]| unsafe { _mm256_loadu_pd(a.as_ptr()) };
+        let (zero, one) = (_mm256_setzero_pd(), set1(1.0));
+        let dot3 = |a: [__m256d; 3], b: [__m256d; 3]| {
+            _mm256_add_pd(
+                _mm256_add_pd(_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1])),
+                _mm256_mul_pd(a[2], b[2]),
+            )
+        };
+        let normalize4 = |a: [__m256d; 3]| {
+            let len = _mm256_sqrt_pd(dot3(a, a));
+            let ok = _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_NEQ_OQ>(len, zero),
+                _mm256_cmp_pd::<_CMP_LT_OQ>(len, set1(f64::INFINITY)),
+            );
+            a.map(|x| _mm256_and_pd(ok, _mm256_div_pd(x, len)))
+        };
+        let mut px = [[0u8; 3]; 4];
+        let scalar = |px: &mut [[u8; 3]; 4], done: i32| {
+            for (lane, px) in px.iter_mut().enumerate() {
+                if done & (1 << lane) == 0 {
+                    *px = self.pixel(
+                        [v[3][lane], v[4][lane], v[5][lane]],
+                        [v[0][lane], v[1][lane], v[2][lane]],
+                    );
+                }
+            }
+        };
+        let plan = match self.pow {
+            Some(plan) if matches!(self.term, ShadeTerm::Total | ShadeTerm::Specular) => plan,
+            _ => {
+                scalar(&mut px, 0);
+                return px;
+            }
+        };
+        let c = [ld(&v[0]), ld(&v[1]), ld(&v[2])];
+        let mut n = [ld(&v[3]), ld(&v[4]), ld(&v[5])];
+        if self.renormalize {
+            n = normalize4(n);
+        }
+        let view = self.view.map(set1);
+        let ks = set1(p.ks);
+        // Lanes still exact: colours >= 0 (not NaN), every power inside the bracket's domain.
+        let mut ok = _mm256_and_pd(
+            _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_GE_OQ>(c[0], zero),
+                _mm256_cmp_pd::<_CMP_GE_OQ>(c[1], zero),
+            ),
+            _mm256_cmp_pd::<_CMP_GE_OQ>(c[2], zero),
+        );
+        let (mut total, mut specular) = ([set1(p.ka); 2], [zero; 2]);
+        for (i, light) in lights.as_slice().iter().enumerate() {
+            let l = light.direction.map(set1);
+            let l_dot_n = dot3(l, n);
+            let diffuse = match p.diffuse {
+                Sidedness::TwoSided => _mm256_andnot_pd(set1(-0.0), l_dot_n),
+                Sidedness::OneSided => _mm256_max_pd(l_dot_n, zero),
+            };
+            let two_ldn = _mm256_mul_pd(set1(2.0), l_dot_n);
+            let mut r = [0, 1, 2].map(|k| _mm256_sub_pd(_mm256_mul_pd(two_ldn, n[k]), l[k]));
+            if p.normalize_reflection {
+                r = normalize4(r);
+            }
+            let x = dot3(r, view);
+            let intensity = set1(light.intensity);
+            let d = _mm256_mul_pd(intensity, _mm256_mul_pd(set1(p.kd), diffuse));
+            // R.V <= 0: s = 0 exactly; R.V > 0: the bracket; NaN: neither, the scalar code.
+            let no_power = _mm256_cmp_pd::<_CMP_LE_OQ>(x, zero);
+            let x_ok = _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_GE_OQ>(x, set1(plan.x_min)),
+                _mm256_cmp_pd::<_CMP_LT_OQ>(x, set1(plan.x_max)),
+            );
+            ok = _mm256_and_pd(ok, _mm256_or_pd(no_power, x_ok));
+            let mut result = one;
+            let mut b = x;
+            let mut j = plan.k;
+            while j > 0 {
+                if j & 1 == 1 {
+                    result = _mm256_mul_pd(result, b);
+                }
+                b = _mm256_mul_pd(b, b);
+                j >>= 1;
+            }
+            if plan.half {
+                result = _mm256_mul_pd(result, _mm256_sqrt_pd(x));
+            }
+            let ends = [
+                _mm256_mul_pd(result, set1(1.0 - 1e-12)),
+                _mm256_mul_pd(result, set1(1.0 + 1e-12)),
+            ];
+            for k in 0..2 {
+                let s = _mm256_mul_pd(intensity, _mm256_mul_pd(ks, ends[k]));
+                let s = _mm256_blendv_pd(s, zero, no_power);
+                total[k] = _mm256_add_pd(_mm256_add_pd(total[k], d), s);
+                specular[k] = if i == 0 {
+                    s
+                } else {
+                    _mm256_add_pd(specular[k], s)
+                };
+            }
+        }
+        let bytes = |shade: __m256d| {
+            c.map(|ck| {
+                let x = _mm256_min_pd(_mm256_mul_pd(ck, shade), one);
+                let x = _mm256_sub_pd(_mm256_mul_pd(set1(255.0), x), set1(0.00001));
+                let x = _mm256_round_pd::<{ _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC }>(x);
+                _mm256_min_pd(_mm256_max_pd(x, zero), set1(255.0))
+            })
+        };
+        let shown = if self.term == ShadeTerm::Specular {
+            specular
+        } else {
+            total
+        };
+        let (at_lo, at_hi) = (bytes(shown[0]), bytes(shown[1]));
+        let same = _mm256_and_pd(
+            _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_EQ_OQ>(at_lo[0], at_hi[0]),
+                _mm256_cmp_pd::<_CMP_EQ_OQ>(at_lo[1], at_hi[1]),
+            ),
+            _mm256_cmp_pd::<_CMP_EQ_OQ>(at_lo[2], at_hi[2]),
+        );
+        let done = _mm256_movemask_pd(_mm256_and_pd(same, ok));
+        let mut ch = [[0i32; 4]; 3];
+        for (k, o) in at_lo.iter().enumerate() {
+            // SAFETY: 4 i32 into a [i32; 4].
+            unsafe { _mm_storeu_si128(ch[k].as_mut_ptr().cast(), _mm256_cvttpd_epi32(*o)) };
+        }
+        for (lane, px) in px.iter_mut().enumerate() {
+            if done & (1 << lane) != 0 {
+                *px = [ch[0][lane] as u8, ch[1][lane] as u8, ch[2][lane] as u8];
+            }
+        }
+        scalar(&mut px, done);
+        px
     }
 
     /// Four pixels: `v[k][lane]` holds, per lane, the colour (`k` = 0, 1, 2) and the normal
@@ -551,6 +741,10 @@ impl PhongLanes {
     #[inline]
     pub unsafe fn pixels_avx2(&self, v: &[[f64; 4]; 6]) -> [[u8; 3]; 4] {
         use std::arch::x86_64::*;
+        if let Some(lights) = &self.lights {
+            // SAFETY: the caller's AVX2.
+            return unsafe { self.pixels_avx2_lights(lights, v) };
+        }
         let p = &self.params;
         let set1 = |x: f64| _mm256_set1_pd(x);
         // SAFETY (loads and stores below): every pointer is to a 4-element array.

@@ -1122,3 +1122,96 @@ fn phong_lanes_match_the_scalar_rule() {
     );
     assert_eq!(checked, 160_000);
 }
+
+/// `PhongLanes::pixels_avx2` with several lights (the three-point kit, random kits) against the
+/// scalar rule lane by lane, and against the definition (`shaded_byte` of `shade_lights`) for
+/// finite inputs; specials, negative colours, component terms and a non-half-integer alpha
+/// reach the lanes' fallbacks.
+#[test]
+fn phong_lanes_with_several_lights_match_the_scalar_rule() {
+    use meshshot_core::shade::{shade_lights, three_point_lights, PhongLanes};
+    if !std::arch::is_x86_feature_detected!("avx2") {
+        println!("skipped: this CPU has no AVX2 (the lanes are not used here)");
+        return;
+    }
+    let mut seed = 0x2545f4914f6cdd1du64;
+    let mut rnd = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let specials = [f64::NAN, f64::INFINITY, 0.0, -0.0, 1e300, 1e-300, -1.0];
+    let terms = [
+        ShadeTerm::Total,
+        ShadeTerm::Specular,
+        ShadeTerm::Ambient,
+        ShadeTerm::Diffuse,
+    ];
+    let mut checked = 0u64;
+    for case in 0..30_000usize {
+        let params = LightingParameters {
+            ka: 0.3,
+            kd: 0.7,
+            ks: [0.5, 5.3, 2.8, 0.0][case % 4],
+            alpha: [20.0, 7.5, 50.5, 7.3][(case / 4) % 4],
+            normalize_reflection: case % 3 != 0,
+            diffuse: if case % 5 == 0 {
+                Sidedness::OneSided
+            } else {
+                Sidedness::TwoSided
+            },
+            ..LightingParameters::default()
+        };
+        let mut frame = || meshshot_core::math::normalize([rnd() - 0.5, rnd() - 0.5, rnd() - 0.5]);
+        let (u, v_axis, w) = if case % 2 == 0 {
+            ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0])
+        } else {
+            (frame(), frame(), frame())
+        };
+        let lights = three_point_lights(u, v_axis, w);
+        let view = if case % 7 == 0 {
+            [0.0, 0.0, 1.0]
+        } else {
+            [0.3, -0.2, 0.9]
+        };
+        let term = terms[(case / 16) % 4];
+        let renormalize = (case / 64) % 2 == 1;
+        let mut v = [[0.0f64; 4]; 6];
+        for lane in 0..4 {
+            let mut n = [rnd() - 0.5, rnd() - 0.5, rnd() - 0.5];
+            let mut c = [(rnd() * 255.0).floor() / 255.0, rnd(), 1.0];
+            match (rnd() * 12.0) as usize {
+                0 => n[lane % 3] = specials[(rnd() * 7.0) as usize],
+                1 => c[lane % 3] = specials[(rnd() * 7.0) as usize],
+                2 => n = [n[0] * 1e-160, n[1] * 1e-160, n[2] * 1e-160],
+                _ => {}
+            }
+            for k in 0..3 {
+                v[k][lane] = c[k];
+                v[3 + k][lane] = n[k];
+            }
+        }
+        let lanes = PhongLanes::with_lights(params, lights, view, term, renormalize);
+        // SAFETY: AVX2 checked above.
+        let got = unsafe { lanes.pixels_avx2(&v) };
+        for lane in 0..4 {
+            let n = [v[3][lane], v[4][lane], v[5][lane]];
+            let c = [v[0][lane], v[1][lane], v[2][lane]];
+            let want = lanes.pixel(n, c);
+            assert_eq!(got[lane], want, "case {case} lane {lane}: n {n:?} c {c:?}");
+            if n.iter().chain(&c).all(|x| x.is_finite()) {
+                let nn = if renormalize {
+                    meshshot_core::math::normalize(n)
+                } else {
+                    n
+                };
+                let s = shade_lights(&params, nn, &lights, view).term(term);
+                let def = c.map(|ck| meshshot_core::shade::shaded_byte(ck, s));
+                assert_eq!(want, def, "case {case} lane {lane}: n {n:?} c {c:?}");
+            }
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 120_000);
+}

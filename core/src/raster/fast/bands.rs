@@ -61,16 +61,19 @@ pub(super) struct RgbWriter {
 impl RgbWriter {
     pub(super) fn new(shader: PixelShader, bg: [u8; 3]) -> RgbWriter {
         let lanes = match shader {
-            // Several lights: the scalar `color_of` (the lanes shade one light).
             PixelShader::Phong {
                 params,
                 lights,
                 view,
                 term,
                 renormalize,
-            } => lights
-                .single()
-                .map(|light| PhongLanes::new(params, light, view, term, renormalize)),
+            } => Some(PhongLanes::with_lights(
+                params,
+                lights,
+                view,
+                term,
+                renormalize,
+            )),
             _ => None,
         };
         RgbWriter { shader, bg, lanes }
