@@ -1,5 +1,26 @@
-//! Phong lighting: a normal, a light and a view direction in, the ambient, diffuse, specular and
-//! total shade out (one pure function, used by every image and every component image).
+//! Phong lighting: a normal, the lights and a view direction in, the ambient, diffuse, specular
+//! and total shade out (one pure function, used by every image and every component image).
+//!
+//! # Several lights
+//! The one formula is the course's Phong (ambient + diffuse, two- or one-sided, + one-sided
+//! specular), summed over the lights `i = 1..n` in their order (key, fill, back):
+//! `Ka + Σ_i I_i (Kd·diffuse_i + Ks·specular_i)`, evaluated in f64 exactly as
+//! `((((Ka + I_1·(Kd·diffuse_1)) + I_1·(Ks·specular_1)) + I_2·(Kd·diffuse_2)) + ...)`, where
+//! `diffuse_i` and `specular_i = max(0, R_i.V)^alpha` (0 when `R_i.V <= 0`) are the course's
+//! terms for light `i` alone. The diffuse component is `I_1·(Kd·diffuse_1) + I_2·(..) + ...`
+//! and the specular one `I_1·(Ks·specular_1) + ...`, left to right. One light of intensity 1
+//! (the headlight, `--light`, the course) gives exactly the course's `(Ka + Kd·diffuse) +
+//! Ks·specular`, since `1·x = x` in IEEE arithmetic.
+//!
+//! # The three-point light kit
+//! [`LightingPreset::ThreePoint`] is VTK's `vtkLightKit` (Rendering/Core/vtkLightKit.cxx, its
+//! constructor and `Update`): camera lights placed by `vtkLight::SetDirectionAngle(elevation,
+//! azimuth)`, i.e. towards `(cos e sin a, sin e, cos e cos a)` in camera space (x right, y up,
+//! z towards the viewer): the key light at (50°, 10°) with intensity 0.75, the fill light at
+//! (-75°, -10°) with 0.75 / KeyToFillRatio 3 = 0.25, the back light at (0°, 110°) with
+//! 0.75 / KeyToBackRatio 3.5. All lights are white: the kit's warmth (colour temperature) is
+//! ignored. VTK's kit also adds a headlight (0.75 / KeyToHeadRatio 3) and a second back light
+//! mirrored at azimuth -110°; this kit has the three lights above only.
 
 use crate::math::{dot, normalize, Vec3};
 
@@ -44,6 +65,108 @@ impl Default for LightingParameters {
             normalize_reflection: false,
         }
     }
+}
+
+/// One light: the direction `L` towards it (unit length) and its intensity `I` (>= 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Light {
+    /// Direction towards the light.
+    pub direction: Vec3,
+    /// Intensity: the light's diffuse and specular terms are multiplied by it.
+    pub intensity: f64,
+}
+
+/// The most lights a scene has (the three-point kit's three).
+pub const MAX_LIGHTS: usize = 3;
+
+/// The lights of a scene, 1 to [`MAX_LIGHTS`], in the order their terms are summed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lights {
+    list: [Light; MAX_LIGHTS],
+    len: usize,
+}
+
+impl Lights {
+    /// One light of intensity 1 in direction `l` (the course's single light).
+    pub fn one(l: Vec3) -> Lights {
+        let light = Light {
+            direction: l,
+            intensity: 1.0,
+        };
+        Lights {
+            list: [light; MAX_LIGHTS],
+            len: 1,
+        }
+    }
+
+    /// The lights given, in order; `None` for none or more than [`MAX_LIGHTS`].
+    pub fn new(lights: &[Light]) -> Option<Lights> {
+        let first = *lights.first()?;
+        if lights.len() > MAX_LIGHTS {
+            return None;
+        }
+        let mut list = [first; MAX_LIGHTS];
+        list[..lights.len()].copy_from_slice(lights);
+        Some(Lights {
+            list,
+            len: lights.len(),
+        })
+    }
+
+    /// The lights in order.
+    pub fn as_slice(&self) -> &[Light] {
+        &self.list[..self.len]
+    }
+
+    /// The direction of the only light when there is one of intensity 1 (the course's case,
+    /// which the 4-lane Phong shades).
+    pub fn single(&self) -> Option<Vec3> {
+        (self.len == 1 && self.list[0].intensity == 1.0).then_some(self.list[0].direction)
+    }
+}
+
+/// Lighting presets: which lights a general render has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LightingPreset {
+    /// One light of intensity 1 at the camera (or the direction `--light` gives).
+    #[default]
+    Headlight,
+    /// VTK's light kit: key, fill and back light fixed to the camera (see the module docs).
+    ThreePoint,
+}
+
+crate::named::named_enum!(LightingPreset, "lighting preset", {
+    Headlight => "headlight",
+    ThreePoint => "three-point",
+});
+
+/// The three-point kit's `(elevation, azimuth)` in degrees and intensity, key, fill, back.
+pub const THREE_POINT_KIT: [(f64, f64, f64); 3] = [
+    (50.0, 10.0, 0.75),
+    (-75.0, -10.0, 0.75 / 3.0),
+    (0.0, 110.0, 0.75 / 3.5),
+];
+
+/// `vtkLight::SetDirectionAngle`'s direction towards the light, in camera space (x right,
+/// y up, z towards the viewer): `(cos e sin a, sin e, cos e cos a)`.
+pub fn camera_light_direction(elevation_deg: f64, azimuth_deg: f64) -> Vec3 {
+    let (e, a) = (elevation_deg.to_radians(), azimuth_deg.to_radians());
+    [e.cos() * a.sin(), e.sin(), e.cos() * a.cos()]
+}
+
+/// The three-point kit for a camera whose frame is `u` (right), `v` (up), `w` (towards the
+/// viewer): each camera-space direction `(x, y, z)` becomes `normalize(x·u + y·v + z·w)`
+/// (summed in that order per component).
+pub fn three_point_lights(u: Vec3, v: Vec3, w: Vec3) -> Lights {
+    let light = |(elevation, azimuth, intensity): (f64, f64, f64)| {
+        let c = camera_light_direction(elevation, azimuth);
+        let d = [0, 1, 2].map(|k| c[0] * u[k] + c[1] * v[k] + c[2] * w[k]);
+        Light {
+            direction: normalize(d),
+            intensity,
+        }
+    };
+    Lights::new(&THREE_POINT_KIT.map(light)).expect("three lights")
 }
 
 /// The terms of the Phong model at one point, each already weighted by its constant.
@@ -111,6 +234,110 @@ pub fn shade(params: &LightingParameters, n: Vec3, l: Vec3, v: Vec3) -> ShadeCom
         l_dot_n: p.l_dot_n,
         reflection: p.reflection,
         r_dot_v: p.r_dot_v,
+    }
+}
+
+/// Phong at one point for several lights, summed as the module docs say: `n` the normal, `v` the
+/// view direction. The reported `l_dot_n`, `reflection` and `r_dot_v` are the first light's.
+/// For one light of intensity 1 the same as [`shade`].
+pub fn shade_lights(
+    params: &LightingParameters,
+    n: Vec3,
+    lights: &Lights,
+    v: Vec3,
+) -> ShadeComponents {
+    let mut out = ShadeComponents::default();
+    for (i, light) in lights.as_slice().iter().enumerate() {
+        let p = phong_parts(params, n, light.direction, v);
+        let specular = if p.r_dot_v > 0.0 {
+            params.ks * p.r_dot_v.powf(params.alpha)
+        } else {
+            0.0
+        };
+        let (d, s) = (light.intensity * p.diffuse, light.intensity * specular);
+        if i == 0 {
+            out = ShadeComponents {
+                ambient: p.ambient,
+                diffuse: d,
+                specular: s,
+                total: p.ambient + d + s,
+                l_dot_n: p.l_dot_n,
+                reflection: p.reflection,
+                r_dot_v: p.r_dot_v,
+            };
+        } else {
+            out.diffuse += d;
+            out.specular += s;
+            out.total = out.total + d + s;
+        }
+    }
+    out
+}
+
+/// [`phong_pixel`] for several lights: exactly `shaded_byte(c_k, shade_lights(..).term(term))`
+/// per channel, mostly without `pow`.
+///
+/// Why it is exact: with `Ks >= 0`, every `I_i >= 0` and `c >= 0`, the bytes are a monotone
+/// function of each light's power `p_i = (R_i.V)^alpha` (every step of the sum in the module
+/// docs, the products and the byte rule never decrease when one `p_i` grows). So when each
+/// `p_i` lies in [`pow_bounds`]'s bracket and the bytes at all the lower ends equal those at all
+/// the upper ends, they are the bytes. Otherwise (or outside the bracket's domain) the
+/// definition is evaluated with `pow`.
+#[inline]
+pub fn phong_pixel_lights(
+    params: &LightingParameters,
+    n: Vec3,
+    lights: &Lights,
+    v: Vec3,
+    term: ShadeTerm,
+    c: [f64; 3],
+) -> [u8; 3] {
+    if let Some(l) = lights.single() {
+        return phong_pixel(params, n, l, v, term, c);
+    }
+    let bytes = |shade: f64| {
+        [
+            shaded_byte(c[0], shade),
+            shaded_byte(c[1], shade),
+            shaded_byte(c[2], shade),
+        ]
+    };
+    let exact = || bytes(shade_lights(params, n, lights, v).term(term));
+    let monotone = params.ks >= 0.0
+        && params.ks.is_finite()
+        && c.iter().all(|&k| k >= 0.0)
+        && lights.as_slice().iter().all(|l| l.intensity >= 0.0);
+    if !monotone || matches!(term, ShadeTerm::Ambient | ShadeTerm::Diffuse) {
+        return exact();
+    }
+    // The sums of the module docs at the lower and the upper ends of every bracket.
+    let (mut total, mut specular) = ([params.ka; 2], [0.0; 2]);
+    for (i, light) in lights.as_slice().iter().enumerate() {
+        let p = phong_parts(params, n, light.direction, v);
+        let (lo, hi) = if p.r_dot_v > 0.0 {
+            match pow_bounds(p.r_dot_v, params.alpha) {
+                Some(b) => b,
+                None => return exact(),
+            }
+        } else {
+            (0.0, 0.0)
+        };
+        let d = light.intensity * p.diffuse;
+        for (k, pw) in [lo, hi].into_iter().enumerate() {
+            let s = light.intensity * (params.ks * pw);
+            total[k] = total[k] + d + s;
+            specular[k] = if i == 0 { s } else { specular[k] + s };
+        }
+    }
+    let at = |k: usize| match term {
+        ShadeTerm::Specular => bytes(specular[k]),
+        _ => bytes(total[k]),
+    };
+    let at_lo = at(0);
+    if at_lo == at(1) {
+        at_lo
+    } else {
+        exact()
     }
 }
 
@@ -254,6 +481,9 @@ pub fn pow_bounds(x: f64, alpha: f64) -> Option<(f64, f64)> {
 pub struct PhongLanes {
     params: LightingParameters,
     light: Vec3,
+    /// Several lights (`None`: the one light `light`, intensity 1), shaded by
+    /// [`PhongLanes::pixels_avx2`] as [`phong_pixel_lights`] does.
+    lights: Option<Lights>,
     view: Vec3,
     term: ShadeTerm,
     renormalize: bool,
@@ -300,6 +530,7 @@ impl PhongLanes {
         PhongLanes {
             params,
             light,
+            lights: None,
             view,
             term,
             renormalize,
@@ -307,11 +538,197 @@ impl PhongLanes {
         }
     }
 
+    /// The lanes' constants for `phong_pixel_lights(params, n', lights, view, term, c)` (for
+    /// one light of intensity 1 the same as [`PhongLanes::new`]).
+    pub fn with_lights(
+        params: LightingParameters,
+        lights: Lights,
+        view: Vec3,
+        term: ShadeTerm,
+        renormalize: bool,
+    ) -> PhongLanes {
+        if let Some(light) = lights.single() {
+            return PhongLanes::new(params, light, view, term, renormalize);
+        }
+        let mut lanes = PhongLanes::new(
+            params,
+            lights.as_slice()[0].direction,
+            view,
+            term,
+            renormalize,
+        );
+        lanes.lights = Some(lights);
+        // The bracket's monotonicity needs finite Ks and intensities >= 0 (else: scalar code).
+        let monotone = params.ks.is_finite()
+            && lights
+                .as_slice()
+                .iter()
+                .all(|l| l.intensity >= 0.0 && l.intensity.is_finite());
+        if !monotone {
+            lanes.pow = None;
+        }
+        lanes
+    }
+
     /// One pixel through the scalar definition.
     #[inline]
     pub fn pixel(&self, n: Vec3, c: [f64; 3]) -> [u8; 3] {
         let n = if self.renormalize { normalize(n) } else { n };
-        phong_pixel(&self.params, n, self.light, self.view, self.term, c)
+        match &self.lights {
+            Some(lights) => phong_pixel_lights(&self.params, n, lights, self.view, self.term, c),
+            None => phong_pixel(&self.params, n, self.light, self.view, self.term, c),
+        }
+    }
+
+    /// [`PhongLanes::pixels_avx2`] for several lights: each lane brackets every light's power
+    /// as [`phong_pixel_lights`] does and sums the module docs' order at both ends; a lane
+    /// whose ends differ in a byte, or with any power outside the bracket's domain, a
+    /// negative or NaN colour, or a component term, goes to [`PhongLanes::pixel`].
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    unsafe fn pixels_avx2_lights(&self, lights: &Lights, v: &[[f64; 4]; 6]) -> [[u8; 3]; 4] {
+        use std::arch::x86_64::*;
+        let p = &self.params;
+        let set1 = |x: f64| _mm256_set1_pd(x);
+        // SAFETY (loads and stores below): every pointer is to a 4-element array.
+        let ld = |a: &[f64; 4]| unsafe { _mm256_loadu_pd(a.as_ptr()) };
+        let (zero, one) = (_mm256_setzero_pd(), set1(1.0));
+        let dot3 = |a: [__m256d; 3], b: [__m256d; 3]| {
+            _mm256_add_pd(
+                _mm256_add_pd(_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1])),
+                _mm256_mul_pd(a[2], b[2]),
+            )
+        };
+        let normalize4 = |a: [__m256d; 3]| {
+            let len = _mm256_sqrt_pd(dot3(a, a));
+            let ok = _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_NEQ_OQ>(len, zero),
+                _mm256_cmp_pd::<_CMP_LT_OQ>(len, set1(f64::INFINITY)),
+            );
+            a.map(|x| _mm256_and_pd(ok, _mm256_div_pd(x, len)))
+        };
+        let mut px = [[0u8; 3]; 4];
+        let scalar = |px: &mut [[u8; 3]; 4], done: i32| {
+            for (lane, px) in px.iter_mut().enumerate() {
+                if done & (1 << lane) == 0 {
+                    *px = self.pixel(
+                        [v[3][lane], v[4][lane], v[5][lane]],
+                        [v[0][lane], v[1][lane], v[2][lane]],
+                    );
+                }
+            }
+        };
+        let plan = match self.pow {
+            Some(plan) if matches!(self.term, ShadeTerm::Total | ShadeTerm::Specular) => plan,
+            _ => {
+                scalar(&mut px, 0);
+                return px;
+            }
+        };
+        let c = [ld(&v[0]), ld(&v[1]), ld(&v[2])];
+        let mut n = [ld(&v[3]), ld(&v[4]), ld(&v[5])];
+        if self.renormalize {
+            n = normalize4(n);
+        }
+        let view = self.view.map(set1);
+        let ks = set1(p.ks);
+        // Lanes still exact: colours >= 0 (not NaN), every power inside the bracket's domain.
+        let mut ok = _mm256_and_pd(
+            _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_GE_OQ>(c[0], zero),
+                _mm256_cmp_pd::<_CMP_GE_OQ>(c[1], zero),
+            ),
+            _mm256_cmp_pd::<_CMP_GE_OQ>(c[2], zero),
+        );
+        let (mut total, mut specular) = ([set1(p.ka); 2], [zero; 2]);
+        for (i, light) in lights.as_slice().iter().enumerate() {
+            let l = light.direction.map(set1);
+            let l_dot_n = dot3(l, n);
+            let diffuse = match p.diffuse {
+                Sidedness::TwoSided => _mm256_andnot_pd(set1(-0.0), l_dot_n),
+                Sidedness::OneSided => _mm256_max_pd(l_dot_n, zero),
+            };
+            let two_ldn = _mm256_mul_pd(set1(2.0), l_dot_n);
+            let mut r = [0, 1, 2].map(|k| _mm256_sub_pd(_mm256_mul_pd(two_ldn, n[k]), l[k]));
+            if p.normalize_reflection {
+                r = normalize4(r);
+            }
+            let x = dot3(r, view);
+            let intensity = set1(light.intensity);
+            let d = _mm256_mul_pd(intensity, _mm256_mul_pd(set1(p.kd), diffuse));
+            // R.V <= 0: s = 0 exactly; R.V > 0: the bracket; NaN: neither, the scalar code.
+            let no_power = _mm256_cmp_pd::<_CMP_LE_OQ>(x, zero);
+            let x_ok = _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_GE_OQ>(x, set1(plan.x_min)),
+                _mm256_cmp_pd::<_CMP_LT_OQ>(x, set1(plan.x_max)),
+            );
+            ok = _mm256_and_pd(ok, _mm256_or_pd(no_power, x_ok));
+            let mut result = one;
+            let mut b = x;
+            let mut j = plan.k;
+            while j > 0 {
+                if j & 1 == 1 {
+                    result = _mm256_mul_pd(result, b);
+                }
+                b = _mm256_mul_pd(b, b);
+                j >>= 1;
+            }
+            if plan.half {
+                result = _mm256_mul_pd(result, _mm256_sqrt_pd(x));
+            }
+            let ends = [
+                _mm256_mul_pd(result, set1(1.0 - 1e-12)),
+                _mm256_mul_pd(result, set1(1.0 + 1e-12)),
+            ];
+            for k in 0..2 {
+                let s = _mm256_mul_pd(intensity, _mm256_mul_pd(ks, ends[k]));
+                let s = _mm256_blendv_pd(s, zero, no_power);
+                total[k] = _mm256_add_pd(_mm256_add_pd(total[k], d), s);
+                specular[k] = if i == 0 {
+                    s
+                } else {
+                    _mm256_add_pd(specular[k], s)
+                };
+            }
+        }
+        let bytes = |shade: __m256d| {
+            c.map(|ck| {
+                let x = _mm256_min_pd(_mm256_mul_pd(ck, shade), one);
+                let x = _mm256_sub_pd(_mm256_mul_pd(set1(255.0), x), set1(0.00001));
+                let x = _mm256_round_pd::<{ _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC }>(x);
+                _mm256_min_pd(_mm256_max_pd(x, zero), set1(255.0))
+            })
+        };
+        let shown = if self.term == ShadeTerm::Specular {
+            specular
+        } else {
+            total
+        };
+        let (at_lo, at_hi) = (bytes(shown[0]), bytes(shown[1]));
+        let same = _mm256_and_pd(
+            _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_EQ_OQ>(at_lo[0], at_hi[0]),
+                _mm256_cmp_pd::<_CMP_EQ_OQ>(at_lo[1], at_hi[1]),
+            ),
+            _mm256_cmp_pd::<_CMP_EQ_OQ>(at_lo[2], at_hi[2]),
+        );
+        let done = _mm256_movemask_pd(_mm256_and_pd(same, ok));
+        let mut ch = [[0i32; 4]; 3];
+        for (k, o) in at_lo.iter().enumerate() {
+            // SAFETY: 4 i32 into a [i32; 4].
+            unsafe { _mm_storeu_si128(ch[k].as_mut_ptr().cast(), _mm256_cvttpd_epi32(*o)) };
+        }
+        for (lane, px) in px.iter_mut().enumerate() {
+            if done & (1 << lane) != 0 {
+                *px = [ch[0][lane] as u8, ch[1][lane] as u8, ch[2][lane] as u8];
+            }
+        }
+        scalar(&mut px, done);
+        px
     }
 
     /// Four pixels: `v[k][lane]` holds, per lane, the colour (`k` = 0, 1, 2) and the normal
@@ -324,6 +741,10 @@ impl PhongLanes {
     #[inline]
     pub unsafe fn pixels_avx2(&self, v: &[[f64; 4]; 6]) -> [[u8; 3]; 4] {
         use std::arch::x86_64::*;
+        if let Some(lights) = &self.lights {
+            // SAFETY: the caller's AVX2.
+            return unsafe { self.pixels_avx2_lights(lights, v) };
+        }
         let p = &self.params;
         let set1 = |x: f64| _mm256_set1_pd(x);
         // SAFETY (loads and stores below): every pointer is to a 4-element array.

@@ -70,11 +70,17 @@ impl RgbWriter {
         let lanes = match shader {
             PixelShader::Phong {
                 params,
-                light,
+                lights,
                 view,
                 term,
                 renormalize,
-            } => Some(PhongLanes::new(params, light, view, term, renormalize)),
+            } => Some(PhongLanes::with_lights(
+                params,
+                lights,
+                view,
+                term,
+                renormalize,
+            )),
             _ => None,
         };
         RgbWriter { shader, bg, lanes }
