@@ -52,7 +52,12 @@
 //! ([`PixelShader::Unlit`]), whatever the scene's shading, as VTK and ParaView draw lines and
 //! vertices that have no normals (the usual case; point normals, when a mesh has them, are not
 //! used for them). In the shade map their shade is 1.
+//!
+//! # Opacity
+//! When [`DeviceScene::opacity`] gives some primitive an opacity below 1, both paths blend
+//! every fragment of a pixel far to near by the exact, order-independent rule of [`blend`].
 
+pub mod blend;
 pub mod fast;
 pub mod plain;
 pub mod shader;

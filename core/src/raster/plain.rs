@@ -113,6 +113,18 @@ pub fn rasterize_triangle(
     height: usize,
     sink: &mut impl FragmentSink,
 ) {
+    rasterize_triangle_rows(tri, width, height, 0..height, sink);
+}
+
+/// [`rasterize_triangle`] restricted to the image rows in `rows`: exactly its fragments on those
+/// rows (each row's intercepts depend on that row alone), for the band-parallel blending.
+pub fn rasterize_triangle_rows(
+    tri: &[RasterVertex; 3],
+    width: usize,
+    height: usize,
+    rows: std::ops::Range<usize>,
+    sink: &mut impl FragmentSink,
+) {
     if !tri.iter().all(RasterVertex::is_finite) || width == 0 || height == 0 {
         return;
     }
@@ -120,7 +132,8 @@ pub fn rasterize_triangle(
     let Some((row_first, row_last)) = clipped_range(sorted[0].y, sorted[2].y, height) else {
         return;
     };
-    for row in row_first..=row_last {
+    // `row_last < height`, so `row_last + 1` cannot overflow.
+    for row in row_first.max(rows.start)..(row_last + 1).min(rows.end) {
         let Some([long, short]) = row_intercepts(&sorted, row as f64) else {
             return;
         };
@@ -349,8 +362,12 @@ fn draw_all<F: FnMut(usize, &PixelShader, &Attrs)>(
 
 /// The plain path: every primitive in the global order (triangles, segments, points, each in
 /// input order), every fragment depth-tested and, when it passes, shaded and written. The
-/// executable specification of every image.
+/// executable specification of every image. A scene with an opacity below 1 is blended by the
+/// rule of [`crate::raster::blend`] instead.
 pub fn render_plain(scene: &DeviceScene, opts: &RenderOptions) -> Framebuffer {
+    if super::blend::is_blended(scene) {
+        return super::blend::render_blended(scene, opts);
+    }
     let mut fb = Framebuffer::new(scene.width, scene.height);
     fb.clear(opts.background);
     let rgb = &mut fb.rgb;

@@ -55,6 +55,7 @@
 //! framebuffer is the caller's: [`Renderer::render`] reuses the one it is given.
 
 mod bands;
+mod blend;
 mod front;
 mod kernels;
 
@@ -346,6 +347,9 @@ impl Renderer {
         opts: &RenderOptions,
         fb: &mut Framebuffer,
     ) -> FastStats {
+        if super::blend::is_blended(scene) {
+            return self.render_blended(scene, opts, fb);
+        }
         let t0 = Instant::now();
         if scene.primitives() >= u32::MAX as usize {
             // Ids are `u32`: a scene of more than 4 billion primitives renders on the plain path.
@@ -383,6 +387,19 @@ impl Renderer {
             depth,
         };
         stats
+    }
+
+    /// The fast path of the blending rule of [`crate::raster::blend`] (what
+    /// [`Renderer::render`] runs when some opacity is below 1), here for any scene, an opaque
+    /// one included: the bytes of [`crate::raster::blend::render_blended`], from bands blended
+    /// in parallel (see `fast/blend.rs`).
+    pub fn render_blended(
+        &self,
+        scene: &DeviceScene,
+        opts: &RenderOptions,
+        fb: &mut Framebuffer,
+    ) -> FastStats {
+        blend::render_blended(self, scene, opts, fb, blend::BAND_FRAGMENT_LIMIT)
     }
 
     /// [`Renderer::render`] into a new framebuffer.
