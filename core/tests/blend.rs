@@ -654,13 +654,9 @@ fn golden_torus_at_half_opacity() {
     }
     let fb = plain_and_fast(&scene, &ro);
     let s = [204u8, 102, 255]; // ceil441(255 c)
-    for p in 0..size * size {
+    for (p, &n) in layers.iter().enumerate() {
         for k in 0..3 {
-            assert_eq!(
-                fb.rgb[3 * p + k],
-                layered(bg[k], s[k], layers[p]),
-                "pixel {p}"
-            );
+            assert_eq!(fb.rgb[3 * p + k], layered(bg[k], s[k], n), "pixel {p}");
         }
     }
     let max_layers = layers.iter().max().copied().unwrap_or(0);

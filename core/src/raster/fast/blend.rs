@@ -3,7 +3,7 @@
 //! depth bits) out, from bands of rows blended in parallel.
 //!
 //! # How
-//! 1. **Binning** (on one thread): each primitive's rows, the exact `clipped_range` of its
+//! 1. **Binning** (in parallel over a few chunks of ids): each primitive's rows, the exact `clipped_range` of its
 //!    corners' y for a triangle, a conservative bound for a segment (its ends' y widened by
 //!    half its width plus one) and a point (likewise); its id goes to the list of every band
 //!    those rows cross, or, when it crosses more than [`TALL_BANDS`] bands, to one shared list
@@ -139,12 +139,19 @@ fn primitive_rows(scene: &DeviceScene, opts: &RenderOptions, id: usize) -> Optio
     }
 }
 
-fn bin(scene: &DeviceScene, opts: &RenderOptions, band_height: usize, bands: usize) -> Bins {
+/// The bins of primitives `ids`.
+fn bin(
+    scene: &DeviceScene,
+    opts: &RenderOptions,
+    band_height: usize,
+    bands: usize,
+    ids: Range<usize>,
+) -> Bins {
     let mut bins = Bins {
         per_band: vec![Vec::new(); bands],
         tall: Vec::new(),
     };
-    for id in 0..scene.primitives() {
+    for id in ids {
         let Some((r0, r1)) = primitive_rows(scene, opts, id) else {
             continue;
         };
@@ -158,6 +165,32 @@ fn bin(scene: &DeviceScene, opts: &RenderOptions, band_height: usize, bands: usi
         }
     }
     bins
+}
+
+/// The bins of every primitive, in a few chunks of consecutive ids binned in parallel (4 per
+/// worker, so that the lists' headers stay few however many bands there are).
+fn bin_all(
+    exec: &super::Exec,
+    scene: &DeviceScene,
+    opts: &RenderOptions,
+    band_height: usize,
+    bands: usize,
+) -> Vec<Bins> {
+    let n = scene.primitives();
+    let chunks = if exec.is_seq() || n < 1 << 16 {
+        1
+    } else {
+        4 * exec.threads()
+    };
+    let size = n.div_ceil(chunks).max(1);
+    let range = |c: usize| c * size..((c + 1) * size).min(n);
+    if chunks == 1 {
+        return vec![bin(scene, opts, band_height, bands, 0..n)];
+    }
+    (0..chunks)
+        .into_par_iter()
+        .map(|c| bin(scene, opts, band_height, bands, range(c)))
+        .collect()
 }
 
 /// The fast blended render (see the module docs), with a band fragment limit.
@@ -202,17 +235,20 @@ pub(super) fn render_blended(
     }
     let (rgb, depth) = (&mut fb.rgb, &mut fb.depth);
     let (setup, bands_time, out) = exec.install(|| {
-        let bins = bin(scene, opts, band_height, bands);
+        let bins = bin_all(exec, scene, opts, band_height, bands);
         let setup = t0.elapsed();
         let tb = Instant::now();
         let band = |scratch: &mut Scratch, (b, (rgb, depth)): (usize, (&mut [u8], &mut [f64]))| {
             let rows = b * band_height..((b + 1) * band_height).min(h);
-            let ids = bins.per_band[b].iter().map(|&id| id as usize).chain(
-                bins.tall
-                    .iter()
-                    .filter(move |t| t.1 as usize <= b && b <= t.2 as usize)
-                    .map(|t| t.0 as usize),
-            );
+            let ids = bins
+                .iter()
+                .flat_map(move |c| c.per_band[b].iter().map(|&id| id as usize))
+                .chain(bins.iter().flat_map(move |c| {
+                    c.tall
+                        .iter()
+                        .filter(move |t| t.1 as usize <= b && b <= t.2 as usize)
+                        .map(|t| t.0 as usize)
+                }));
             band_rows(scene, opts, rows, ids, rgb, depth, scratch, limit)
         };
         let out = if exec.is_seq() {
