@@ -10,18 +10,31 @@ use meshshot_core::scene::build_scene;
 use meshshot_core::Framebuffer;
 use std::time::{Duration, Instant};
 
-/// The median of `repeats` timed runs of `f`, after one untimed warm-up.
-fn median(repeats: usize, mut f: impl FnMut()) -> Duration {
+/// The process's CPU time so far (every thread), robust to other work on a shared machine.
+fn cpu_now() -> Duration {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `clock_gettime` fills the struct it is given.
+    unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
+}
+
+/// The medians of `repeats` timed runs of `f` (wall-clock, CPU time), after one untimed
+/// warm-up.
+fn median(repeats: usize, mut f: impl FnMut()) -> (Duration, Duration) {
     f();
-    let mut t: Vec<Duration> = (0..repeats)
+    let (mut wall, mut cpu): (Vec<Duration>, Vec<Duration>) = (0..repeats)
         .map(|_| {
-            let t0 = Instant::now();
+            let (t0, c0) = (Instant::now(), cpu_now());
             f();
-            t0.elapsed()
+            (t0.elapsed(), cpu_now() - c0)
         })
-        .collect();
-    t.sort();
-    t[t.len() / 2]
+        .unzip();
+    wall.sort();
+    cpu.sort();
+    (wall[wall.len() / 2], cpu[cpu.len() / 2])
 }
 
 fn main() {
@@ -30,7 +43,9 @@ fn main() {
         .and_then(|a| a.parse().ok())
         .unwrap_or(5);
     let ro = RenderOptions::default();
-    println!("| mesh | path | opaque ms | opacity 0.5 ms | ratio | blended fragments |");
+    println!(
+        "| mesh | path | opaque ms (CPU ms) | opacity 0.5 ms (CPU ms) | ratio wall (CPU) | blended fragments |"
+    );
     println!("|---|---|---|---|---|---|");
     for (name, spec) in [("torus 100k", TORUS_100K), ("torus 1M", TORUS_1M)] {
         let mesh = spec.make();
@@ -73,10 +88,13 @@ fn main() {
             }
             let ms = |d: Duration| d.as_secs_f64() * 1e3;
             println!(
-                "| {name} | {path} | {:.1} | {:.1} | {:.2} | {} |",
-                ms(opaque),
-                ms(blended),
-                blended.as_secs_f64() / opaque.as_secs_f64(),
+                "| {name} | {path} | {:.1} ({:.1}) | {:.1} ({:.1}) | {:.2} ({:.2}) | {} |",
+                ms(opaque.0),
+                ms(opaque.1),
+                ms(blended.0),
+                ms(blended.1),
+                blended.0.as_secs_f64() / opaque.0.as_secs_f64(),
+                blended.1.as_secs_f64() / opaque.1.as_secs_f64(),
                 if renderer.is_some() {
                     kept.to_string()
                 } else {

@@ -13,7 +13,7 @@
 //!    band's primitives are scan-converted on its rows by the plain path's functions
 //!    (`rasterize_triangle_rows`, and segments and points filtered to the rows), so every
 //!    fragment, its z and its colour bytes ([`crate::raster::PixelShader::color_of`]) are the
-//!    plain path's. The counted fragments (24 bytes each) are grouped by pixel with a counting
+//!    plain path's. The counted fragments (32 bytes each: z, opacity, id, pixel, colour) are grouped by pixel with a counting
 //!    sort, each pixel's few sorted into the blending order, and blended from the pixel's last
 //!    opaque fragment on (exact: `1 * s + 0 * c = s`, see the rule).
 //!
@@ -22,7 +22,7 @@
 //!
 //! # Memory
 //! One band's fragments at a time per worker, grown with `try_reserve`, at most
-//! [`BAND_FRAGMENT_LIMIT`] (24 MiB of fragments plus 4 bytes of index each). A band over the
+//! [`BAND_FRAGMENT_LIMIT`] (128 MiB of fragments and 16 MiB of indices). A band over the
 //! limit, or whose memory cannot be reserved, is split into halves of rows, and a single row
 //! still over it is peeled ([`crate::raster::blend`], "Memory"): the same bytes in more time,
 //! never an abort. The scratch is not kept between frames.
@@ -50,8 +50,8 @@ use crate::raster::plain::clipped_range;
 use crate::raster::{DeviceScene, RenderOptions, ATTR_Z};
 use crate::Framebuffer;
 
-/// At most this many fragments are collected for one band at once, per worker (24 bytes each
-/// and a 4-byte index: 112 MiB); see the module docs.
+/// At most this many fragments are collected for one band at once, per worker (32 bytes each
+/// and a 4-byte index: 144 MiB); see the module docs.
 pub(super) const BAND_FRAGMENT_LIMIT: usize = 1 << 22;
 
 /// A primitive crossing more bands than this goes to the shared list of tall primitives.
@@ -61,6 +61,9 @@ const TALL_BANDS: usize = 4;
 #[derive(Debug, Clone, Copy)]
 struct Frag {
     z: f64,
+    /// The primitive's opacity (read once here: the opacity vector is the scene's size, and
+    /// looking it up per fragment while blending would miss the cache).
+    a: f64,
     id: u32,
     /// Pixel index within the band's rows.
     pixel: u32,
@@ -322,6 +325,7 @@ fn band_rows(
             }
             frags.push(Frag {
                 z,
+                a: alpha_of(opacity, id),
                 id: id as u32,
                 pixel: ((row - rows.start) * w + col) as u32,
                 rgb: shader.color_of(attrs),
@@ -403,12 +407,12 @@ fn band_rows(
         // Everything before the last opaque fragment is hidden by it (the rule, exactly).
         let from = run
             .iter()
-            .rposition(|&i| alpha_of(opacity, frags[i as usize].id as usize) == 1.0)
+            .rposition(|&i| frags[i as usize].a == 1.0)
             .unwrap_or(0);
         let mut c = c0;
         for &i in &run[from..] {
             let f = &frags[i as usize];
-            c = blend_rgb(c, f.rgb, alpha_of(opacity, f.id as usize));
+            c = blend_rgb(c, f.rgb, f.a);
         }
         rgb[3 * p..3 * p + 3].copy_from_slice(&final_bytes(c));
         depth[p] = frags[run[run.len() - 1] as usize].z;
