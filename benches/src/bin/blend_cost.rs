@@ -1,5 +1,6 @@
 //! The cost of opacity: the torus 100k and 1M at 1000x1000 (the 2016 1E setup, per-pixel Phong)
-//! in, the median render time of opacity 0.5 against the opaque render, on the plain path and
+//! in, the median render time of opacity 0.5 (and of half the triangles opaque, half at 0.5)
+//! against the opaque render, on the plain path and
 //! the fast path at 1 and 2 threads, out (a table on stdout, for BENCHMARKS.md's "Opacity").
 //!
 //! `cargo run --release -p meshshot-benches --bin blend-cost [-- REPEATS]`
@@ -44,9 +45,9 @@ fn main() {
         .unwrap_or(5);
     let ro = RenderOptions::default();
     println!(
-        "| mesh | path | opaque ms (CPU ms) | opacity 0.5 ms (CPU ms) | ratio wall (CPU) | blended fragments |"
+        "| mesh | path | opaque ms (CPU ms) | opacity 0.5 ms (CPU ms) | ratio wall (CPU) | blended fragments | half opaque ms (CPU ms) | ratio wall (CPU) |"
     );
-    println!("|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|");
     for (name, spec) in [("torus 100k", TORUS_100K), ("torus 1M", TORUS_1M)] {
         let mesh = spec.make();
         let mut scene = build_scene(&mesh, &course_1e_options(&mesh, 1000)).unwrap();
@@ -83,12 +84,16 @@ fn main() {
             let opaque = time(&scene);
             scene.opacity = Some(vec![0.5; n]);
             let blended = time(&scene);
+            let kept_blended = kept;
+            // The first half of the triangles (half the ring) opaque, the rest at 0.5.
+            scene.opacity = Some((0..n).map(|i| if i < n / 2 { 1.0 } else { 0.5 }).collect());
+            let mixed = time(&scene);
             if renderer.is_some() {
                 eprintln!("{name} {path} blended, last run: {stages}");
             }
             let ms = |d: Duration| d.as_secs_f64() * 1e3;
             println!(
-                "| {name} | {path} | {:.1} ({:.1}) | {:.1} ({:.1}) | {:.2} ({:.2}) | {} |",
+                "| {name} | {path} | {:.1} ({:.1}) | {:.1} ({:.1}) | {:.2} ({:.2}) | {} | {:.1} ({:.1}) | {:.2} ({:.2}) |",
                 ms(opaque.0),
                 ms(opaque.1),
                 ms(blended.0),
@@ -96,10 +101,14 @@ fn main() {
                 blended.0.as_secs_f64() / opaque.0.as_secs_f64(),
                 blended.1.as_secs_f64() / opaque.1.as_secs_f64(),
                 if renderer.is_some() {
-                    kept.to_string()
+                    kept_blended.to_string()
                 } else {
                     "".into()
-                }
+                },
+                ms(mixed.0),
+                ms(mixed.1),
+                mixed.0.as_secs_f64() / opaque.0.as_secs_f64(),
+                mixed.1.as_secs_f64() / opaque.1.as_secs_f64(),
             );
         }
     }

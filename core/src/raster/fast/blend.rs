@@ -13,7 +13,9 @@
 //!    band's primitives are scan-converted on its rows by the plain path's functions
 //!    (`rasterize_triangle_rows`, and segments and points filtered to the rows), so every
 //!    fragment, its z and its colour bytes ([`crate::raster::PixelShader::color_of`]) are the
-//!    plain path's. The counted fragments (32 bytes each: z, opacity, id, pixel, colour) are grouped by pixel with a counting
+//!    plain path's. When the scene has opaque primitives, a first pass over them finds each
+//!    pixel's last opaque fragment in the blending order; the fragments before it are hidden
+//!    (exactly, see the rule) and are neither shaded nor kept. The counted fragments (32 bytes each: z, opacity, id, pixel, colour) are grouped by pixel with a counting
 //!    sort, each pixel's few sorted into the blending order, and blended from the pixel's last
 //!    opaque fragment on (exact: `1 * s + 0 * c = s`, see the rule).
 //!
@@ -31,7 +33,7 @@
 //! Of [`FastStats`], a blended render fills the times (`setup` is the binning, `raster` the
 //! band's scan conversion and shading, `shade` its sorting and blending), `threads`,
 //! `band_height`, `triangles_input`, `fragments_tested` (fragments generated) and
-//! `fragments_kept` (fragments that count and are blended); rows that fell back to splitting or
+//! `fragments_kept` (fragments that count and are blended, the hidden ones excluded); rows that fell back to splitting or
 //! peeling count only once they are collected, peeled rows not at all. The per-primitive
 //! counts (`triangles_rasterized`, `triangles_culled`, ...) are not computed and stay 0.
 
@@ -86,6 +88,9 @@ struct Scratch {
     ends: Vec<u32>,
     /// Fragment indices grouped by pixel.
     order: Vec<u32>,
+    /// Per pixel, the key of its last opaque fragment in the blending order (what hides every
+    /// fragment before it).
+    front: Vec<Option<(f64, u64)>>,
 }
 
 /// What a band did.
@@ -239,6 +244,10 @@ pub(super) fn render_blended(
     let (rgb, depth) = (&mut fb.rgb, &mut fb.depth);
     let (setup, bands_time, out) = exec.install(|| {
         let bins = bin_all(exec, scene, opts, band_height, bands);
+        // With opaque primitives, each band first finds what they hide.
+        let opacity = scene.opacity.as_deref().unwrap_or(&[]);
+        let hide = opacity.len() < scene.primitives()
+            || (0..opacity.len()).any(|id| alpha_of(opacity, id) == 1.0);
         let setup = t0.elapsed();
         let tb = Instant::now();
         let band = |scratch: &mut Scratch, (b, (rgb, depth)): (usize, (&mut [u8], &mut [f64]))| {
@@ -252,7 +261,7 @@ pub(super) fn render_blended(
                         .filter(move |t| t.1 as usize <= b && b <= t.2 as usize)
                         .map(|t| t.0 as usize)
                 }));
-            band_rows(scene, opts, rows, ids, rgb, depth, scratch, limit)
+            band_rows(scene, opts, rows, ids, rgb, depth, scratch, limit, hide)
         };
         let out = if exec.is_seq() {
             let mut scratch = Scratch::default();
@@ -294,11 +303,36 @@ fn band_rows(
     depth: &mut [f64],
     scratch: &mut Scratch,
     limit: usize,
+    hide: bool,
 ) -> BandOut {
     let t0 = Instant::now();
     let w = scene.width;
     let dt = opts.depth_test;
     let opacity = scene.opacity.as_deref().unwrap_or(&[]);
+    // Pass 0 (when some primitive is opaque): each pixel's last opaque fragment in the order.
+    // The fragments before it are hidden exactly (`1 * s + 0 * c = s`), so they are neither
+    // shaded nor kept.
+    let front = &mut scratch.front;
+    front.clear();
+    if hide {
+        front.resize(rows.len() * w, None);
+        let opaque = ids.clone().filter(|&id| alpha_of(opacity, id) == 1.0);
+        for_each_fragment(
+            scene,
+            opts,
+            rows.clone(),
+            opaque,
+            &mut |col, row, id, _, attrs| {
+                let z = attrs[ATTR_Z];
+                let slot = &mut front[(row - rows.start) * w + col];
+                let key = (z, id as u64);
+                if counts(dt, z) && slot.is_none_or(|k| blend_order(dt, key, k).is_gt()) {
+                    *slot = Some(key);
+                }
+            },
+        );
+    }
+    let front = &scratch.front;
     let frags = &mut scratch.frags;
     frags.clear();
     let mut overflow = false;
@@ -314,6 +348,15 @@ fn band_rows(
             if overflow || !counts(dt, z) {
                 return;
             }
+            let pixel = (row - rows.start) * w + col;
+            if front
+                .get(pixel)
+                .copied()
+                .flatten()
+                .is_some_and(|k| blend_order(dt, (z, id as u64), k).is_lt())
+            {
+                return;
+            }
             if frags.len() >= limit
                 || (frags.len() == frags.capacity()
                     && frags
@@ -327,7 +370,7 @@ fn band_rows(
                 z,
                 a: alpha_of(opacity, id),
                 id: id as u32,
-                pixel: ((row - rows.start) * w + col) as u32,
+                pixel: pixel as u32,
                 rgb: shader.color_of(attrs),
             });
         },
@@ -348,6 +391,7 @@ fn band_rows(
                 depth_lo,
                 scratch,
                 limit,
+                hide,
             );
             let hi = band_rows(
                 scene,
@@ -358,6 +402,7 @@ fn band_rows(
                 depth_hi,
                 scratch,
                 limit,
+                hide,
             );
             return lo.add(hi);
         }
