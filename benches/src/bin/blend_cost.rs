@@ -65,10 +65,10 @@ fn main() {
                 _ => None,
             };
             let mut fb = Framebuffer::new(0, 0);
-            let mut kept = 0;
-            let mut stages = String::new();
+            // The median times, the last run's blended fragments and its stages.
             let mut time = |scene: &meshshot_core::scene::Scene| {
-                median(repeats, || match &renderer {
+                let (mut kept, mut stages) = (0, String::new());
+                let t = median(repeats, || match &renderer {
                     Some(r) => {
                         let st = r.render(scene, &ro, &mut fb);
                         kept = st.fragments_kept;
@@ -78,18 +78,18 @@ fn main() {
                         );
                     }
                     None => fb = render_plain(scene, &ro),
-                })
+                });
+                (t, kept, stages)
             };
             scene.opacity = None;
-            let opaque = time(&scene);
+            let (opaque, _, _) = time(&scene);
             scene.opacity = Some(vec![0.5; n]);
-            let blended = time(&scene);
-            let kept_blended = kept;
+            let (blended, kept_blended, stages) = time(&scene);
             // The first half of the triangles (half the ring) opaque, the rest at 0.5.
             scene.opacity = Some((0..n).map(|i| if i < n / 2 { 1.0 } else { 0.5 }).collect());
-            let mixed = time(&scene);
+            let (mixed, kept_mixed, _) = time(&scene);
             if renderer.is_some() {
-                eprintln!("{name} {path} blended, last run: {stages}");
+                eprintln!("{name} {path} at 0.5, last run: {stages}; half opaque keeps {kept_mixed} fragments");
             }
             let ms = |d: Duration| d.as_secs_f64() * 1e3;
             println!(
