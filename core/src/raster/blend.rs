@@ -42,6 +42,14 @@
 //! `(z, id)`, or the largest id without the depth test): the opaque image, colour and depth.
 //! The fast path uses this to start each pixel at its last opaque fragment.
 //!
+//! # Seams
+//! The course's scan rule includes both ends of every span and row (`ceil441 ..= floor441`), so
+//! a pixel centre lying exactly on an edge two triangles share gets a fragment from each. The
+//! opaque path hides this (one of the two wins); the rule blends both, so such pixels show one
+//! layer more: a faint line where a mesh's edges fall on pixel centres (the torus's axes at
+//! 320x320 in `tests/blend.rs`'s golden image). Counting such a pixel once would need a fill
+//! rule the opaque path does not have, so the rule keeps the opaque path's fragments.
+//!
 //! # What opacity does not change
 //! - The shade map ([`crate::raster::plain::render_shade_map`]) stays the shade of the
 //!   nearest fragment, the lecture's per-pixel shading value of the visible surface, whatever

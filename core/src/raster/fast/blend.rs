@@ -35,7 +35,8 @@
 //! `band_height`, `triangles_input`, `fragments_tested` (fragments generated) and
 //! `fragments_kept` (fragments that count and are blended, the hidden ones excluded); rows that fell back to splitting or
 //! peeling count only once they are collected, peeled rows not at all. The per-primitive
-//! counts (`triangles_rasterized`, `triangles_culled`, ...) are not computed and stay 0.
+//! counts (`triangles_rasterized`, `triangles_culled`, ...) and `minor_faults` are not computed
+//! and stay 0.
 
 use std::cmp::Ordering;
 use std::ops::Range;
