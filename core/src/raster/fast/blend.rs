@@ -33,8 +33,9 @@
 //! Of [`FastStats`], a blended render fills the times (`setup` is the binning, `raster` the
 //! band's scan conversion and shading, `shade` its sorting and blending), `threads`,
 //! `band_height`, `triangles_input`, `fragments_tested` (fragments generated) and
-//! `fragments_kept` (fragments that count and are blended, the hidden ones excluded); rows that fell back to splitting or
-//! peeling count only once they are collected, peeled rows not at all. The per-primitive
+//! `fragments_kept` (fragments that count and are blended, the hidden ones excluded); rows
+//! that fell back to splitting count once they are collected, peeled rows not at all (and the
+//! opaque pass's fragments are not counted). The per-primitive
 //! counts (`triangles_rasterized`, `triangles_culled`, ...) and `minor_faults` are not computed
 //! and stay 0.
 
