@@ -45,13 +45,14 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-use super::{auto_band_height, FastStats, Renderer};
+use super::{auto_band_height, FastStats, Isa, Renderer};
 use crate::raster::blend::{
     alpha_of, blend_order, blend_rgb, counts, final_bytes, for_each_fragment, peel_rows,
     render_blended as plain_blended, start_rgb,
 };
 use crate::raster::plain::clipped_range;
-use crate::raster::{DeviceScene, RenderOptions, ATTR_Z};
+use crate::raster::{Attrs, DeviceScene, PixelShader, RenderOptions, ATTR_NX, ATTR_R, ATTR_Z};
+use crate::shade::PhongLanes;
 use crate::Framebuffer;
 
 /// At most this many fragments are collected for one band at once, per worker (32 bytes each
@@ -250,6 +251,20 @@ pub(super) fn render_blended(
         let opacity = scene.opacity.as_deref().unwrap_or(&[]);
         let hide = opacity.len() < scene.primitives()
             || (0..opacity.len()).any(|id| alpha_of(opacity, id) == 1.0);
+        // With AVX2, Phong-shaded triangle fragments are shaded 4 at a time.
+        let lanes = match (renderer.isa, scene.shader) {
+            (
+                Isa::Avx2,
+                PixelShader::Phong {
+                    params,
+                    light,
+                    view,
+                    term,
+                    renormalize,
+                },
+            ) => Some(PhongLanes::new(params, light, view, term, renormalize)),
+            _ => None,
+        };
         let setup = t0.elapsed();
         let tb = Instant::now();
         let band = |scratch: &mut Scratch, (b, (rgb, depth)): (usize, (&mut [u8], &mut [f64]))| {
@@ -263,7 +278,18 @@ pub(super) fn render_blended(
                         .filter(move |t| t.1 as usize <= b && b <= t.2 as usize)
                         .map(|t| t.0 as usize)
                 }));
-            band_rows(scene, opts, rows, ids, rgb, depth, scratch, limit, hide)
+            band_rows(
+                scene,
+                opts,
+                rows,
+                ids,
+                rgb,
+                depth,
+                scratch,
+                limit,
+                hide,
+                lanes.as_ref(),
+            )
         };
         let out = if exec.is_seq() {
             let mut scratch = Scratch::default();
@@ -306,6 +332,7 @@ fn band_rows(
     scratch: &mut Scratch,
     limit: usize,
     hide: bool,
+    lanes: Option<&PhongLanes>,
 ) -> BandOut {
     let t0 = Instant::now();
     let w = scene.width;
@@ -339,6 +366,8 @@ fn band_rows(
     frags.clear();
     let mut overflow = false;
     let mut tested = 0u64;
+    let nt = scene.triangles.len();
+    let mut batch = PhongBatch::default();
     for_each_fragment(
         scene,
         opts,
@@ -368,15 +397,26 @@ fn band_rows(
                 overflow = true;
                 return;
             }
+            let phong4 = lanes.filter(|_| id < nt);
             frags.push(Frag {
                 z,
                 a: alpha_of(opacity, id),
                 id: id as u32,
                 pixel: pixel as u32,
-                rgb: shader.color_of(attrs),
+                rgb: match phong4 {
+                    Some(_) => [0; 3],
+                    None => shader.color_of(attrs),
+                },
             });
+            if let Some(l) = phong4 {
+                let at = frags.len() - 1;
+                batch.push(l, frags, at, attrs);
+            }
         },
     );
+    if let (Some(l), false) = (lanes, overflow) {
+        batch.flush(l, frags);
+    }
     if overflow {
         frags.clear();
         if rows.len() > 1 {
@@ -394,6 +434,7 @@ fn band_rows(
                 scratch,
                 limit,
                 hide,
+                lanes,
             );
             let hi = band_rows(
                 scene,
@@ -405,6 +446,7 @@ fn band_rows(
                 scratch,
                 limit,
                 hide,
+                lanes,
             );
             return lo.add(hi);
         }
@@ -469,6 +511,66 @@ fn band_rows(
         kept: frags.len() as u64,
         raster: t1 - t0,
         shade: t1.elapsed(),
+    }
+}
+
+/// Up to 4 Phong-shaded fragments waiting for their colour bytes: where they are in the band's
+/// fragments and, per lane, their colour and normal.
+#[derive(Default)]
+struct PhongBatch {
+    len: usize,
+    at: [usize; 4],
+    v: [[f64; 4]; 6],
+}
+
+impl PhongBatch {
+    /// Adds fragment `at` (attributes `attrs`); shades the batch when it is full.
+    #[inline]
+    fn push(&mut self, lanes: &PhongLanes, frags: &mut [Frag], at: usize, attrs: &Attrs) {
+        let k = self.len;
+        self.at[k] = at;
+        for c in 0..3 {
+            self.v[c][k] = attrs[ATTR_R + c];
+            self.v[3 + c][k] = attrs[ATTR_NX + c];
+        }
+        self.len += 1;
+        if self.len == 4 {
+            self.flush(lanes, frags);
+        }
+    }
+
+    /// Shades the waiting fragments (free lanes repeat lane 0, their bytes unused).
+    fn flush(&mut self, lanes: &PhongLanes, frags: &mut [Frag]) {
+        if self.len == 0 {
+            return;
+        }
+        for k in self.len..4 {
+            for slot in &mut self.v {
+                slot[k] = slot[0];
+            }
+        }
+        let out = shade4(lanes, &self.v);
+        for k in 0..self.len {
+            frags[self.at[k]].rgb = out[k];
+        }
+        self.len = 0;
+    }
+}
+
+/// Four Phong pixels: [`PhongLanes::pixels_avx2`] (a batch only exists with `Isa::Avx2`).
+#[inline]
+fn shade4(lanes: &PhongLanes, v: &[[f64; 4]; 6]) -> [[u8; 3]; 4] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        // SAFETY: lanes are only made when the renderer resolved `Isa::Avx2`, which
+        // `Isa::resolve` chooses only when the CPU has AVX2.
+        unsafe { lanes.pixels_avx2(v) }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        std::array::from_fn(|k| {
+            lanes.pixel([v[3][k], v[4][k], v[5][k]], [v[0][k], v[1][k], v[2][k]])
+        })
     }
 }
 
