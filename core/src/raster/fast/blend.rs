@@ -12,8 +12,9 @@
 //! 2. **Bands** (in parallel, dynamically scheduled; each band writes only its own pixels): the
 //!    band's primitives are scan-converted on its rows by the plain path's functions
 //!    (`rasterize_triangle_rows`, and segments and points filtered to the rows), so every
-//!    fragment, its z and its colour bytes ([`crate::raster::PixelShader::color_of`]) are the
-//!    plain path's. When the scene has opaque primitives, a first pass over them finds each
+//!    fragment, its z and its colour bytes ([`crate::raster::PixelShader::color_of`]; with
+//!    AVX2 and Phong, [`crate::shade::PhongLanes`] 4 fragments at a time, the same bytes) are
+//!    the plain path's. When the scene has opaque primitives, a first pass over them finds each
 //!    pixel's last opaque fragment in the blending order; the fragments before it are hidden
 //!    (exactly, see the rule) and are neither shaded nor kept. The counted fragments (32 bytes each: z, opacity, id, pixel, colour) are grouped by pixel with a counting
 //!    sort, each pixel's few sorted into the blending order, and blended from the pixel's last
