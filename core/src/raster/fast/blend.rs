@@ -258,12 +258,18 @@ pub(super) fn render_blended(
                 Isa::Avx2,
                 PixelShader::Phong {
                     params,
-                    light,
+                    lights,
                     view,
                     term,
                     renormalize,
                 },
-            ) => Some(PhongLanes::new(params, light, view, term, renormalize)),
+            ) => Some(PhongLanes::with_lights(
+                params,
+                lights,
+                view,
+                term,
+                renormalize,
+            )),
             _ => None,
         };
         let setup = t0.elapsed();
