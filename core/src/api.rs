@@ -63,7 +63,8 @@ pub fn view_scene(mesh: &Mesh, spec: &ViewSpec) -> Result<(Scene, RenderOptions)
     // As the command line: `prepare` gives the perspective scene of `general_options`, or the
     // mesh moved into pixel space for an orthographic view.
     let prepared = crate::framing::prepare(mesh, spec)?;
-    let scene = build_scene(&prepared.mesh, &prepared.scene).map_err(ApiError::Scene)?;
+    let mut scene = build_scene(&prepared.mesh, &prepared.scene).map_err(ApiError::Scene)?;
+    crate::framing::dress_scene(&mut scene, &prepared.mesh, spec);
     Ok((scene, prepared.render))
 }
 

@@ -9,9 +9,10 @@ use crate::color_map::ColorMap;
 use crate::math::{add, cross, dot, length, normalize, scale, sub, Vec3};
 use crate::mesh::{ArrayKind, Mesh};
 use crate::render::RenderOptions;
+use crate::raster::{RasterVertex, ATTR_R, ATTR_SHADE, ATTR_Z};
 use crate::scene::{
-    ArraySelector, Association, ColorSource, Component, LightDirection, Projection, SceneOptions,
-    ShadingMode, ViewDirection,
+    build_scene, ArraySelector, Association, ColorSource, Component, LightDirection, Projection,
+    Scene, SceneOptions, ShadingMode, ViewDirection,
 };
 use crate::shade::{LightingParameters, ShadeTerm, Sidedness};
 
@@ -281,6 +282,32 @@ pub struct ViewSpec {
     pub line_width: u32,
     /// Side of the square drawn for each point, in pixels.
     pub point_size: u32,
+    /// Draw the edges of the mesh's cells over its surface (ParaView's "Surface With Edges";
+    /// see [`add_edges`]); `None`: the surface only.
+    pub edges: Option<EdgeStyle>,
+    /// Opacity of everything drawn, in `[0, 1]` (default 1: opaque); below 1 it fills
+    /// [`crate::raster::DeviceScene::opacity`], which the raster stage blends by.
+    pub opacity: f64,
+}
+
+/// How cell edges are drawn over a surface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EdgeStyle {
+    /// The edges' colour (bytes), drawn unlit.
+    pub color: [u8; 3],
+    /// Width of the edges in pixels (1 to 64). Segments share one width in a render
+    /// ([`RenderOptions::line_width`]): with edges, the mesh's own lines are drawn this wide too.
+    pub width: u32,
+}
+
+impl Default for EdgeStyle {
+    /// ParaView's default edge colour, (0, 0, 0.5) as bytes, one pixel wide.
+    fn default() -> Self {
+        EdgeStyle {
+            color: [0, 0, 128],
+            width: 1,
+        }
+    }
 }
 
 impl Default for ViewSpec {
@@ -314,6 +341,8 @@ impl Default for ViewSpec {
             transparent: false,
             line_width: 1,
             point_size: 1,
+            edges: None,
+            opacity: 1.0,
         }
     }
 }
@@ -601,6 +630,22 @@ impl ViewSpec {
                 why: "the supersampling factor must be 1 to 8",
             });
         }
+        if !(0.0..=1.0).contains(&self.opacity) {
+            return Err(FramingError::BadNumber {
+                name: "opacity",
+                value: self.opacity,
+                why: "the opacity must be a number from 0 to 1",
+            });
+        }
+        if let Some(e) = self.edges {
+            if !(1..=64).contains(&e.width) {
+                return Err(FramingError::BadNumber {
+                    name: "edge_width",
+                    value: e.width as f64,
+                    why: "the edge width must be 1 to 64 pixels",
+                });
+            }
+        }
         if let CameraSpec::Explicit { angle, .. } = self.camera {
             if !(angle > 0.0 && angle < 180.0) {
                 return Err(FramingError::BadNumber {
@@ -615,8 +660,52 @@ impl ViewSpec {
 }
 
 fn color_source(mesh: &Mesh, spec: &ViewSpec) -> Result<ColorSource, FramingError> {
+    color_choice(mesh, spec)?.resolve(spec, None)
+}
+
+/// What a spec colours a mesh by, before the colour map's range is settled.
+enum ColorChoice {
+    /// A solid colour or a colour array: no map.
+    Done(ColorSource),
+    /// An array through a map, with the data's range of the value drawn.
+    Field {
+        name: String,
+        association: Association,
+        component: Component,
+        data_range: (f64, f64),
+    },
+}
+
+impl ColorChoice {
+    /// The colour source, the map over `shared_range` when given (several inputs coloured by
+    /// one array share one map), else over the data's range.
+    fn resolve(
+        self,
+        spec: &ViewSpec,
+        shared_range: Option<(f64, f64)>,
+    ) -> Result<ColorSource, FramingError> {
+        Ok(match self {
+            ColorChoice::Done(c) => c,
+            ColorChoice::Field {
+                name,
+                association,
+                component,
+                data_range,
+            } => ColorSource::Field {
+                name,
+                association,
+                component,
+                map: scalar_map(spec, shared_range.unwrap_or(data_range))?,
+            },
+        })
+    }
+}
+
+fn color_choice(mesh: &Mesh, spec: &ViewSpec) -> Result<ColorChoice, FramingError> {
     if let Some(c) = spec.color {
-        return Ok(ColorSource::Constant(c.map(|b| b as f64 / 255.0)));
+        return Ok(ColorChoice::Done(ColorSource::Constant(
+            c.map(|b| b as f64 / 255.0),
+        )));
     }
     let (array, association, component, explicit) = match &spec.color_by {
         Some(text) => {
@@ -645,21 +734,20 @@ fn color_source(mesh: &Mesh, spec: &ViewSpec) -> Result<ColorSource, FramingErro
         ),
     };
     let Some(array) = array else {
-        return Ok(ColorSource::Constant([0.8, 0.8, 0.8]));
+        return Ok(ColorChoice::Done(ColorSource::Constant([0.8, 0.8, 0.8])));
     };
     if array.kind == ArrayKind::ColorScalars && array.components >= 3 && !explicit {
         let name = array.name.clone();
-        return Ok(match association {
+        return Ok(ColorChoice::Done(match association {
             Association::Point => ColorSource::PointColors { name },
             Association::Cell => ColorSource::CellColors { name },
-        });
+        }));
     }
-    let data_range = component.range(array).unwrap_or((0.0, 1.0));
-    Ok(ColorSource::Field {
+    Ok(ColorChoice::Field {
         name: array.name.clone(),
         association,
         component,
-        map: scalar_map(spec, data_range)?,
+        data_range: component.range(array).unwrap_or((0.0, 1.0)),
     })
 }
 
@@ -781,23 +869,27 @@ pub fn general_options(
     if spec.projection == ProjectionKind::Orthographic {
         return Err(FramingError::NeedsPrepare);
     }
-    general_options_at(mesh, spec, spec.width, spec.height)
+    spec.validate()?;
+    let colors = color_source(mesh, spec)?;
+    general_options_at(mesh, colors, spec, spec.width, spec.height)
 }
 
-/// [`general_options`] at a given image size (the supersampled one).
+/// [`general_options`] at a given image size (the supersampled one), framed on `frame` (the
+/// mesh, or the bounds of every input), with the colours given.
 fn general_options_at(
-    mesh: &Mesh,
+    frame: &Mesh,
+    colors: ColorSource,
     spec: &ViewSpec,
     width: usize,
     height: usize,
 ) -> Result<(SceneOptions, RenderOptions), FramingError> {
     spec.validate()?;
-    let camera = camera_for(mesh, spec)?;
+    let camera = camera_for(frame, spec)?;
     let opts = SceneOptions {
         width,
         height,
         projection: Projection::Camera(camera),
-        colors: color_source(mesh, spec)?,
+        colors,
         flat_color: false,
         shading: spec.shading,
         lighting: LightingParameters {
@@ -826,7 +918,7 @@ fn general_options_at(
     let render = RenderOptions {
         depth_test: true,
         background: spec.background,
-        line_width: spec.line_width,
+        line_width: spec.edges.map_or(spec.line_width, |e| e.width),
         point_size: spec.point_size,
     };
     Ok((opts, render))
@@ -856,9 +948,20 @@ pub struct Prepared<'a> {
 /// parallel scale is the perspective view's half-height at the focus, over `zoom`.
 pub fn prepare<'a>(mesh: &'a Mesh, spec: &ViewSpec) -> Result<Prepared<'a>, FramingError> {
     spec.validate()?;
+    let colors = color_source(mesh, spec)?;
+    prepare_framed(mesh, mesh, colors, spec)
+}
+
+/// [`prepare`] with the camera framed on `frame` and the colours given.
+fn prepare_framed<'a>(
+    mesh: &'a Mesh,
+    frame: &Mesh,
+    colors: ColorSource,
+    spec: &ViewSpec,
+) -> Result<Prepared<'a>, FramingError> {
     let width = spec.width * spec.ssaa;
     let height = spec.height * spec.ssaa;
-    let (mut scene, render) = general_options_at(mesh, spec, width, height)?;
+    let (mut scene, render) = general_options_at(frame, colors, spec, width, height)?;
     if spec.projection == ProjectionKind::Perspective {
         return Ok(Prepared {
             mesh: std::borrow::Cow::Borrowed(mesh),
@@ -907,7 +1010,9 @@ pub fn prepare<'a>(mesh: &'a Mesh, spec: &ViewSpec) -> Result<Prepared<'a>, Fram
 
 /// The meshes drawn together as one, in the order given: points appended, triangles, lines and
 /// vertices re-indexed, and each point array kept when every mesh has one of that name with the
-/// same components (a mesh that lacks it drops it). Cell arrays are dropped.
+/// same components (a mesh that lacks it drops it). Cell arrays are dropped, but which triangles
+/// came from one cell is kept (each mesh's cell ids moved past the previous meshes'; a mesh
+/// without cells gives each triangle its own), so [`add_edges`] draws the same edges.
 pub fn combine(meshes: &[Mesh]) -> Result<Mesh, FramingError> {
     let Some(first) = meshes.first() else {
         return Err(FramingError::Empty);
@@ -933,6 +1038,14 @@ pub fn combine(meshes: &[Mesh]) -> Result<Mesh, FramingError> {
         out.lines
             .extend(m.lines.iter().map(|l| l.map(|k| k + base)));
         out.vertices.extend(m.vertices.iter().map(|k| k + base));
+        let next_cell = out.triangle_cells.iter().max().map_or(0, |c| c + 1);
+        if m.triangle_cells.len() == m.triangles.len() {
+            out.triangle_cells
+                .extend(m.triangle_cells.iter().map(|c| c.saturating_add(next_cell)));
+        } else {
+            out.triangle_cells
+                .extend((0..m.triangles.len() as u32).map(|t| t.saturating_add(next_cell)));
+        }
     }
     for a in &first.point_arrays {
         let parts: Option<Vec<&crate::mesh::DataArray>> = meshes
@@ -953,6 +1066,312 @@ pub fn combine(meshes: &[Mesh]) -> Result<Mesh, FramingError> {
         }
     }
     Ok(out)
+}
+
+/// Draws `edges` (indices into the mesh the scene was built from, e.g. from
+/// [`crate::geometry::edges::cell_edges`]) over the scene: each becomes a segment after the
+/// scene's own segments, between two new points in `style`'s colour, lifted towards the viewer.
+///
+/// # The depth offset
+/// Each edge's two ends keep their device x and y; their depth is `z + d` (larger z is nearer),
+/// with one `d` per edge:
+/// `d = (w / 2 + 1) * max(s_a, s_b) + 1e-9 * max(1, |z_a|, |z_b|)`, where `w` is the edge width
+/// and `s_p` the steepest depth slope (`max(|dz/dx|, |dz/dy|)` of the device plane) of the drawn
+/// triangles at point `p` (0 when none). A width-`w` segment's fragments lie at most `w / 2`
+/// pixels across the edge's line, where a surface of slope `s` is at most `s w / 2` nearer:
+/// so an edge shows over the triangles around it, at every angle (the `+ 1` pixel of margin
+/// covers the other triangles at its ends, the last term the rounding of a face seen
+/// head-on), and a surface more than `d` in front of it hides it. It is ParaView's
+/// polygon-offset idea (the surface pushed back by its slope and a constant) applied to the
+/// edges instead. An edge with an end that has no finite device position (behind the eye, or
+/// not finite) is left out.
+///
+/// The edges are unlit (as every segment), opaque in a scene that has an opacity vector
+/// ([`dress_scene`] sets the opacity after adding them, so there they take the spec's), and with
+/// cell colours get the edge colour as their cell colour.
+pub fn add_edges(scene: &mut Scene, edges: &[[u32; 2]], style: &EdgeStyle) {
+    let device = &mut scene.device;
+    let n = device.points.len();
+    // The steepest depth slope of the drawn triangles at each point.
+    let mut slope = vec![0.0f64; n];
+    for t in &device.triangles {
+        let [p0, p1, p2] = t.map(|k| device.points[k as usize]);
+        let (ax, ay, az) = (p1.x - p0.x, p1.y - p0.y, p1.attrs[ATTR_Z] - p0.attrs[ATTR_Z]);
+        let (bx, by, bz) = (p2.x - p0.x, p2.y - p0.y, p2.attrs[ATTR_Z] - p0.attrs[ATTR_Z]);
+        let det = ax * by - bx * ay;
+        if det == 0.0 {
+            continue;
+        }
+        let dzdx = (az * by - bz * ay) / det;
+        let dzdy = (ax * bz - bx * az) / det;
+        let s = dzdx.abs().max(dzdy.abs());
+        if !s.is_finite() {
+            continue;
+        }
+        for &k in t {
+            let k = k as usize;
+            if s > slope[k] {
+                slope[k] = s;
+            }
+        }
+    }
+    let color = style.color.map(|b| b as f64 / 255.0);
+    let half = style.width as f64 / 2.0 + 1.0;
+    let first_new = device.segments.len();
+    for &[a, b] in edges {
+        let (a, b) = (a as usize, b as usize);
+        if a >= n || b >= n {
+            continue;
+        }
+        let (pa, pb) = (device.points[a], device.points[b]);
+        if !(pa.is_finite() && pb.is_finite()) {
+            continue;
+        }
+        let (za, zb) = (pa.attrs[ATTR_Z], pb.attrs[ATTR_Z]);
+        let d = half * slope[a].max(slope[b]) + 1e-9 * za.abs().max(zb.abs()).max(1.0);
+        let base = device.points.len() as u32;
+        for (p, z) in [(pa, za), (pb, zb)] {
+            let mut attrs = p.attrs;
+            attrs[ATTR_Z] = z + d;
+            attrs[ATTR_R..ATTR_R + 3].copy_from_slice(&color);
+            attrs[ATTR_SHADE] = 1.0;
+            device.points.push(RasterVertex { x: p.x, y: p.y, attrs });
+        }
+        device.segments.push([base, base + 1]);
+    }
+    let added = device.segments.len() - first_new;
+    if let Some(cells) = &mut device.cell_colors {
+        cells.segments.extend(std::iter::repeat_n(color, added));
+    }
+    if let Some(op) = &mut device.opacity {
+        // Segments come after every triangle and before every point in the id order.
+        let at = device.triangles.len() + first_new;
+        op.splice(at..at, std::iter::repeat_n(1.0, added));
+    }
+}
+
+/// The finishing touches a spec asks of a scene built from `mesh`: its cell edges (when
+/// `spec.edges` is set; see [`add_edges`]) and its opacity (`spec.opacity` below 1 fills
+/// [`crate::raster::DeviceScene::opacity`] with it for every primitive, edges included).
+pub fn dress_scene(scene: &mut Scene, mesh: &Mesh, spec: &ViewSpec) {
+    if let Some(style) = &spec.edges {
+        let edges = crate::geometry::edges::cell_edges(mesh);
+        add_edges(scene, &edges, style);
+    }
+    scene.device.opacity = (spec.opacity < 1.0).then(|| vec![spec.opacity; scene.primitives()]);
+}
+
+/// One input's own choices in a picture of several, over the shared view's (`None`: the
+/// shared view's).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct InputStyle {
+    /// One colour for this mesh (bytes).
+    pub color: Option<[u8; 3]>,
+    /// The array this mesh is coloured by (as [`ViewSpec::color_by`]); it overrides a shared
+    /// solid colour.
+    pub color_by: Option<String>,
+    /// This mesh's opacity, in `[0, 1]`.
+    pub opacity: Option<f64>,
+    /// This mesh's edges: `Some(None)` none, `Some(Some(colour))` in that colour (at the shared
+    /// edge width, else 1 pixel).
+    pub edges: Option<Option<[u8; 3]>>,
+}
+
+impl InputStyle {
+    /// The shared view with this input's choices put in.
+    pub fn apply(&self, spec: &ViewSpec) -> ViewSpec {
+        let mut out = spec.clone();
+        if let Some(by) = &self.color_by {
+            out.color_by = Some(by.clone());
+            out.color = None;
+        }
+        if let Some(c) = self.color {
+            out.color = Some(c);
+        }
+        if let Some(a) = self.opacity {
+            out.opacity = a;
+        }
+        match self.edges {
+            None => {}
+            Some(None) => out.edges = None,
+            Some(Some(color)) => {
+                out.edges = Some(EdgeStyle {
+                    color,
+                    width: spec.edges.map_or(1, |e| e.width),
+                })
+            }
+        }
+        out
+    }
+}
+
+/// Why a picture of several inputs could not be set up: which input, and what.
+#[derive(Debug, thiserror::Error)]
+pub enum PictureError {
+    /// The shared view or input `input`'s choices do not make a picture.
+    #[error("{source}")]
+    Framing {
+        /// The input (0-based) the error is about, `None` for the shared view.
+        input: Option<usize>,
+        /// What is wrong.
+        #[source]
+        source: FramingError,
+    },
+    /// Input `input`'s scene could not be built.
+    #[error("{source}")]
+    Scene {
+        /// The input (0-based).
+        input: usize,
+        /// What is wrong.
+        #[source]
+        source: crate::scene::SceneError,
+    },
+    /// The scenes could not be joined.
+    #[error(transparent)]
+    Concat(#[from] crate::raster::ConcatError),
+}
+
+/// A mesh holding only the corners of the bounding box of every input's finite points: what
+/// the camera frames (`None` when no input has a finite point).
+fn union_frame(meshes: &[&Mesh]) -> Option<Mesh> {
+    let mut out: Option<(Vec3, Vec3)> = None;
+    for m in meshes {
+        if let Some((lo, hi)) = m.bounds() {
+            out = Some(match out {
+                None => (lo, hi),
+                Some((l, h)) => (
+                    [l[0].min(lo[0]), l[1].min(lo[1]), l[2].min(lo[2])],
+                    [h[0].max(hi[0]), h[1].max(hi[1]), h[2].max(hi[2])],
+                ),
+            });
+        }
+    }
+    out.map(|(lo, hi)| Mesh {
+        positions: vec![lo, hi],
+        ..Mesh::default()
+    })
+}
+
+/// Each input's colour source in a picture of several: its own array or colour, where inputs
+/// coloured by arrays of one name and component share one map, over the union of their data
+/// ranges (as ParaView shares one lookup table per array), unless a range is given.
+pub fn input_color_sources(
+    inputs: &[(&Mesh, ViewSpec)],
+) -> Result<Vec<ColorSource>, PictureError> {
+    let choices = inputs
+        .iter()
+        .enumerate()
+        .map(|(i, (m, s))| {
+            color_choice(m, s).map_err(|source| PictureError::Framing {
+                input: Some(i),
+                source,
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let key = |c: &ColorChoice| match c {
+        ColorChoice::Field {
+            name, component, ..
+        } => Some((name.clone(), *component)),
+        ColorChoice::Done(_) => None,
+    };
+    let mut shared: Vec<((String, Component), (f64, f64))> = Vec::new();
+    for c in &choices {
+        if let (Some(k), ColorChoice::Field { data_range, .. }) = (key(c), c) {
+            match shared.iter_mut().find(|(sk, _)| *sk == k) {
+                Some((_, r)) => *r = (r.0.min(data_range.0), r.1.max(data_range.1)),
+                None => shared.push((k, *data_range)),
+            }
+        }
+    }
+    choices
+        .into_iter()
+        .zip(inputs)
+        .enumerate()
+        .map(|(i, (c, (_, spec)))| {
+            let range = key(&c).and_then(|k| shared.iter().find(|(sk, _)| *sk == k).map(|x| x.1));
+            c.resolve(spec, range).map_err(|source| PictureError::Framing {
+                input: Some(i),
+                source,
+            })
+        })
+        .collect()
+}
+
+/// The scene of several inputs drawn together, each with its own view spec (the shared one with
+/// its [`InputStyle`] applied): the camera frames the union of every input's bounds (as
+/// [`combine`] would), each input is built into its own scene ([`prepare`], the scene stage,
+/// [`dress_scene`]), and the scenes are joined by [`crate::raster::DeviceScene::concat`] in the
+/// order given. The shared view decides everything but the colour, opacity and edges. With the
+/// same choices for every input, the image is the one of the [`combine`]d mesh, byte for byte
+/// (edges and lines aside: there each input's edges follow its own lines).
+pub fn scene_of_inputs(
+    inputs: &[(&Mesh, ViewSpec)],
+    spec: &ViewSpec,
+) -> Result<(Scene, RenderOptions), PictureError> {
+    let shared = |source| PictureError::Framing {
+        input: None,
+        source,
+    };
+    spec.validate().map_err(shared)?;
+    for (i, (_, s)) in inputs.iter().enumerate() {
+        s.validate().map_err(|source| PictureError::Framing {
+            input: Some(i),
+            source,
+        })?;
+    }
+    let meshes: Vec<&Mesh> = inputs.iter().map(|(m, _)| *m).collect();
+    let frame = union_frame(&meshes).ok_or(shared(FramingError::Empty))?;
+    let colors = input_color_sources(inputs)?;
+    let mut scenes = Vec::with_capacity(inputs.len());
+    let mut render = None;
+    for (i, ((mesh, ispec), colors)) in inputs.iter().zip(colors).enumerate() {
+        let prepared =
+            prepare_framed(mesh, &frame, colors, ispec).map_err(|source| PictureError::Framing {
+                input: Some(i),
+                source,
+            })?;
+        let mut scene = build_scene(&prepared.mesh, &prepared.scene)
+            .map_err(|source| PictureError::Scene { input: i, source })?;
+        dress_scene(&mut scene, &prepared.mesh, ispec);
+        render.get_or_insert(prepared.render);
+        scenes.push(scene);
+    }
+    let mut render = render.ok_or(shared(FramingError::Empty))?;
+    // One segment width for the whole render: the widest any input asks for.
+    render.line_width = inputs
+        .iter()
+        .map(|(_, s)| s.edges.map_or(s.line_width, |e| e.width))
+        .max()
+        .unwrap_or(render.line_width);
+    let parts: Vec<crate::raster::DeviceScene> =
+        scenes.iter().map(|s| s.device.clone()).collect();
+    let device = crate::raster::DeviceScene::concat(&parts)?;
+    let mut source_ids = Vec::new();
+    let mut stats = crate::scene::SceneStats::default();
+    let mut offset = 0u32;
+    for (s, (m, _)) in scenes.iter().zip(inputs) {
+        source_ids.extend(s.source_ids.iter().map(|k| k.saturating_add(offset)));
+        offset = offset.saturating_add(m.triangles.len() as u32);
+        let t = &s.stats;
+        stats.input_triangles += t.input_triangles;
+        stats.behind_eye += t.behind_eye;
+        stats.nonfinite += t.nonfinite;
+        stats.clamped_scalars += t.clamped_scalars;
+        stats.input_segments += t.input_segments;
+        stats.input_points += t.input_points;
+        stats.dropped_segments += t.dropped_segments;
+        stats.dropped_points += t.dropped_points;
+        stats.computed_normals |= t.computed_normals;
+    }
+    Ok((
+        Scene {
+            device,
+            source_ids,
+            vertex_shading: None,
+            stats,
+        },
+        render,
+    ))
 }
 
 /// The built-in demo scene's mesh: an isosurface of a smooth procedural field, made in memory.

@@ -6,6 +6,7 @@ pub mod course;
 pub mod diff;
 pub mod generate;
 pub mod info;
+pub mod inputs;
 pub mod movie;
 pub mod output;
 pub mod render;

@@ -287,10 +287,9 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
             |i| -> anyhow::Result<_> {
                 let spec = view.spec(Some((i, frames)));
                 let prepared = prepare(&mesh, &spec)?;
-                Ok((
-                    build_scene(&prepared.mesh, &prepared.scene)?,
-                    prepared.render,
-                ))
+                let mut scene = build_scene(&prepared.mesh, &prepared.scene)?;
+                meshshot_core::framing::dress_scene(&mut scene, &prepared.mesh, &spec);
+                Ok((scene, prepared.render))
             },
             progress.as_ref(),
         )

@@ -5,9 +5,11 @@ use super::output::{check_image_memory, check_image_output, warn_if_empty};
 use super::stages::Stages;
 use anyhow::{bail, Context};
 use meshshot_core::framing::{
-    clamped_scalars, combine, parse_vec3, prepare, scalar_bar_source, CameraSpec, FramingError,
-    MapName, ProjectionKind, ViewPreset, ViewSpec,
+    clamped_scalars, combine, dress_scene, input_color_sources, parse_vec3, prepare,
+    scalar_bar_source, scene_of_inputs, CameraSpec, EdgeStyle, FramingError, InputStyle, MapName,
+    PictureError, ProjectionKind, ViewPreset, ViewSpec,
 };
+use meshshot_core::scene::ColorSource;
 use meshshot_core::io::image::PngCompression;
 use meshshot_core::overlay::{text_color_for, BarPosition, Overlay, ScalarBar};
 use meshshot_core::scene::{build_scene, ShadingMode};
@@ -123,6 +125,19 @@ pub struct ViewArgs {
     /// Grid cells per axis of the demo isosurface (used when there is no input).
     #[arg(long, default_value_t = 96)]
     pub resolution: usize,
+    /// Draw each cell's edges over the surface (ParaView's "Surface With Edges": a polygon's
+    /// own edges, not its triangulation's), depth-tested and lifted towards the viewer by the
+    /// surface's depth slope; in COLOR (default ParaView's 0,0,128). Put it after the inputs
+    /// or give it a value (`--edges=black`).
+    #[arg(long, value_name = "COLOR", num_args = 0..=1)]
+    pub edges: Option<Option<Color>>,
+    /// Width of the edges in pixels; with edges, every segment is drawn this wide (the mesh's
+    /// own lines too).
+    #[arg(long, value_name = "PX", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub edge_width: u32,
+    /// Opacity of the meshes, 0 to 1 (1: opaque); `--input FILE:opacity=A` sets one input's.
+    #[arg(long, value_name = "A", default_value_t = 1.0, value_parser = super::inputs::parse_opacity)]
+    pub opacity: f64,
 }
 
 /// The option a view error is about, for the message.
@@ -138,6 +153,8 @@ pub fn framing_hint(e: &FramingError) -> Option<&'static str> {
             "zoom" => "--zoom",
             "parallel_scale" => "--parallel-scale",
             "ssaa" => "--ssaa",
+            "opacity" => "--opacity",
+            "edge_width" => "--edge-width",
             _ => "--camera",
         },
         FramingError::LogScale { .. } | FramingError::LogScaleCourse => {
@@ -198,6 +215,11 @@ impl ViewArgs {
             transparent: self.background == Background::Transparent,
             line_width: self.line_width,
             point_size: self.point_size,
+            edges: self.edges.map(|c| EdgeStyle {
+                color: c.map_or(EdgeStyle::default().color, |c| c.0),
+                width: self.edge_width,
+            }),
+            opacity: self.opacity,
         }
     }
 
@@ -231,6 +253,11 @@ pub struct RenderArgs {
     /// Input meshes (any format `meshshot info` reads; `-`: standard input), drawn together in
     /// the order given and framed as one. None: the demo scene.
     pub input: Vec<PathBuf>,
+    /// One more input with options of its own, drawn after the positional inputs (repeat it;
+    /// in the order given): FILE[:color=C][:color-by=ARRAY][:opacity=A][:edges=COLOR|off].
+    /// Inputs coloured by arrays of one name share one colour map over their joint range.
+    #[arg(long = "input", id = "input_with_options", value_name = "FILE[:key=value...]")]
+    pub inputs: Vec<super::inputs::InputArg>,
     /// Output image (.png, .pnm or .ppm), in a folder that exists.
     #[arg(short, long, default_value = "meshshot.png")]
     pub output: PathBuf,
@@ -303,7 +330,14 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
     let ssaa = args.picture.ssaa;
     check_image_memory(args.view.size.width * ssaa, args.view.size.height * ssaa, 1)?;
     let mut stages = Stages::default();
+    let spec = ViewSpec {
+        ssaa,
+        ..args.view.spec(None)
+    };
     let t = Instant::now();
+    if !args.inputs.is_empty() {
+        return run_inputs(&args, &spec, stages, t);
+    }
     let mesh = if args.input.is_empty() {
         args.view.load(None)?
     } else {
@@ -315,13 +349,9 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
         combine(&meshes).map_err(with_hint)?
     };
     stages.read = t.elapsed();
-    let spec = ViewSpec {
-        ssaa,
-        ..args.view.spec(None)
-    };
     let t = Instant::now();
     let prepared = prepare(&mesh, &spec).map_err(with_hint)?;
-    let scene = build_scene(&prepared.mesh, &prepared.scene).with_context(|| {
+    let mut scene = build_scene(&prepared.mesh, &prepared.scene).with_context(|| {
         let names: Vec<String> = args.input.iter().map(|p| p.display().to_string()).collect();
         if names.is_empty() {
             "building the scene".to_string()
@@ -329,9 +359,95 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
             format!("{}: building the scene", names.join(", "))
         }
     })?;
+    dress_scene(&mut scene, &prepared.mesh, &spec);
     stages.setup = t.elapsed();
-    let fb = stages.render(&scene, &prepared.render, args.plain, args.threads);
-    let overlay = overlay_for(&args, &mesh, &spec)?;
+    let bar = || scalar_bar_source(&mesh, &spec).map_err(with_hint);
+    finish(&args, &spec, &scene, &prepared.render, stages, bar)?;
+    if let Some((n, lo, hi)) = clamped_scalars(&mesh, &spec).map_err(with_hint)? {
+        if n > 0 {
+            eprintln!(
+                "warning: {n} point scalars outside the colour map's range [{lo}, {hi}] were clamped"
+            );
+        }
+    }
+    eprintln!("wrote {}", args.output.display());
+    Ok(0)
+}
+
+/// `render` with `--input`s: every input (the positional ones with the shared options, then
+/// each `--input` with its own) built into its own scene, framed together, joined in order.
+fn run_inputs(
+    args: &RenderArgs,
+    spec: &ViewSpec,
+    mut stages: Stages,
+    t: Instant,
+) -> anyhow::Result<i32> {
+    let list: Vec<(&std::path::Path, InputStyle)> = args
+        .input
+        .iter()
+        .map(|p| (p.as_path(), InputStyle::default()))
+        .chain(
+            args.inputs
+                .iter()
+                .map(|a| (a.path.as_path(), a.style.clone())),
+        )
+        .collect();
+    let meshes = list
+        .iter()
+        .map(|(p, _)| args.view.load(Some(p)))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    stages.read = t.elapsed();
+    let t = Instant::now();
+    let inputs: Vec<(&meshshot_core::Mesh, ViewSpec)> = meshes
+        .iter()
+        .zip(&list)
+        .map(|(m, (_, style))| (m, style.apply(spec)))
+        .collect();
+    let name = |i: usize| list[i].0.display().to_string();
+    let picture_error = |e: PictureError| -> anyhow::Error {
+        match e {
+            PictureError::Framing {
+                input: None,
+                source,
+            } => with_hint(source),
+            PictureError::Framing {
+                input: Some(i),
+                source,
+            } => with_hint(source).context(name(i)),
+            PictureError::Scene { input, source } => {
+                anyhow::Error::new(source).context(format!("{}: building the scene", name(input)))
+            }
+            other => anyhow::Error::new(other),
+        }
+    };
+    let (scene, render) = scene_of_inputs(&inputs, spec).map_err(picture_error)?;
+    stages.setup = t.elapsed();
+    let bar = || -> anyhow::Result<_> {
+        let sources = input_color_sources(&inputs).map_err(picture_error)?;
+        Ok(sources.into_iter().find_map(|c| match c {
+            ColorSource::Field { name, map, .. } => Some((name, map)),
+            _ => None,
+        }))
+    };
+    finish(args, spec, &scene, &render, stages, bar)?;
+    eprintln!("wrote {}", args.output.display());
+    Ok(0)
+}
+
+/// Renders the scene and writes the picture (with its overlay), the `--stats` report and the
+/// empty-image warning; `bar` gives the scalar bar's array name and map when one is asked for.
+fn finish(
+    args: &RenderArgs,
+    spec: &ViewSpec,
+    scene: &meshshot_core::scene::Scene,
+    render: &meshshot_core::render::RenderOptions,
+    mut stages: Stages,
+    bar: impl FnOnce() -> anyhow::Result<Option<(String, meshshot_core::color_map::ColorMap)>>,
+) -> anyhow::Result<()> {
+    let ssaa = args.picture.ssaa;
+    let transparent = args.view.background == Background::Transparent;
+    let fb = stages.render(scene, render, args.plain, args.threads);
+    let overlay = overlay_for(args, spec, bar)?;
     if ssaa == 1 && !transparent && overlay.is_empty() {
         stages.write(&fb, &args.output, args.compression)?;
     } else {
@@ -344,29 +460,21 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
         stages.write = t.elapsed();
     }
     if args.stats {
-        eprintln!("{}", stages.report(&scene));
+        eprintln!("{}", stages.report(scene));
     }
-    if let Some((n, lo, hi)) = clamped_scalars(&mesh, &spec).map_err(with_hint)? {
-        if n > 0 {
-            eprintln!(
-                "warning: {n} point scalars outside the colour map's range [{lo}, {hi}] were clamped"
-            );
-        }
-    }
-    warn_if_empty(&fb, &scene, " (see --camera)");
-    eprintln!("wrote {}", args.output.display());
-    Ok(0)
+    warn_if_empty(&fb, scene, " (see --camera)");
+    Ok(())
 }
 
 /// The title and scalar bar the options ask for.
 fn overlay_for(
     args: &RenderArgs,
-    mesh: &meshshot_core::Mesh,
     spec: &ViewSpec,
+    bar: impl FnOnce() -> anyhow::Result<Option<(String, meshshot_core::color_map::ColorMap)>>,
 ) -> anyhow::Result<Overlay> {
     let p = &args.picture;
     let scalar_bar = if p.scalar_bar {
-        let Some((title, map)) = scalar_bar_source(mesh, spec).map_err(with_hint)? else {
+        let Some((title, map)) = bar()? else {
             bail!("--scalar-bar: the mesh is not coloured by a scalar (it has a solid colour or a colour array); see --color-by");
         };
         Some(ScalarBar {

@@ -35,6 +35,7 @@
 //! 2 with too few points)"). Isosurfaces of a point scalar are made by [`contour::contour`].
 
 pub mod contour;
+pub mod edges;
 pub mod polygon;
 pub mod structured;
 pub mod volume;

@@ -233,3 +233,179 @@ impl DeviceScene {
         self.triangles.len() + self.segments.len() + self.dots.len()
     }
 }
+
+/// Why [`DeviceScene::concat`] refused its parts.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ConcatError {
+    /// No part was given.
+    #[error("no scenes to join")]
+    Empty,
+    /// The parts are not all of one image size.
+    #[error("scene {part} is {got:?} pixels, the first is {want:?}")]
+    Size {
+        /// The part that differs.
+        part: usize,
+        /// Its width and height.
+        got: (usize, usize),
+        /// The first part's width and height.
+        want: (usize, usize),
+    },
+    /// The parts shade triangles differently (pixel shader, flat colour or face shades).
+    #[error("scene {0} shades its triangles differently from the first")]
+    Shading(usize),
+    /// A part's opacity vector does not have one value per primitive.
+    #[error("scene {0} has an opacity vector of the wrong length")]
+    Opacity(usize),
+    /// The parts together have more points than a `u32` index can address.
+    #[error("the scenes together have more points than meshshot indexes (4294967295)")]
+    TooManyPoints,
+}
+
+impl DeviceScene {
+    /// The parts drawn as one scene, in the global id order: every part's triangles (part by
+    /// part, each in its own order), then every part's segments, then every part's points. The
+    /// points are appended and the indices moved with them; the opacity vectors are joined in
+    /// that order (an opaque part's primitives get 1), or `None` when every part is opaque.
+    ///
+    /// The image of the result is the image of one scene holding the same primitives in that
+    /// order: cell colours are joined when every part has them or none does; when only some do,
+    /// those parts' primitives get points of their own carrying the colours
+    /// [`DeviceScene::triangle`] (and `segment`, `dot`) would give them, so every fragment's
+    /// attributes are unchanged. The parts must agree on the size and the triangle shading.
+    pub fn concat(parts: &[DeviceScene]) -> Result<DeviceScene, ConcatError> {
+        let first = parts.first().ok_or(ConcatError::Empty)?;
+        for (i, p) in parts.iter().enumerate() {
+            if (p.width, p.height) != (first.width, first.height) {
+                return Err(ConcatError::Size {
+                    part: i,
+                    got: (p.width, p.height),
+                    want: (first.width, first.height),
+                });
+            }
+            if p.shader != first.shader
+                || p.flat_color != first.flat_color
+                || p.face_shade.is_some() != first.face_shade.is_some()
+            {
+                return Err(ConcatError::Shading(i));
+            }
+            if p.opacity.as_ref().is_some_and(|o| o.len() != p.primitives()) {
+                return Err(ConcatError::Opacity(i));
+            }
+        }
+        let with_cells = parts.iter().filter(|p| p.cell_colors.is_some()).count();
+        let bake = with_cells != 0 && with_cells != parts.len();
+        let points_of = |p: &DeviceScene| {
+            if bake && p.cell_colors.is_some() {
+                3 * p.triangles.len() + 2 * p.segments.len() + p.dots.len()
+            } else {
+                p.points.len()
+            }
+        };
+        let total = parts
+            .iter()
+            .try_fold(0usize, |acc, p| acc.checked_add(points_of(p)))
+            .filter(|&n| n <= u32::MAX as usize)
+            .ok_or(ConcatError::TooManyPoints)?;
+        let mut out = DeviceScene {
+            width: first.width,
+            height: first.height,
+            points: Vec::with_capacity(total),
+            triangles: Vec::new(),
+            face_shade: first.face_shade.as_ref().map(|_| Vec::new()),
+            segments: Vec::new(),
+            dots: Vec::new(),
+            flat_color: first.flat_color,
+            cell_colors: (with_cells == parts.len()).then(CellColors::default),
+            shader: first.shader,
+            opacity: parts
+                .iter()
+                .any(|p| p.opacity.is_some())
+                .then(Vec::new),
+        };
+        // Each part's base index (its first point in `out.points`) and its own primitives, as
+        // indices into `out.points`.
+        let mut bases = Vec::with_capacity(parts.len());
+        for p in parts {
+            let base = out.points.len() as u32;
+            bases.push(base);
+            if bake && p.cell_colors.is_some() {
+                for i in 0..p.triangles.len() {
+                    out.points.extend_from_slice(&p.triangle(i));
+                }
+                for j in 0..p.segments.len() {
+                    out.points.extend_from_slice(&p.segment(j));
+                }
+                for k in 0..p.dots.len() {
+                    out.points.push(p.dot(k));
+                }
+            } else {
+                out.points.extend_from_slice(&p.points);
+            }
+        }
+        let baked = |p: &DeviceScene| bake && p.cell_colors.is_some();
+        for (p, &base) in parts.iter().zip(&bases) {
+            if baked(p) {
+                let n = p.triangles.len() as u32;
+                out.triangles
+                    .extend((0..n).map(|i| [base + 3 * i, base + 3 * i + 1, base + 3 * i + 2]));
+            } else {
+                out.triangles
+                    .extend(p.triangles.iter().map(|t| t.map(|k| k + base)));
+            }
+            if let (Some(all), Some(own)) = (&mut out.face_shade, &p.face_shade) {
+                all.extend_from_slice(own);
+            }
+        }
+        for (p, &base) in parts.iter().zip(&bases) {
+            if baked(p) {
+                let start = base + 3 * p.triangles.len() as u32;
+                let n = p.segments.len() as u32;
+                out.segments
+                    .extend((0..n).map(|j| [start + 2 * j, start + 2 * j + 1]));
+            } else {
+                out.segments
+                    .extend(p.segments.iter().map(|s| s.map(|k| k + base)));
+            }
+        }
+        for (p, &base) in parts.iter().zip(&bases) {
+            if baked(p) {
+                let start = base + 3 * p.triangles.len() as u32 + 2 * p.segments.len() as u32;
+                out.dots.extend((0..p.dots.len() as u32).map(|k| start + k));
+            } else {
+                out.dots.extend(p.dots.iter().map(|k| k + base));
+            }
+        }
+        if let Some(cells) = &mut out.cell_colors {
+            for p in parts {
+                let own = p.cell_colors.as_ref().expect("every part has cell colours");
+                cells.triangles.extend_from_slice(&own.triangles);
+            }
+            for p in parts {
+                let own = p.cell_colors.as_ref().expect("every part has cell colours");
+                cells.segments.extend_from_slice(&own.segments);
+            }
+            for p in parts {
+                let own = p.cell_colors.as_ref().expect("every part has cell colours");
+                cells.dots.extend_from_slice(&own.dots);
+            }
+        }
+        if let Some(all) = &mut out.opacity {
+            // Triangles, then segments, then points, each part's share in part order.
+            let ranges = |p: &DeviceScene| {
+                let t = p.triangles.len();
+                let s = p.segments.len();
+                [(0, t), (t, t + s), (t + s, t + s + p.dots.len())]
+            };
+            for kind in 0..3 {
+                for p in parts {
+                    let (lo, hi) = ranges(p)[kind];
+                    match &p.opacity {
+                        Some(o) => all.extend_from_slice(&o[lo..hi]),
+                        None => all.extend(std::iter::repeat_n(1.0, hi - lo)),
+                    }
+                }
+            }
+        }
+        Ok(out)
+    }
+}
