@@ -54,7 +54,7 @@ _RENDER_OPTIONS = (
     "contour", "contour_by", "size", "camera", "shading", "color_by", "cmap", "color_map", "range", "light", "ka", "kd",
     "ks", "alpha", "one_sided", "renormalize", "background", "resolution", "threads", "plain",
     "output", "compression", "stats", "line_width", "point_size", "color", "log_scale",
-    "projection", "parallel_scale", "view", "zoom",
+    "projection", "parallel_scale", "view", "zoom", "edges", "edge_width", "opacity",
 )
 
 
@@ -137,6 +137,9 @@ def render(
     parallel_scale=None,
     view=None,
     zoom=1.0,
+    edges=None,
+    edge_width=1,
+    opacity=1.0,
     **more,
 ):
     """Renders a mesh as ``meshshot render`` does, with its defaults; returns the image.
@@ -177,6 +180,10 @@ def render(
         picture's height in world units; default: the mesh fits).
     view: an axis view in place of ``camera``: ``"xy"``, ``"xz"``, ``"yz"``, ``"yx"``, ``"zx"``,
         ``"zy"``, ``"iso"`` (PyVista's conventions); ``zoom`` > 1 is closer.
+    edges: draw each cell's edges over the surface (``--edges``): ``True`` in ParaView's
+        (0, 0, 128), a colour, or ``None`` / ``False`` (default: none); ``edge_width`` pixels
+        wide (1 to 64; every segment of the render takes that width).
+    opacity: 0 to 1 (``--opacity``), the opacity of every primitive (default 1, opaque).
     (Not yet from Python: the command line's ``--ssaa``, ``--background transparent``,
     ``--scalar-bar`` and ``--title``.)
 
@@ -222,6 +229,9 @@ def render(
         parallel_scale=None if parallel_scale is None else float(parallel_scale),
         view=view,
         zoom=float(zoom),
+        edges=edges,
+        edge_width=_count("edge_width", edge_width),
+        opacity=float(opacity),
     )
     if output is not None:
         save_png(image, output, compression=compression)

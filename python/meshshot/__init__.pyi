@@ -80,6 +80,9 @@ def render(
     parallel_scale: Optional[float] = ...,
     view: Optional[str] = ...,
     zoom: float = ...,
+    edges: Union[None, bool, Color] = ...,
+    edge_width: int = ...,
+    opacity: float = ...,
     **more: Any,
 ) -> Image: ...
 def frames(mesh: Any, n: int, **options: Any) -> Iterator[Image]: ...

@@ -1006,7 +1006,8 @@ fn image_array(py: Python<'_>, img: RgbImage) -> PyResult<Bound<'_, PyArray3<u8>
 #[pyfunction]
 #[pyo3(signature = (mesh, *, size, camera, shading, color_by, cmap, range, light, ka, kd, ks,
     alpha, one_sided, renormalize, background, line_width, point_size, resolution, threads, plain,
-    color=None, log_scale=false, projection=None, parallel_scale=None, view=None, zoom=1.0))]
+    color=None, log_scale=false, projection=None, parallel_scale=None, view=None, zoom=1.0,
+    edges=None, edge_width=1, opacity=1.0))]
 #[allow(clippy::too_many_arguments)]
 fn _render<'py>(
     py: Python<'py>,
@@ -1036,8 +1037,15 @@ fn _render<'py>(
     parallel_scale: Option<f64>,
     view: Option<&Bound<'py, PyAny>>,
     zoom: f64,
+    edges: Option<&Bound<'py, PyAny>>,
+    edge_width: u32,
+    opacity: f64,
 ) -> PyResult<(Bound<'py, PyArray3<u8>>, Bound<'py, PyDict>)> {
-    for (name, px) in [("line_width", line_width), ("point_size", point_size)] {
+    for (name, px) in [
+        ("line_width", line_width),
+        ("point_size", point_size),
+        ("edge_width", edge_width),
+    ] {
         if !(1..=64).contains(&px) {
             return Err(bad(py, format!("{name} {px}: must be 1 to 64 pixels")));
         }
@@ -1089,6 +1097,22 @@ fn _render<'py>(
             .map(|v| named_of::<ViewPreset>(py, "view", v))
             .transpose()?,
         zoom,
+        // `edges=True`: ParaView's edge colour; a colour: that one; None / False: no edges.
+        edges: match edges.filter(|e| !e.is_none()) {
+            None => None,
+            Some(e) => match e.extract::<bool>() {
+                Ok(false) => None,
+                Ok(true) => Some(meshshot_core::framing::EdgeStyle {
+                    width: edge_width,
+                    ..Default::default()
+                }),
+                Err(_) => Some(meshshot_core::framing::EdgeStyle {
+                    color: color_of(py, "edges", e)?,
+                    width: edge_width,
+                }),
+            },
+        },
+        opacity,
         ..defaults
     };
     // What needs no mesh is checked first, as the command line does.

@@ -32,15 +32,18 @@ pub const INNER_EDGE_COS: f64 = 0.866_025_403_784_438_6;
 /// the index).
 pub fn cell_edges(mesh: &Mesh) -> Vec<[u32; 2]> {
     let triangles = &mesh.triangles;
-    // One record per triangle side: the unordered pair, then where it appears (triangle, side).
-    let mut sides: Vec<(u32, u32, u32, u8)> = Vec::with_capacity(triangles.len() * 3);
+    // One record per triangle side: the unordered pair packed into one key, then where it
+    // appears (3 * triangle + side), so one sort groups the sides of an edge in order.
+    let mut sides: Vec<(u64, u64)> = Vec::with_capacity(triangles.len() * 3);
     for (t, tri) in triangles.iter().enumerate() {
-        for s in 0..3u8 {
-            let (a, b) = (tri[s as usize], tri[(s as usize + 1) % 3]);
-            sides.push((a.min(b), a.max(b), t as u32, s));
+        for s in 0..3 {
+            let (a, b) = (tri[s], tri[(s + 1) % 3]);
+            let key = (u64::from(a.min(b)) << 32) | u64::from(a.max(b));
+            sides.push((key, 3 * t as u64 + s as u64));
         }
     }
     sides.sort_unstable();
+    let where_of = |at: u64| ((at / 3) as u32, (at % 3) as usize);
     let cell_of = |t: u32| -> u64 {
         match mesh.triangle_cells.get(t as usize) {
             Some(&c) if mesh.triangle_cells.len() == triangles.len() => c as u64,
@@ -66,30 +69,32 @@ pub fn cell_edges(mesh: &Mesh) -> Vec<[u32; 2]> {
         // n1.n2 >= cos |n1||n2|, squared to stay off square roots (d must be positive).
         d > 0.0 && d * d >= INNER_EDGE_COS * INNER_EDGE_COS * (l1 * l2)
     };
-    // The first appearance of each drawn edge: (triangle, side).
-    let mut firsts: Vec<(u32, u8)> = Vec::new();
+    // The first appearance of each drawn edge (3 * triangle + side).
+    let mut firsts: Vec<u64> = Vec::new();
     let mut i = 0;
     while i < sides.len() {
+        let key = sides[i].0;
         let mut j = i + 1;
-        while j < sides.len() && sides[j].0 == sides[i].0 && sides[j].1 == sides[i].1 {
+        while j < sides.len() && sides[j].0 == key {
             j += 1;
         }
         let inner = j - i == 2 && {
-            let (t1, t2) = (sides[i].2, sides[i + 1].2);
+            let (t1, t2) = (where_of(sides[i].1).0, where_of(sides[i + 1].1).0);
             cell_of(t1) == cell_of(t2) && one_plane(t1, t2)
         };
         // A triangle with two equal corners has a side (k, k): nothing to draw.
-        if !inner && sides[i].0 != sides[i].1 {
-            firsts.push((sides[i].2, sides[i].3));
+        if !inner && (key >> 32) != (key & 0xffff_ffff) {
+            firsts.push(sides[i].1);
         }
         i = j;
     }
     firsts.sort_unstable();
     firsts
         .into_iter()
-        .map(|(t, s)| {
+        .map(|at| {
+            let (t, s) = where_of(at);
             let tri = triangles[t as usize];
-            [tri[s as usize], tri[(s as usize + 1) % 3]]
+            [tri[s], tri[(s + 1) % 3]]
         })
         .collect()
 }
