@@ -141,8 +141,8 @@ fn movie_frames_with_edges_equal_render_with_edges() {
         let mut args = vec!["render", s(&mesh), "-o", s(&png), "--camera", &camera];
         args.extend(view);
         ok(&args);
-        let frame = meshshot_core::io::image::read_image(&frames.join(format!("frame{i:04}.png")))
-            .unwrap();
+        let frame =
+            meshshot_core::io::image::read_image(&frames.join(format!("frame{i:04}.png"))).unwrap();
         let render = meshshot_core::io::image::read_image(&png).unwrap();
         assert_eq!(frame, render, "frame {i}");
     }
@@ -162,10 +162,19 @@ fn bad_input_options_are_named() {
         (vec!["--input".to_string(), with("colour=red")], "colour"),
         (vec!["--input".to_string(), with("edges=maybe")], "edges="),
         (vec!["--input".to_string(), with("color-by=nope")], "nope"),
-        (vec!["--opacity".to_string(), "1.5".to_string()], "--opacity"),
-        (vec!["--edge-width".to_string(), "0".to_string()], "--edge-width"),
         (
-            vec!["--input".to_string(), dir.join("missing.vtk").display().to_string()],
+            vec!["--opacity".to_string(), "1.5".to_string()],
+            "--opacity",
+        ),
+        (
+            vec!["--edge-width".to_string(), "0".to_string()],
+            "--edge-width",
+        ),
+        (
+            vec![
+                "--input".to_string(),
+                dir.join("missing.vtk").display().to_string(),
+            ],
             "missing.vtk",
         ),
     ] {

@@ -8,8 +8,8 @@ use crate::camera::{get_camera, Camera};
 use crate::color_map::ColorMap;
 use crate::math::{add, cross, dot, length, normalize, scale, sub, Vec3};
 use crate::mesh::{ArrayKind, Mesh};
-use crate::render::RenderOptions;
 use crate::raster::{RasterVertex, ATTR_R, ATTR_SHADE, ATTR_Z};
+use crate::render::RenderOptions;
 use crate::scene::{
     build_scene, ArraySelector, Association, ColorSource, Component, LightDirection, Projection,
     Scene, SceneOptions, ShadingMode, ViewDirection,
@@ -1096,8 +1096,16 @@ pub fn add_edges(scene: &mut Scene, edges: &[[u32; 2]], style: &EdgeStyle) {
     let mut slope = vec![0.0f64; n];
     for t in &device.triangles {
         let [p0, p1, p2] = t.map(|k| device.points[k as usize]);
-        let (ax, ay, az) = (p1.x - p0.x, p1.y - p0.y, p1.attrs[ATTR_Z] - p0.attrs[ATTR_Z]);
-        let (bx, by, bz) = (p2.x - p0.x, p2.y - p0.y, p2.attrs[ATTR_Z] - p0.attrs[ATTR_Z]);
+        let (ax, ay, az) = (
+            p1.x - p0.x,
+            p1.y - p0.y,
+            p1.attrs[ATTR_Z] - p0.attrs[ATTR_Z],
+        );
+        let (bx, by, bz) = (
+            p2.x - p0.x,
+            p2.y - p0.y,
+            p2.attrs[ATTR_Z] - p0.attrs[ATTR_Z],
+        );
         let det = ax * by - bx * ay;
         if det == 0.0 {
             continue;
@@ -1135,7 +1143,11 @@ pub fn add_edges(scene: &mut Scene, edges: &[[u32; 2]], style: &EdgeStyle) {
             attrs[ATTR_Z] = z + d;
             attrs[ATTR_R..ATTR_R + 3].copy_from_slice(&color);
             attrs[ATTR_SHADE] = 1.0;
-            device.points.push(RasterVertex { x: p.x, y: p.y, attrs });
+            device.points.push(RasterVertex {
+                x: p.x,
+                y: p.y,
+                attrs,
+            });
         }
         device.segments.push([base, base + 1]);
     }
@@ -1255,9 +1267,7 @@ fn union_frame(meshes: &[&Mesh]) -> Option<Mesh> {
 /// Each input's colour source in a picture of several: its own array or colour, where inputs
 /// coloured by arrays of one name and component share one map, over the union of their data
 /// ranges (as ParaView shares one lookup table per array), unless a range is given.
-pub fn input_color_sources(
-    inputs: &[(&Mesh, ViewSpec)],
-) -> Result<Vec<ColorSource>, PictureError> {
+pub fn input_color_sources(inputs: &[(&Mesh, ViewSpec)]) -> Result<Vec<ColorSource>, PictureError> {
     let choices = inputs
         .iter()
         .enumerate()
@@ -1289,10 +1299,11 @@ pub fn input_color_sources(
         .enumerate()
         .map(|(i, (c, (_, spec)))| {
             let range = key(&c).and_then(|k| shared.iter().find(|(sk, _)| *sk == k).map(|x| x.1));
-            c.resolve(spec, range).map_err(|source| PictureError::Framing {
-                input: Some(i),
-                source,
-            })
+            c.resolve(spec, range)
+                .map_err(|source| PictureError::Framing {
+                    input: Some(i),
+                    source,
+                })
         })
         .collect()
 }
@@ -1325,11 +1336,12 @@ pub fn scene_of_inputs(
     let mut scenes = Vec::with_capacity(inputs.len());
     let mut render = None;
     for (i, ((mesh, ispec), colors)) in inputs.iter().zip(colors).enumerate() {
-        let prepared =
-            prepare_framed(mesh, &frame, colors, ispec).map_err(|source| PictureError::Framing {
+        let prepared = prepare_framed(mesh, &frame, colors, ispec).map_err(|source| {
+            PictureError::Framing {
                 input: Some(i),
                 source,
-            })?;
+            }
+        })?;
         let mut scene = build_scene(&prepared.mesh, &prepared.scene)
             .map_err(|source| PictureError::Scene { input: i, source })?;
         dress_scene(&mut scene, &prepared.mesh, ispec);
@@ -1343,8 +1355,7 @@ pub fn scene_of_inputs(
         .map(|(_, s)| s.edges.map_or(s.line_width, |e| e.width))
         .max()
         .unwrap_or(render.line_width);
-    let parts: Vec<crate::raster::DeviceScene> =
-        scenes.iter().map(|s| s.device.clone()).collect();
+    let parts: Vec<crate::raster::DeviceScene> = scenes.iter().map(|s| s.device.clone()).collect();
     let device = crate::raster::DeviceScene::concat(&parts)?;
     let mut source_ids = Vec::new();
     let mut stats = crate::scene::SceneStats::default();

@@ -173,7 +173,10 @@ fn an_edge_behind_a_surface_stays_hidden() {
                 back_edges += 1;
             }
         }
-        assert!(back_edges > 100, "{deg} degrees: back edges outside ({back_edges})");
+        assert!(
+            back_edges > 100,
+            "{deg} degrees: back edges outside ({back_edges})"
+        );
     }
 }
 
@@ -207,7 +210,10 @@ fn two_inputs_joined_equal_the_combined_mesh() {
         let want = render(&one, &r1, RenderPath::Plain);
         let (two, r2) = scene_of_inputs(&[(&a, s.clone()), (&b, s.clone())], &s).unwrap();
         assert_eq!(r1, r2);
-        assert!(two.opacity.is_none(), "every input opaque: no opacity vector");
+        assert!(
+            two.opacity.is_none(),
+            "every input opaque: no opacity vector"
+        );
         for path in [
             RenderPath::Plain,
             RenderPath::Fast { threads: 1 },
@@ -237,8 +243,9 @@ fn cell_colours_of_one_input_keep_their_pixels_when_joined_with_point_colours() 
             .collect(),
     };
     let mut a = grid(4, 0.0, 4.0);
-    a.cell_arrays
-        .push(cells(&a, &|c| [c as f64 / 16.0, 0.5, 1.0 - c as f64 / 16.0]));
+    a.cell_arrays.push(cells(&a, &|c| {
+        [c as f64 / 16.0, 0.5, 1.0 - c as f64 / 16.0]
+    }));
     let b = grid(3, 0.4, 3.0);
     let mut b_cells = b.clone();
     b_cells
@@ -255,7 +262,10 @@ fn cell_colours_of_one_input_keep_their_pixels_when_joined_with_point_colours() 
         ..s.clone()
     };
     let (mixed, r) = scene_of_inputs(&[(&a, s.clone()), (&b, solid)], &s).unwrap();
-    assert!(mixed.cell_colors.is_none(), "mixed parts: colours on the points");
+    assert!(
+        mixed.cell_colors.is_none(),
+        "mixed parts: colours on the points"
+    );
     let (all, r2) = scene_of_inputs(&[(&a, s.clone()), (&b_cells, s.clone())], &s).unwrap();
     assert!(all.cell_colors.is_some());
     let want = render(&all, &r2, RenderPath::Plain);
@@ -495,7 +505,10 @@ fn edges_are_vtk_extract_edges_of_the_cells() {
                 unordered([v[0], v[1], v[2]], [v[3], v[4], v[5]])
             })
             .collect();
-        assert_eq!(got, want, "{name}: meshshot's edges against vtkExtractEdges'");
+        assert_eq!(
+            got, want,
+            "{name}: meshshot's edges against vtkExtractEdges'"
+        );
         assert!(want.len() > 20, "{name}: {} edges", want.len());
     }
 }

@@ -44,7 +44,9 @@ impl std::str::FromStr for InputArg {
         let path_end = starts.first().copied().unwrap_or(s.len());
         let path = &s[..path_end];
         if path.is_empty() {
-            return Err(format!("{s:?}: expected FILE[:key=value...]; the file is missing"));
+            return Err(format!(
+                "{s:?}: expected FILE[:key=value...]; the file is missing"
+            ));
         }
         // A `:word=` in the path is most likely a misspelt key.
         if let Some((_, rest)) = path.rsplit_once(':') {

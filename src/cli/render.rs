@@ -9,9 +9,9 @@ use meshshot_core::framing::{
     scalar_bar_source, scene_of_inputs, CameraSpec, EdgeStyle, FramingError, InputStyle, MapName,
     PictureError, ProjectionKind, ViewPreset, ViewSpec,
 };
-use meshshot_core::scene::ColorSource;
 use meshshot_core::io::image::PngCompression;
 use meshshot_core::overlay::{text_color_for, BarPosition, Overlay, ScalarBar};
+use meshshot_core::scene::ColorSource;
 use meshshot_core::scene::{build_scene, ShadingMode};
 use meshshot_core::text::{Color, Size};
 use std::path::PathBuf;
@@ -256,7 +256,11 @@ pub struct RenderArgs {
     /// One more input with options of its own, drawn after the positional inputs (repeat it;
     /// in the order given): FILE[:color=C][:color-by=ARRAY][:opacity=A][:edges=COLOR|off].
     /// Inputs coloured by arrays of one name share one colour map over their joint range.
-    #[arg(long = "input", id = "input_with_options", value_name = "FILE[:key=value...]")]
+    #[arg(
+        long = "input",
+        id = "input_with_options",
+        value_name = "FILE[:key=value...]"
+    )]
     pub inputs: Vec<super::inputs::InputArg>,
     /// Output image (.png, .pnm or .ppm), in a folder that exists.
     #[arg(short, long, default_value = "meshshot.png")]

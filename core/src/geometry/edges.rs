@@ -125,7 +125,10 @@ mod tests {
         assert_eq!(cell_edges(&quad), vec![[0, 1], [1, 2], [2, 3], [3, 0]]);
         // As two triangle cells, the diagonal is drawn (once, as the first triangle has it).
         let two = mesh(p, vec![[0, 1, 2], [0, 2, 3]], vec![0, 1]);
-        assert_eq!(cell_edges(&two), vec![[0, 1], [1, 2], [2, 0], [2, 3], [3, 0]]);
+        assert_eq!(
+            cell_edges(&two),
+            vec![[0, 1], [1, 2], [2, 0], [2, 3], [3, 0]]
+        );
     }
 
     #[test]

@@ -288,7 +288,10 @@ impl DeviceScene {
             {
                 return Err(ConcatError::Shading(i));
             }
-            if p.opacity.as_ref().is_some_and(|o| o.len() != p.primitives()) {
+            if p.opacity
+                .as_ref()
+                .is_some_and(|o| o.len() != p.primitives())
+            {
                 return Err(ConcatError::Opacity(i));
             }
         }
@@ -317,10 +320,7 @@ impl DeviceScene {
             flat_color: first.flat_color,
             cell_colors: (with_cells == parts.len()).then(CellColors::default),
             shader: first.shader,
-            opacity: parts
-                .iter()
-                .any(|p| p.opacity.is_some())
-                .then(Vec::new),
+            opacity: parts.iter().any(|p| p.opacity.is_some()).then(Vec::new),
         };
         // Each part's base index (its first point in `out.points`) and its own primitives, as
         // indices into `out.points`.
