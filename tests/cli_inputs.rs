@@ -197,3 +197,31 @@ fn bad_input_options_are_named() {
         "sphere.vtk",
     );
 }
+
+#[test]
+fn an_input_with_its_own_edges_equals_the_shared_edges() {
+    // One input: `--input FILE:edges=red` at --edge-width 3 draws what `FILE --edges=red
+    // --edge-width 3` draws, and `:edges=off` what no --edges draws.
+    let dir = tmp("own");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mesh = dir.join("sphere.vtk");
+    meshshot_core::io::vtk_write::write_vtk(&meshshot_core::generate::sphere(6), &mesh, true)
+        .unwrap();
+    let png = |n: &str| dir.join(format!("{n}.png"));
+    let small = ["--size", "80x60"];
+    let run = |name: &str, args: &[&str]| {
+        let out = png(name);
+        let mut all = vec!["render", "-o", s(&out)];
+        all.extend(args);
+        all.extend(small);
+        ok(&all);
+        bytes(&out)
+    };
+    let own = format!("{}:edges=red", s(&mesh));
+    let shared = run("shared", &[s(&mesh), "--edges=red", "--edge-width", "3"]);
+    assert_eq!(run("own", &["--input", &own, "--edge-width", "3"]), shared);
+    let off = format!("{}:edges=off", s(&mesh));
+    let none = run("none", &[s(&mesh)]);
+    assert_eq!(run("off", &["--edges=red", "--input", &off]), none);
+    assert_ne!(shared, none);
+}

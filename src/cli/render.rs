@@ -405,7 +405,14 @@ fn run_inputs(
     let inputs: Vec<(&meshshot_core::Mesh, ViewSpec)> = meshes
         .iter()
         .zip(&list)
-        .map(|(m, (_, style))| (m, style.apply(spec)))
+        .map(|(m, (_, style))| {
+            let mut own = style.apply(spec);
+            // An input's `edges=COLOR` is drawn at --edge-width, with or without --edges.
+            if let Some(e) = &mut own.edges {
+                e.width = args.view.edge_width;
+            }
+            (m, own)
+        })
         .collect();
     let name = |i: usize| list[i].0.display().to_string();
     let picture_error = |e: PictureError| -> anyhow::Error {
