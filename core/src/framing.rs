@@ -803,9 +803,15 @@ pub fn clamped_scalars(
     mesh: &Mesh,
     spec: &ViewSpec,
 ) -> Result<Option<(usize, f64, f64)>, FramingError> {
+    Ok(clamped_by(mesh, color_source(mesh, spec)?))
+}
+
+/// [`clamped_scalars`] for a colour source already chosen (an input of several, whose map may be
+/// shared with the others: see [`input_color_sources`]).
+pub fn clamped_by(mesh: &Mesh, source: ColorSource) -> Option<(usize, f64, f64)> {
     // The values the colour map sees, and the map: a named point scalar (course-style) or any
     // point / cell field by its component (magnitude by default).
-    let (array, component, map) = match color_source(mesh, spec)? {
+    let (array, component, map) = match source {
         ColorSource::Scalar {
             name: Some(name),
             map,
@@ -823,14 +829,12 @@ pub fn clamped_scalars(
             };
             (arrays.iter().find(|a| a.name == name), component, map)
         }
-        _ => return Ok(None),
+        _ => return None,
     };
-    let Some(array) = array else {
-        return Ok(None);
-    };
+    let array = array?;
     if let Component::Index(k) = component {
         if k >= array.components {
-            return Ok(None);
+            return None;
         }
     }
     let (lo, hi) = map.range();
@@ -838,7 +842,7 @@ pub fn clamped_scalars(
         .map(|t| component.value(array.tuple(t)))
         .filter(|v| v.is_nan() || *v < lo || *v > hi)
         .count();
-    Ok(Some((n, lo, hi)))
+    Some((n, lo, hi))
 }
 
 /// `"name" (point arrays: "a", "b"; cell arrays: none)`: what `--color-by` could have named.

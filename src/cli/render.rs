@@ -5,7 +5,7 @@ use super::output::{check_image_memory, check_image_output, warn_if_empty};
 use super::stages::Stages;
 use anyhow::{bail, Context};
 use meshshot_core::framing::{
-    clamped_scalars, combine, dress_scene, input_color_sources, parse_vec3, prepare,
+    clamped_by, clamped_scalars, combine, dress_scene, input_color_sources, parse_vec3, prepare,
     scalar_bar_source, scene_of_inputs, CameraSpec, EdgeStyle, FramingError, InputStyle, MapName,
     PictureError, ProjectionKind, ViewPreset, ViewSpec,
 };
@@ -441,6 +441,15 @@ fn run_inputs(
         }))
     };
     finish(args, spec, &scene, &render, stages, bar)?;
+    let sources = input_color_sources(&inputs).map_err(picture_error)?;
+    for (i, ((mesh, _), source)) in inputs.iter().zip(sources).enumerate() {
+        if let Some((n, lo, hi)) = clamped_by(mesh, source).filter(|c| c.0 > 0) {
+            eprintln!(
+                "warning: {}: {n} point scalars outside the colour map's range [{lo}, {hi}] were clamped",
+                name(i)
+            );
+        }
+    }
     eprintln!("wrote {}", args.output.display());
     Ok(0)
 }

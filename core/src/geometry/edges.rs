@@ -42,7 +42,13 @@ pub fn cell_edges(mesh: &Mesh) -> Vec<[u32; 2]> {
             sides.push((key, 3 * t as u64 + s as u64));
         }
     }
-    sides.sort_unstable();
+    // The keys are unique (each side's place is), so any sort gives the same order.
+    if sides.len() > 1 << 16 {
+        use rayon::slice::ParallelSliceMut;
+        sides.par_sort_unstable();
+    } else {
+        sides.sort_unstable();
+    }
     let where_of = |at: u64| ((at / 3) as u32, (at % 3) as usize);
     let cell_of = |t: u32| -> u64 {
         match mesh.triangle_cells.get(t as usize) {
