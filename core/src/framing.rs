@@ -1130,6 +1130,8 @@ pub fn add_edges(scene: &mut Scene, edges: &[[u32; 2]], style: &EdgeStyle) {
     let color = style.color.map(|b| b as f64 / 255.0);
     let half = style.width as f64 / 2.0 + 1.0;
     let first_new = device.segments.len();
+    device.points.reserve(2 * edges.len());
+    device.segments.reserve(edges.len());
     for &[a, b] in edges {
         let (a, b) = (a as usize, b as usize);
         if a >= n || b >= n {
