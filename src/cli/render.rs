@@ -254,7 +254,7 @@ pub struct RenderArgs {
     /// the order given and framed as one. None: the demo scene.
     pub input: Vec<PathBuf>,
     /// One more input with options of its own, drawn after the positional inputs (repeat it;
-    /// in the order given): FILE[:color=C][:color-by=ARRAY][:opacity=A][:edges=COLOR|off].
+    /// in the order given): `FILE[:color=C][:color-by=ARRAY][:opacity=A][:edges=COLOR|off]`.
     /// Inputs coloured by arrays of one name share one colour map over their joint range.
     #[arg(
         long = "input",
