@@ -129,7 +129,7 @@ pub struct ViewArgs {
     /// own edges, not its triangulation's), depth-tested and lifted towards the viewer by the
     /// surface's depth slope; in COLOR (default ParaView's 0,0,128). Put it after the inputs
     /// or give it a value (`--edges=black`).
-    #[arg(long, value_name = "COLOR", num_args = 0..=1)]
+    #[arg(long, value_name = "COLOR", num_args = 0..=1, value_parser = parse_edge_color)]
     pub edges: Option<Option<Color>>,
     /// Width of the edges in pixels; with edges, every segment is drawn this wide (the mesh's
     /// own lines too).
@@ -513,6 +513,13 @@ fn overlay_for(
             .text_color
             .map(|c| c.0)
             .unwrap_or_else(|| text_color_for(spec.background)),
+    })
+}
+
+/// `--edges`' colour; a value that is no colour is most likely an input that followed the flag.
+fn parse_edge_color(s: &str) -> Result<Color, String> {
+    s.parse::<Color>().map_err(|e| {
+        format!("{e} (an input right after --edges is taken for its colour: put --edges after the inputs, or write --edges=COLOR)")
     })
 }
 
