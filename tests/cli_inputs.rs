@@ -171,6 +171,10 @@ fn bad_input_options_are_named() {
             "--edge-width",
         ),
         (
+            vec!["--edges".to_string(), s(&mesh).to_string()],
+            "put --edges after the inputs",
+        ),
+        (
             vec![
                 "--input".to_string(),
                 dir.join("missing.vtk").display().to_string(),
