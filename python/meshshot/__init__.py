@@ -56,6 +56,7 @@ _RENDER_OPTIONS = (
     "output", "compression", "stats", "line_width", "point_size", "color", "log_scale",
     "projection", "parallel_scale", "view", "zoom", "ssaa", "transparent", "scalar_bar",
     "scalar_bar_position", "scalar_bar_ticks", "title", "text_color", "lighting",
+    "projection", "parallel_scale", "view", "zoom", "edges", "edge_width", "opacity",
 )
 
 
@@ -146,6 +147,9 @@ def render(
     title=None,
     text_color=None,
     lighting="headlight",
+    edges=None,
+    edge_width=1,
+    opacity=1.0,
     **more,
 ):
     """Renders a mesh as ``meshshot render`` does, with its defaults; returns the image.
@@ -195,6 +199,10 @@ def render(
         (``scalar_bar_position``: ``"right"`` or ``"bottom"``; ``scalar_bar_ticks``: 3 to 7).
     title: text along the top edge; text_color: its colour and the bar's (default black or
         white, whichever reads on the background).
+    edges: draw each cell's edges over the surface (``--edges``): ``True`` in ParaView's
+        (0, 0, 128), a colour, or ``None`` / ``False`` (default: none); ``edge_width`` pixels
+        wide (1 to 64; every segment of the render takes that width).
+    opacity: 0 to 1 (``--opacity``), the opacity of every primitive (default 1, opaque).
 
     Returns a ``(height, width, 3)`` uint8 array, top row first (``(height, width, 4)`` when
     ``transparent``). Raises ``MeshshotError``
@@ -247,6 +255,9 @@ def render(
         title=None if title is None else str(title),
         text_color=text_color,
         lighting=lighting,
+        edges=edges,
+        edge_width=_count("edge_width", edge_width),
+        opacity=float(opacity),
     )
     if output is not None:
         save_png(image, output, compression=compression)

@@ -88,6 +88,9 @@ def render(
     title: Optional[str] = ...,
     text_color: Optional[Color] = ...,
     lighting: str = ...,
+    edges: Union[None, bool, Color] = ...,
+    edge_width: int = ...,
+    opacity: float = ...,
     **more: Any,
 ) -> Image: ...
 def frames(mesh: Any, n: int, **options: Any) -> Iterator[Image]: ...

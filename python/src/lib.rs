@@ -1022,7 +1022,7 @@ fn picture_array(py: Python<'_>, p: Picture) -> PyResult<Bound<'_, PyArray3<u8>>
     alpha, one_sided, renormalize, background, line_width, point_size, resolution, threads, plain,
     color=None, log_scale=false, projection=None, parallel_scale=None, view=None, zoom=1.0,
     ssaa=1, transparent=false, scalar_bar=false, scalar_bar_position=None, scalar_bar_ticks=5,
-    title=None, text_color=None, lighting=None))]
+    title=None, text_color=None, lighting=None, edges=None, edge_width=1, opacity=1.0))]
 #[allow(clippy::too_many_arguments)]
 fn _render<'py>(
     py: Python<'py>,
@@ -1060,6 +1060,9 @@ fn _render<'py>(
     title: Option<String>,
     text_color: Option<&Bound<'py, PyAny>>,
     lighting: Option<&Bound<'py, PyAny>>,
+    edges: Option<&Bound<'py, PyAny>>,
+    edge_width: u32,
+    opacity: f64,
 ) -> PyResult<(Bound<'py, PyArray3<u8>>, Bound<'py, PyDict>)> {
     if !(1..=8).contains(&ssaa) {
         return Err(bad(py, format!("ssaa {ssaa}: must be 1 to 8")));
@@ -1078,7 +1081,11 @@ fn _render<'py>(
         Some(c) => Some(color_of(py, "text_color", c)?),
         None => None,
     };
-    for (name, px) in [("line_width", line_width), ("point_size", point_size)] {
+    for (name, px) in [
+        ("line_width", line_width),
+        ("point_size", point_size),
+        ("edge_width", edge_width),
+    ] {
         if !(1..=64).contains(&px) {
             return Err(bad(py, format!("{name} {px}: must be 1 to 64 pixels")));
         }
@@ -1136,6 +1143,22 @@ fn _render<'py>(
             Some(l) => named_of::<LightingPreset>(py, "lighting", l)?,
             None => LightingPreset::default(),
         },
+        // `edges=True`: ParaView's edge colour; a colour: that one; None / False: no edges.
+        edges: match edges.filter(|e| !e.is_none()) {
+            None => None,
+            Some(e) => match e.extract::<bool>() {
+                Ok(false) => None,
+                Ok(true) => Some(meshshot_core::framing::EdgeStyle {
+                    width: edge_width,
+                    ..Default::default()
+                }),
+                Err(_) => Some(meshshot_core::framing::EdgeStyle {
+                    color: color_of(py, "edges", e)?,
+                    width: edge_width,
+                }),
+            },
+        },
+        opacity,
     };
     // What needs no mesh is checked first, as the command line does.
     spec.validate().map_err(|e| framing_err(py, &e))?;

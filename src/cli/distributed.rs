@@ -414,7 +414,9 @@ pub fn read_share(
         .extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("pvtu") || e.eq_ignore_ascii_case("pvtp"));
-    if !summary || view.contour.is_some() {
+    // Edges follow all of a mesh's own segments in one process, which pieces read apart
+    // cannot number alike: with --edges every rank reads the whole file instead.
+    if !summary || view.contour.is_some() || view.edges.is_some() {
         return Ok(None);
     }
     JOB.with(|j| {

@@ -8,6 +8,7 @@ pub mod diff;
 pub mod distributed;
 pub mod generate;
 pub mod info;
+pub mod inputs;
 pub mod movie;
 pub mod output;
 pub mod render;

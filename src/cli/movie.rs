@@ -7,7 +7,7 @@ use crate::cli::render::{overlay_for, with_hint, Background, PictureArgs, ViewAr
 use anyhow::bail;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use meshshot_core::course::{self, Edition};
-use meshshot_core::framing::{prepare, CameraSpec, ViewSpec};
+use meshshot_core::framing::{prepare, scalar_bar_source, CameraSpec, ViewSpec};
 use meshshot_core::io::image::PngCompression;
 use meshshot_core::movie::{
     run_movie, run_movie_finished, FrameFinish, FramePattern, FrameRate, MovieError, MovieJob,
@@ -307,7 +307,9 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         let finish = FrameFinish {
             ssaa,
             transparent,
-            overlay: overlay_for(&args.picture, &mesh, &spec0)?,
+            overlay: overlay_for(&args.picture, &spec0, || {
+                scalar_bar_source(&mesh, &spec0).map_err(with_hint)
+            })?,
         };
         run_movie_finished(
             &job,
@@ -315,10 +317,9 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
             |i| -> anyhow::Result<_> {
                 let spec = spec_of(i);
                 let prepared = prepare(&mesh, &spec)?;
-                Ok((
-                    build_scene(&prepared.mesh, &prepared.scene)?,
-                    prepared.render,
-                ))
+                let mut scene = build_scene(&prepared.mesh, &prepared.scene)?;
+                meshshot_core::framing::dress_scene(&mut scene, &prepared.mesh, &spec);
+                Ok((scene, prepared.render))
             },
             progress.as_ref(),
         )
