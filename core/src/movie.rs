@@ -913,68 +913,114 @@ impl Timers {
     }
 }
 
+/// What one worker's frame needs besides the mesh, kept from frame to frame: a one-thread
+/// renderer (its pools), the scene, the colour bytes and the flipped image. A fresh page costs
+/// about 2 µs here, and on a worker thread glibc maps a large block afresh for every frame (its
+/// threads' heaps hold at most 64 MB), so a 4M-triangle scene built anew was ~39k faults a frame.
+struct FrameKit {
+    renderer: Renderer,
+    scene: Scene,
+    /// The render's colour bytes, row 0 at the bottom.
+    rgb: Vec<u8>,
+    /// The same rows top first, for the encoder.
+    image: Vec<u8>,
+}
+
+impl FrameKit {
+    fn new() -> FrameKit {
+        FrameKit {
+            renderer: Renderer::single_threaded(Simd::Auto),
+            scene: Scene::default(),
+            rgb: Vec::new(),
+            image: Vec::new(),
+        }
+    }
+}
+
 /// Builds, renders and (for sequences) writes one frame; for ordered sinks, returns its payload.
 struct FrameMaker<'a, F> {
     job: &'a MovieJob,
     frame_scene: &'a F,
     timers: Timers,
-    /// One-thread renderers, one per worker at a time: each frame takes one and gives it back,
-    /// so its memory pools stay warm from frame to frame (a fresh page costs about 2 µs here).
-    renderers: Mutex<Vec<Renderer>>,
+    /// One kit per worker at a time: each frame takes one and gives it back, so its memory
+    /// stays warm from frame to frame.
+    kits: Mutex<Vec<FrameKit>>,
 }
 
 impl<F, E> FrameMaker<'_, F>
 where
-    F: Fn(i64) -> Result<(Scene, RenderOptions), E> + Sync,
+    F: Fn(i64, &mut Scene) -> Result<RenderOptions, E> + Sync,
     E: Into<BoxError>,
 {
     fn make(&self, frame: i64) -> Result<Option<Payload>, MovieError> {
-        let t = Instant::now();
-        let (scene, render_opts) = (self.frame_scene)(frame).map_err(|e| MovieError::Scene {
-            frame,
-            source: e.into(),
-        })?;
-        let t_scene = t.elapsed();
-        let renderer = self
-            .renderers
+        let mut kit = self
+            .kits
             .lock()
             .ok()
-            .and_then(|mut r| r.pop())
-            .unwrap_or_else(|| Renderer::single_threaded(Simd::Auto));
-        let fb = renderer.render_new(&scene, &render_opts);
-        if let Ok(mut pool) = self.renderers.lock() {
-            pool.push(renderer);
+            .and_then(|mut k| k.pop())
+            .unwrap_or_else(FrameKit::new);
+        let made = self.make_with(frame, &mut kit);
+        if let Ok(mut pool) = self.kits.lock() {
+            pool.push(kit);
         }
+        made
+    }
+
+    fn make_with(&self, frame: i64, kit: &mut FrameKit) -> Result<Option<Payload>, MovieError> {
+        let t = Instant::now();
+        let render_opts =
+            (self.frame_scene)(frame, &mut kit.scene).map_err(|e| MovieError::Scene {
+                frame,
+                source: e.into(),
+            })?;
+        let t_scene = t.elapsed();
+        kit.renderer
+            .render_rgb(&kit.scene, &render_opts, &mut kit.rgb);
         let t_render = t.elapsed() - t_scene;
-        drop(scene);
-        self.timers.width.store(fb.width, Ordering::Relaxed);
-        self.timers.height.store(fb.height, Ordering::Relaxed);
+        let (width, height) = (kit.scene.width, kit.scene.height);
+        self.timers.width.store(width, Ordering::Relaxed);
+        self.timers.height.store(height, Ordering::Relaxed);
+        // The rows top first, into the kit's image buffer (lent to the encoder, then returned).
+        let stride = 3 * width;
+        let mut flipped = std::mem::take(&mut kit.image);
+        flipped.clear();
+        if stride > 0 {
+            for row in kit.rgb.chunks_exact(stride).rev() {
+                flipped.extend_from_slice(row);
+            }
+        }
+        let img = RgbImage {
+            width,
+            height,
+            rgb: flipped,
+        };
         let payload = match &self.job.sink {
             Sink::Discard => None,
             Sink::Sequence { dir, pattern } => {
                 let path = dir.join(pattern.name(frame));
-                let img = RgbImage::from_framebuffer(&fb);
-                write_image(&img, &path, self.job.compression)
-                    .map_err(|source| MovieError::WriteFrame { frame, source })?;
+                let written = write_image(&img, &path, self.job.compression);
+                kit.image = img.rgb;
+                written.map_err(|source| MovieError::WriteFrame { frame, source })?;
                 None
             }
             Sink::Apng { path, .. } => {
-                let img = RgbImage::from_framebuffer(&fb);
                 let mut png = Vec::with_capacity(img.rgb.len() / 4);
                 let encode_err = |message: String| MovieError::Encode {
                     frame,
                     file: path.display().to_string(),
                     message,
                 };
-                encode_png(&img, self.job.compression, &mut png)
-                    .map_err(|e| encode_err(e.to_string()))?;
+                let encoded = encode_png(&img, self.job.compression, &mut png);
+                kit.image = img.rgb;
+                encoded.map_err(|e| encode_err(e.to_string()))?;
                 let (ihdr, idat) = png_ihdr_and_idat(&png).map_err(encode_err)?;
                 Some(Payload::Png { ihdr, idat })
             }
+            // The writer thread keeps these bytes: a fresh buffer each frame.
             Sink::Ffmpeg { .. } => Some(Payload::Raw {
-                width: fb.width,
-                height: fb.height,
-                rgb: RgbImage::from_framebuffer(&fb).rgb,
+                width,
+                height,
+                rgb: img.rgb,
             }),
         };
         Timers::add(&self.timers.scene, t_scene);
@@ -993,6 +1039,31 @@ pub fn run_movie<F, E>(
 ) -> Result<MovieReport, MovieError>
 where
     F: Fn(i64) -> Result<(Scene, RenderOptions), E> + Sync,
+    E: Into<BoxError>,
+{
+    run_movie_reusing(
+        job,
+        |i, scene: &mut Scene| -> Result<RenderOptions, E> {
+            let (made, opts) = frame_scene(i)?;
+            *scene = made;
+            Ok(opts)
+        },
+        progress,
+    )
+}
+
+/// [`run_movie`] with a scene function that fills the worker's scene in place: `frame_scene(i,
+/// scene)` builds frame `i` into `scene` (with [`crate::scene::build_scene_into`], which keeps
+/// the previous frame's memory) and returns its render options. Each worker keeps its scene,
+/// renderer and image buffers from frame to frame, so a movie touches no fresh memory after
+/// each worker's first frame.
+pub fn run_movie_reusing<F, E>(
+    job: &MovieJob,
+    frame_scene: F,
+    progress: &dyn Progress,
+) -> Result<MovieReport, MovieError>
+where
+    F: Fn(i64, &mut Scene) -> Result<RenderOptions, E> + Sync,
     E: Into<BoxError>,
 {
     let t0 = Instant::now();
@@ -1033,7 +1104,7 @@ where
             job,
             frame_scene: &frame_scene,
             timers: Timers::default(),
-            renderers: Mutex::new(Vec::new()),
+            kits: Mutex::new(Vec::new()),
         };
         let work = Work {
             maker: &maker,
@@ -1063,7 +1134,7 @@ struct Work<'a, F> {
 
 impl<F, E> Work<'_, F>
 where
-    F: Fn(i64) -> Result<(Scene, RenderOptions), E> + Sync,
+    F: Fn(i64, &mut Scene) -> Result<RenderOptions, E> + Sync,
     E: Into<BoxError>,
 {
     /// Sequences and discard: each worker finishes its frames itself. No writer time.
@@ -1223,7 +1294,7 @@ struct FfmpegWriter {
 impl OrderedWriter {
     fn open<F, E>(job: &MovieJob, total: usize, frame_scene: &F) -> Result<Self, MovieError>
     where
-        F: Fn(i64) -> Result<(Scene, RenderOptions), E> + Sync,
+        F: Fn(i64, &mut Scene) -> Result<RenderOptions, E> + Sync,
         E: Into<BoxError>,
     {
         match &job.sink {
@@ -1241,7 +1312,8 @@ impl OrderedWriter {
             }
             Sink::Ffmpeg { path, bin, fps } => {
                 // The frame size, from the first frame's scene.
-                let (scene, _) = frame_scene(job.first).map_err(|e| MovieError::Scene {
+                let mut scene = Scene::default();
+                frame_scene(job.first, &mut scene).map_err(|e| MovieError::Scene {
                     frame: job.first,
                     source: e.into(),
                 })?;
@@ -1628,5 +1700,68 @@ mod tests {
         job.last = i64::MAX - 1;
         job.frames = i64::MAX;
         assert_eq!(job.planned().take(2).collect::<Vec<_>>(), [5, 9]);
+    }
+}
+
+#[cfg(test)]
+mod reuse_tests {
+    use super::*;
+    use crate::framing::{general_options, CameraSpec, ViewSpec};
+    use crate::io::image::read_image;
+    use crate::render::{render, RenderPath};
+    use crate::scene::{build_scene, build_scene_into};
+
+    /// Frames made by workers that keep their scene, renderer and buffers (`run_movie_reusing`,
+    /// two sizes alternating so that every reused buffer changes size) are the frames the plain
+    /// path renders one by one from fresh scenes.
+    #[test]
+    fn reused_scenes_and_buffers_give_single_renders() {
+        let mesh = crate::generate::sphere(10);
+        let frames = 8;
+        let options = |i: i64| {
+            let (w, h) = if i % 2 == 0 { (40, 30) } else { (23, 37) };
+            let spec = ViewSpec {
+                width: w,
+                height: h,
+                camera: CameraSpec::Orbit { frame: i, frames },
+                ..ViewSpec::default()
+            };
+            general_options(&mesh, &spec).unwrap()
+        };
+        let dir = std::env::temp_dir().join(format!("meshshot-reuse-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut job = MovieJob::new(
+            frames,
+            Sink::Sequence {
+                dir: dir.clone(),
+                pattern: FramePattern::parse("f%02d.pnm").unwrap(),
+            },
+        );
+        job.threads = 2;
+        let report = run_movie_reusing(
+            &job,
+            |i, scene| -> Result<RenderOptions, BoxError> {
+                let (opts, render_opts) = options(i);
+                build_scene_into(scene, &mesh, &opts)?;
+                Ok(render_opts)
+            },
+            &NoProgress,
+        )
+        .unwrap();
+        assert_eq!(report.rendered, frames as usize);
+        for i in 0..frames {
+            let (opts, render_opts) = options(i);
+            let scene = build_scene(&mesh, &opts).unwrap();
+            let want = RgbImage::from_framebuffer(&render(&scene, &render_opts, RenderPath::Plain));
+            let got = read_image(&dir.join(format!("f{i:02}.pnm"))).unwrap();
+            assert_eq!(
+                (got.width, got.height),
+                (want.width, want.height),
+                "frame {i}"
+            );
+            assert!(got.rgb == want.rgb, "frame {i} differs");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

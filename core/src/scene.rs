@@ -853,37 +853,56 @@ impl Lighting {
     }
 }
 
-/// `f(i)` for every `i` in `0..n`, on the calling thread when `n` is small, else in parallel
-/// (rayon writes each result in place: no temporary, no unsafe).
-fn map_indices<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+/// `f(i)` for every `i` in `0..n` into `out`, whose allocation is reused: on the calling thread
+/// when `n` is small, else in parallel (rayon writes each result in place: no temporary, no
+/// unsafe).
+fn map_indices_into<T: Send>(out: &mut Vec<T>, n: usize, f: impl Fn(usize) -> T + Sync + Send) {
     if n < PAR_MIN {
-        (0..n).map(f).collect()
+        out.clear();
+        out.extend((0..n).map(f));
     } else {
-        let mut out = Vec::new();
         (0..n)
             .into_par_iter()
             .with_min_len(CHUNK)
             .map(f)
-            .collect_into_vec(&mut out);
-        out
+            .collect_into_vec(out);
     }
 }
 
-/// The point pass's result: every point and its flags, and the union of all flags.
-struct PointPass {
-    points: Vec<RasterVertex>,
-    flags: Vec<u8>,
-    all_flags: u8,
+/// `f(i)` for every `i` in `0..n`, in a new vector.
+fn map_indices<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    let mut out = Vec::new();
+    map_indices_into(&mut out, n, f);
+    out
 }
 
-/// Every point's device position, colour, normal and (Gouraud) shade, and its flags.
+/// A point the point pass could not map (at or behind the eye, or a non-finite device
+/// position): the pass writes NaN for its x, and a mapped point's x is finite
+/// (`DeviceMap::map` returns finite coordinates only), so this is `PT_NO_DEVICE`.
+#[inline]
+fn unmapped(v: &RasterVertex) -> bool {
+    v.x.is_nan()
+}
+
+/// A point that cannot be drawn: unmapped, or a non-finite attribute (`PT_NONFINITE`, which
+/// every unmapped point also has).
+#[inline]
+fn undrawable(v: &RasterVertex) -> bool {
+    !v.is_finite()
+}
+
+/// Every point's device position, colour, normal and (Gouraud) shade, written into `points`
+/// (its allocation reused from the previous frame). Returns the union of the points' flags;
+/// each point's own flags are read back from its vertex ([`unmapped`], [`undrawable`]) or,
+/// for a clamped scalar, from its colour, so no per-point array is kept.
 fn point_pass(
     mesh: &Mesh,
     opts: &SceneOptions,
     colors: &PointColors,
     normals: &Normals,
     lighting: &Lighting,
-) -> PointPass {
+    points: &mut Vec<RasterVertex>,
+) -> u8 {
     let device = DeviceMap::new(opts);
     let per_vertex = opts.shading == ShadingMode::Gouraud;
     let point = |i: usize| -> (RasterVertex, u8) {
@@ -910,44 +929,51 @@ fn point_pass(
         (v, flags)
     };
     let n = mesh.positions.len();
-    let mut flags = vec![0u8; n];
-    let mut points = Vec::new();
-    let point_and_flag = |(i, f): (usize, &mut u8)| {
-        let (v, fl) = point(i);
-        *f = fl;
-        v
-    };
+    points.clear();
     if n < PAR_MIN {
-        points = flags.iter_mut().enumerate().map(point_and_flag).collect();
-    } else {
-        // Each point written in place by rayon, its flags beside it (one pass, no temporary).
-        flags
-            .par_iter_mut()
-            .enumerate()
-            .with_min_len(CHUNK)
-            .map(point_and_flag)
-            .collect_into_vec(&mut points);
+        let mut all = 0;
+        points.extend((0..n).map(|i| {
+            let (v, f) = point(i);
+            all |= f;
+            v
+        }));
+        return all;
     }
-    let all_flags = flags.iter().fold(0, |a, f| a | f);
-    PointPass {
-        points,
-        flags,
-        all_flags,
-    }
+    points.reserve(n);
+    // Each point written in place by rayon, chunk by chunk, the chunk's flags folded beside it.
+    let all = points.spare_capacity_mut()[..n]
+        .par_chunks_mut(CHUNK)
+        .enumerate()
+        .map(|(k, chunk)| {
+            let mut all = 0;
+            for (j, slot) in chunk.iter_mut().enumerate() {
+                let (v, f) = point(k * CHUNK + j);
+                slot.write(v);
+                all |= f;
+            }
+            all
+        })
+        .reduce(|| 0, |a, b| a | b);
+    // SAFETY: the chunks cover `0..n` and every slot of each was written above.
+    unsafe { points.set_len(n) };
+    all
 }
 
-/// The triangles that can be drawn and their mesh indices; counts the others in `stats`.
+/// The triangles that can be drawn and their mesh indices, into `triangles` and `source_ids`
+/// (their allocations reused); counts the others in `stats`.
 fn triangle_pass(
     mesh: &Mesh,
     opts: &SceneOptions,
-    pass: &PointPass,
+    points: &[RasterVertex],
+    all_flags: u8,
     stats: &mut SceneStats,
-) -> Result<(Vec<[u32; 3]>, Vec<u32>), SceneError> {
-    let n = mesh.positions.len();
+    (triangles, source_ids): (&mut Vec<[u32; 3]>, &mut Vec<u32>),
+) -> Result<(), SceneError> {
+    let n = points.len();
     let nt = mesh.triangles.len();
     // Every point drawable (the common case): all triangles are kept, copied in parallel once
     // their largest index is known to be in range (otherwise the loop below reports it).
-    if pass.all_flags & (PT_NO_DEVICE | PT_NONFINITE) == 0 {
+    if all_flags & (PT_NO_DEVICE | PT_NONFINITE) == 0 {
         let top = |t: &[u32; 3]| t[0].max(t[1]).max(t[2]);
         let largest = if nt < PAR_MIN {
             mesh.triangles.iter().map(top).max()
@@ -955,23 +981,22 @@ fn triangle_pass(
             mesh.triangles.par_iter().with_min_len(CHUNK).map(top).max()
         };
         if largest.is_none_or(|k| (k as usize) < n) {
-            let ids = map_indices(nt, |i| i as u32);
-            let triangles = if nt < PAR_MIN {
-                mesh.triangles.clone()
+            map_indices_into(source_ids, nt, |i| i as u32);
+            if nt < PAR_MIN {
+                triangles.clear();
+                triangles.extend_from_slice(&mesh.triangles);
             } else {
-                let mut t = Vec::new();
                 mesh.triangles
                     .par_iter()
                     .with_min_len(CHUNK)
                     .copied()
-                    .collect_into_vec(&mut t);
-                t
-            };
-            return Ok((triangles, ids));
+                    .collect_into_vec(triangles);
+            }
+            return Ok(());
         }
     }
-    let mut triangles = Vec::with_capacity(nt);
-    let mut source_ids = Vec::with_capacity(nt);
+    triangles.clear();
+    source_ids.clear();
     for (id, tri) in mesh.triangles.iter().enumerate() {
         if let Some(&index) = tri.iter().find(|&&k| k as usize >= n) {
             return Err(SceneError::IndexOutOfRange {
@@ -980,8 +1005,8 @@ fn triangle_pass(
                 points: n,
             });
         }
-        let f = tri.map(|k| pass.flags[k as usize]);
-        if f.iter().any(|f| f & PT_NO_DEVICE != 0) {
+        let corners = tri.map(|k| &points[k as usize]);
+        if corners.iter().any(|v| unmapped(v)) {
             // Behind the eye (camera) or not finite.
             let behind = matches!(opts.projection, Projection::Camera(_))
                 && tri
@@ -994,68 +1019,72 @@ fn triangle_pass(
             }
             continue;
         }
-        if f.iter().any(|f| f & PT_NONFINITE != 0) {
+        if corners.iter().any(|v| undrawable(v)) {
             stats.nonfinite += 1;
             continue;
         }
         triangles.push(*tri);
         source_ids.push(id as u32);
     }
-    Ok((triangles, source_ids))
+    Ok(())
 }
 
-/// The kept segments and their mesh indices, and the kept points and theirs.
-type LinesAndPoints = ((Vec<[u32; 2]>, Vec<u32>), (Vec<u32>, Vec<u32>));
+/// The mesh indices of the kept segments and of the kept points.
+type KeptIds = (Vec<u32>, Vec<u32>);
 
-/// The segments and points that can be drawn, and their mesh indices; counts the others.
+/// The segments and points that can be drawn, into `segments` and `dots` (their allocations
+/// reused); returns their mesh indices and counts the others.
 fn line_and_point_pass(
     mesh: &Mesh,
-    pass: &PointPass,
+    points: &[RasterVertex],
     stats: &mut SceneStats,
-) -> Result<LinesAndPoints, SceneError> {
-    let n = mesh.positions.len();
-    let bad = PT_NO_DEVICE | PT_NONFINITE;
+    (segments, dots): (&mut Vec<[u32; 2]>, &mut Vec<u32>),
+) -> Result<KeptIds, SceneError> {
+    let n = points.len();
     let out_of_range = |kind, primitive, index| SceneError::PrimitiveIndexOutOfRange {
         kind,
         primitive,
         index,
         points: n,
     };
-    let (mut segments, mut segment_ids) = (Vec::new(), Vec::new());
+    segments.clear();
+    let mut segment_ids = Vec::new();
     for (id, seg) in mesh.lines.iter().enumerate() {
         if let Some(&index) = seg.iter().find(|&&k| k as usize >= n) {
             return Err(out_of_range("segment", id, index));
         }
-        if seg.iter().any(|&k| pass.flags[k as usize] & bad != 0) {
+        if seg.iter().any(|&k| undrawable(&points[k as usize])) {
             stats.dropped_segments += 1;
             continue;
         }
         segments.push(*seg);
         segment_ids.push(id as u32);
     }
-    let (mut dots, mut dot_ids) = (Vec::new(), Vec::new());
+    dots.clear();
+    let mut dot_ids = Vec::new();
     for (id, &k) in mesh.vertices.iter().enumerate() {
         if k as usize >= n {
             return Err(out_of_range("point", id, k));
         }
-        if pass.flags[k as usize] & bad != 0 {
+        if undrawable(&points[k as usize]) {
             stats.dropped_points += 1;
             continue;
         }
         dots.push(k);
         dot_ids.push(id as u32);
     }
-    Ok(((segments, segment_ids), (dots, dot_ids)))
+    Ok((segment_ids, dot_ids))
 }
 
 /// Flat shading: each triangle's shade from its face normal `(C-A) x (B-A)`, seen from its
-/// centroid.
+/// centroid, into `out` (its allocation reused).
 fn face_shades(
     mesh: &Mesh,
     opts: &SceneOptions,
     lighting: &Lighting,
     triangles: &[[u32; 3]],
-) -> Vec<f64> {
+    out: &mut Vec<f64>,
+) {
     let face = |i: usize| {
         let [a, b, c] = triangles[i].map(|k| mesh.positions[k as usize]);
         let n = crate::normals::face_normal(a, b, c);
@@ -1071,7 +1100,7 @@ fn face_shades(
         )
         .term(opts.term)
     };
-    map_indices(triangles.len(), face)
+    map_indices_into(out, triangles.len(), face);
 }
 
 /// How the scene's pixels are shaded.
@@ -1089,13 +1118,53 @@ fn pixel_shader(opts: &SceneOptions, lighting: &Lighting) -> PixelShader {
     }
 }
 
+impl Default for Scene {
+    /// An empty 0x0 scene: nothing to draw, no memory held (a start for [`build_scene_into`]).
+    fn default() -> Scene {
+        Scene {
+            device: DeviceScene {
+                width: 0,
+                height: 0,
+                points: Vec::new(),
+                triangles: Vec::new(),
+                face_shade: None,
+                segments: Vec::new(),
+                dots: Vec::new(),
+                flat_color: false,
+                cell_colors: None,
+                shader: PixelShader::Unlit,
+                opacity: None,
+            },
+            source_ids: Vec::new(),
+            vertex_shading: None,
+            stats: SceneStats::default(),
+        }
+    }
+}
+
 /// Builds the scene: maps every point, colours it, computes its shade when shading per vertex,
 /// and keeps the triangles, segments and points that can be drawn (with one colour each when
 /// colouring by cell data).
 ///
 /// The points and the triangles are processed in parallel (rayon) when there are many; every
 /// value is computed by the same expression as one at a time, so the scene is the same.
+/// For a sequence of frames, [`build_scene_into`] reuses the previous frame's memory.
 pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError> {
+    let mut scene = Scene::default();
+    build_scene_into(&mut scene, mesh, opts)?;
+    Ok(scene)
+}
+
+/// [`build_scene`] into `scene`, replacing all of its contents but keeping its allocations: the
+/// point array, the triangle list and the other large buffers of the previous frame are
+/// overwritten in place, so a frame sequence touches no fresh memory after its first frame
+/// (fresh pages cost about 2 µs each; a 4M-triangle scene is 200 MB). The result is the one
+/// `build_scene` gives. On an error `scene` holds an unspecified (but valid) scene.
+pub fn build_scene_into(
+    scene: &mut Scene,
+    mesh: &Mesh,
+    opts: &SceneOptions,
+) -> Result<(), SceneError> {
     if opts.width == 0 || opts.height == 0 || opts.width > 32768 || opts.height > 32768 {
         return Err(SceneError::BadSize(opts.width, opts.height));
     }
@@ -1111,28 +1180,40 @@ pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError
     stats.computed_normals = matches!(normals, Normals::Computed(_));
     let lighting = Lighting::new(opts);
 
-    let pass = point_pass(mesh, opts, &colors, &normals, &lighting);
-    if pass.all_flags & PT_CLAMPED != 0 {
-        let first = pass.flags.iter().position(|f| f & PT_CLAMPED != 0);
+    let dev = &mut scene.device;
+    let all_flags = point_pass(mesh, opts, &colors, &normals, &lighting, &mut dev.points);
+    if all_flags & PT_CLAMPED != 0 {
+        let n = mesh.positions.len();
+        let clamped = |i: &usize| colors.at(*i).1;
+        let first = (0..n).find(clamped);
         if let Some(err) = first.and_then(|i| colors.course_error(i)) {
             return Err(err);
         }
-        stats.clamped_scalars = pass.flags.iter().filter(|&&f| f & PT_CLAMPED != 0).count();
+        stats.clamped_scalars = (0..n).filter(clamped).count();
     }
-    let vertex_shading = opts.keep_vertex_shading.then(|| {
+    scene.vertex_shading = opts.keep_vertex_shading.then(|| {
         map_indices(mesh.positions.len(), |i| {
             let view = lighting.view_at(mesh.positions[i]);
             shade(&opts.lighting, normals.at(i), lighting.light, view)
         })
     });
-    let (triangles, source_ids) = triangle_pass(mesh, opts, &pass, &mut stats)?;
-    let ((segments, segment_ids), (dots, dot_ids)) = line_and_point_pass(mesh, &pass, &mut stats)?;
-    let face_shade =
-        (opts.shading == ShadingMode::Flat).then(|| face_shades(mesh, opts, &lighting, &triangles));
-    let cell_colors = match cell_colors {
+    let kept = (&mut dev.triangles, &mut scene.source_ids);
+    triangle_pass(mesh, opts, &dev.points, all_flags, &mut stats, kept)?;
+    let kept = (&mut dev.segments, &mut dev.dots);
+    let (segment_ids, dot_ids) = line_and_point_pass(mesh, &dev.points, &mut stats, kept)?;
+    dev.face_shade = match (opts.shading == ShadingMode::Flat, dev.face_shade.take()) {
+        (false, _) => None,
+        (true, old) => {
+            let mut shades = old.unwrap_or_default();
+            face_shades(mesh, opts, &lighting, &dev.triangles, &mut shades);
+            Some(shades)
+        }
+    };
+    dev.cell_colors = match cell_colors {
         None => None,
         Some(c) => {
-            let (t, ct) = primitive_colors(&c, "triangle", &mesh.triangle_cells, &source_ids)?;
+            let (t, ct) =
+                primitive_colors(&c, "triangle", &mesh.triangle_cells, &scene.source_ids)?;
             let (s, cs) = primitive_colors(&c, "segment", &mesh.line_cells, &segment_ids)?;
             let (d, cd) = primitive_colors(&c, "point", &mesh.vertex_cells, &dot_ids)?;
             stats.clamped_scalars += ct + cs + cd;
@@ -1143,24 +1224,13 @@ pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError
             })
         }
     };
-    Ok(Scene {
-        device: DeviceScene {
-            width: opts.width,
-            height: opts.height,
-            points: pass.points,
-            triangles,
-            face_shade,
-            segments,
-            dots,
-            flat_color: opts.flat_color,
-            cell_colors,
-            shader: pixel_shader(opts, &lighting),
-            opacity: None,
-        },
-        source_ids,
-        vertex_shading,
-        stats,
-    })
+    dev.width = opts.width;
+    dev.height = opts.height;
+    dev.flat_color = opts.flat_color;
+    dev.shader = pixel_shader(opts, &lighting);
+    dev.opacity = None;
+    scene.stats = stats;
+    Ok(())
 }
 
 crate::named::named_enum!(ShadingMode, "shading mode", {

@@ -1,6 +1,7 @@
 //! The fast path against the plain path: random scenes (triangles, segments of widths 1 to 5 and
 //! more, points as squares, point and cell colours) in, identical colour bytes and depth bits
-//! required out, at several thread counts and band heights.
+//! required out, at several thread counts and band heights; the colour-only render (band-local
+//! depth) and scenes rebuilt into used scenes too.
 
 use meshshot_core::camera::get_camera;
 use meshshot_core::color_map::ColorMap;
@@ -11,8 +12,8 @@ use meshshot_core::render::{
     render_plain, render_shade_map, RenderOptions, Renderer, RendererConfig, Simd,
 };
 use meshshot_core::scene::{
-    build_scene, Association, ColorSource, Component, LightDirection, Projection, Scene,
-    SceneOptions, ShadingMode, ViewDirection,
+    build_scene, build_scene_into, Association, ColorSource, Component, LightDirection, Projection,
+    Scene, SceneOptions, ShadingMode, ViewDirection,
 };
 use meshshot_core::shade::{LightingParameters, ShadeTerm, Sidedness};
 use meshshot_core::Framebuffer;
@@ -60,7 +61,9 @@ fn renderer(threads: usize, band_height: usize, simd: Simd) -> Arc<Renderer> {
     r
 }
 
-/// Renders on both paths at each (threads, band height) and requires identical bytes.
+/// Renders on both paths at each (threads, band height) and requires identical bytes; the
+/// colour-only render ([`Renderer::render_rgb`], depth kept band by band) into a used buffer
+/// must give the same colour bytes.
 fn check_scene(scene: &Scene, opts: &RenderOptions, configs: &[(usize, usize)]) {
     check_scene_with(Simd::Auto, scene, opts, configs)
 }
@@ -74,6 +77,17 @@ fn check_scene_with(simd: Simd, scene: &Scene, opts: &RenderOptions, configs: &[
             panic!(
                 "fast path differs at threads {threads}, band height {band_height}, {simd:?} code, depth test {}: {d}",
                 opts.depth_test
+            );
+        }
+        // A used buffer of another size and content: every byte must be overwritten.
+        let mut rgb = vec![0x5a; 3 * scene.width * scene.height / 2 + 7];
+        renderer(threads, band_height, simd).render_rgb(scene, opts, &mut rgb);
+        if rgb != plain.rgb {
+            let first = rgb.iter().zip(&plain.rgb).position(|(a, b)| a != b);
+            panic!(
+                "colour-only render differs at threads {threads}, band height {band_height}, {simd:?} code: lengths {} and {}, first byte {first:?}",
+                rgb.len(),
+                plain.rgb.len()
             );
         }
     }
@@ -586,6 +600,31 @@ proptest! {
         }
         let opts = render_options(&o, [0, 0, 0]);
         check_scene(&scene, &opts, &CONFIGS);
+    }
+
+    /// A scene built into a used scene (another mesh's, with other options: its buffers are
+    /// reused) is the scene built afresh, field for field (compared as printed, which tells
+    /// every bit of a number but a NaN's payload), or the same error.
+    #[test]
+    fn scene_built_into_a_used_scene_is_a_fresh_one(
+        m1 in random_mesh(200),
+        o1 in random_options(),
+        m2 in random_mesh(200),
+        o2 in random_options(),
+    ) {
+        let (w1, w2) = (to_world(&m1, &o1), to_world(&m2, &o2));
+        let (mesh1, mesh2) = (to_mesh(&w1, o1.with_normals), to_mesh(&w2, o2.with_normals));
+        let mut used = Scene::default();
+        let _ = build_scene_into(&mut used, &mesh1, &scene_options(&w1, &o1));
+        let reused = build_scene_into(&mut used, &mesh2, &scene_options(&w2, &o2));
+        let fresh = build_scene(&mesh2, &scene_options(&w2, &o2));
+        match (reused, fresh) {
+            (Ok(()), Ok(fresh)) => {
+                prop_assert_eq!(format!("{used:?}"), format!("{fresh:?}"));
+            }
+            (Err(a), Err(b)) => prop_assert_eq!(a.to_string(), b.to_string()),
+            (a, b) => prop_assert!(false, "into a used scene: {a:?}; fresh: {:?}", b.map(|_| ())),
+        }
     }
 
     /// The shade map (the lecture's per-pixel shading values) on both paths.

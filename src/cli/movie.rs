@@ -10,11 +10,11 @@ use meshshot_core::course::{self, Edition};
 use meshshot_core::framing::{prepare, CameraSpec};
 use meshshot_core::io::image::PngCompression;
 use meshshot_core::movie::{
-    run_movie, FramePattern, FrameRate, MovieError, MovieJob, MovieReport, NoProgress, Progress,
-    Shard, Sink,
+    run_movie_reusing, FramePattern, FrameRate, MovieError, MovieJob, MovieReport, NoProgress,
+    Progress, Shard, Sink,
 };
 use meshshot_core::render::RenderOptions;
-use meshshot_core::scene::build_scene;
+use meshshot_core::scene::build_scene_into;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -258,14 +258,15 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         if project == CourseMovie::P1e && edition == Edition::E2016 && !args.quiet {
             eprintln!("note: the 2016 1E has no camera: every frame is the same image");
         }
-        run_movie(
+        run_movie_reusing(
             &job,
-            |i| -> anyhow::Result<_> {
+            |i, scene| -> anyhow::Result<_> {
                 let opts = match project {
                     CourseMovie::P1e => course::project_1e(&mesh, edition, i, frames),
                     CourseMovie::P1f => course::project_1f(&mesh, edition, i, frames),
                 };
-                Ok((build_scene(&mesh, &opts)?, RenderOptions::default()))
+                build_scene_into(scene, &mesh, &opts)?;
+                Ok(RenderOptions::default())
             },
             progress.as_ref(),
         )
@@ -282,15 +283,13 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         // Fail on a bad option before starting the workers.
         prepare(&mesh, &spec0).map_err(with_hint)?;
         let view = &args.view;
-        run_movie(
+        run_movie_reusing(
             &job,
-            |i| -> anyhow::Result<_> {
+            |i, scene| -> anyhow::Result<_> {
                 let spec = view.spec(Some((i, frames)));
                 let prepared = prepare(&mesh, &spec)?;
-                Ok((
-                    build_scene(&prepared.mesh, &prepared.scene)?,
-                    prepared.render,
-                ))
+                build_scene_into(scene, &prepared.mesh, &prepared.scene)?;
+                Ok(prepared.render)
             },
             progress.as_ref(),
         )

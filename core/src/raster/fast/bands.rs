@@ -151,6 +151,8 @@ impl PixelWriter<&mut [MaybeUninit<f32>]> for ShadeWriter {
 /// Scratch of the band being rendered, reused from band to band.
 #[derive(Default)]
 pub(super) struct Scratch {
+    /// The band's depth, when the caller keeps no depth buffer (it stays in the cache).
+    depth: Vec<f64>,
     ids: Vec<u32>,
     runs: Vec<Run>,
     /// Spans of the band's tall triangles, computed before they are depth-tested.
@@ -202,15 +204,20 @@ pub(super) struct BandJob<'a, W> {
     pub(super) write: W,
 }
 
+/// One band's depth: its part of the caller's depth buffer, or `None` for the worker's own
+/// (band-sized, reused; the image's depth is then never written to memory).
+type BandDepth<'d> = Option<&'d mut [MaybeUninit<f64>]>;
+
 /// Renders every band: pass 1 then pass 2, writing pixel `i` of band `b` into `outs[b]`
-/// through `job.write`; `depth` is every band's depth, one after the other. Returns the stats
-/// summed over the bands.
+/// through `job.write`; `depth`, when given, is every band's depth, one after the other
+/// (filled as the plain path's depth buffer), else each band's depth stays in its worker's
+/// scratch. Returns the stats summed over the bands.
 pub(super) fn band_phase<O: Send, W: PixelWriter<O>>(
     exec: &Exec,
     isa: Isa,
     pool: &ScratchPool,
     job: &BandJob<'_, W>,
-    depth: &mut [MaybeUninit<f64>],
+    depth: Option<&mut [MaybeUninit<f64>]>,
     outs: Vec<O>,
 ) -> BandStats {
     let geo = job.geo;
@@ -218,22 +225,21 @@ pub(super) fn band_phase<O: Send, W: PixelWriter<O>>(
         return BandStats::default();
     }
     let band_px = geo.band_px();
-    let one = |(b, (d, mut o)): (usize, (&mut [MaybeUninit<f64>], O))| -> BandStats {
+    let depths: Vec<BandDepth> = match depth {
+        Some(d) => d.chunks_mut(band_px).map(Some).collect(),
+        None => (0..geo.bands).map(|_| None).collect(),
+    };
+    let one = |(b, (d, mut o)): (usize, (BandDepth, O))| -> BandStats {
         let (slot, mut s) = pool.take();
         let st = render_band(isa, job, b, d, &mut s, &mut o);
         pool.give_back(slot, s);
         st
     };
     let per_band: Vec<BandStats> = if exec.is_seq() {
-        depth
-            .chunks_mut(band_px)
-            .zip(outs)
-            .enumerate()
-            .map(one)
-            .collect()
+        depths.into_iter().zip(outs).enumerate().map(one).collect()
     } else {
-        depth
-            .par_chunks_mut(band_px)
+        depths
+            .into_par_iter()
             .zip(outs.into_par_iter())
             .enumerate()
             .with_max_len(1)
@@ -254,27 +260,40 @@ pub(super) fn band_phase<O: Send, W: PixelWriter<O>>(
 fn render_band_impl<const AVX: bool, O, W: PixelWriter<O>>(
     job: &BandJob<'_, W>,
     band: usize,
-    depth: &mut [MaybeUninit<f64>],
+    depth: BandDepth,
     scratch: &mut Scratch,
     out: &mut O,
 ) -> BandStats {
     let t0 = Instant::now();
     let geo = job.geo;
-    let n = depth.len();
-    let depth = init_fill(depth, -1.0);
-    scratch.ids.clear();
-    scratch.ids.resize(n, 0);
-    let ids = &mut scratch.ids[..n];
     let row0 = band * geo.band_height;
-    let rows = n / geo.width;
+    let rows = geo.band_height.min(geo.height - row0);
+    let n = rows * geo.width;
+    let Scratch {
+        depth: own_depth,
+        ids,
+        runs,
+        spans,
+    } = scratch;
+    let depth = match depth {
+        Some(d) => init_fill(&mut d[..n], -1.0),
+        None => {
+            own_depth.clear();
+            own_depth.resize(n, -1.0);
+            &mut own_depth[..]
+        }
+    };
+    ids.clear();
+    ids.resize(n, 0);
+    let ids = &mut ids[..n];
     let band_rows = BandRows { band, row0, rows };
     let fragments = if job.depth_test {
-        pass1::<true>(geo, job.bins, band_rows, depth, ids, &mut scratch.spans)
+        pass1::<true>(geo, job.bins, band_rows, depth, ids, spans)
     } else {
-        pass1::<false>(geo, job.bins, band_rows, depth, ids, &mut scratch.spans)
+        pass1::<false>(geo, job.bins, band_rows, depth, ids, spans)
     };
     let t1 = Instant::now();
-    let (scene, runs, write) = (job.scene, &mut scratch.runs, &job.write);
+    let (scene, write) = (job.scene, &job.write);
     // One instance per shader and per colour rule, so that the per-slot rules fold away.
     macro_rules! pass2_for {
         ($n:literal, $slots:ty) => {
@@ -302,14 +321,14 @@ fn render_band_impl<const AVX: bool, O, W: PixelWriter<O>>(
     }
 }
 
-/// Band `band`: pass 1 into `depth` and the scratch's ids, then pass 2 into `out`; compiled
+/// Band `band`: pass 1 into `depth` (or the scratch's) and the scratch's ids, then pass 2 into `out`; compiled
 /// twice as `avx2_or_portable!` does, the AVX2 copy with pass 2's 4-lane Phong shading.
 #[inline]
 fn render_band<O, W: PixelWriter<O>>(
     isa: Isa,
     job: &BandJob<'_, W>,
     band: usize,
-    depth: &mut [MaybeUninit<f64>],
+    depth: BandDepth,
     scratch: &mut Scratch,
     out: &mut O,
 ) -> BandStats {
@@ -319,7 +338,7 @@ fn render_band<O, W: PixelWriter<O>>(
         unsafe fn avx2<O, W: PixelWriter<O>>(
             job: &BandJob<'_, W>,
             band: usize,
-            depth: &mut [MaybeUninit<f64>],
+            depth: BandDepth,
             scratch: &mut Scratch,
             out: &mut O,
         ) -> BandStats {

@@ -1,7 +1,8 @@
 //! The fast path: a [`DeviceScene`] and [`RenderOptions`] in, the plain path's [`Framebuffer`]
 //! (the same colour bytes and depth bits) out, from bands of rows rendered in parallel,
 //! visibility first and one shade per covered pixel, by a [`Renderer`] that owns its thread
-//! pool, its memory and its choice of SIMD code.
+//! pool, its memory and its choice of SIMD code ([`Renderer::render_rgb`]: the colour alone,
+//! each band's depth kept in its worker's cache).
 //!
 //! # The stages
 //! - **Points** (parallel, `front.rs`): every point reduced to x, y, z and the integer bounds of
@@ -49,8 +50,9 @@
 //! # What a renderer keeps between frames
 //! Nothing lives in the process: a [`Renderer`] holds the front end's point array and record
 //! lists (page faults on fresh memory cost about 2 µs per 4 KB page on the machines measured,
-//! more than filling the lists; at most 512 MB of lists are kept), each worker's band scratch,
-//! the shade map's depth buffer, and its rayon pool; [`FastStats::minor_faults`] shows what is
+//! more than filling the lists; at most 512 MB of lists are kept), each worker's band scratch
+//! (one band's ids, runs, spans and, without a caller's depth buffer, depth), and its rayon
+//! pool; [`FastStats::minor_faults`] shows what is
 //! left. Dropping it (or [`Renderer::release_memory`]) frees them. The
 //! framebuffer is the caller's: [`Renderer::render`] reuses the one it is given.
 
@@ -255,8 +257,6 @@ pub struct Renderer {
     isa: Isa,
     front: FrontPools,
     scratch: ScratchPool,
-    /// [`Renderer::render_shade_map`]'s depth buffer (the colour render uses the framebuffer's).
-    map_depth: std::sync::Mutex<Vec<f64>>,
 }
 
 impl std::fmt::Debug for Renderer {
@@ -310,7 +310,6 @@ impl Renderer {
             isa: Isa::resolve(config.simd),
             front: FrontPools::default(),
             scratch: ScratchPool::default(),
-            map_depth: std::sync::Mutex::default(),
         }
     }
 
@@ -333,7 +332,6 @@ impl Renderer {
     pub fn release_memory(&self) {
         self.front.clear();
         self.scratch.clear();
-        *kernels::lock(&self.map_depth) = Vec::new();
     }
 
     /// Renders `scene` into `fb`, which is resized to the scene and fully overwritten; its
@@ -368,7 +366,7 @@ impl Renderer {
             let outs: Vec<&mut [MaybeUninit<u8>]> = rgb.spare_capacity_mut()[..3 * w * h]
                 .chunks_mut(3 * geo.band_px().max(1))
                 .collect();
-            (&mut depth.spare_capacity_mut()[..w * h], outs)
+            (Some(&mut depth.spare_capacity_mut()[..w * h]), outs)
         });
         // SAFETY: the band phase wrote every pixel's colour and depth (pass 1 fills each band's
         // depth, pass 2 writes each of its pixels); on a panic we never get here.
@@ -382,6 +380,41 @@ impl Renderer {
             rgb,
             depth,
         };
+        stats
+    }
+
+    /// The colour bytes of [`Renderer::render`] alone, into `rgb` (resized to `3 * width *
+    /// height` and fully overwritten, its memory reused; row 0 at the bottom, as
+    /// [`Framebuffer::rgb`]): no depth buffer is written, each band's depth stays in its
+    /// worker's cache (a 4000x4000 depth buffer is 128 MB). For frames whose depth nobody reads
+    /// (movies).
+    pub fn render_rgb(
+        &self,
+        scene: &DeviceScene,
+        opts: &RenderOptions,
+        rgb: &mut Vec<u8>,
+    ) -> FastStats {
+        let t0 = Instant::now();
+        if scene.primitives() >= u32::MAX as usize {
+            let fb = super::plain::render_plain(scene, opts);
+            *rgb = fb.rgb;
+            return FastStats {
+                total: t0.elapsed(),
+                ..FastStats::default()
+            };
+        }
+        let n = 3 * scene.width * scene.height;
+        rgb.clear();
+        rgb.reserve(n);
+        let write = RgbWriter::new(scene.shader, opts.background);
+        let stats = self.run(scene, opts, t0, write, |geo| {
+            let outs: Vec<&mut [MaybeUninit<u8>]> = rgb.spare_capacity_mut()[..n]
+                .chunks_mut(3 * geo.band_px().max(1))
+                .collect();
+            (None, outs)
+        });
+        // SAFETY: pass 2 wrote every pixel's colour; on a panic we never get here.
+        unsafe { rgb.set_len(n) };
         stats
     }
 
@@ -400,10 +433,6 @@ impl Renderer {
             return super::plain::render_shade_map(scene, opts);
         }
         let n = scene.width * scene.height;
-        // The depth buffer is scratch here: kept by the renderer for the next map.
-        let mut depth = std::mem::take(&mut *kernels::lock(&self.map_depth));
-        depth.clear();
-        depth.reserve(n);
         let mut shade: Vec<f32> = Vec::with_capacity(n);
         let write = ShadeWriter {
             shader: scene.shader,
@@ -412,23 +441,24 @@ impl Renderer {
             let outs: Vec<&mut [MaybeUninit<f32>]> = shade.spare_capacity_mut()[..n]
                 .chunks_mut(geo.band_px().max(1))
                 .collect();
-            (&mut depth.spare_capacity_mut()[..n], outs)
+            // The depth is scratch here: band-local.
+            (None, outs)
         });
         // SAFETY: as in `render`, every pixel was written.
         unsafe { shade.set_len(n) };
-        *kernels::lock(&self.map_depth) = depth;
         shade
     }
 
     /// Runs the front end, then the band phase into the buffers `buffers` splits out (every
-    /// band's depth, one after the other, and one output per band), in the renderer's pool.
+    /// band's depth, one after the other, or `None` for band-local depth, and one output per
+    /// band), in the renderer's pool.
     fn run<'b, O: Send, W: PixelWriter<O> + Send>(
         &self,
         scene: &DeviceScene,
         opts: &RenderOptions,
         t0: Instant,
         write: W,
-        buffers: impl FnOnce(Geometry) -> (&'b mut [MaybeUninit<f64>], Vec<O>) + Send,
+        buffers: impl FnOnce(Geometry) -> (Option<&'b mut [MaybeUninit<f64>]>, Vec<O>) + Send,
     ) -> FastStats {
         let faults0 = minor_faults();
         let band_height = if self.config.band_height == 0 {
