@@ -89,8 +89,36 @@ pub fn detect(head: &[u8], path: &Path) -> Option<&'static Format> {
     })
 }
 
+/// A file's bytes as [`read_file_bytes`] gives them: mapped into memory (read-only, the pages
+/// of the kernel's file cache, so no copy and no fresh memory), or read into a vector where a
+/// map is not possible (an empty file, a file system without maps).
+pub enum FileBytes {
+    /// The file mapped (pre-faulted in one call, `MAP_POPULATE`).
+    Mapped(memmap2::Mmap),
+    /// The file read.
+    Read(Vec<u8>),
+}
+
+impl std::ops::Deref for FileBytes {
+    type Target = [u8];
+    fn deref(&self) -> &[u8] {
+        match self {
+            FileBytes::Mapped(m) => m,
+            FileBytes::Read(v) => v,
+        }
+    }
+}
+
+/// Below this size a file is read, not mapped (a map costs more than a copy of a few pages).
+const MAP_MIN: u64 = 1 << 20;
+
 /// Reads a file's bytes: refuses what is not a regular file (a FIFO, a device, a folder).
-pub fn read_file_bytes(path: &Path) -> Result<Vec<u8>, ReadError> {
+/// Files of a megabyte or more are mapped ([`FileBytes::Mapped`]): a 128 MB file read into a
+/// vector is a 128 MB copy and ~31k first-touch page faults (~2 µs each here). A mapped file
+/// must not be truncated by another program while it is being parsed (the operating system
+/// stops a process that reads a mapped page that no longer exists), as with every program that
+/// maps its input.
+pub fn read_file_bytes(path: &Path) -> Result<FileBytes, ReadError> {
     let name = path.display().to_string();
     let meta = std::fs::metadata(path).map_err(|e| ReadError::io(&name, e))?;
     if !meta.is_file() {
@@ -106,7 +134,17 @@ pub fn read_file_bytes(path: &Path) -> Result<Vec<u8>, ReadError> {
             format!("cannot read it: {what}; meshshot reads regular files only"),
         ));
     }
-    std::fs::read(path).map_err(|e| ReadError::io(&name, e))
+    if meta.len() >= MAP_MIN {
+        let file = std::fs::File::open(path).map_err(|e| ReadError::io(&name, e))?;
+        // SAFETY: the map is read-only; see the doc comment for the one condition
+        // (the file is not truncated while it is mapped).
+        if let Ok(map) = unsafe { memmap2::MmapOptions::new().populate().map(&file) } {
+            return Ok(FileBytes::Mapped(map));
+        }
+    }
+    std::fs::read(path)
+        .map(FileBytes::Read)
+        .map_err(|e| ReadError::io(&name, e))
 }
 
 /// Reads a file's data sets with the reader [`detect`] picks.
