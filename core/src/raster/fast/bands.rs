@@ -279,7 +279,10 @@ fn render_band_impl<const AVX: bool, O, W: PixelWriter<O>>(
         Some(d) => init_fill(&mut d[..n], -1.0),
         None => {
             own_depth.clear();
-            own_depth.resize(n, -1.0);
+            own_depth.reserve(n);
+            init_fill(&mut own_depth.spare_capacity_mut()[..n], -1.0);
+            // SAFETY: `init_fill` wrote the first `n` elements.
+            unsafe { own_depth.set_len(n) };
             &mut own_depth[..]
         }
     };
