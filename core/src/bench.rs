@@ -6,14 +6,18 @@
 //! movie, which renders the course's 2021 1F geometry along the camera path.
 //!
 //! Timings are wall clock, the median over `repeat` timed runs after one untimed warm-up. A
-//! frame is scene setup ([`build_scene`]: projection, colour map, normals) plus rasterization
-//! ([`render`] on the fast path); the mesh is already in memory. The whole-process workload adds
-//! reading a binary VTK file and encoding + writing the PNG.
+//! frame is a frame of a sequence: scene setup ([`build_scene_into`]: projection, colour map,
+//! normals, into the previous run's scene) plus rasterization (a kept [`Renderer`] into a kept
+//! framebuffer); the mesh is already in memory, and after the warm-up no fresh memory is
+//! touched. The whole-process workload starts from nothing: it reads a binary VTK file, builds
+//! a fresh scene, renders on the fast path into a fresh framebuffer and encodes + writes the
+//! PNG. The movie runs [`crate::movie::run_movie_reusing`], the `meshshot movie` path.
 
 use crate::course::{self, Edition};
 use crate::io::image::{write_framebuffer, PngCompression};
-use crate::render::{render, RenderOptions, RenderPath};
-use crate::scene::{build_scene, SceneOptions};
+use crate::movie::{run_movie_reusing, FramePattern, MovieJob, NoProgress, Shard, Sink};
+use crate::render::{render, RenderOptions, RenderPath, Renderer, RendererConfig};
+use crate::scene::{build_scene, build_scene_into, Scene, SceneOptions};
 use crate::Mesh;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -346,11 +350,19 @@ fn run_in_pool(w: &Workload, opts: &BenchOptions) -> BenchResultOf<BenchResult> 
             let so = course_1e_options(&m, *size);
             (triangles, width, frames) = (m.triangles.len(), *size, 1);
             _tmp = None;
+            // What a frame sequence keeps: the scene, the renderer (its pools) and the
+            // framebuffer. The renderer works in this pool (`threads: 0`).
+            let renderer = Renderer::new(RendererConfig::default())
+                .ctx(|| "starting the renderer".to_string())?;
+            let mut scene = Scene::default();
+            let mut fb = crate::Framebuffer::new(0, 0);
             run = Box::new(move |count: bool| -> BenchResultOf<Sample> {
                 let t0 = Instant::now();
-                let (scene, t_scene) = timed(|| build_scene(&m, &so));
-                let scene = scene.ctx(|| "building the scene".to_string())?;
-                let (fb, t_render) = timed(|| render(&scene, &RenderOptions::default(), path));
+                let (built, t_scene) = timed(|| build_scene_into(&mut scene, &m, &so));
+                built.ctx(|| "building the scene".to_string())?;
+                let ((), t_render) = timed(|| {
+                    renderer.render(&scene, &RenderOptions::default(), &mut fb);
+                });
                 let total = t0.elapsed();
                 Ok(Sample {
                     stages: vec![("scene", t_scene), ("render", t_render)],
@@ -458,52 +470,47 @@ pub fn load_average() -> Option<f64> {
         .ok()
 }
 
-/// One run of the movie: every frame in parallel on the current pool, one frame per worker
-/// (each rendered on the fast path with one thread). Stages are means per frame.
+/// One run of the movie through [`run_movie_reusing`] (what `meshshot movie` runs): frames
+/// `k * step` of the 1000-frame camera path for `k` in `0..frames` (`step = 1000 / frames`; the
+/// job's shard 0 of `step`), one frame per worker of the current pool, each rendered with one
+/// thread; PNG frame files into `png_dir` when given, else discarded. Stages are means per
+/// frame on its worker.
 fn movie_run(
     mesh: &Mesh,
     frames: usize,
     png_dir: Option<&Path>,
     count: bool,
 ) -> BenchResultOf<Sample> {
-    use rayon::prelude::*;
-    let t0 = Instant::now();
-    let per_frame: Vec<BenchResultOf<[Duration; 3]>> = (0..frames)
-        .into_par_iter()
-        .map(|i| {
-            let step = (i * 1000 / frames.max(1)) as i64;
-            let so = course::project_1f(mesh, Edition::E2021, step, 1000);
-            let (scene, t_scene) = timed(|| build_scene(mesh, &so));
-            let scene = scene.ctx(|| "building the scene".to_string())?;
-            let (fb, t_render) = timed(|| {
-                render(
-                    &scene,
-                    &RenderOptions::default(),
-                    RenderPath::Fast { threads: 1 },
-                )
-            });
-            let mut t_png = Duration::ZERO;
-            if let Some(dir) = png_dir {
-                let p = dir.join(format!("frame{step:03}.png"));
-                let (res, t) = timed(|| write_framebuffer(&fb, &p, PngCompression::Fast));
-                res.ctx(|| format!("writing {}", p.display()))?;
-                t_png = t;
-            }
-            Ok([t_scene, t_render, t_png])
-        })
-        .collect();
-    let total = t0.elapsed();
-    let mut sums = [Duration::ZERO; 3];
-    for r in per_frame {
-        let r = r?;
-        for k in 0..3 {
-            sums[k] += r[k];
-        }
-    }
-    let n = frames.max(1) as u32;
-    let mut stages = vec![("scene", sums[0] / n), ("render", sums[1] / n)];
+    let frames = frames.clamp(1, 1000);
+    let step = 1000 / frames;
+    let sink = match png_dir {
+        Some(dir) => Sink::Sequence {
+            dir: dir.to_path_buf(),
+            pattern: FramePattern::parse("frame%04d.png").ctx(|| "the pattern".to_string())?,
+        },
+        None => Sink::Discard,
+    };
+    let mut job = MovieJob::new(1000, sink);
+    job.last = (step * frames - 1) as i64;
+    job.shard = Some(Shard {
+        index: 0,
+        count: step as i64,
+    });
+    job.threads = rayon::current_num_threads();
+    let report = run_movie_reusing(
+        &job,
+        |i, scene| {
+            let so = course::project_1f(mesh, Edition::E2021, i, 1000);
+            build_scene_into(scene, mesh, &so).map(|()| RenderOptions::default())
+        },
+        &NoProgress,
+    )
+    .ctx(|| "making the movie".to_string())?;
+    let total = report.wall;
+    let n = report.rendered.max(1) as u32;
+    let mut stages = vec![("scene", report.scene / n), ("render", report.render / n)];
     if png_dir.is_some() {
-        stages.push(("png", sums[2] / n));
+        stages.push(("png", report.encode / n));
     }
     let covered_px = if count {
         let so = course::project_1f(mesh, Edition::E2021, 0, 1000);
