@@ -1037,9 +1037,22 @@ impl<'a> Parser<'a> {
     ) -> R<u32> {
         let fast = shape == Shape::Polygons && types.is_none();
         if fast {
-            out.polys.types.reserve(cells.cells);
-            out.polys.offsets.reserve(cells.cells);
-            out.polys.connectivity.reserve(3 * cells.cells);
+            // Every cell's type, its end offset (after the list's leading 0: without the `+ 1`
+            // the last push doubled a 160 MB offset list at 20M triangles) and 3 corners; a
+            // list too large for the memory there is is an error, not an abort.
+            let polys = &mut out.polys;
+            let reserved = polys
+                .types
+                .try_reserve(cells.cells)
+                .and_then(|()| polys.offsets.try_reserve(cells.cells + 1))
+                .and_then(|()| polys.connectivity.try_reserve(3 * cells.cells));
+            if let Err(e) = reserved {
+                return Err(self.err(
+                    section,
+                    self.value_pos(cells.block, 0),
+                    format!("not enough memory for {} cells: {e}", cells.cells),
+                ));
+            }
         }
         let mut buf: Vec<u32> = Vec::new();
         let mut max = 0u32;
