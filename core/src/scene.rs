@@ -1159,12 +1159,31 @@ pub fn build_scene(mesh: &Mesh, opts: &SceneOptions) -> Result<Scene, SceneError
 /// point array, the triangle list and the other large buffers of the previous frame are
 /// overwritten in place, so a frame sequence touches no fresh memory after its first frame
 /// (fresh pages cost about 2 µs each; a 4M-triangle scene is 200 MB). The result is the one
-/// `build_scene` gives. On an error `scene` holds an unspecified (but valid) scene.
+/// `build_scene` gives. On an error `scene` draws nothing (its buffers are kept).
 pub fn build_scene_into(
     scene: &mut Scene,
     mesh: &Mesh,
     opts: &SceneOptions,
 ) -> Result<(), SceneError> {
+    let built = fill_scene(scene, mesh, opts);
+    if built.is_err() {
+        // The points may be this mesh's and the triangles the previous one's: drop the
+        // primitives, so that no index can point past the points.
+        let dev = &mut scene.device;
+        dev.triangles.clear();
+        dev.segments.clear();
+        dev.dots.clear();
+        dev.face_shade = None;
+        dev.cell_colors = None;
+        dev.opacity = None;
+        scene.source_ids.clear();
+        scene.vertex_shading = None;
+    }
+    built
+}
+
+/// [`build_scene_into`]'s work; on an error the scene is left half built.
+fn fill_scene(scene: &mut Scene, mesh: &Mesh, opts: &SceneOptions) -> Result<(), SceneError> {
     if opts.width == 0 || opts.height == 0 || opts.width > 32768 || opts.height > 32768 {
         return Err(SceneError::BadSize(opts.width, opts.height));
     }

@@ -604,7 +604,7 @@ proptest! {
 
     /// A scene built into a used scene (another mesh's, with other options: its buffers are
     /// reused) is the scene built afresh, field for field (compared as printed, which tells
-    /// every bit of a number but a NaN's payload), or the same error.
+    /// every bit of a number but a NaN's payload), or the same error and nothing to draw.
     #[test]
     fn scene_built_into_a_used_scene_is_a_fresh_one(
         m1 in random_mesh(200),
@@ -622,7 +622,11 @@ proptest! {
             (Ok(()), Ok(fresh)) => {
                 prop_assert_eq!(format!("{used:?}"), format!("{fresh:?}"));
             }
-            (Err(a), Err(b)) => prop_assert_eq!(a.to_string(), b.to_string()),
+            (Err(a), Err(b)) => {
+                prop_assert_eq!(a.to_string(), b.to_string());
+                // A failed build draws nothing (no index left past the new points).
+                prop_assert_eq!(used.primitives(), 0);
+            }
             (a, b) => prop_assert!(false, "into a used scene: {a:?}; fresh: {:?}", b.map(|_| ())),
         }
     }
