@@ -213,13 +213,11 @@ impl DType {
 fn decode_be(dt: DType, data: &[u8], count: usize) -> Vec<f64> {
     macro_rules! conv {
         ($t:ty, $n:literal) => {
-            data.chunks_exact($n)
-                .map(|c| {
-                    let mut a = [0u8; $n];
-                    a.copy_from_slice(c);
-                    <$t>::from_be_bytes(a) as f64
-                })
-                .collect()
+            map_chunks(data, $n, |c| {
+                let mut a = [0u8; $n];
+                a.copy_from_slice(c);
+                <$t>::from_be_bytes(a) as f64
+            })
         };
     }
     match dt {
@@ -239,6 +237,25 @@ fn decode_be(dt: DType, data: &[u8], count: usize) -> Vec<f64> {
     }
 }
 
+/// Below this many bytes an array is decoded on the calling thread.
+const PAR_DECODE_BYTES: usize = 1 << 20;
+
+/// `f` of every `n`-byte chunk of `data`, in order: in parallel (rayon, each value written in
+/// place) for large arrays. Each value depends on its own bytes only, so the result is the
+/// same either way.
+fn map_chunks<T: Send>(data: &[u8], n: usize, f: impl Fn(&[u8]) -> T + Sync + Send) -> Vec<T> {
+    use rayon::prelude::*;
+    if data.len() < PAR_DECODE_BYTES {
+        return data.chunks_exact(n).map(f).collect();
+    }
+    let mut out = Vec::new();
+    data.par_chunks_exact(n)
+        .with_min_len(PAR_DECODE_BYTES / 16 / n)
+        .map(f)
+        .collect_into_vec(&mut out);
+    out
+}
+
 /// Decodes BINARY points straight into triples.
 fn decode_points(dt: DType, data: &[u8], count: usize) -> Vec<[f64; 3]> {
     let f4 = |c: &[u8]| f64::from(f32::from_be_bytes([c[0], c[1], c[2], c[3]]));
@@ -248,14 +265,8 @@ fn decode_points(dt: DType, data: &[u8], count: usize) -> Vec<[f64; 3]> {
         f64::from_be_bytes(a)
     };
     match dt {
-        DType::F32 => data
-            .chunks_exact(12)
-            .map(|c| [f4(&c[0..4]), f4(&c[4..8]), f4(&c[8..12])])
-            .collect(),
-        DType::F64 => data
-            .chunks_exact(24)
-            .map(|c| [f8(&c[0..8]), f8(&c[8..16]), f8(&c[16..24])])
-            .collect(),
+        DType::F32 => map_chunks(data, 12, |c| [f4(&c[0..4]), f4(&c[4..8]), f4(&c[8..12])]),
+        DType::F64 => map_chunks(data, 24, |c| [f8(&c[0..8]), f8(&c[8..16]), f8(&c[16..24])]),
         _ => decode_be(dt, data, count)
             .chunks_exact(3)
             .map(|c| [c[0], c[1], c[2]])
@@ -1834,6 +1845,51 @@ impl<'a> Parser<'a> {
             }
         }
         self.finish(st)
+    }
+}
+
+#[cfg(test)]
+mod parallel_decode_tests {
+    use super::*;
+
+    /// Big-endian arrays above the parallel threshold decode to what each value's own bytes
+    /// say, element by element (`from_be_bytes` on each chunk, independently of `map_chunks`).
+    #[test]
+    fn large_arrays_decode_value_by_value() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let bytes: Vec<u8> = (0..3 * PAR_DECODE_BYTES + 24)
+            .map(|_| {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (state >> 56) as u8
+            })
+            .collect();
+        let same = |a: &[f64], b: &[f64]| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+        };
+        let f32s: Vec<f64> = bytes
+            .chunks_exact(4)
+            .map(|c| f64::from(f32::from_be_bytes([c[0], c[1], c[2], c[3]])))
+            .collect();
+        assert!(same(&decode_be(DType::F32, &bytes, f32s.len()), &f32s));
+        let f64s: Vec<f64> = bytes
+            .chunks_exact(8)
+            .map(|c| f64::from_be_bytes(c.try_into().unwrap()))
+            .collect();
+        assert!(same(&decode_be(DType::F64, &bytes, f64s.len()), &f64s));
+        let i32s: Vec<f64> = bytes
+            .chunks_exact(4)
+            .map(|c| f64::from(i32::from_be_bytes(c.try_into().unwrap())))
+            .collect();
+        assert!(same(&decode_be(DType::I32, &bytes, i32s.len()), &i32s));
+        for (dt, width) in [(DType::F32, 4), (DType::F64, 8)] {
+            let flat = decode_be(dt, &bytes, bytes.len() / width);
+            let points = decode_points(dt, &bytes, bytes.len() / width);
+            let want: Vec<f64> = flat[..flat.len() / 3 * 3].to_vec();
+            let got: Vec<f64> = points.iter().flatten().copied().collect();
+            assert!(same(&got, &want), "{dt:?} points");
+        }
     }
 }
 
