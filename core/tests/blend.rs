@@ -174,6 +174,10 @@ fn three_overlapping_triangles_by_hand() {
         renderer(2, 0, Simd::Auto).render_new(&scene, &opts([10, 20, 30])),
         fb
     );
+    // The colour-only render (movie frames) blends too, into a used buffer.
+    let mut rgb = vec![7u8; 5];
+    renderer(1, 0, Simd::Auto).render_rgb(&scene, &opts([10, 20, 30]), &mut rgb);
+    assert_eq!(rgb, fb.rgb);
 }
 
 #[test]

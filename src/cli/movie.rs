@@ -10,11 +10,11 @@ use meshshot_core::course::{self, Edition};
 use meshshot_core::framing::{prepare, scalar_bar_source, CameraSpec, ViewSpec};
 use meshshot_core::io::image::PngCompression;
 use meshshot_core::movie::{
-    run_movie, run_movie_finished, FrameFinish, FramePattern, FrameRate, MovieError, MovieJob,
-    MovieReport, NoProgress, Progress, Shard, Sink,
+    run_movie_finished, run_movie_reusing, FrameFinish, FramePattern, FrameRate, MovieError,
+    MovieJob, MovieReport, NoProgress, Progress, Shard, Sink,
 };
 use meshshot_core::render::RenderOptions;
-use meshshot_core::scene::build_scene;
+use meshshot_core::scene::build_scene_into;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -280,14 +280,15 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         if project == CourseMovie::P1e && edition == Edition::E2016 && !args.quiet {
             eprintln!("note: the 2016 1E has no camera: every frame is the same image");
         }
-        run_movie(
+        run_movie_reusing(
             &job,
-            |i| -> anyhow::Result<_> {
+            |i, scene| -> anyhow::Result<_> {
                 let opts = match project {
                     CourseMovie::P1e => course::project_1e(&mesh, edition, i, frames),
                     CourseMovie::P1f => course::project_1f(&mesh, edition, i, frames),
                 };
-                Ok((build_scene(&mesh, &opts)?, RenderOptions::default()))
+                build_scene_into(scene, &mesh, &opts)?;
+                Ok(RenderOptions::default())
             },
             progress.as_ref(),
         )
@@ -314,12 +315,12 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         run_movie_finished(
             &job,
             &finish,
-            |i| -> anyhow::Result<_> {
+            |i, scene| -> anyhow::Result<_> {
                 let spec = spec_of(i);
                 let prepared = prepare(&mesh, &spec)?;
-                let mut scene = build_scene(&prepared.mesh, &prepared.scene)?;
-                meshshot_core::framing::dress_scene(&mut scene, &prepared.mesh, &spec);
-                Ok((scene, prepared.render))
+                build_scene_into(scene, &prepared.mesh, &prepared.scene)?;
+                meshshot_core::framing::dress_scene(scene, &prepared.mesh, &spec);
+                Ok(prepared.render)
             },
             progress.as_ref(),
         )
