@@ -110,6 +110,28 @@ impl std::str::FromStr for InputArg {
     }
 }
 
+/// Each mesh with its view: the shared one with the input's own choices put in. An input's
+/// `edges=COLOR` is drawn at `edge_width` (`--edge-width`), with or without `--edges`, as
+/// `render` draws it.
+pub fn styled_inputs<'a>(
+    meshes: &'a [meshshot_core::Mesh],
+    styles: &[&InputStyle],
+    spec: &meshshot_core::framing::ViewSpec,
+    edge_width: u32,
+) -> Vec<(&'a meshshot_core::Mesh, meshshot_core::framing::ViewSpec)> {
+    meshes
+        .iter()
+        .zip(styles)
+        .map(|(mesh, style)| {
+            let mut own = style.apply(spec);
+            if let Some(e) = &mut own.edges {
+                e.width = edge_width;
+            }
+            (mesh, own)
+        })
+        .collect()
+}
+
 /// An opacity: a number from 0 to 1.
 pub fn parse_opacity(s: &str) -> Result<f64, String> {
     s.trim()

@@ -3,18 +3,22 @@
 
 use crate::cli::output::{check_file_folder, check_image_memory};
 
+use crate::cli::inputs::{styled_inputs, InputArg};
 use crate::cli::render::{overlay_for, with_hint, Background, PictureArgs, ViewArgs};
 use anyhow::bail;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use meshshot_core::course::{self, Edition};
-use meshshot_core::framing::{prepare, scalar_bar_source, CameraSpec, ViewSpec};
+use meshshot_core::framing::{
+    combine, input_color_sources, prepare, scalar_bar_source, scene_of_inputs, CameraSpec,
+    InputStyle, PictureError, ViewSpec,
+};
 use meshshot_core::io::image::PngCompression;
 use meshshot_core::movie::{
     run_movie_finished, run_movie_reusing, FrameFinish, FramePattern, FrameRate, MovieError,
     MovieJob, MovieReport, NoProgress, Progress, Shard, Sink,
 };
 use meshshot_core::render::RenderOptions;
-use meshshot_core::scene::build_scene_into;
+use meshshot_core::scene::{build_scene_into, ColorSource};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -48,8 +52,10 @@ once their owner is gone; a live run's are left alone. Two runs on one folder at
 finish (each frame file is renamed into place whole); give them disjoint --shard values to \
 share the work.")]
 pub struct MovieArgs {
-    /// Input mesh (.vtk or the course's .txt). None and no --course: the demo scene.
-    pub input: Option<PathBuf>,
+    /// Input meshes (any format `meshshot info` reads; with --course the project's .vtk or
+    /// .txt), drawn together and framed as one, as `meshshot render` draws them. None and no
+    /// --course: the demo scene.
+    pub input: Vec<PathBuf>,
     /// The course's movie of project 1e or 1f: frame i is `meshshot course 1f --frame i
     /// --frames N`, pixel for pixel.
     #[arg(long, value_enum, conflicts_with_all = [
@@ -61,15 +67,16 @@ pub struct MovieArgs {
     /// With --course: the edition whose rules 1E/1F follow (default 2016).
     #[arg(long, value_parser = super::named::<Edition>())]
     pub edition: Option<Edition>,
-    /// The input mesh (the same as INPUT).
+    /// One more input with options of its own, drawn after the positional inputs (repeat it;
+    /// in the order given), as `render --input`:
+    /// `FILE[:color=C][:color-by=ARRAY][:opacity=A][:edges=COLOR|off]`.
     #[arg(
         short = 'i',
         long = "input",
         id = "input_file",
-        value_name = "FILE",
-        conflicts_with = "input"
+        value_name = "FILE[:key=value...]"
     )]
-    pub input_file: Option<PathBuf>,
+    pub inputs: Vec<InputArg>,
     /// Output folder of the frame sequence (created if missing; its parent must exist).
     #[arg(short, long, value_name = "DIR")]
     pub output: Option<PathBuf>,
@@ -176,10 +183,18 @@ impl Progress for Lines {
 }
 
 pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
-    if args.input.is_some() && args.input_file.is_some() {
-        bail!("give the input once: INPUT or --input FILE");
-    }
-    let input = args.input.clone().or(args.input_file.clone());
+    // Every input in drawing order: the positional ones with the shared options, then each
+    // `--input` with its own (as `render`).
+    let list: Vec<(PathBuf, InputStyle)> = args
+        .input
+        .iter()
+        .map(|p| (p.clone(), InputStyle::default()))
+        .chain(
+            args.inputs
+                .iter()
+                .map(|a| (a.path.clone(), a.style.clone())),
+        )
+        .collect();
     if args.edition.is_some() && args.course.is_none() {
         bail!("--edition applies to --course 1e|1f only");
     }
@@ -272,8 +287,11 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
 
     let frames = args.frames;
     let report = if let Some(project) = args.course {
-        let Some(path) = &input else {
-            bail!("movie --course needs --input FILE (the project's mesh)");
+        let path = match &list[..] {
+            [] => bail!("movie --course needs --input FILE (the project's mesh)"),
+            [(path, style)] if *style == InputStyle::default() => path,
+            [_] => bail!("movie --course draws the project's mesh as the course does: no :key=value options on --input"),
+            _ => bail!("movie --course takes one input (the project's mesh), not {}", list.len()),
         };
         let mesh = meshshot_core::io::read_mesh(path)?;
         let edition = args.edition.unwrap_or_default();
@@ -293,16 +311,26 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
             progress.as_ref(),
         )
         .map_err(movie_hint)?
-    } else {
-        let mesh = args.view.load(input.as_deref())?;
+    } else if args.inputs.is_empty() || (list.len() == 1 && list[0].1 == InputStyle::default()) {
+        // One mesh (or the demo scene, or positional inputs joined as `render a b` joins
+        // them): its scene rebuilt in place every frame.
+        let mesh = match &list[..] {
+            [] => args.view.load(None)?,
+            [(path, _)] => args.view.load(Some(path))?,
+            _ => {
+                let meshes = list
+                    .iter()
+                    .map(|(p, _)| args.view.load(Some(p)))
+                    .collect::<anyhow::Result<Vec<_>>>()?;
+                combine(&meshes).map_err(with_hint)?
+            }
+        };
         let spec_of = |i: i64| ViewSpec {
             ssaa,
             ..args.view.spec(Some((i, frames)))
         };
         let spec0 = spec_of(0);
-        if !matches!(spec0.camera, CameraSpec::Orbit { .. }) && !args.quiet {
-            eprintln!("note: an explicit --camera does not move: every frame is the same image");
-        }
+        note_fixed_camera(&spec0, args.quiet);
         // Fail on a bad option before starting the workers.
         prepare(&mesh, &spec0).map_err(with_hint)?;
         let finish = FrameFinish {
@@ -325,11 +353,77 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
             progress.as_ref(),
         )
         .map_err(movie_hint)?
+    } else {
+        // Several inputs, or one with options: every frame is `render`'s picture of them with
+        // that frame's camera (each input its own scene, framed on the union, joined in order).
+        let meshes = list
+            .iter()
+            .map(|(p, _)| args.view.load(Some(p)))
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        let styles: Vec<&InputStyle> = list.iter().map(|(_, style)| style).collect();
+        let spec_of = |i: i64| ViewSpec {
+            ssaa,
+            ..args.view.spec(Some((i, frames)))
+        };
+        let inputs_of =
+            |spec: &ViewSpec| styled_inputs(&meshes, &styles, spec, args.view.edge_width);
+        let name = |i: usize| list[i].0.display().to_string();
+        let picture_error = |e: PictureError| -> anyhow::Error {
+            match e {
+                PictureError::Framing {
+                    input: None,
+                    source,
+                } => with_hint(source),
+                PictureError::Framing {
+                    input: Some(i),
+                    source,
+                } => with_hint(source).context(name(i)),
+                PictureError::Scene { input, source } => anyhow::Error::new(source)
+                    .context(format!("{}: building the scene", name(input))),
+                other => anyhow::Error::new(other),
+            }
+        };
+        let spec0 = spec_of(0);
+        note_fixed_camera(&spec0, args.quiet);
+        let inputs0 = inputs_of(&spec0);
+        // Fail on a bad option before starting the workers.
+        scene_of_inputs(&inputs0, &spec0).map_err(picture_error)?;
+        let finish = FrameFinish {
+            ssaa,
+            transparent,
+            overlay: overlay_for(&args.picture, &spec0, || {
+                let sources = input_color_sources(&inputs0).map_err(picture_error)?;
+                Ok(sources.into_iter().find_map(|c| match c {
+                    ColorSource::Field { name, map, .. } => Some((name, map)),
+                    _ => None,
+                }))
+            })?,
+        };
+        run_movie_finished(
+            &job,
+            &finish,
+            |i, scene| -> anyhow::Result<_> {
+                let spec = spec_of(i);
+                let (built, render) =
+                    scene_of_inputs(&inputs_of(&spec), &spec).map_err(picture_error)?;
+                *scene = built;
+                Ok(render)
+            },
+            progress.as_ref(),
+        )
+        .map_err(movie_hint)?
     };
     if !args.quiet {
         eprintln!("{}", summary(&report, &job));
     }
     Ok(0)
+}
+
+/// A camera that is no orbit makes every frame the same: say so (unless quiet).
+fn note_fixed_camera(spec: &ViewSpec, quiet: bool) {
+    if !matches!(spec.camera, CameraSpec::Orbit { .. }) && !quiet {
+        eprintln!("note: an explicit --camera does not move: every frame is the same image");
+    }
 }
 
 /// The command line's hint for a movie error: the option to change.
