@@ -93,6 +93,59 @@ def _mesh_or_demo(mesh, contour, contour_by):
     return as_mesh(mesh, contour=contour, contour_by=contour_by)
 
 
+#: The keys of one input's own options in a list of meshes (``--input FILE:key=value``).
+_INPUT_KEYS = ("color", "color_by", "opacity", "edges")
+
+
+def _is_input(x):
+    """Whether ``x`` is one entry of a list of meshes: a path, a ``meshshot.Mesh``, a
+    ``(mesh, options)`` pair, or a mesh object (PyVista, trimesh, meshio). Arrays and plain
+    sequences are not: ``(points, triangles)`` stays one mesh."""
+    if isinstance(x, (str, bytes, _os.PathLike, Mesh)):
+        return True
+    if isinstance(x, tuple) and len(x) == 2 and isinstance(x[1], dict):
+        return True
+    return not isinstance(x, (list, tuple, _np.ndarray, int, float, _np.generic)) and x is not None
+
+
+def _several(mesh):
+    """The entries of a list or tuple of meshes, or ``None`` when ``mesh`` is one mesh."""
+    # An empty list is an empty list of meshes (refused as such).
+    if isinstance(mesh, (list, tuple)) and all(_is_input(x) for x in mesh):
+        return list(mesh)
+    return None
+
+
+def _inputs_of(entries, contour, contour_by):
+    """A list of meshes as ``_render`` takes it: each converted once, with its own options
+    (``None``: the shared one) checked for unknown keys."""
+    out = []
+    for i, entry in enumerate(entries):
+        if isinstance(entry, tuple) and len(entry) == 2 and isinstance(entry[1], dict):
+            m, style = entry
+        else:
+            m, style = entry, {}
+        unknown = set(style) - set(_INPUT_KEYS)
+        if unknown:
+            e = _unknown_keywords(f"render(): inputs[{i}]", unknown, _INPUT_KEYS)
+            raise TypeError(str(e).replace(" keyword argument", " option"))
+        if m is None:
+            raise MeshshotError(f"inputs[{i}]: no mesh (None draws the demo scene only on its own)")
+        m = m if isinstance(m, Mesh) and contour is None else _mesh_or_demo(m, contour, contour_by)
+        opacity = style.get("opacity")
+        out.append(
+            (
+                m,
+                style.get("color"),
+                None if style.get("color_by") is None else str(style["color_by"]),
+                None if opacity is None else float(opacity),
+                "edges" in style,
+                style.get("edges"),
+            )
+        )
+    return out
+
+
 def _empty_image_reason(info, camera_hint):
     """Why nothing was drawn, as far as the scene knows (the command line's words)."""
     n, behind, nonfinite = info["input_triangles"], info["behind_eye"], info["nonfinite"]
@@ -157,6 +210,12 @@ def render(
     mesh: a path (``str`` / ``os.PathLike``), a ``meshshot.Mesh``, ``(points, triangles)``
         array-likes, a PyVista data set or MultiBlock, a ``trimesh.Trimesh``, a ``meshio.Mesh``;
         ``None`` renders the built-in demo scene (``resolution`` grid cells per axis).
+        A list or tuple of meshes draws them together, in order, framed as one, as
+        ``meshshot render --input A --input B`` does; each entry may be a pair
+        ``(mesh, {"color": ..., "color_by": ..., "opacity": ..., "edges": ...})`` of its own
+        options over the shared ones (``--input FILE:color=..:color-by=..:opacity=..:edges=..``;
+        ``"edges": None`` or ``False`` draws none on that mesh). Meshes coloured by arrays of
+        one name share one colour map over their joint range.
     contour: values: draw the isosurfaces of a point scalar at them instead of the surface
         (``contour_by`` names the scalar; default the first one-component point array). Needs
         the data set itself: a path or a PyVista / meshio / trimesh object or arrays.
@@ -219,7 +278,11 @@ def render(
     resolution = _count("resolution", resolution)
     if output is not None:
         _meshshot._check_output(_os.fsdecode(_os.fspath(output)))
-    m = _mesh_or_demo(mesh, contour, contour_by)
+    several = _several(mesh)
+    if several is not None:
+        m, inputs = None, _inputs_of(several, contour, contour_by)
+    else:
+        m, inputs = _mesh_or_demo(mesh, contour, contour_by), None
     image, info = _meshshot._render(
         m,
         size=size,
@@ -258,6 +321,7 @@ def render(
         edges=edges,
         edge_width=_count("edge_width", edge_width),
         opacity=float(opacity),
+        inputs=inputs,
     )
     if output is not None:
         save_png(image, output, compression=compression)
@@ -268,14 +332,15 @@ def render(
             f"the eye, {info['nonfinite']} non-finite",
             file=_sys.stderr,
         )
-    clamped = info["clamped_scalars"]
-    if clamped is not None and clamped[0] > 0:
-        n, lo, hi = clamped
-        _warnings.warn(
-            f"{n} point scalars outside the colour map's range [{_rust_float(lo)}, {_rust_float(hi)}] were clamped",
-            MeshshotWarning,
-            stacklevel=2,
-        )
+    for i, clamped in enumerate(info["clamped_scalars"]):
+        if clamped is not None and clamped[0] > 0:
+            n, lo, hi = clamped
+            which = "" if inputs is None else f"inputs[{i}]: "
+            _warnings.warn(
+                f"{which}{n} point scalars outside the colour map's range [{_rust_float(lo)}, {_rust_float(hi)}] were clamped",
+                MeshshotWarning,
+                stacklevel=2,
+            )
     if info["covered_pixels"] == 0:
         _warnings.warn(
             "the image is empty (no pixel covered): " + _empty_image_reason(info, " (see camera)"),
@@ -299,10 +364,23 @@ def _camera_position(camera):
 def frames(mesh, n, **options):
     """Yields the ``n`` images of the orbit path around ``mesh`` (``camera="orbit:i/n"`` for
     ``i`` in ``0..n``), each as ``render(mesh, camera=..., **options)`` would make it; the mesh
-    is converted once. The same frames as ``meshshot movie --frames n``."""
+    is converted once. The same frames as ``meshshot movie --frames n``. A list of meshes (as
+    ``render`` takes it) is the movie of ``meshshot movie --input A --input B``."""
     n = _count("n", n)
     if "camera" in options:
         raise TypeError("frames(): the camera is the orbit path; do not pass camera=")
+    several = _several(mesh)
+    if several is not None:
+        contour, contour_by = options.pop("contour", None), options.pop("contour_by", None)
+        # Each mesh converted once; its own options kept as given.
+        converted = (m for m, *_ in _inputs_of(several, contour, contour_by))
+        entries = [
+            (m, dict(x[1])) if isinstance(x, tuple) and len(x) == 2 and isinstance(x[1], dict) else m
+            for m, x in zip(converted, several)
+        ]
+        for i in range(n):
+            yield render(entries, camera=f"orbit:{i}/{n}", **options)
+        return
     m = mesh if mesh is None or isinstance(mesh, Mesh) or isinstance(mesh, (str, _os.PathLike)) else as_mesh(mesh)
     if isinstance(m, (str, _os.PathLike)) and options.get("contour") is None:
         m = read(m)

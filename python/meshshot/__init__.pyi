@@ -14,6 +14,12 @@ PathLike = Union[str, os.PathLike]
 Color = Union[str, Tuple[int, int, int]]
 Camera = Union[str, Mapping[str, Any], Sequence[Sequence[float]]]
 Image = npt.NDArray[np.uint8]
+# One mesh's own options in a list of meshes (`--input FILE:key=value`): "color", "color_by",
+# "opacity", "edges".
+InputOptions = Mapping[str, Any]
+# What `render` / `frames` draw: one mesh (any accepted object), or a list or tuple of meshes,
+# each possibly a `(mesh, InputOptions)` pair.
+Meshes = Union[Any, Sequence[Union[Any, Tuple[Any, InputOptions]]]]
 
 class MeshshotError(ValueError): ...
 class MeshshotOSError(MeshshotError, OSError): ...
@@ -48,7 +54,7 @@ class Mesh:
     def info(self) -> str: ...
 
 def render(
-    mesh: Any = ...,
+    mesh: Meshes = ...,
     *,
     contour: Optional[Sequence[float]] = ...,
     contour_by: Optional[str] = ...,
@@ -93,7 +99,7 @@ def render(
     opacity: float = ...,
     **more: Any,
 ) -> Image: ...
-def frames(mesh: Any, n: int, **options: Any) -> Iterator[Image]: ...
+def frames(mesh: Meshes, n: int, **options: Any) -> Iterator[Image]: ...
 def read(path: PathLike) -> Mesh: ...
 def as_mesh(obj: Any) -> Mesh: ...
 def demo_mesh(resolution: int = ...) -> Mesh: ...

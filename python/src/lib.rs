@@ -11,7 +11,8 @@ use meshshot_core::api::{self, ApiError, CourseProject, CourseSpec};
 use meshshot_core::course::Edition;
 use meshshot_core::dataset::{CellType, Cells, DataSet, DataSetKind};
 use meshshot_core::framing::{
-    parse_vec3, CameraSpec, FramingError, MapName, ProjectionKind, ViewPreset, ViewSpec,
+    clamped_by, input_color_sources, parse_vec3, scene_of_inputs, CameraSpec, FramingError,
+    InputStyle, MapName, PictureError, ProjectionKind, ViewPreset, ViewSpec,
 };
 use meshshot_core::io::image::{write_image, write_picture, PngCompression, RgbImage};
 use meshshot_core::io::{Location, ReadError};
@@ -20,7 +21,7 @@ use meshshot_core::named::Named;
 use meshshot_core::overlay::{text_color_for, BarPosition, Overlay, ScalarBar};
 use meshshot_core::postprocess::Picture;
 use meshshot_core::render::{render, RenderPath};
-use meshshot_core::scene::ShadingMode;
+use meshshot_core::scene::{ColorSource, ShadingMode};
 use meshshot_core::shade::LightingPreset;
 use meshshot_core::text::{Color, Size};
 use meshshot_core::Mesh;
@@ -1015,14 +1016,81 @@ fn picture_array(py: Python<'_>, p: Picture) -> PyResult<Bound<'_, PyArray3<u8>>
     Ok(PyArray3::from_owned_array(py, arr))
 }
 
+/// One input of a picture of several as the package hands it over: the mesh, its colour, the
+/// array it is coloured by, its opacity, whether `edges` was given, and the edges' value.
+type InputTuple<'py> = (
+    Bound<'py, PyMesh>,
+    Option<Bound<'py, PyAny>>,
+    Option<String>,
+    Option<f64>,
+    bool,
+    Option<Bound<'py, PyAny>>,
+);
+
+/// An input's own choices (as `--input FILE:key=value...`): `edges` given as `None` / `False`
+/// is no edges, `True` ParaView's colour, else a colour.
+fn input_style(py: Python<'_>, i: usize, t: &InputTuple<'_>) -> PyResult<InputStyle> {
+    let (_, color, color_by, opacity, edges_given, edges) = t;
+    let what = |key: &str| format!("inputs[{i}] {key}");
+    // A colour that does not parse: the message names the entry and its key.
+    let color_named = |key: &str, c: &Bound<'_, PyAny>| {
+        color_of(py, &what(key), c).map_err(|e| {
+            if e.is_instance_of::<PyTypeError>(py) {
+                e
+            } else {
+                bad(py, format!("{}: {}", what(key), e.value(py)))
+            }
+        })
+    };
+    Ok(InputStyle {
+        color: match color.as_ref().filter(|c| !c.is_none()) {
+            Some(c) => Some(color_named("color", c)?),
+            None => None,
+        },
+        color_by: color_by.clone(),
+        opacity: *opacity,
+        edges: match (edges_given, edges.as_ref().filter(|e| !e.is_none())) {
+            (false, _) => None,
+            (true, None) => Some(None),
+            (true, Some(e)) => Some(match e.extract::<bool>() {
+                Ok(false) => None,
+                Ok(true) => Some(meshshot_core::framing::EdgeStyle::default().color),
+                Err(_) => Some(color_named("edges", e)?),
+            }),
+        },
+    })
+}
+
+/// A picture-of-several error as the command line words it, the input named by its index.
+fn picture_api_err(e: PictureError) -> ApiError {
+    match e {
+        PictureError::Framing {
+            input: None,
+            source,
+        } => ApiError::Framing(source),
+        PictureError::Framing {
+            input: Some(i),
+            source,
+        } => ApiError::Invalid(format!("inputs[{i}]: {}", one_line(&source))),
+        PictureError::Scene { input, source } => ApiError::Invalid(format!(
+            "inputs[{input}]: building the scene: {}",
+            one_line(&source)
+        )),
+        other => ApiError::Invalid(other.to_string()),
+    }
+}
+
 /// The render behind `meshshot.render` (the package's wrapper documents the options): the
-/// image and a dict of what happened (stage times, triangle counts, clamped scalars).
+/// image and a dict of what happened (stage times, triangle counts, clamped scalars). With
+/// `inputs` (and no `mesh`), the picture of several meshes `meshshot render --input ...` makes:
+/// each input its own scene with its own choices over the shared ones, framed on the union.
 #[pyfunction]
 #[pyo3(signature = (mesh, *, size, camera, shading, color_by, cmap, range, light, ka, kd, ks,
     alpha, one_sided, renormalize, background, line_width, point_size, resolution, threads, plain,
     color=None, log_scale=false, projection=None, parallel_scale=None, view=None, zoom=1.0,
     ssaa=1, transparent=false, scalar_bar=false, scalar_bar_position=None, scalar_bar_ticks=5,
-    title=None, text_color=None, lighting=None, edges=None, edge_width=1, opacity=1.0))]
+    title=None, text_color=None, lighting=None, edges=None, edge_width=1, opacity=1.0,
+    inputs=None))]
 #[allow(clippy::too_many_arguments)]
 fn _render<'py>(
     py: Python<'py>,
@@ -1063,6 +1131,7 @@ fn _render<'py>(
     edges: Option<&Bound<'py, PyAny>>,
     edge_width: u32,
     opacity: f64,
+    inputs: Option<Vec<InputTuple<'py>>>,
 ) -> PyResult<(Bound<'py, PyArray3<u8>>, Bound<'py, PyDict>)> {
     if !(1..=8).contains(&ssaa) {
         return Err(bad(py, format!("ssaa {ssaa}: must be 1 to 8")));
@@ -1163,9 +1232,27 @@ fn _render<'py>(
     // What needs no mesh is checked first, as the command line does.
     spec.validate().map_err(|e| framing_err(py, &e))?;
     api::check_image_memory(spec.width * ssaa, spec.height * ssaa).map_err(|e| api_err(py, e))?;
+    let several: Option<Vec<(Arc<Mesh>, InputStyle)>> = match &inputs {
+        None => None,
+        Some(list) => Some(
+            list.iter()
+                .enumerate()
+                .map(|(i, t)| Ok((t.0.get().mesh.clone(), input_style(py, i, t)?)))
+                .collect::<PyResult<Vec<_>>>()?,
+        ),
+    };
+    if several.as_ref().is_some_and(|s| s.is_empty()) {
+        return Err(bad(py, "inputs: the list of meshes is empty"));
+    }
     let mesh = mesh.map(|m| m.get().mesh.clone());
     let path = render_path(plain, threads);
     let outcome = py.detach(move || -> Result<_, ApiError> {
+        if let Some(several) = several {
+            return render_several(
+                &several, &spec, path, edge_width, position, scalar_bar_ticks, scalar_bar,
+                title, text_color,
+            );
+        }
         let t0 = Instant::now();
         let mesh = match mesh {
             Some(m) => m,
@@ -1222,7 +1309,7 @@ fn _render<'py>(
                 scene.stats.nonfinite,
                 covered,
             ],
-            meshshot_core::framing::clamped_scalars(&mesh, &spec)?,
+            vec![meshshot_core::framing::clamped_scalars(&mesh, &spec)?],
         );
         Ok((img, stats))
     });
@@ -1236,10 +1323,107 @@ fn _render<'py>(
     info.set_item("behind_eye", behind)?;
     info.set_item("nonfinite", nonfinite)?;
     info.set_item("covered_pixels", covered)?;
-    // `(count, lo, hi)`: the scalars outside the colour map's range (an end is inside).
+    // `(count, lo, hi)` for each input (one, or each of `inputs`): the scalars outside the
+    // colour map's range (an end is inside); `None` for an input not coloured by a scalar.
     info.set_item("clamped_scalars", clamped)?;
     Ok((picture_array(py, img)?, info))
 }
+
+/// What [`_render`] computes for a picture of several inputs (without the GIL): the finished
+/// picture and the same account as one mesh's, with each input's clamped scalars.
+#[allow(clippy::too_many_arguments)]
+fn render_several(
+    several: &[(Arc<Mesh>, InputStyle)],
+    spec: &ViewSpec,
+    path: RenderPath,
+    edge_width: u32,
+    position: BarPosition,
+    ticks: usize,
+    scalar_bar: bool,
+    title: Option<String>,
+    text_color: Option<[u8; 3]>,
+) -> Result<RenderAccount, ApiError> {
+    let t1 = Instant::now();
+    let inputs: Vec<(&Mesh, ViewSpec)> = several
+        .iter()
+        .map(|(m, style)| {
+            let mut own = style.apply(spec);
+            // An input's `edges` are drawn at `edge_width`, with or without the shared edges
+            // (as `render --input FILE:edges=C --edge-width W`).
+            if let Some(e) = &mut own.edges {
+                e.width = edge_width;
+            }
+            (m.as_ref(), own)
+        })
+        .collect();
+    let (scene, render_opts) = scene_of_inputs(&inputs, spec).map_err(picture_api_err)?;
+    let t2 = Instant::now();
+    let fb = render(&scene, &render_opts, path);
+    let t3 = Instant::now();
+    let covered = fb.depth.iter().filter(|&&d| d != -1.0).count();
+    let sources = input_color_sources(&inputs).map_err(picture_api_err)?;
+    let bar = match scalar_bar {
+        false => None,
+        true => match sources.iter().find_map(|c| match c {
+            ColorSource::Field { name, map, .. } => Some((name.clone(), map.clone())),
+            _ => None,
+        }) {
+            Some((title, map)) => Some(ScalarBar {
+                title,
+                map,
+                position,
+                ticks,
+            }),
+            None => return Err(ApiError::Invalid(
+                "scalar_bar: no input is coloured by a scalar (each has a solid colour or a colour array); see color_by".into(),
+            )),
+        },
+    };
+    let overlay = Overlay {
+        title,
+        scalar_bar: bar,
+        text_color: text_color.unwrap_or_else(|| text_color_for(spec.background)),
+    };
+    let img = if spec.ssaa == 1 && !spec.transparent && overlay.is_empty() {
+        let img = RgbImage::from_framebuffer(&fb);
+        Picture {
+            width: img.width,
+            height: img.height,
+            channels: 3,
+            pixels: img.rgb,
+        }
+    } else {
+        let mut picture = meshshot_core::postprocess::finish(&fb, spec.ssaa, spec.transparent);
+        meshshot_core::overlay::draw(&mut picture, &overlay);
+        picture
+    };
+    let clamped = inputs
+        .iter()
+        .zip(sources)
+        .map(|((m, _), source)| clamped_by(m, source))
+        .collect();
+    let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+    Ok((
+        img,
+        (
+            [0.0, ms(t1, t2), ms(t2, t3)],
+            [
+                scene.stats.input_triangles,
+                scene.stats.behind_eye,
+                scene.stats.nonfinite,
+                covered,
+            ],
+            clamped,
+        ),
+    ))
+}
+
+/// A render's picture and account: stage times (demo, setup, render, ms), triangle counts
+/// (input, behind the eye, non-finite, covered pixels) and each input's clamped scalars.
+type RenderAccount = (
+    Picture,
+    ([f64; 3], [usize; 4], Vec<Option<(usize, f64, f64)>>),
+);
 
 /// `save_image(image, path, compression)`: a `(height, width, 3 or 4)` uint8 C-contiguous array
 /// (top row first) written as PNG or PNM by the extension, atomically, as the CLI writes it.
