@@ -168,6 +168,33 @@ mod tests {
     }
 
     #[test]
+    fn styled_inputs_put_each_inputs_choices_over_the_shared_view() {
+        use meshshot_core::framing::{EdgeStyle, ViewSpec};
+        let meshes = [
+            meshshot_core::Mesh::default(),
+            meshshot_core::Mesh::default(),
+        ];
+        let shared = ViewSpec {
+            opacity: 0.8,
+            ..ViewSpec::default()
+        };
+        let own = parse("a.vtk:color=red:edges=white").unwrap().style;
+        let plain = InputStyle::default();
+        let inputs = styled_inputs(&meshes, &[&own, &plain], &shared, 3);
+        assert_eq!(inputs[0].1.color, Some([255, 0, 0]));
+        assert_eq!(inputs[0].1.opacity, 0.8);
+        // The input's edges at the shared --edge-width, though --edges was not given.
+        assert_eq!(
+            inputs[0].1.edges,
+            Some(EdgeStyle {
+                color: [255, 255, 255],
+                width: 3
+            })
+        );
+        assert_eq!(inputs[1].1, shared);
+    }
+
+    #[test]
     fn bad_options_are_named() {
         for (text, says) in [
             ("m.vtk:colour=red", "colour"),

@@ -42,8 +42,10 @@ meshshot movie -o frames/ --size 640x480                    (the demo scene, 100
 meshshot movie --course 1f --edition 2021 --input proj1f_geometry.vtk -o frames/\n  \
 meshshot movie mesh.vtk -o frames/ --shard 0/4 --resume     (a quarter of the frames)\n  \
 meshshot movie mesh.vtk --apng movie.png --size 320x240 --frames 120\n  \
+meshshot movie part.vtk --input shell.stl:opacity=0.3:color=white -o frames/  (two meshes)\n  \
 meshshot movie mesh.vtk --ffmpeg movie.mp4 --size 1280x720 --fps 60\n\n\
-Frame i uses the camera GetCamera(i, N) (--course) or orbit:i/N (a mesh or the demo scene); \
+Frame i uses the camera GetCamera(i, N) (--course) or orbit:i/N (a mesh or the demo scene; \
+several inputs are framed on their union, frame i being `render` of them with that camera); \
 frames are files DIR/PATTERN written atomically, so --resume after an interruption makes only \
 the missing ones.\n\n\
 Folders: DIR is created when missing (its parent must exist); the folder of --apng FILE or \
