@@ -423,18 +423,8 @@ fn run_inputs(
         .collect::<anyhow::Result<Vec<_>>>()?;
     stages.read = t.elapsed();
     let t = Instant::now();
-    let inputs: Vec<(&meshshot_core::Mesh, ViewSpec)> = meshes
-        .iter()
-        .zip(&list)
-        .map(|(m, (_, style))| {
-            let mut own = style.apply(spec);
-            // An input's `edges=COLOR` is drawn at --edge-width, with or without --edges.
-            if let Some(e) = &mut own.edges {
-                e.width = args.view.edge_width;
-            }
-            (m, own)
-        })
-        .collect();
+    let styles: Vec<&InputStyle> = list.iter().map(|(_, style)| style).collect();
+    let inputs = super::inputs::styled_inputs(&meshes, &styles, spec, args.view.edge_width);
     let name = |i: usize| list[i].0.display().to_string();
     let picture_error = |e: PictureError| -> anyhow::Error {
         match e {
