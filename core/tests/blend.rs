@@ -10,11 +10,12 @@ use meshshot_core::mesh::{ArrayKind, DataArray, Mesh, ScalarType};
 use meshshot_core::raster::blend::{is_blended, render_blended};
 use meshshot_core::raster::plain::{rasterize_triangle, FragmentSink};
 use meshshot_core::raster::{Attrs, DeviceScene, PixelShader, RasterVertex, ATTR_NX, N_ATTRS};
-use meshshot_core::render::{render_plain, RenderOptions, Renderer, RendererConfig, Simd};
+use meshshot_core::render::{render_plain, RenderOptions, Simd};
 use meshshot_core::scene::{build_scene, ColorSource, Projection, SceneOptions, ShadingMode};
 use meshshot_core::Framebuffer;
 use proptest::prelude::*;
-use std::sync::{Arc, Mutex};
+mod common;
+use common::{first_difference, renderer};
 
 /// A device-space corner with depth `z` and colour `rgb` (unlit scenes).
 fn v(x: f64, y: f64, z: f64, rgb: [f64; 3]) -> RasterVertex {
@@ -78,45 +79,6 @@ fn cover(z: f64, rgb: [f64; 3]) -> [RasterVertex; 3] {
 const RED: [f64; 3] = [1.0, 0.0, 0.0];
 const GREEN: [f64; 3] = [0.0, 1.0, 0.0];
 const BLUE: [f64; 3] = [0.0, 0.0, 1.0];
-
-/// The renderer for a configuration, made once per test binary.
-fn renderer(threads: usize, band_height: usize, simd: Simd) -> Arc<Renderer> {
-    static MADE: Mutex<Vec<(RendererConfig, Arc<Renderer>)>> = Mutex::new(Vec::new());
-    let config = RendererConfig {
-        threads,
-        band_height,
-        simd,
-    };
-    let mut made = MADE.lock().unwrap();
-    if let Some((_, r)) = made.iter().find(|(c, _)| *c == config) {
-        return r.clone();
-    }
-    let r = Arc::new(Renderer::new(config).unwrap());
-    made.push((config, r.clone()));
-    r
-}
-
-/// The first difference between two framebuffers (colour bytes or depth bits).
-fn first_difference(a: &Framebuffer, b: &Framebuffer) -> Option<String> {
-    if (a.width, a.height) != (b.width, b.height) {
-        return Some(format!(
-            "sizes {}x{} vs {}x{}",
-            a.width, a.height, b.width, b.height
-        ));
-    }
-    (0..a.width * a.height).find_map(|i| {
-        let (ca, cb) = (&a.rgb[3 * i..3 * i + 3], &b.rgb[3 * i..3 * i + 3]);
-        (ca != cb || a.depth[i].to_bits() != b.depth[i].to_bits()).then(|| {
-            format!(
-                "pixel (col {}, row {}): {ca:?} depth {:e} vs {cb:?} depth {:e}",
-                i % a.width,
-                i / a.width,
-                a.depth[i],
-                b.depth[i]
-            )
-        })
-    })
-}
 
 const CONFIGS: [(usize, usize); 7] = [(1, 0), (2, 0), (3, 0), (2, 1), (3, 3), (1, 5), (2, 16)];
 

@@ -18,48 +18,8 @@ use meshshot_core::scene::{
 use meshshot_core::shade::{LightingParameters, ShadeTerm, Sidedness};
 use meshshot_core::Framebuffer;
 use proptest::prelude::*;
-use std::sync::{Arc, Mutex};
-
-/// The first difference between two framebuffers, for the failure message.
-fn first_difference(a: &Framebuffer, b: &Framebuffer) -> Option<String> {
-    if (a.width, a.height) != (b.width, b.height) {
-        return Some(format!(
-            "sizes {}x{} vs {}x{}",
-            a.width, a.height, b.width, b.height
-        ));
-    }
-    for i in 0..a.width * a.height {
-        let (ca, cb) = (&a.rgb[3 * i..3 * i + 3], &b.rgb[3 * i..3 * i + 3]);
-        if ca != cb || a.depth[i].to_bits() != b.depth[i].to_bits() {
-            return Some(format!(
-                "pixel (col {}, row {}): plain rgb {ca:?} depth {:e}, fast rgb {cb:?} depth {:e}",
-                i % a.width,
-                i / a.width,
-                a.depth[i],
-                b.depth[i]
-            ));
-        }
-    }
-    None
-}
-
-/// The renderer for a configuration, made once and then reused by every test (each starts its
-/// own thread pool; reusing one also checks that its pooled memory carries nothing over).
-fn renderer(threads: usize, band_height: usize, simd: Simd) -> Arc<Renderer> {
-    static MADE: Mutex<Vec<(RendererConfig, Arc<Renderer>)>> = Mutex::new(Vec::new());
-    let config = RendererConfig {
-        threads,
-        band_height,
-        simd,
-    };
-    let mut made = MADE.lock().unwrap();
-    if let Some((_, r)) = made.iter().find(|(c, _)| *c == config) {
-        return r.clone();
-    }
-    let r = Arc::new(Renderer::new(config).unwrap());
-    made.push((config, r.clone()));
-    r
-}
+mod common;
+use common::{first_difference, renderer};
 
 /// Renders on both paths at each (threads, band height) and requires identical bytes; the
 /// colour-only render ([`Renderer::render_rgb`], depth kept band by band) into a used buffer

@@ -1,14 +1,16 @@
 //! Shared test helpers: finding ../shared/refdata through MESHSHOT_REFDATA (and saying at exit
 //! which tests skipped without it), exact image comparison with a report and, on failure, the
-//! actual and diff images under target/.
+//! actual and diff images under target/; the fast path's tests' renderers and framebuffer
+//! comparison.
 #![allow(dead_code)]
 
 use meshshot_core::diff::{diff_image, diff_images, DiffReport};
 use meshshot_core::io::image::{read_image, write_image, PngCompression, RgbImage};
+use meshshot_core::render::{Renderer, RendererConfig, Simd};
 use meshshot_core::Framebuffer;
 use std::io::Write;
 use std::path::PathBuf;
-use std::sync::{Mutex, Once};
+use std::sync::{Arc, Mutex, Once};
 
 /// A relative `MESHSHOT_REFDATA` is taken from the workspace root (where the README runs
 /// `cargo test`), not from the package folder cargo runs each test binary in.
@@ -148,5 +150,47 @@ pub fn assert_within(
 ) -> DiffReport {
     let r = compare(name, fb, reference);
     assert!(r.differing <= allowed, "{name}: {r} (allowed {allowed})");
+    r
+}
+
+/// The first difference between two framebuffers of the same scene (size, then colour bytes or
+/// depth bits, in pixel order), or `None` when they are identical.
+pub fn first_difference(a: &Framebuffer, b: &Framebuffer) -> Option<String> {
+    if (a.width, a.height) != (b.width, b.height) {
+        return Some(format!(
+            "sizes {}x{} vs {}x{}",
+            a.width, a.height, b.width, b.height
+        ));
+    }
+    (0..a.width * a.height).find_map(|i| {
+        let (ca, cb) = (&a.rgb[3 * i..3 * i + 3], &b.rgb[3 * i..3 * i + 3]);
+        (ca != cb || a.depth[i].to_bits() != b.depth[i].to_bits()).then(|| {
+            format!(
+                "pixel (col {}, row {}): first rgb {ca:?} depth {:e}, second rgb {cb:?} depth {:e}",
+                i % a.width,
+                i / a.width,
+                a.depth[i],
+                b.depth[i]
+            )
+        })
+    })
+}
+
+/// The renderer for a configuration, made once per test binary and then reused by every test
+/// (each starts its own thread pool; reusing one also checks that its pooled memory carries
+/// nothing over from one scene to the next).
+pub fn renderer(threads: usize, band_height: usize, simd: Simd) -> Arc<Renderer> {
+    static MADE: Mutex<Vec<(RendererConfig, Arc<Renderer>)>> = Mutex::new(Vec::new());
+    let config = RendererConfig {
+        threads,
+        band_height,
+        simd,
+    };
+    let mut made = MADE.lock().unwrap();
+    if let Some((_, r)) = made.iter().find(|(c, _)| *c == config) {
+        return r.clone();
+    }
+    let r = Arc::new(Renderer::new(config).unwrap());
+    made.push((config, r.clone()));
     r
 }
