@@ -1,5 +1,7 @@
-//! General rendering setup: a mesh and a user's view choices (size, camera, shading, colouring,
-//! light, material) in; the [`SceneOptions`] and [`RenderOptions`] that render it out.
+//! General rendering setup: one or several meshes and a user's view choices (size, camera,
+//! shading, colouring, light, material, edges, opacity) in; the [`SceneOptions`] and
+//! [`RenderOptions`] that render them out, or (for several inputs, edges and opacity) the
+//! finished device scene.
 //!
 //! The same machinery as the course presets, with defaults a general user expects: the whole
 //! mesh in view, lit from the camera, coloured by its first point scalar.
