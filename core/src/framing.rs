@@ -1208,8 +1208,16 @@ pub struct InputStyle {
 }
 
 impl InputStyle {
-    /// The shared view with this input's choices put in.
+    /// The shared view with this input's choices put in; an input's own edge colour is drawn
+    /// at the shared edges' width (1 pixel without shared edges).
     pub fn apply(&self, spec: &ViewSpec) -> ViewSpec {
+        self.apply_with_width(spec, spec.edges.map_or(1, |e| e.width))
+    }
+
+    /// [`InputStyle::apply`] with the edge width a front end was given (`--edge-width`,
+    /// `edge_width=`), which the shared view carries only when it draws edges itself: an
+    /// input's own `edges` colour is drawn that wide, with or without the shared edges.
+    pub fn apply_with_width(&self, spec: &ViewSpec, edge_width: u32) -> ViewSpec {
         let mut out = spec.clone();
         if let Some(by) = &self.color_by {
             out.color_by = Some(by.clone());
@@ -1227,7 +1235,7 @@ impl InputStyle {
             Some(Some(color)) => {
                 out.edges = Some(EdgeStyle {
                     color,
-                    width: spec.edges.map_or(1, |e| e.width),
+                    width: edge_width,
                 })
             }
         }

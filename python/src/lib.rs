@@ -1346,15 +1346,9 @@ fn render_several(
     let t1 = Instant::now();
     let inputs: Vec<(&Mesh, ViewSpec)> = several
         .iter()
-        .map(|(m, style)| {
-            let mut own = style.apply(spec);
-            // An input's `edges` are drawn at `edge_width`, with or without the shared edges
-            // (as `render --input FILE:edges=C --edge-width W`).
-            if let Some(e) = &mut own.edges {
-                e.width = edge_width;
-            }
-            (m.as_ref(), own)
-        })
+        // An input's `edges` are drawn at `edge_width`, with or without the shared edges (as
+        // `render --input FILE:edges=C --edge-width W`).
+        .map(|(m, style)| (m.as_ref(), style.apply_with_width(spec, edge_width)))
         .collect();
     let (scene, render_opts) = scene_of_inputs(&inputs, spec).map_err(picture_api_err)?;
     let t2 = Instant::now();

@@ -122,13 +122,7 @@ pub fn styled_inputs<'a>(
     meshes
         .iter()
         .zip(styles)
-        .map(|(mesh, style)| {
-            let mut own = style.apply(spec);
-            if let Some(e) = &mut own.edges {
-                e.width = edge_width;
-            }
-            (mesh, own)
-        })
+        .map(|(mesh, style)| (mesh, style.apply_with_width(spec, edge_width)))
         .collect()
 }
 
