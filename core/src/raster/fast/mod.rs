@@ -357,34 +357,7 @@ impl Renderer {
                 ..FastStats::default()
             };
         }
-        let (w, h) = (scene.width, scene.height);
-        // Uninitialised: every band writes each of its pixels exactly once (no memset, and the
-        // first touch of fresh pages happens in parallel).
-        let (mut rgb, mut depth) = (std::mem::take(&mut fb.rgb), std::mem::take(&mut fb.depth));
-        rgb.clear();
-        rgb.reserve(3 * w * h);
-        depth.clear();
-        depth.reserve(w * h);
-        let write = RgbWriter::new(scene.shader, opts.background);
-        let stats = self.run(scene, opts, t0, write, |geo| {
-            let outs: Vec<&mut [MaybeUninit<u8>]> = rgb.spare_capacity_mut()[..3 * w * h]
-                .chunks_mut(3 * geo.band_px().max(1))
-                .collect();
-            (Some(&mut depth.spare_capacity_mut()[..w * h]), outs)
-        });
-        // SAFETY: the band phase wrote every pixel's colour and depth (pass 1 fills each band's
-        // depth, pass 2 writes each of its pixels); on a panic we never get here.
-        unsafe {
-            rgb.set_len(3 * w * h);
-            depth.set_len(w * h);
-        }
-        *fb = Framebuffer {
-            width: w,
-            height: h,
-            rgb,
-            depth,
-        };
-        stats
+        self.render_framebuffer(scene, opts, t0, fb, None)
     }
 
     /// [`Renderer::render`], also filling `ids` (resized to `width * height`, row by row like
@@ -401,41 +374,12 @@ impl Renderer {
         ids: &mut Vec<u32>,
     ) -> FastStats {
         let t0 = Instant::now();
-        let (w, h) = (scene.width, scene.height);
         if scene.primitives() >= u32::MAX as usize {
             ids.clear();
-            ids.resize(w * h, 0);
+            ids.resize(scene.width * scene.height, 0);
             return self.render(scene, opts, fb);
         }
-        let (mut rgb, mut depth) = (std::mem::take(&mut fb.rgb), std::mem::take(&mut fb.depth));
-        rgb.clear();
-        rgb.reserve(3 * w * h);
-        depth.clear();
-        depth.reserve(w * h);
-        ids.clear();
-        ids.reserve(w * h);
-        let write = WinnerWriter(RgbWriter::new(scene.shader, opts.background));
-        let stats = self.run(scene, opts, t0, write, |geo| {
-            let band_px = geo.band_px().max(1);
-            let outs: Vec<RgbAndIds<'_>> = rgb.spare_capacity_mut()[..3 * w * h]
-                .chunks_mut(3 * band_px)
-                .zip(ids.spare_capacity_mut()[..w * h].chunks_mut(band_px))
-                .collect();
-            (Some(&mut depth.spare_capacity_mut()[..w * h]), outs)
-        });
-        // SAFETY: as in `render`; every band also copied its ids (`WinnerWriter::winners`).
-        unsafe {
-            rgb.set_len(3 * w * h);
-            depth.set_len(w * h);
-            ids.set_len(w * h);
-        }
-        *fb = Framebuffer {
-            width: w,
-            height: h,
-            rgb,
-            depth,
-        };
-        stats
+        self.render_framebuffer(scene, opts, t0, fb, Some(ids))
     }
 
     /// The fast path of the blending rule of [`crate::raster::blend`] (what
@@ -478,19 +422,14 @@ impl Renderer {
                 ..FastStats::default()
             };
         }
-        let n = 3 * scene.width * scene.height;
-        rgb.clear();
-        rgb.reserve(n);
         let write = RgbWriter::new(scene.shader, opts.background);
-        let stats = self.run(scene, opts, t0, write, |geo| {
-            let outs: Vec<&mut [MaybeUninit<u8>]> = rgb.spare_capacity_mut()[..n]
-                .chunks_mut(3 * geo.band_px().max(1))
-                .collect();
-            (None, outs)
-        });
-        // SAFETY: pass 2 wrote every pixel's colour; on a panic we never get here.
-        unsafe { rgb.set_len(n) };
-        stats
+        let planes = Planes {
+            color: rgb,
+            per_px: 3,
+            depth: None,
+            ids: None,
+        };
+        self.fill(scene, opts, t0, write, planes)
     }
 
     /// [`Renderer::render`] into a new framebuffer.
@@ -507,21 +446,104 @@ impl Renderer {
         if scene.primitives() >= u32::MAX as usize {
             return super::plain::render_shade_map(scene, opts);
         }
-        let n = scene.width * scene.height;
-        let mut shade: Vec<f32> = Vec::with_capacity(n);
+        let mut shade: Vec<f32> = Vec::new();
         let write = ShadeWriter {
             shader: scene.shader,
         };
-        self.run(scene, opts, Instant::now(), write, |geo| {
-            let outs: Vec<&mut [MaybeUninit<f32>]> = shade.spare_capacity_mut()[..n]
-                .chunks_mut(geo.band_px().max(1))
-                .collect();
-            // The depth is scratch here: band-local.
-            (None, outs)
-        });
-        // SAFETY: as in `render`, every pixel was written.
-        unsafe { shade.set_len(n) };
+        // The depth is scratch here: band-local.
+        let planes = Planes {
+            color: &mut shade,
+            per_px: 1,
+            depth: None,
+            ids: None,
+        };
+        self.fill(scene, opts, Instant::now(), write, planes);
         shade
+    }
+
+    /// [`Renderer::render`]'s opaque fast path into `fb` (and `ids`, when given), from `t0`.
+    fn render_framebuffer(
+        &self,
+        scene: &DeviceScene,
+        opts: &RenderOptions,
+        t0: Instant,
+        fb: &mut Framebuffer,
+        ids: Option<&mut Vec<u32>>,
+    ) -> FastStats {
+        let write = RgbWriter::new(scene.shader, opts.background);
+        let planes = Planes {
+            color: &mut fb.rgb,
+            per_px: 3,
+            depth: Some(&mut fb.depth),
+            ids,
+        };
+        let stats = self.fill(scene, opts, t0, write, planes);
+        fb.width = scene.width;
+        fb.height = scene.height;
+        stats
+    }
+
+    /// Runs the front end and the band phase ([`Renderer::run`]) into `planes`, each emptied
+    /// and given the image's length, its memory reused. Not zeroed first: every band writes
+    /// each of its values exactly once (no memset, and the first touch of fresh pages happens
+    /// in parallel, in the bands). `write` writes the colour values; the ids are copied beside.
+    fn fill<C: Send, W>(
+        &self,
+        scene: &DeviceScene,
+        opts: &RenderOptions,
+        t0: Instant,
+        write: W,
+        planes: Planes<'_, C>,
+    ) -> FastStats
+    where
+        W: for<'a> PixelWriter<&'a mut [MaybeUninit<C>]> + Send,
+    {
+        let Planes {
+            color,
+            per_px,
+            mut depth,
+            mut ids,
+        } = planes;
+        let px = scene.width * scene.height;
+        let n = per_px * px;
+        color.clear();
+        color.reserve(n);
+        if let Some(d) = depth.as_deref_mut() {
+            d.clear();
+            d.reserve(px);
+        }
+        if let Some(v) = ids.as_deref_mut() {
+            v.clear();
+            v.reserve(px);
+        }
+        let stats = self.run(scene, opts, t0, WithIds(write), |geo| {
+            let band_px = geo.band_px().max(1);
+            let colors = color.spare_capacity_mut()[..n].chunks_mut(per_px * band_px);
+            let outs: Vec<BandOut<'_, C>> = match ids.as_deref_mut() {
+                Some(v) => colors
+                    .zip(v.spare_capacity_mut()[..px].chunks_mut(band_px).map(Some))
+                    .collect(),
+                None => colors.map(|c| (c, None)).collect(),
+            };
+            let depth = depth
+                .as_deref_mut()
+                .map(|d| &mut d.spare_capacity_mut()[..px]);
+            (depth, outs)
+        });
+        // SAFETY: `run` returned, so the band phase wrote the first `n` colour values and,
+        // when given, the first `px` depths and ids: each band's pass 2 writes every one of
+        // its pixels, its pass 1 fills its depth, and `WithIds::winners` copies its ids (the
+        // bands' pieces cover the image). On a panic we never get here.
+        unsafe {
+            color.set_len(n);
+            if let Some(d) = depth {
+                d.set_len(px);
+            }
+            if let Some(v) = ids {
+                v.set_len(px);
+            }
+        }
+        stats
     }
 
     /// Runs the front end, then the band phase into the buffers `buffers` splits out (every
@@ -588,24 +610,36 @@ impl Renderer {
     }
 }
 
-/// [`RgbWriter`]'s colour bytes, and the band's winning ids beside them.
-struct WinnerWriter(RgbWriter);
+/// The whole-image buffers one render fills in place: `color` (`per_px` values a pixel: the 3
+/// colour bytes, or one shade) and, when given, every pixel's depth and winning id.
+struct Planes<'v, C> {
+    color: &'v mut Vec<C>,
+    per_px: usize,
+    depth: Option<&'v mut Vec<f64>>,
+    ids: Option<&'v mut Vec<u32>>,
+}
 
-type RgbAndIds<'a> = (&'a mut [MaybeUninit<u8>], &'a mut [MaybeUninit<u32>]);
+/// One band's pieces of the colour and, when kept, the ids of [`Planes`] (the depth goes to
+/// the band phase whole).
+type BandOut<'a, C> = (&'a mut [MaybeUninit<C>], Option<&'a mut [MaybeUninit<u32>]>);
 
-impl PixelWriter<RgbAndIds<'_>> for WinnerWriter {
+/// The colour writer `W` on a [`BandOut`]: its colour values, and the band's winning ids
+/// copied beside them when they are kept.
+struct WithIds<W>(W);
+
+impl<'a, C, W: PixelWriter<&'a mut [MaybeUninit<C>]>> PixelWriter<BandOut<'a, C>> for WithIds<W> {
     #[inline(always)]
-    fn write(&self, out: &mut RgbAndIds<'_>, i: usize, attrs: Option<&super::Attrs>) {
+    fn write(&self, out: &mut BandOut<'a, C>, i: usize, attrs: Option<&super::Attrs>) {
         self.0.write(&mut out.0, i, attrs);
     }
 
     #[inline(always)]
-    fn write_unlit(&self, out: &mut RgbAndIds<'_>, i: usize, attrs: &super::Attrs) {
+    fn write_unlit(&self, out: &mut BandOut<'a, C>, i: usize, attrs: &super::Attrs) {
         self.0.write_unlit(&mut out.0, i, attrs);
     }
 
     #[inline(always)]
-    fn background(&self, out: &mut RgbAndIds<'_>, i: usize, n: usize) {
+    fn background(&self, out: &mut BandOut<'a, C>, i: usize, n: usize) {
         self.0.background(&mut out.0, i, n);
     }
 
@@ -615,14 +649,16 @@ impl PixelWriter<RgbAndIds<'_>> for WinnerWriter {
     }
 
     #[inline(always)]
-    fn write_rgb(&self, out: &mut RgbAndIds<'_>, i: usize, c: [u8; 3]) {
+    fn write_rgb(&self, out: &mut BandOut<'a, C>, i: usize, c: [u8; 3]) {
         self.0.write_rgb(&mut out.0, i, c);
     }
 
     #[inline(always)]
-    fn winners(&self, out: &mut RgbAndIds<'_>, ids: &[u32]) {
-        for (o, &id) in out.1.iter_mut().zip(ids) {
-            o.write(id);
+    fn winners(&self, out: &mut BandOut<'a, C>, ids: &[u32]) {
+        if let Some(kept) = out.1.as_deref_mut() {
+            for (o, &id) in kept.iter_mut().zip(ids) {
+                o.write(id);
+            }
         }
     }
 }
