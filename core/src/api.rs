@@ -3,14 +3,16 @@
 //! in, the course's image out. Front ends parse their own arguments and print their own errors;
 //! everything between is here, so that the same options give the same bytes everywhere.
 
+use crate::color_map::ColorMap;
 use crate::course::{self, Edition};
 use crate::dataset::DataSet;
 use crate::framing::{FramingError, ViewSpec};
 use crate::io::image::ImageFormat;
 use crate::io::image::RgbImage;
 use crate::io::ReadError;
+use crate::overlay::{text_color_for, BarPosition, Overlay, ScalarBar};
 use crate::render::{render, RenderOptions, RenderPath};
-use crate::scene::{build_scene, Scene, SceneError, SceneOptions};
+use crate::scene::{build_scene, ColorSource, Scene, SceneError, SceneOptions};
 use crate::Mesh;
 use std::path::Path;
 
@@ -77,6 +79,76 @@ pub fn render_view(mesh: &Mesh, spec: &ViewSpec, path: RenderPath) -> Result<Rgb
         &render_opts,
         path,
     )))
+}
+
+/// What a picture's overlay asks for, as a front end's options give it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct OverlaySpec {
+    /// Text centred along the top edge.
+    pub title: Option<String>,
+    /// Whether to draw the scalar bar of the colouring scalar.
+    pub scalar_bar: bool,
+    /// Where the scalar bar goes.
+    pub position: BarPosition,
+    /// The scalar bar's labelled values (3 to 7: the front end checks them in its own words).
+    pub ticks: usize,
+    /// The colour of the text, ticks and frame; `None`: black or white, whichever reads on the
+    /// background ([`text_color_for`]).
+    pub text_color: Option<[u8; 3]>,
+}
+
+/// Why an overlay could not be assembled. The front ends word [`OverlayError::NoScalar`]
+/// themselves (it names their flag or keyword).
+#[derive(Debug, thiserror::Error)]
+pub enum OverlayError<E> {
+    /// Finding the colouring scalar failed (the caller's error).
+    #[error(transparent)]
+    Source(E),
+    /// A scalar bar was asked for, but nothing is coloured by a scalar (a solid colour or a
+    /// colour array).
+    #[error("the scalar bar needs a mesh coloured by a scalar")]
+    NoScalar,
+}
+
+/// The overlay `spec` asks for on a picture of `background` (`render`, `movie` and the Python
+/// `render`): `bar_source` gives the colouring scalar's name and map ([`scalar_bar_source`],
+/// [`field_source`]), and is called only when the scalar bar is asked for.
+///
+/// [`scalar_bar_source`]: crate::framing::scalar_bar_source
+pub fn overlay<E>(
+    spec: OverlaySpec,
+    background: [u8; 3],
+    bar_source: impl FnOnce() -> Result<Option<(String, ColorMap)>, E>,
+) -> Result<Overlay, OverlayError<E>> {
+    let scalar_bar = if spec.scalar_bar {
+        let (title, map) = bar_source()
+            .map_err(OverlayError::Source)?
+            .ok_or(OverlayError::NoScalar)?;
+        Some(ScalarBar {
+            title,
+            map,
+            position: spec.position,
+            ticks: spec.ticks,
+        })
+    } else {
+        None
+    };
+    Ok(Overlay {
+        title: spec.title,
+        scalar_bar,
+        text_color: spec
+            .text_color
+            .unwrap_or_else(|| text_color_for(background)),
+    })
+}
+
+/// The scalar bar's subject for a picture of several inputs: the first input coloured by an
+/// array through a colour map, its array's name and map (`None`: no input is).
+pub fn field_source(sources: &[ColorSource]) -> Option<(String, ColorMap)> {
+    sources.iter().find_map(|c| match c {
+        ColorSource::Field { name, map, .. } => Some((name.clone(), map.clone())),
+        _ => None,
+    })
 }
 
 /// The folder part of a path (`.` for a bare file name).
@@ -394,6 +466,39 @@ mod tests {
             chain(&e),
             "course project 1d needs an input mesh (the project's mesh)"
         );
+    }
+
+    #[test]
+    fn overlay_asks_for_the_bar_source_only_with_a_scalar_bar() {
+        let map = crate::color_map::ColorMap::course();
+        let plain = OverlaySpec {
+            title: Some("T".into()),
+            ticks: 5,
+            ..OverlaySpec::default()
+        };
+        let o = overlay(plain.clone(), [255, 255, 255], || -> Result<_, ()> {
+            panic!("no scalar bar was asked for")
+        })
+        .unwrap();
+        // Rec. 601 luma of white is above half: black text.
+        assert_eq!(o.text_color, [0, 0, 0]);
+        assert_eq!((o.title.as_deref(), o.scalar_bar), (Some("T"), None));
+        let with_bar = OverlaySpec {
+            scalar_bar: true,
+            text_color: Some([1, 2, 3]),
+            ..plain
+        };
+        let o = overlay(with_bar.clone(), [0, 0, 0], || {
+            Ok::<_, ()>(Some(("p".to_string(), map.clone())))
+        })
+        .unwrap();
+        assert_eq!(o.text_color, [1, 2, 3]);
+        let bar = o.scalar_bar.unwrap();
+        assert_eq!((bar.title.as_str(), bar.ticks, &bar.map), ("p", 5, &map));
+        let e = overlay(with_bar.clone(), [0, 0, 0], || Ok::<_, ()>(None)).unwrap_err();
+        assert!(matches!(e, OverlayError::NoScalar));
+        let e = overlay(with_bar, [0, 0, 0], || Err::<Option<_>, _>(7)).unwrap_err();
+        assert!(matches!(e, OverlayError::Source(7)));
     }
 
     #[test]

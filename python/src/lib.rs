@@ -7,7 +7,7 @@
 //! library's, called as `meshshot render` calls it. The GIL is released while meshes are built,
 //! read and rendered.
 
-use meshshot_core::api::{self, ApiError, CourseProject, CourseSpec};
+use meshshot_core::api::{self, ApiError, CourseProject, CourseSpec, OverlayError, OverlaySpec};
 use meshshot_core::course::Edition;
 use meshshot_core::dataset::{CellType, Cells, DataSet, DataSetKind};
 use meshshot_core::framing::{
@@ -18,10 +18,10 @@ use meshshot_core::io::image::{write_image, write_picture, PngCompression, RgbIm
 use meshshot_core::io::{Location, ReadError};
 use meshshot_core::mesh::{ArrayKind, DataArray, ScalarType};
 use meshshot_core::named::Named;
-use meshshot_core::overlay::{text_color_for, BarPosition, Overlay, ScalarBar};
+use meshshot_core::overlay::BarPosition;
 use meshshot_core::postprocess::Picture;
 use meshshot_core::render::{render, RenderPath};
-use meshshot_core::scene::{ColorSource, ShadingMode};
+use meshshot_core::scene::ShadingMode;
 use meshshot_core::shade::LightingPreset;
 use meshshot_core::text::{Color, Size};
 use meshshot_core::Mesh;
@@ -31,6 +31,7 @@ use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2, Py
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString, PyTuple};
+use std::convert::Infallible;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
@@ -1246,12 +1247,16 @@ fn _render<'py>(
     }
     let mesh = mesh.map(|m| m.get().mesh.clone());
     let path = render_path(plain, threads);
+    let choice = OverlaySpec {
+        title,
+        scalar_bar,
+        position,
+        ticks: scalar_bar_ticks,
+        text_color,
+    };
     let outcome = py.detach(move || -> Result<_, ApiError> {
         if let Some(several) = several {
-            return render_several(
-                &several, &spec, path, edge_width, position, scalar_bar_ticks, scalar_bar,
-                title, text_color,
-            );
+            return render_several(&several, &spec, path, edge_width, choice);
         }
         let t0 = Instant::now();
         let mesh = match mesh {
@@ -1266,27 +1271,15 @@ fn _render<'py>(
         let covered = fb.depth.iter().filter(|&&d| d != -1.0).count();
         // As `meshshot render`: the plain image, or the finished picture (filtered down by
         // `ssaa`, RGBA when transparent, the title and scalar bar drawn on it).
-        let bar = match scalar_bar {
-            false => None,
-            true => match meshshot_core::framing::scalar_bar_source(&mesh, &spec)? {
-                Some((title, map)) => Some(ScalarBar {
-                    title,
-                    map,
-                    position,
-                    ticks: scalar_bar_ticks,
-                }),
-                None => {
-                    return Err(ApiError::Invalid(
-                        "scalar_bar: the mesh is not coloured by a scalar (it has a solid colour or a colour array); see color_by".into(),
-                    ))
-                }
-            },
-        };
-        let overlay = Overlay {
-            title,
-            scalar_bar: bar,
-            text_color: text_color.unwrap_or_else(|| text_color_for(spec.background)),
-        };
+        let overlay = api::overlay(choice, spec.background, || {
+            meshshot_core::framing::scalar_bar_source(&mesh, &spec)
+        })
+        .map_err(|e| match e {
+            OverlayError::Source(e) => ApiError::from(e),
+            OverlayError::NoScalar => ApiError::Invalid(
+                "scalar_bar: the mesh is not coloured by a scalar (it has a solid colour or a colour array); see color_by".into(),
+            ),
+        })?;
         let img = if ssaa == 1 && !transparent && overlay.is_empty() {
             let img = RgbImage::from_framebuffer(&fb);
             Picture {
@@ -1331,17 +1324,12 @@ fn _render<'py>(
 
 /// What [`_render`] computes for a picture of several inputs (without the GIL): the finished
 /// picture and the same account as one mesh's, with each input's clamped scalars.
-#[allow(clippy::too_many_arguments)]
 fn render_several(
     several: &[(Arc<Mesh>, InputStyle)],
     spec: &ViewSpec,
     path: RenderPath,
     edge_width: u32,
-    position: BarPosition,
-    ticks: usize,
-    scalar_bar: bool,
-    title: Option<String>,
-    text_color: Option<[u8; 3]>,
+    choice: OverlaySpec,
 ) -> Result<RenderAccount, ApiError> {
     let t1 = Instant::now();
     let inputs: Vec<(&Mesh, ViewSpec)> = several
@@ -1356,28 +1344,15 @@ fn render_several(
     let t3 = Instant::now();
     let covered = fb.depth.iter().filter(|&&d| d != -1.0).count();
     let sources = input_color_sources(&inputs).map_err(picture_api_err)?;
-    let bar = match scalar_bar {
-        false => None,
-        true => match sources.iter().find_map(|c| match c {
-            ColorSource::Field { name, map, .. } => Some((name.clone(), map.clone())),
-            _ => None,
-        }) {
-            Some((title, map)) => Some(ScalarBar {
-                title,
-                map,
-                position,
-                ticks,
-            }),
-            None => return Err(ApiError::Invalid(
-                "scalar_bar: no input is coloured by a scalar (each has a solid colour or a colour array); see color_by".into(),
-            )),
-        },
-    };
-    let overlay = Overlay {
-        title,
-        scalar_bar: bar,
-        text_color: text_color.unwrap_or_else(|| text_color_for(spec.background)),
-    };
+    let overlay = api::overlay(choice, spec.background, || {
+        Ok::<_, Infallible>(api::field_source(&sources))
+    })
+    .map_err(|e| match e {
+        OverlayError::Source(never) => match never {},
+        OverlayError::NoScalar => ApiError::Invalid(
+            "scalar_bar: no input is coloured by a scalar (each has a solid colour or a colour array); see color_by".into(),
+        ),
+    })?;
     let img = if spec.ssaa == 1 && !spec.transparent && overlay.is_empty() {
         let img = RgbImage::from_framebuffer(&fb);
         Picture {

@@ -18,7 +18,7 @@ use meshshot_core::movie::{
     MovieJob, MovieReport, NoProgress, Progress, Shard, Sink,
 };
 use meshshot_core::render::RenderOptions;
-use meshshot_core::scene::{build_scene_into, ColorSource};
+use meshshot_core::scene::build_scene_into;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -395,10 +395,7 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
             transparent,
             overlay: overlay_for(&args.picture, &spec0, || {
                 let sources = input_color_sources(&inputs0).map_err(picture_error)?;
-                Ok(sources.into_iter().find_map(|c| match c {
-                    ColorSource::Field { name, map, .. } => Some((name, map)),
-                    _ => None,
-                }))
+                Ok(meshshot_core::api::field_source(&sources))
             })?,
         };
         run_movie_finished(

@@ -4,14 +4,14 @@
 use super::output::{check_image_memory, check_image_output, warn_if_empty};
 use super::stages::Stages;
 use anyhow::{bail, Context};
+use meshshot_core::api::{self, OverlayError, OverlaySpec};
 use meshshot_core::framing::{
     clamped_by, clamped_scalars, combine, dress_scene, input_color_sources, parse_vec3, prepare,
     scalar_bar_source, scene_of_inputs, CameraSpec, EdgeStyle, FramingError, InputStyle, MapName,
     PictureError, ProjectionKind, ViewPreset, ViewSpec,
 };
 use meshshot_core::io::image::PngCompression;
-use meshshot_core::overlay::{text_color_for, BarPosition, Overlay, ScalarBar};
-use meshshot_core::scene::ColorSource;
+use meshshot_core::overlay::{BarPosition, Overlay};
 use meshshot_core::scene::{build_scene, ShadingMode};
 use meshshot_core::shade::LightingPreset;
 use meshshot_core::text::{Color, Size};
@@ -446,10 +446,7 @@ fn run_inputs(
     stages.setup = t.elapsed();
     let bar = || -> anyhow::Result<_> {
         let sources = input_color_sources(&inputs).map_err(picture_error)?;
-        Ok(sources.into_iter().find_map(|c| match c {
-            ColorSource::Field { name, map, .. } => Some((name, map)),
-            _ => None,
-        }))
+        Ok(api::field_source(&sources))
     };
     if !finish(args, spec, &scene, &render, stages, bar, None)? {
         return Ok(0); // another rank of an MPI job: rank 0 writes the image
@@ -533,26 +530,16 @@ pub fn overlay_for(
     spec: &ViewSpec,
     bar: impl FnOnce() -> anyhow::Result<Option<(String, meshshot_core::color_map::ColorMap)>>,
 ) -> anyhow::Result<Overlay> {
-    let scalar_bar = if p.scalar_bar {
-        let Some((title, map)) = bar()? else {
-            bail!("--scalar-bar: the mesh is not coloured by a scalar (it has a solid colour or a colour array); see --color-by");
-        };
-        Some(ScalarBar {
-            title,
-            map,
-            position: p.scalar_bar_position,
-            ticks: p.scalar_bar_ticks,
-        })
-    } else {
-        None
-    };
-    Ok(Overlay {
+    let choice = OverlaySpec {
         title: p.title.clone(),
-        scalar_bar,
-        text_color: p
-            .text_color
-            .map(|c| c.0)
-            .unwrap_or_else(|| text_color_for(spec.background)),
+        scalar_bar: p.scalar_bar,
+        position: p.scalar_bar_position,
+        ticks: p.scalar_bar_ticks,
+        text_color: p.text_color.map(|c| c.0),
+    };
+    api::overlay(choice, spec.background, bar).map_err(|e| match e {
+        OverlayError::Source(e) => e,
+        OverlayError::NoScalar => anyhow::anyhow!("--scalar-bar: the mesh is not coloured by a scalar (it has a solid colour or a colour array); see --color-by"),
     })
 }
 
