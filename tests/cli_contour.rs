@@ -1,15 +1,11 @@
 //! `render --contour` as a process: a scalar field file in, the image of its isosurface out,
 //! covering the same pixels as VTK's own vtkContourFilter surface drawn from a legacy file.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
+use common::meshshot;
 
-fn meshshot(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_meshshot"))
-        .args(args)
-        .output()
-        .expect("run meshshot")
-}
+use std::path::PathBuf;
+use std::process::Command;
 
 fn temp_dir(tag: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("meshshot-cli-contour-{tag}-{}", std::process::id()));

@@ -3,20 +3,11 @@
 //! format keeps colours and normals, the same coverage where it cannot) and, when
 //! `MESHSHOT_PYTHON` is set, by reading it back with VTK's own readers.
 
-// The library tests' helpers (one copy for both packages).
-#[path = "../core/tests/common/mod.rs"]
 mod common;
-use common::refdata;
+use common::{meshshot, refdata};
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-fn meshshot(args: &[&std::ffi::OsStr]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_meshshot"))
-        .args(args)
-        .output()
-        .expect("run meshshot")
-}
 
 fn temp_dir(tag: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("meshshot-cli-convert-{tag}-{}", std::process::id()));

@@ -1,30 +1,10 @@
 //! CLI tests of `course`, `render` and `diff`: exit codes, outputs, one-line errors; 1C on a file
 //! we make; course-mode colour-map errors.
 
-// The library tests' helpers (one copy for both packages).
-#[path = "../core/tests/common/mod.rs"]
 mod common;
 
-use common::refdata;
+use common::{meshshot, ok, refdata, stderr, tmp};
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn meshshot(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_meshshot"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_course");
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// Decodes a PNG (with the `png` crate, not meshshot's reader) or a binary PNM (by hand) into
 /// `(width, height, RGB rows top-down)`.
@@ -92,17 +72,12 @@ fn assert_same_pixels(ours: &std::path::Path, reference: &std::path::Path) {
     );
 }
 
-fn run_ok(args: &[&str]) {
-    let o = meshshot(args);
-    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
-}
-
 #[test]
 fn course_1a_and_1b_write_the_course_images() {
     let a = tmp("1a.png");
-    run_ok(&["course", "1a", "-o", a.to_str().unwrap()]);
+    ok(&["course", "1a", "-o", a.to_str().unwrap()]);
     let b = tmp("1b.pnm");
-    run_ok(&["course", "1b", "-o", b.to_str().unwrap()]);
+    ok(&["course", "1b", "-o", b.to_str().unwrap()]);
     assert!(std::fs::read(&b)
         .unwrap()
         .starts_with(b"P6\n1000 1000\n255\n"));
@@ -149,7 +124,7 @@ fn course_1d_and_its_phase_1_write_the_course_images() {
             return;
         };
         let out = tmp(out);
-        run_ok(&[
+        ok(&[
             "course",
             "1d",
             "--phase",
@@ -163,7 +138,7 @@ fn course_1d_and_its_phase_1_write_the_course_images() {
     }
     // The plain path too.
     let out = tmp("1d_plain.png");
-    run_ok(&[
+    ok(&[
         "course",
         "1d",
         "--plain",
@@ -185,7 +160,7 @@ fn course_1e_2021_writes_the_course_image() {
         return;
     };
     let out = tmp("1e_2021.pnm");
-    run_ok(&[
+    ok(&[
         "course",
         "1e",
         "--edition",

@@ -1,20 +1,9 @@
 //! `meshshot generate` end to end: command lines in, exit codes, summaries and VTK files (read back) out.
 
+mod common;
+use common::{meshshot, tmp};
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn meshshot(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_meshshot"))
-        .args(args)
-        .output()
-        .expect("run meshshot")
-}
-
-fn out_path(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_generate");
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
 
 #[test]
 fn every_kind_writes_a_readable_file() {
@@ -25,7 +14,7 @@ fn every_kind_writes_a_readable_file() {
         ("sphere", "--resolution=20", Some(4 * 20 * 19)),
         ("isosurface", "--resolution=24", None),
     ] {
-        let path = out_path(&format!("{kind}.vtk"));
+        let path = tmp(&format!("{kind}.vtk"));
         let _ = std::fs::remove_file(&path);
         let p = path.to_str().unwrap();
         let out = meshshot(&["generate", kind, "-o", p, size]);
@@ -67,9 +56,9 @@ fn every_kind_writes_a_readable_file() {
 
 #[test]
 fn ascii_and_binary_hold_the_same_mesh() {
-    let a = out_path("torus_ascii.vtk");
-    let b = out_path("torus_binary.vtk");
-    let d = out_path("torus_default.vtk");
+    let a = tmp("torus_ascii.vtk");
+    let b = tmp("torus_binary.vtk");
+    let d = tmp("torus_default.vtk");
     for (path, flag) in [(&a, Some("--ascii")), (&b, Some("--binary")), (&d, None)] {
         let mut args = vec!["generate", "torus", "--resolution", "12", "-o"];
         args.push(path.to_str().unwrap());
@@ -102,7 +91,7 @@ fn ascii_and_binary_hold_the_same_mesh() {
 
 #[test]
 fn bad_kind_is_a_one_line_error_with_exit_2() {
-    let p = out_path("never.vtk");
+    let p = tmp("never.vtk");
     let out = meshshot(&["generate", "cube", "-o", p.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -113,7 +102,7 @@ fn bad_kind_is_a_one_line_error_with_exit_2() {
 
 #[test]
 fn bad_sizes_are_errors() {
-    let p = out_path("never2.vtk");
+    let p = tmp("never2.vtk");
     let p = p.to_str().unwrap();
     for args in [
         vec!["generate", "torus", "-o", p, "--triangles", "0"],

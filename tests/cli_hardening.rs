@@ -4,38 +4,13 @@
 //! errors are said once; memory limits give an error with the estimate instead of an abort; a
 //! signal leaves no temporary file; the course's own trace text comes out line for line.
 
-// The library tests' helpers (one copy for both packages).
-#[path = "../core/tests/common/mod.rs"]
 mod common;
 
-use common::refdata;
+use common::{meshshot, refdata, s, stderr, tmp_dir, BIN};
 use meshshot_core::io::image::read_image;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
-
-const BIN: &str = env!("CARGO_BIN_EXE_meshshot");
-
-fn meshshot(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().expect("run meshshot")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli_hardening")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// Exit 2 with a message containing every needle; returns the message.
 fn refused(args: &[&str], needles: &[&str]) -> String {
@@ -64,7 +39,7 @@ fn triangle_vtk(dir: &Path, name: &str, corners: &str) -> PathBuf {
 
 #[test]
 fn views_that_cannot_make_a_picture_are_refused_naming_the_option() {
-    let dir = tmp("refuse");
+    let dir = tmp_dir("refuse");
     let mesh = triangle_vtk(&dir, "t.vtk", "0 0 0 1 0 0 0 1 0");
     let out = dir.join("x.png");
     let cases: &[(&[&str], &[&str])] = &[
@@ -104,7 +79,7 @@ fn views_that_cannot_make_a_picture_are_refused_naming_the_option() {
 
 #[test]
 fn an_empty_image_warns_and_the_data_range_never_counts_as_clamped() {
-    let dir = tmp("empty");
+    let dir = tmp_dir("empty");
     let mesh = triangle_vtk(&dir, "t.vtk", "0 0 0 1 0 0 0 1 0");
     let out = dir.join("x.png");
     // A camera looking away from the mesh.
@@ -151,7 +126,7 @@ fn an_empty_image_warns_and_the_data_range_never_counts_as_clamped() {
 
 #[test]
 fn options_that_do_nothing_are_refused() {
-    let dir = tmp("unused");
+    let dir = tmp_dir("unused");
     let mesh = triangle_vtk(&dir, "t.vtk", "0 0 0 100 0 0 0 100 0");
     let out = dir.join("x.png");
     let trace = dir.join("t.txt");
@@ -246,7 +221,7 @@ fn options_that_do_nothing_are_refused() {
 
 #[test]
 fn diff_counts_different_sizes_as_different_and_reads_ascii_pnm() {
-    let dir = tmp("diff");
+    let dir = tmp_dir("diff");
     let (a, b, c) = (dir.join("a.ppm"), dir.join("b.pnm"), dir.join("c.pgm"));
     std::fs::write(&a, b"P3\n2 1\n255\n255 0 0   7 7 7\n").unwrap();
     let mut p6 = b"P6\n2 1\n255\n".to_vec();
@@ -263,7 +238,7 @@ fn diff_counts_different_sizes_as_different_and_reads_ascii_pnm() {
 
 #[test]
 fn output_names_must_match_their_format() {
-    let dir = tmp("names");
+    let dir = tmp_dir("names");
     let obj = dir.join("t.obj");
     refused(
         &["generate", "torus", "-o", s(&obj), "--resolution", "8"],
@@ -300,7 +275,7 @@ fn output_names_must_match_their_format() {
 
 #[test]
 fn one_folder_rule_for_every_command() {
-    let dir = tmp("folders");
+    let dir = tmp_dir("folders");
     let mesh = triangle_vtk(&dir, "t.vtk", "0 0 0 1 0 0 0 1 0");
     let nodir = dir.join("nodir");
     // Output files: the folder must exist.
@@ -373,7 +348,7 @@ fn os_errors_are_said_once() {
 
 #[test]
 fn decimal_rates_negative_numbers_and_colour_names_are_understood() {
-    let dir = tmp("values");
+    let dir = tmp_dir("values");
     let apng = dir.join("m.png");
     let o = meshshot(&[
         "movie",
@@ -428,7 +403,7 @@ fn decimal_rates_negative_numbers_and_colour_names_are_understood() {
 
 #[test]
 fn standard_input_is_a_mesh_for_info_and_render() {
-    let dir = tmp("stdin");
+    let dir = tmp_dir("stdin");
     let mesh = triangle_vtk(&dir, "t.vtk", "0 0 0 1 0 0 0 1 0");
     let out = dir.join("x.png");
     for args in [
@@ -479,7 +454,7 @@ fn meshshot_limited(args: &[&str], bytes: u64) -> Output {
 #[cfg(unix)]
 #[test]
 fn out_of_memory_is_an_error_with_the_estimate_not_an_abort() {
-    let dir = tmp("memory");
+    let dir = tmp_dir("memory");
     let mesh = triangle_vtk(&dir, "t.vtk", "0 0 0 1 0 0 0 1 0");
     let o = meshshot_limited(
         &[
@@ -554,7 +529,7 @@ fn wait_for_a_frame(dir: &Path, limit: Duration) {
 #[cfg(unix)]
 #[test]
 fn a_terminated_movie_leaves_no_temporary_files() {
-    let dir = tmp("sigterm");
+    let dir = tmp_dir("sigterm");
     let frames = dir.join("frames");
     // Big frames at the best compression: most of the time a frame's temporary file is open.
     let mut child = Command::new(BIN)
@@ -596,7 +571,7 @@ fn a_terminated_movie_leaves_no_temporary_files() {
 
 #[test]
 fn a_huge_frame_count_starts_at_once() {
-    let dir = tmp("huge-frames");
+    let dir = tmp_dir("huge-frames");
     let frames = dir.join("frames");
     let mut child = Command::new(BIN)
         .args([
@@ -644,7 +619,7 @@ fn assert_same_text(ours: &str, course: &str, what: &str) {
 
 #[test]
 fn course_traces_in_the_course_format_diff_clean() {
-    let dir = tmp("traces");
+    let dir = tmp_dir("traces");
     let cases = [
         (
             "1d",

@@ -1,8 +1,6 @@
 //! `meshshot info` as a process: a mesh file in, a report on stdout and exit 0 out; a bad file
 //! gives one line on stderr and exit 2.
 
-// The library tests' helpers (one copy for both packages).
-#[path = "../core/tests/common/mod.rs"]
 mod common;
 use common::refdata;
 

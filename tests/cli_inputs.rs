@@ -3,41 +3,11 @@
 //! by VTK's `vtkAppendPolyData` (through `MESHSHOT_PYTHON`), byte for byte, with edges and
 //! without; `movie --edges` frames equal `render --edges`; and the refusals name the option.
 
-use std::path::{Path, PathBuf};
+mod common;
+use common::{fails, ok, s, tmp};
+
+use std::path::Path;
 use std::process::Command;
-
-fn tmp(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_inputs");
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
-}
-
-fn meshshot(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_meshshot"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn ok(args: &[&str]) {
-    let out = meshshot(args);
-    assert!(
-        out.status.success(),
-        "meshshot {args:?} failed:\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
-fn fails(args: &[&str], says: &str) {
-    let out = meshshot(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "meshshot {args:?} succeeded");
-    assert!(err.contains(says), "meshshot {args:?}: {err}");
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 fn bytes(p: &Path) -> Vec<u8> {
     std::fs::read(p).unwrap()

@@ -2,57 +2,16 @@
 //! course` of the same frame, shards that partition the movie, a killed run resumed to the same
 //! frames, an APNG, progress lines, and clear errors (exit 2) out.
 
-// The library tests' helpers (one copy for both packages).
-#[path = "../core/tests/common/mod.rs"]
 mod common;
+use common::{fails, meshshot, ok, s, tmp_dir, BIN};
 
 use meshshot_core::io::image::{read_image, RgbImage};
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::path::Path;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-const BIN: &str = env!("CARGO_BIN_EXE_meshshot");
 /// A small, quick demo scene.
 const SMALL: [&str; 4] = ["--size", "64x48", "--resolution", "24"];
-
-fn meshshot(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().expect("run meshshot")
-}
-
-fn ok(args: &[&str]) -> Output {
-    let out = meshshot(args);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "meshshot {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
-
-/// Exit 2 and a message containing `needle`.
-fn fails(args: &[&str], needle: &str) {
-    let out = meshshot(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "meshshot {args:?}: {err}");
-    assert!(
-        err.contains(needle),
-        "meshshot {args:?}: {err:?} lacks {needle:?}"
-    );
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli_movie")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 fn names(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
@@ -69,7 +28,7 @@ fn frame(dir: &Path, i: i64) -> RgbImage {
 
 #[test]
 fn general_frames_equal_render_with_the_orbit_camera() {
-    let dir = tmp("general");
+    let dir = tmp_dir("general");
     let mesh = dir.join("sphere.vtk");
     meshshot_core::io::vtk_write::write_vtk(&meshshot_core::generate::sphere(10), &mesh, true)
         .unwrap();
@@ -110,7 +69,7 @@ fn course_frames_equal_meshshot_course() {
     let Some(vtk) = common::refdata("2021/proj1f_geometry.vtk") else {
         return;
     };
-    let dir = tmp("course");
+    let dir = tmp_dir("course");
     for project in ["1f", "1e"] {
         let out = dir.join(project);
         ok(&[
@@ -169,7 +128,7 @@ fn course_frames_equal_meshshot_course() {
 
 #[test]
 fn three_shards_make_the_movie_once() {
-    let dir = tmp("shards");
+    let dir = tmp_dir("shards");
     let full = dir.join("full");
     let mut args = vec!["movie", "-q", "--frames", "12", "-o", s(&full)];
     args.extend(SMALL);
@@ -208,7 +167,7 @@ fn three_shards_make_the_movie_once() {
 
 #[test]
 fn a_killed_run_resumes_to_the_same_frames() {
-    let dir = tmp("resume");
+    let dir = tmp_dir("resume");
     let (killed, whole) = (dir.join("killed"), dir.join("whole"));
     let frames = "300";
     let mut args = vec!["movie", "-q", "--frames", frames];
@@ -277,7 +236,7 @@ fn a_killed_run_resumes_to_the_same_frames() {
 
 #[test]
 fn apng_holds_the_sequence_frames() {
-    let dir = tmp("apng");
+    let dir = tmp_dir("apng");
     let (seq, apng) = (dir.join("seq"), dir.join("movie.png"));
     let mut args = vec!["movie", "-q", "--frames", "12", "--first", "6"];
     args.extend(SMALL);
@@ -305,7 +264,7 @@ fn apng_holds_the_sequence_frames() {
 
 #[test]
 fn progress_lines_when_not_a_terminal_and_quiet_means_silent() {
-    let dir = tmp("progress");
+    let dir = tmp_dir("progress");
     let mut args = vec!["movie", "--frames", "20"];
     args.extend(SMALL);
     let out = ok(&[&args[..], &["-o", s(&dir), "--pattern", "f%03d.pnm"]].concat());
@@ -335,7 +294,7 @@ fn progress_lines_when_not_a_terminal_and_quiet_means_silent() {
 
 #[test]
 fn errors_are_clear() {
-    let dir = tmp("errors");
+    let dir = tmp_dir("errors");
     let mp4 = dir.join("m.mp4");
     let o = s(&dir);
     let ff = ["--ffmpeg", s(&mp4), "--frames", "3"];
@@ -401,7 +360,7 @@ fn png_pixels(path: &Path) -> (png::ColorType, u32, u32, Vec<u8>) {
 /// byte for byte.
 #[test]
 fn finished_frames_equal_render_with_ssaa_transparency_and_overlay() {
-    let dir = tmp("finished");
+    let dir = tmp_dir("finished");
     let (seq, apng) = (dir.join("seq"), dir.join("movie.png"));
     let opts = [
         "--ssaa",
@@ -487,7 +446,7 @@ fn finished_frames_equal_render_with_ssaa_transparency_and_overlay() {
 #[test]
 fn ffmpeg_gets_the_finished_frames() {
     use std::os::unix::fs::PermissionsExt;
-    let dir = tmp("ffmpeg-finished");
+    let dir = tmp_dir("ffmpeg-finished");
     let bin = dir.join("fake-ffmpeg");
     let args_file = dir.join("args.txt");
     let script = format!(

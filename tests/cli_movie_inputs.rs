@@ -3,52 +3,15 @@
 //! equal to `meshshot render` of the same inputs with `--camera orbit:k/N`, byte for byte, and
 //! clear refusals out.
 
+mod common;
+use common::{fails, ok, s, tmp_dir};
+
 use meshshot_core::io::image::{read_image, RgbImage};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-const BIN: &str = env!("CARGO_BIN_EXE_meshshot");
 /// Small frames: quick, and still a few thousand pixels of each mesh.
 const SMALL: [&str; 2] = ["--size", "64x48"];
 const FRAMES: i64 = 6;
-
-fn meshshot(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().expect("run meshshot")
-}
-
-fn ok(args: &[&str]) {
-    let out = meshshot(args);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "meshshot {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
-/// Exit 2 and a message containing `needle`.
-fn fails(args: &[&str], needle: &str) {
-    let out = meshshot(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "meshshot {args:?}: {err}");
-    assert!(
-        err.contains(needle),
-        "meshshot {args:?}: {err:?} lacks {needle:?}"
-    );
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli_movie_inputs")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 fn frame(dir: &Path, i: i64) -> RgbImage {
     read_image(&dir.join(format!("frame{i:04}.png"))).unwrap()
@@ -104,7 +67,7 @@ fn frames_equal_render(
 
 #[test]
 fn two_input_frames_equal_render_with_the_orbit_camera() {
-    let dir = tmp("two");
+    let dir = tmp_dir("two");
     let (a, b) = two_meshes(&dir);
     let (a, b) = (s(&a), s(&b));
     let red_half = format!("{a}:color=red:opacity=0.5");
@@ -168,7 +131,7 @@ fn two_input_frames_equal_render_with_the_orbit_camera() {
 #[test]
 fn the_second_input_is_drawn() {
     // A movie of two inputs is not the movie of the first alone (the torus is in the frame).
-    let dir = tmp("drawn");
+    let dir = tmp_dir("drawn");
     let (a, b) = two_meshes(&dir);
     let (a, b) = (s(&a), s(&b));
     let one = dir.join("one");
@@ -194,7 +157,7 @@ fn the_second_input_is_drawn() {
 
 #[test]
 fn refusals_name_the_option() {
-    let dir = tmp("refusals");
+    let dir = tmp_dir("refusals");
     let (a, b) = two_meshes(&dir);
     let (a, b) = (s(&a), s(&b));
     let o = s(&dir);

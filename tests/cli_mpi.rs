@@ -6,43 +6,20 @@
 //! runs under a 120 s timeout (killed and failed past it).
 #![cfg(feature = "mpi")]
 
-#[path = "../core/tests/common/mod.rs"]
 mod common;
+use common::{ok, s, tmp, BIN};
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 const TIMEOUT: Duration = Duration::from_secs(120);
 
-fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_meshshot")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_mpi");
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
-}
-
-fn meshshot(args: &[&str]) -> Output {
-    Command::new(bin()).args(args).output().unwrap()
-}
-
-fn run_ok(args: &[&str]) {
-    let o = meshshot(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-}
-
 /// `mpirun --oversubscribe -n ranks meshshot args...`, killed after [`TIMEOUT`].
 fn mpirun(ranks: usize, args: &[&str]) -> Output {
     let n = ranks.to_string();
     let mut child = Command::new("mpirun")
-        .args(["--oversubscribe", "-n", &n, bin()])
+        .args(["--oversubscribe", "-n", &n, BIN])
         .args(args)
         // We run as root in CI; Open MPI refuses that without these.
         .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
@@ -80,20 +57,16 @@ fn same_bytes(a: &Path, b: &Path) {
     assert!(x == y, "{} and {} differ", a.display(), b.display());
 }
 
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
 #[test]
 fn generated_meshes_render_byte_identical_on_1_to_4_ranks() {
     for kind in ["torus", "height-field", "isosurface"] {
         let mesh = tmp(&format!("{kind}.vtk"));
-        run_ok(&["generate", kind, "--triangles", "30k", "-o", s(&mesh)]);
+        ok(&["generate", kind, "--triangles", "30k", "-o", s(&mesh)]);
         let view = ["--size", "320x240", "--threads", "1"];
         let one = tmp(&format!("{kind}_one.pnm"));
         let mut args = vec!["render", s(&mesh), "-o", s(&one)];
         args.extend(view);
-        run_ok(&args);
+        ok(&args);
         for ranks in 1..=4 {
             let out = tmp(&format!("{kind}_p{ranks}.pnm"));
             let mut args = vec!["render", s(&mesh), "-o", s(&out), "--stats"];
@@ -121,7 +94,7 @@ fn course_2021_mesh_in_course_mode_matches_on_1_to_4_ranks() {
         return;
     };
     let one = tmp("1f_one.pnm");
-    run_ok(&[
+    ok(&[
         "course",
         "1f",
         "--edition",
@@ -170,7 +143,7 @@ fn vtk_pvtu_in_4_pieces_matches_its_whole_vtu_on_1_to_4_ranks() {
     let dir = tmp("pvtu");
     std::fs::create_dir_all(&dir).unwrap();
     let legacy = dir.join("torus.vtk");
-    run_ok(&["generate", "torus", "--triangles", "20k", "-o", s(&legacy)]);
+    ok(&["generate", "torus", "--triangles", "20k", "-o", s(&legacy)]);
     let script = r#"
 import sys, vtk
 src, d = sys.argv[1], sys.argv[2]
@@ -215,7 +188,7 @@ p.SetNumberOfPieces(4); p.SetStartPiece(0); p.SetEndPiece(3); p.Write()
         let whole = dir.join(format!("whole_{v}.png"));
         let mut args = vec!["render", s(&vtu), "-o", s(&whole)];
         args.extend_from_slice(view);
-        run_ok(&args);
+        ok(&args);
         let ranks: &[usize] = if v == 0 { &[1, 2, 3, 4, 6] } else { &[3] };
         for &n in ranks {
             let out = dir.join(format!("pieces_{v}_p{n}.png"));
@@ -267,7 +240,7 @@ fn equal_depths_across_ranks_keep_the_tie_rule() {
         ];
         let mut args = vec!["render", s(first), s(second), "-o", s(&one)];
         args.extend(view);
-        run_ok(&args);
+        ok(&args);
         for ranks in 2..=4 {
             let out = tmp(&format!("tie_p{ranks}.pnm"));
             let mut args = vec!["render", s(first), s(second), "-o", s(&out)];
@@ -281,7 +254,7 @@ fn equal_depths_across_ranks_keep_the_tie_rule() {
 #[test]
 fn movie_frames_are_split_over_the_ranks() {
     let mesh = tmp("movie_torus.vtk");
-    run_ok(&["generate", "torus", "--triangles", "5k", "-o", s(&mesh)]);
+    ok(&["generate", "torus", "--triangles", "5k", "-o", s(&mesh)]);
     let one = tmp("movie_one");
     let many = tmp("movie_p3");
     for d in [&one, &many] {
@@ -291,7 +264,7 @@ fn movie_frames_are_split_over_the_ranks() {
     let common = ["--frames", "7", "--size", "120x90", "--threads", "1"];
     let mut args = vec!["movie", s(&mesh), "-o", s(&one)];
     args.extend(common);
-    run_ok(&args);
+    ok(&args);
     let mut args = vec!["movie", s(&mesh), "-o", s(&many)];
     args.extend(common);
     mpirun_ok(3, &args);

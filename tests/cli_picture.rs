@@ -2,21 +2,8 @@
 //! meshes in that order (hand-written legacy VTK), byte for byte; and the picture options'
 //! refusals.
 
-use std::path::PathBuf;
-use std::process::Command;
-
-fn tmp(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_picture");
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
-}
-
-fn meshshot(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_meshshot"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::{meshshot, tmp};
 
 fn vtk(points: &[[f64; 3]], tris: &[[usize; 3]], scalars: &[f64]) -> String {
     let mut s = String::from("# vtk DataFile Version 3.0\nhand\nASCII\nDATASET POLYDATA\n");
