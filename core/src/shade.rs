@@ -591,26 +591,13 @@ impl PhongLanes {
     #[target_feature(enable = "avx2")]
     #[inline]
     unsafe fn pixels_avx2_lights(&self, lights: &Lights, v: &[[f64; 4]; 6]) -> [[u8; 3]; 4] {
+        use lanes4::{dot3, normalize4, shaded_bytes4};
         use std::arch::x86_64::*;
         let p = &self.params;
         let set1 = |x: f64| _mm256_set1_pd(x);
         // SAFETY (loads and stores below): every pointer is to a 4-element array.
         let ld = |a: &[f64; 4]| unsafe { _mm256_loadu_pd(a.as_ptr()) };
         let (zero, one) = (_mm256_setzero_pd(), set1(1.0));
-        let dot3 = |a: [__m256d; 3], b: [__m256d; 3]| {
-            _mm256_add_pd(
-                _mm256_add_pd(_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1])),
-                _mm256_mul_pd(a[2], b[2]),
-            )
-        };
-        let normalize4 = |a: [__m256d; 3]| {
-            let len = _mm256_sqrt_pd(dot3(a, a));
-            let ok = _mm256_and_pd(
-                _mm256_cmp_pd::<_CMP_NEQ_OQ>(len, zero),
-                _mm256_cmp_pd::<_CMP_LT_OQ>(len, set1(f64::INFINITY)),
-            );
-            a.map(|x| _mm256_and_pd(ok, _mm256_div_pd(x, len)))
-        };
         let mut px = [[0u8; 3]; 4];
         let scalar = |px: &mut [[u8; 3]; 4], done: i32| {
             for (lane, px) in px.iter_mut().enumerate() {
@@ -695,20 +682,12 @@ impl PhongLanes {
                 };
             }
         }
-        let bytes = |shade: __m256d| {
-            c.map(|ck| {
-                let x = _mm256_min_pd(_mm256_mul_pd(ck, shade), one);
-                let x = _mm256_sub_pd(_mm256_mul_pd(set1(255.0), x), set1(0.00001));
-                let x = _mm256_round_pd::<{ _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC }>(x);
-                _mm256_min_pd(_mm256_max_pd(x, zero), set1(255.0))
-            })
-        };
         let shown = if self.term == ShadeTerm::Specular {
             specular
         } else {
             total
         };
-        let (at_lo, at_hi) = (bytes(shown[0]), bytes(shown[1]));
+        let (at_lo, at_hi) = (shaded_bytes4(c, shown[0]), shaded_bytes4(c, shown[1]));
         let same = _mm256_and_pd(
             _mm256_and_pd(
                 _mm256_cmp_pd::<_CMP_EQ_OQ>(at_lo[0], at_hi[0]),
@@ -740,6 +719,7 @@ impl PhongLanes {
     #[target_feature(enable = "avx2")]
     #[inline]
     pub unsafe fn pixels_avx2(&self, v: &[[f64; 4]; 6]) -> [[u8; 3]; 4] {
+        use lanes4::{dot3, normalize4, shaded_bytes4};
         use std::arch::x86_64::*;
         if let Some(lights) = &self.lights {
             // SAFETY: the caller's AVX2.
@@ -750,21 +730,6 @@ impl PhongLanes {
         // SAFETY (loads and stores below): every pointer is to a 4-element array.
         let ld = |a: &[f64; 4]| unsafe { _mm256_loadu_pd(a.as_ptr()) };
         let (zero, one) = (_mm256_setzero_pd(), set1(1.0));
-        let dot3 = |a: [__m256d; 3], b: [__m256d; 3]| {
-            _mm256_add_pd(
-                _mm256_add_pd(_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1])),
-                _mm256_mul_pd(a[2], b[2]),
-            )
-        };
-        // `math::normalize`: a / |a|, zero when |a| is 0 or not finite.
-        let normalize4 = |a: [__m256d; 3]| {
-            let len = _mm256_sqrt_pd(dot3(a, a));
-            let ok = _mm256_and_pd(
-                _mm256_cmp_pd::<_CMP_NEQ_OQ>(len, zero),
-                _mm256_cmp_pd::<_CMP_LT_OQ>(len, set1(f64::INFINITY)),
-            );
-            a.map(|x| _mm256_and_pd(ok, _mm256_div_pd(x, len)))
-        };
         let c = [ld(&v[0]), ld(&v[1]), ld(&v[2])];
         let mut n = [ld(&v[3]), ld(&v[4]), ld(&v[5])];
         if self.renormalize {
@@ -787,21 +752,11 @@ impl PhongLanes {
         let ambient = set1(p.ka);
         let diffuse = _mm256_mul_pd(set1(p.kd), diffuse);
         let base = _mm256_add_pd(ambient, diffuse);
-        // `shaded_byte` per channel, as floats (integers in 0..=255): min(1, c s), 255 x,
-        // ceil441, clamp (no NaN is left after `min`).
-        let bytes = |shade: __m256d| {
-            c.map(|ck| {
-                let x = _mm256_min_pd(_mm256_mul_pd(ck, shade), one);
-                let x = _mm256_sub_pd(_mm256_mul_pd(set1(255.0), x), set1(0.00001));
-                let x = _mm256_round_pd::<{ _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC }>(x);
-                _mm256_min_pd(_mm256_max_pd(x, zero), set1(255.0))
-            })
-        };
         let with_specular = |s: __m256d| match self.term {
-            ShadeTerm::Total => bytes(_mm256_add_pd(base, s)),
-            ShadeTerm::Specular => bytes(s),
-            ShadeTerm::Ambient => bytes(ambient),
-            ShadeTerm::Diffuse => bytes(diffuse),
+            ShadeTerm::Total => shaded_bytes4(c, _mm256_add_pd(base, s)),
+            ShadeTerm::Specular => shaded_bytes4(c, s),
+            ShadeTerm::Ambient => shaded_bytes4(c, ambient),
+            ShadeTerm::Diffuse => shaded_bytes4(c, diffuse),
         };
         // Lanes done here (all ones) or left to the scalar code.
         let (out, done) = if matches!(self.term, ShadeTerm::Ambient | ShadeTerm::Diffuse) {
@@ -874,6 +829,49 @@ impl PhongLanes {
             };
         }
         px
+    }
+}
+
+/// The pieces both AVX2 paths of [`PhongLanes`] share: 4 lanes in, 4 lanes out, each lane the
+/// scalar code's IEEE operations in its order.
+#[cfg(target_arch = "x86_64")]
+mod lanes4 {
+    use std::arch::x86_64::*;
+
+    /// `math::dot` per lane: `(a0 b0 + a1 b1) + a2 b2`.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub(super) fn dot3(a: [__m256d; 3], b: [__m256d; 3]) -> __m256d {
+        _mm256_add_pd(
+            _mm256_add_pd(_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1])),
+            _mm256_mul_pd(a[2], b[2]),
+        )
+    }
+
+    /// `math::normalize` per lane: a / |a|, zero when |a| is 0 or not finite.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub(super) fn normalize4(a: [__m256d; 3]) -> [__m256d; 3] {
+        let len = _mm256_sqrt_pd(dot3(a, a));
+        let ok = _mm256_and_pd(
+            _mm256_cmp_pd::<_CMP_NEQ_OQ>(len, _mm256_setzero_pd()),
+            _mm256_cmp_pd::<_CMP_LT_OQ>(len, _mm256_set1_pd(f64::INFINITY)),
+        );
+        a.map(|x| _mm256_and_pd(ok, _mm256_div_pd(x, len)))
+    }
+
+    /// [`super::shaded_byte`] per channel of the colour `c`, as floats (integers in 0..=255):
+    /// min(1, c s), 255 x, ceil441, clamp (no NaN is left after `min`).
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub(super) fn shaded_bytes4(c: [__m256d; 3], shade: __m256d) -> [__m256d; 3] {
+        let set1 = |x: f64| _mm256_set1_pd(x);
+        c.map(|ck| {
+            let x = _mm256_min_pd(_mm256_mul_pd(ck, shade), set1(1.0));
+            let x = _mm256_sub_pd(_mm256_mul_pd(set1(255.0), x), set1(0.00001));
+            let x = _mm256_round_pd::<{ _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC }>(x);
+            _mm256_min_pd(_mm256_max_pd(x, _mm256_setzero_pd()), set1(255.0))
+        })
     }
 }
 
