@@ -1406,6 +1406,7 @@ pub fn scene_of_inputs(
             source_ids,
             vertex_shading: None,
             stats,
+            cache: Default::default(),
         },
         render,
     ))

@@ -11,9 +11,11 @@ use crate::raster::{
     CellColors, DeviceScene, RasterVertex, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS,
 };
 use crate::shade::{
-    shade_lights, three_point_lights, LightingParameters, Lights, ShadeComponents, ShadeTerm,
+    shade_lights, shade_lights_term, three_point_lights, LightingParameters, Lights,
+    ShadeComponents, ShadeTerm,
 };
 use rayon::prelude::*;
+use std::mem::MaybeUninit;
 
 pub use crate::raster::PixelShader;
 
@@ -342,6 +344,9 @@ pub struct Scene {
     pub vertex_shading: Option<Vec<ShadeComponents>>,
     /// What was dropped or computed.
     pub stats: SceneStats,
+    /// What [`build_scene_into`] keeps from frame to frame to skip work that does not change
+    /// (see [`SceneCache`]); `SceneCache::default()` is always correct.
+    pub cache: SceneCache,
 }
 
 impl std::ops::Deref for Scene {
@@ -672,6 +677,149 @@ impl<'a> PointColors<'a> {
     }
 }
 
+/// What [`build_scene_into`] keeps in a [`Scene`] between frames: the points' colours through a
+/// colour map, which a movie's frames share (the mesh, its scalar and the map stay; only the
+/// camera moves). The colours are reused only when everything they are computed from is the
+/// same, compared bit for bit: the map, the course flag or the component, and every value the
+/// lookups read (a copy is kept). So a reused scene given another mesh, another array, changed
+/// values or another map computes its colours afresh: the cache cannot go stale. The table is
+/// made on the second frame of the same array (its address and length, a hint only), so a scene
+/// built once holds no copy.
+#[derive(Debug, Clone, Default)]
+pub struct SceneCache {
+    /// The address, length and point count of the array the last frame coloured from.
+    hint: Option<(usize, usize, usize)>,
+    table: Option<ColorTable>,
+}
+
+/// The colours of every point and what they were computed from.
+#[derive(Debug, Clone)]
+struct ColorTable {
+    key: ColorKey,
+    /// The array's values the lookups read (`values[..points * components]`).
+    values: Vec<f64>,
+    colors: Vec<[f64; 3]>,
+    /// How many points were clamped by the map.
+    clamped: usize,
+}
+
+/// The lookup a colour table was made by, besides the array's values.
+#[derive(Debug, Clone)]
+struct ColorKey {
+    points: usize,
+    components: usize,
+    /// `Some(course)` for [`PointColors::Scalar`], `None` for [`PointColors::Mapped`].
+    course: Option<bool>,
+    component: Component,
+    map: ColorMap,
+}
+
+impl ColorKey {
+    /// The same lookup: every field equal, the map's numbers bit for bit.
+    fn same(&self, other: &ColorKey) -> bool {
+        let bits = |a: &[f64], b: &[f64]| same_bits(a, b);
+        let rows = |a: &[[f64; 3]], b: &[[f64; 3]]| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| bits(x, y))
+        };
+        self.points == other.points
+            && self.components == other.components
+            && self.course == other.course
+            && self.component == other.component
+            && self.map.scheme == other.map.scheme
+            && self.map.log == other.map.log
+            && bits(&self.map.breakpoints, &other.map.breakpoints)
+            && rows(&self.map.colors, &other.map.colors)
+    }
+}
+
+/// Equal lengths and equal bits (so NaN equals the same NaN, and 0 differs from -0).
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len()
+        && a.chunks(64)
+            .zip(b.chunks(64))
+            .all(|(x, y)| x.iter().zip(y).fold(true, |eq, (p, q)| eq & (p.to_bits() == q.to_bits())))
+}
+
+impl SceneCache {
+    /// The colour table for `colors` over `n` points: the kept one when it was made from the same
+    /// lookup and values, a new one on the second frame of the same array, else `None` (the
+    /// point pass looks the colours up itself).
+    fn colors_for(&mut self, colors: &PointColors, n: usize) -> Option<&ColorTable> {
+        let (arr, key) = match *colors {
+            PointColors::Scalar { arr, map, course } => (
+                arr,
+                ColorKey {
+                    points: n,
+                    components: arr.components,
+                    course: Some(course),
+                    component: Component::Index(0),
+                    map: map.clone(),
+                },
+            ),
+            PointColors::Mapped {
+                arr,
+                map,
+                component,
+            } => (
+                arr,
+                ColorKey {
+                    points: n,
+                    components: arr.components,
+                    course: None,
+                    component,
+                    map: map.clone(),
+                },
+            ),
+            PointColors::Constant(_) | PointColors::Rgb { .. } => {
+                *self = SceneCache::default();
+                return None;
+            }
+        };
+        // `PointColors::new` checked that the array has a tuple per point.
+        let values = &arr.values[..n * arr.components];
+        let hint = Some((values.as_ptr() as usize, values.len(), n));
+        let fresh = self
+            .table
+            .as_ref()
+            .is_some_and(|t| t.key.same(&key) && same_bits(&t.values, values));
+        if !fresh {
+            let second = self.hint == hint;
+            self.hint = hint;
+            if !second {
+                self.table = None;
+                return None;
+            }
+            let mut table = self.table.take().unwrap_or(ColorTable {
+                key: key.clone(),
+                values: Vec::new(),
+                colors: Vec::new(),
+                clamped: 0,
+            });
+            table.key = key;
+            table.values.clear();
+            table.values.extend_from_slice(values);
+            table.colors.clear();
+            table.colors.resize(n, [0.0; 3]);
+            let fill = |(k, chunk): (usize, &mut [[f64; 3]])| {
+                let mut clamped = 0;
+                for (j, c) in chunk.iter_mut().enumerate() {
+                    let (rgb, cl) = colors.at(k * CHUNK + j);
+                    *c = rgb;
+                    clamped += usize::from(cl);
+                }
+                clamped
+            };
+            table.clamped = if n < PAR_MIN {
+                table.colors.chunks_mut(CHUNK).enumerate().map(fill).sum()
+            } else {
+                table.colors.par_chunks_mut(CHUNK).enumerate().map(fill).sum()
+            };
+            self.table = Some(table);
+        }
+        self.table.as_ref()
+    }
+}
+
 /// The cell array a colour source reads, if it reads one.
 fn cell_source<'a>(
     mesh: &'a Mesh,
@@ -903,71 +1051,173 @@ fn undrawable(v: &RasterVertex) -> bool {
     !v.is_finite()
 }
 
+/// Points per batch of the point pass: each stage (device position, normal, colour, shade,
+/// assembly) runs over a batch with its variant chosen once, so the per-point loops carry no
+/// `match` and the `pow` calls run back to back.
+const BATCH: usize = 64;
+
+/// What the point pass reads, resolved once per frame.
+struct PointPass<'a> {
+    mesh: &'a Mesh,
+    opts: &'a SceneOptions,
+    device: DeviceMap,
+    colors: &'a PointColors<'a>,
+    /// The colours from the scene's cache, when it holds them for this frame.
+    table: Option<&'a ColorTable>,
+    normals: &'a Normals<'a>,
+    lighting: &'a Lighting,
+}
+
+/// True when every value is finite: `v * 0` is ±0 for a finite `v` and NaN otherwise, so the sum
+/// is 0 exactly when all are finite (branch-free, unlike a chain of `is_finite`).
+#[inline(always)]
+fn all_finite(values: &[f64]) -> bool {
+    values.iter().fold(0.0, |sum, &v| sum + v * 0.0) == 0.0
+}
+
+impl PointPass<'_> {
+    /// Points `start..start + out.len()` (at most [`BATCH`]) into `out`: each one's device
+    /// position (NaN when unmapped), colour, normal and shade, as `point_pass` documents.
+    /// Returns the union of their flags.
+    #[inline(always)]
+    fn batch(&self, start: usize, out: &mut [MaybeUninit<RasterVertex>]) -> u8 {
+        let len = out.len();
+        let pos = &self.mesh.positions[start..start + len];
+        let mut all = 0;
+
+        let mut xyz = [[f64::NAN; 3]; BATCH];
+        let mut put = |o: &mut Vec3, d: Option<Vec3>| match d {
+            Some(d) => *o = d,
+            None => all |= PT_NO_DEVICE,
+        };
+        match &self.device {
+            DeviceMap::Camera(m) => {
+                for (o, &p) in xyz.iter_mut().zip(pos) {
+                    put(o, to_device(m, p));
+                }
+            }
+            device => {
+                for (o, &p) in xyz.iter_mut().zip(pos) {
+                    put(o, device.map(p));
+                }
+            }
+        }
+
+        let mut nrm = [[0.0; 3]; BATCH];
+        match self.normals {
+            Normals::File(a) => {
+                for (k, o) in nrm[..len].iter_mut().enumerate() {
+                    let t = a.tuple(start + k);
+                    *o = [t[0], t[1], t[2]];
+                }
+            }
+            Normals::Computed(c) => nrm[..len].copy_from_slice(&c[start..start + len]),
+            Normals::None => {}
+        }
+
+        let mut rgb = [[0.0; 3]; BATCH];
+        match (self.table, self.colors) {
+            (Some(t), _) => {
+                rgb[..len].copy_from_slice(&t.colors[start..start + len]);
+                if t.clamped > 0 {
+                    // Some point of the mesh is clamped: the union's bit, as its batch gives it.
+                    all |= PT_CLAMPED;
+                }
+            }
+            (None, PointColors::Constant(c)) => rgb[..len].fill(*c),
+            (None, colors) => {
+                for (k, o) in rgb[..len].iter_mut().enumerate() {
+                    let (c, clamped) = colors.at(start + k);
+                    *o = c;
+                    if clamped {
+                        all |= PT_CLAMPED;
+                    }
+                }
+            }
+        }
+
+        let mut shade = [1.0; BATCH];
+        if self.opts.shading == ShadingMode::Gouraud {
+            let (l, o) = (self.lighting, &self.opts);
+            let term = |n: Vec3, view: Vec3| {
+                shade_lights_term(&o.lighting, n, &l.lights, view, o.term)
+            };
+            match (l.toward_eye, l.eye) {
+                (true, Some(eye)) => {
+                    for k in 0..len {
+                        shade[k] = term(nrm[k], normalize(sub(eye, pos[k])));
+                    }
+                }
+                _ => {
+                    for k in 0..len {
+                        shade[k] = term(nrm[k], l.constant_view);
+                    }
+                }
+            }
+        }
+
+        for (k, slot) in out.iter_mut().enumerate() {
+            let [x, y, z] = xyz[k];
+            let mut attrs = [0.0; N_ATTRS];
+            attrs[ATTR_Z] = z;
+            attrs[ATTR_R..ATTR_R + 3].copy_from_slice(&rgb[k]);
+            attrs[ATTR_NX..ATTR_NX + 3].copy_from_slice(&nrm[k]);
+            attrs[ATTR_SHADE] = shade[k];
+            // `RasterVertex::is_finite`, branch-free.
+            if !(all_finite(&[x, y]) & all_finite(&attrs)) {
+                all |= PT_NONFINITE;
+            }
+            slot.write(RasterVertex { x, y, attrs });
+        }
+        all
+    }
+}
+
 /// Every point's device position, colour, normal and (Gouraud) shade, written into `points`
-/// (its allocation reused from the previous frame). Returns the union of the points' flags;
-/// each point's own flags are read back from its vertex ([`unmapped`], [`undrawable`]) or,
-/// for a clamped scalar, from its colour, so no per-point array is kept.
+/// (its allocation reused from the previous frame); the colours from `table` when given.
+/// Returns the union of the points' flags; each point's own flags are read back from its vertex
+/// ([`unmapped`], [`undrawable`]) or, for a clamped scalar, from its colour, so no per-point
+/// array is kept.
 fn point_pass(
     mesh: &Mesh,
     opts: &SceneOptions,
-    colors: &PointColors,
+    (colors, table): (&PointColors, Option<&ColorTable>),
     normals: &Normals,
     lighting: &Lighting,
     points: &mut Vec<RasterVertex>,
 ) -> u8 {
-    let device = DeviceMap::new(opts);
-    let per_vertex = opts.shading == ShadingMode::Gouraud;
-    let point = |i: usize| -> (RasterVertex, u8) {
-        let d = device.map(mesh.positions[i]);
-        let (x, y, z) = match d {
-            Some(d) => (d[0], d[1], d[2]),
-            None => (f64::NAN, f64::NAN, f64::NAN),
-        };
-        let n = normals.at(i);
-        let (c, clamped) = colors.at(i);
-        let mut attrs = [0.0; N_ATTRS];
-        attrs[ATTR_Z] = z;
-        attrs[ATTR_R..ATTR_R + 3].copy_from_slice(&c);
-        attrs[ATTR_NX..ATTR_NX + 3].copy_from_slice(&n);
-        attrs[ATTR_SHADE] = 1.0;
-        if per_vertex {
-            let view = lighting.view_at(mesh.positions[i]);
-            attrs[ATTR_SHADE] =
-                shade_lights(&opts.lighting, n, &lighting.lights, view).term(opts.term);
-        }
-        let v = RasterVertex { x, y, attrs };
-        let flags = if clamped { PT_CLAMPED } else { 0 }
-            | if d.is_none() { PT_NO_DEVICE } else { 0 }
-            | if v.is_finite() { 0 } else { PT_NONFINITE };
-        (v, flags)
+    let pass = PointPass {
+        mesh,
+        opts,
+        device: DeviceMap::new(opts),
+        colors,
+        table,
+        normals,
+        lighting,
     };
     let n = mesh.positions.len();
     points.clear();
-    if n < PAR_MIN {
-        let mut all = 0;
-        points.extend((0..n).map(|i| {
-            let (v, f) = point(i);
-            all |= f;
-            v
-        }));
-        return all;
-    }
     points.reserve(n);
-    // Each point written in place by rayon, chunk by chunk, the chunk's flags folded beside it.
-    let all = points.spare_capacity_mut()[..n]
-        .par_chunks_mut(CHUNK)
-        .enumerate()
-        .map(|(k, chunk)| {
-            let mut all = 0;
-            for (j, slot) in chunk.iter_mut().enumerate() {
-                let (v, f) = point(k * CHUNK + j);
-                slot.write(v);
-                all |= f;
-            }
-            all
-        })
-        .reduce(|| 0, |a, b| a | b);
-    // SAFETY: the chunks cover `0..n` and every slot of each was written above.
+    // Each point written in place, chunk by chunk (in parallel when there are many), the
+    // chunk's flags folded beside it.
+    let chunk = |(k, chunk): (usize, &mut [MaybeUninit<RasterVertex>])| {
+        chunk
+            .chunks_mut(BATCH)
+            .enumerate()
+            .fold(0, |all, (j, b)| all | pass.batch(k * CHUNK + j * BATCH, b))
+    };
+    let spare = &mut points.spare_capacity_mut()[..n];
+    let all = if n < PAR_MIN {
+        spare.chunks_mut(CHUNK).enumerate().map(chunk).fold(0, |a, b| a | b)
+    } else {
+        spare
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .map(chunk)
+            .reduce(|| 0, |a, b| a | b)
+    };
+    // SAFETY: the chunks cover `0..n`, the batches each chunk, and `batch` writes every slot of
+    // its batch.
     unsafe { points.set_len(n) };
     all
 }
@@ -1151,6 +1401,7 @@ impl Default for Scene {
             source_ids: Vec::new(),
             vertex_shading: None,
             stats: SceneStats::default(),
+            cache: SceneCache::default(),
         }
     }
 }
@@ -1212,8 +1463,16 @@ fn fill_scene(scene: &mut Scene, mesh: &Mesh, opts: &SceneOptions) -> Result<(),
     stats.computed_normals = matches!(normals, Normals::Computed(_));
     let lighting = Lighting::new(opts);
 
+    let table = scene.cache.colors_for(&colors, mesh.positions.len());
     let dev = &mut scene.device;
-    let all_flags = point_pass(mesh, opts, &colors, &normals, &lighting, &mut dev.points);
+    let all_flags = point_pass(
+        mesh,
+        opts,
+        (&colors, table),
+        &normals,
+        &lighting,
+        &mut dev.points,
+    );
     if all_flags & PT_CLAMPED != 0 {
         let n = mesh.positions.len();
         let clamped = |i: &usize| colors.at(*i).1;
