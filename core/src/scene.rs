@@ -735,9 +735,11 @@ impl ColorKey {
 /// Equal lengths and equal bits (so NaN equals the same NaN, and 0 differs from -0).
 fn same_bits(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len()
-        && a.chunks(64)
-            .zip(b.chunks(64))
-            .all(|(x, y)| x.iter().zip(y).fold(true, |eq, (p, q)| eq & (p.to_bits() == q.to_bits())))
+        && a.chunks(64).zip(b.chunks(64)).all(|(x, y)| {
+            x.iter()
+                .zip(y)
+                .fold(true, |eq, (p, q)| eq & (p.to_bits() == q.to_bits()))
+        })
 }
 
 impl SceneCache {
@@ -812,7 +814,12 @@ impl SceneCache {
             table.clamped = if n < PAR_MIN {
                 table.colors.chunks_mut(CHUNK).enumerate().map(fill).sum()
             } else {
-                table.colors.par_chunks_mut(CHUNK).enumerate().map(fill).sum()
+                table
+                    .colors
+                    .par_chunks_mut(CHUNK)
+                    .enumerate()
+                    .map(fill)
+                    .sum()
             };
             self.table = Some(table);
         }
@@ -1139,9 +1146,8 @@ impl PointPass<'_> {
         let mut shade = [1.0; BATCH];
         if self.opts.shading == ShadingMode::Gouraud {
             let (l, o) = (self.lighting, &self.opts);
-            let term = |n: Vec3, view: Vec3| {
-                shade_lights_term(&o.lighting, n, &l.lights, view, o.term)
-            };
+            let term =
+                |n: Vec3, view: Vec3| shade_lights_term(&o.lighting, n, &l.lights, view, o.term);
             match (l.toward_eye, l.eye) {
                 (true, Some(eye)) => {
                     for k in 0..len {
@@ -1208,7 +1214,11 @@ fn point_pass(
     };
     let spare = &mut points.spare_capacity_mut()[..n];
     let all = if n < PAR_MIN {
-        spare.chunks_mut(CHUNK).enumerate().map(chunk).fold(0, |a, b| a | b)
+        spare
+            .chunks_mut(CHUNK)
+            .enumerate()
+            .map(chunk)
+            .fold(0, |a, b| a | b)
     } else {
         spare
             .par_chunks_mut(CHUNK)
