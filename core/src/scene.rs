@@ -685,11 +685,20 @@ impl<'a> PointColors<'a> {
 /// values or another map computes its colours afresh: the cache cannot go stale. The table is
 /// made on the second frame of the same array (its address and length, a hint only), so a scene
 /// built once holds no copy.
-#[derive(Debug, Clone, Default)]
+#[derive(Clone, Default)]
 pub struct SceneCache {
     /// The address, length and point count of the array the last frame coloured from.
     hint: Option<(usize, usize, usize)>,
     table: Option<ColorTable>,
+}
+
+impl std::fmt::Debug for SceneCache {
+    /// A summary: the table holds a value and a colour per point.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SceneCache")
+            .field("colors", &self.table.as_ref().map(|t| t.colors.len()))
+            .finish()
+    }
 }
 
 /// The colours of every point and what they were computed from.

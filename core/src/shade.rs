@@ -892,6 +892,41 @@ pub fn color_byte(c: f64) -> u8 {
     v.clamp(0.0, 255.0) as u8
 }
 
+/// `shade_lights(params, n, lights, v).term(term)`, the same bits, computing only what `term`
+/// needs (the Gouraud point pass calls it once per point): for [`ShadeTerm::Total`] the sum of
+/// the module docs in the same order, without the components it does not report. (Bracketing
+/// `pow` as [`phong_pixel`] does was measured slower here: glibc's `pow` is ~65 instructions,
+/// [`pow_bounds`] for the 2021 1F's `alpha = 50.5` more.)
+#[inline]
+pub fn shade_lights_term(
+    params: &LightingParameters,
+    n: Vec3,
+    lights: &Lights,
+    v: Vec3,
+    term: ShadeTerm,
+) -> f64 {
+    if term != ShadeTerm::Total {
+        return shade_lights(params, n, lights, v).term(term);
+    }
+    // `ShadeComponents::default().total` when there is no light.
+    let mut total = 0.0;
+    for (i, light) in lights.as_slice().iter().enumerate() {
+        let p = phong_parts(params, n, light.direction, v);
+        let specular = if p.r_dot_v > 0.0 {
+            params.ks * p.r_dot_v.powf(params.alpha)
+        } else {
+            0.0
+        };
+        let (d, s) = (light.intensity * p.diffuse, light.intensity * specular);
+        total = if i == 0 {
+            p.ambient + d + s
+        } else {
+            total + d + s
+        };
+    }
+    total
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1025,39 +1060,4 @@ mod tests {
         assert_eq!(color_byte(-0.1), 0);
         assert_eq!(shaded_byte(0.9, 5.0), 255);
     }
-}
-
-/// `shade_lights(params, n, lights, v).term(term)`, the same bits, computing only what `term`
-/// needs (the Gouraud point pass calls it once per point): for [`ShadeTerm::Total`] the sum of
-/// the module docs in the same order, without the components it does not report. (Bracketing
-/// `pow` as [`phong_pixel`] does was measured slower here: glibc's `pow` is ~65 instructions,
-/// [`pow_bounds`] for the 2021 1F's `alpha = 50.5` more.)
-#[inline]
-pub fn shade_lights_term(
-    params: &LightingParameters,
-    n: Vec3,
-    lights: &Lights,
-    v: Vec3,
-    term: ShadeTerm,
-) -> f64 {
-    if term != ShadeTerm::Total {
-        return shade_lights(params, n, lights, v).term(term);
-    }
-    // `ShadeComponents::default().total` when there is no light.
-    let mut total = 0.0;
-    for (i, light) in lights.as_slice().iter().enumerate() {
-        let p = phong_parts(params, n, light.direction, v);
-        let specular = if p.r_dot_v > 0.0 {
-            params.ks * p.r_dot_v.powf(params.alpha)
-        } else {
-            0.0
-        };
-        let (d, s) = (light.intensity * p.diffuse, light.intensity * specular);
-        total = if i == 0 {
-            p.ambient + d + s
-        } else {
-            total + d + s
-        };
-    }
-    total
 }
