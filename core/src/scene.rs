@@ -724,7 +724,8 @@ struct ColorKey {
 }
 
 impl ColorKey {
-    /// The same lookup: every field equal, the map's numbers bit for bit.
+    /// The same lookup: every field equal, the map's numbers bit for bit as well (`==` alone
+    /// takes 0 for -0; it is kept so that a field the map may gain is compared too).
     fn same(&self, other: &ColorKey) -> bool {
         let bits = |a: &[f64], b: &[f64]| same_bits(a, b);
         let rows = |a: &[[f64; 3]], b: &[[f64; 3]]| {
@@ -738,6 +739,7 @@ impl ColorKey {
             && self.map.log == other.map.log
             && bits(&self.map.breakpoints, &other.map.breakpoints)
             && rows(&self.map.colors, &other.map.colors)
+            && self.map == other.map
     }
 }
 
