@@ -31,7 +31,8 @@
 
 use crate::io::atomic::{temp_owner_is_gone, temp_target, TempFile};
 use crate::io::image::{
-    encode_png, write_image, ImageError, ImageFormat, PngCompression, RgbImage,
+    encode_png_rows, flip_rows, write_rgb_rows, ImageError, ImageFormat, PngCompression, PngRows,
+    RowOrder,
 };
 use crate::overlay::Overlay;
 use crate::raster::fast::{Renderer, Simd};
@@ -965,16 +966,14 @@ impl Timers {
 }
 
 /// What one worker's frame needs besides the mesh, kept from frame to frame: a one-thread
-/// renderer (its pools), the scene, the colour bytes and the flipped image. A fresh page costs
+/// renderer (its pools), the scene and the colour bytes. A fresh page costs
 /// about 2 µs here, and on a worker thread glibc maps a large block afresh for every frame (its
 /// threads' heaps hold at most 64 MB), so a 4M-triangle scene built anew was ~39k faults a frame.
 struct FrameKit {
     renderer: Renderer,
     scene: Scene,
-    /// The render's colour bytes, row 0 at the bottom.
+    /// The render's colour bytes, row 0 at the bottom (encoded in that order, not flipped).
     rgb: Vec<u8>,
-    /// The same rows top first, for the encoder.
-    image: Vec<u8>,
     /// Colour and depth, for frames that are finished (supersampled, transparent, overlaid).
     fb: crate::Framebuffer,
 }
@@ -985,7 +984,6 @@ impl FrameKit {
             renderer: Renderer::single_threaded(Simd::Auto),
             scene: Scene::default(),
             rgb: Vec::new(),
-            image: Vec::new(),
             fb: crate::Framebuffer::new(0, 0),
         }
     }
@@ -1046,47 +1044,45 @@ where
         let (width, height) = (kit.scene.width, kit.scene.height);
         self.timers.width.store(width, Ordering::Relaxed);
         self.timers.height.store(height, Ordering::Relaxed);
-        // The rows top first, into the kit's image buffer (lent to the encoder, then returned).
-        let stride = 3 * width;
-        let mut flipped = std::mem::take(&mut kit.image);
-        flipped.clear();
-        if stride > 0 {
-            for row in kit.rgb.chunks_exact(stride).rev() {
-                flipped.extend_from_slice(row);
-            }
-        }
-        let img = RgbImage {
+        let rows = PngRows {
             width,
             height,
-            rgb: flipped,
+            channels: 3,
+            pixels: &kit.rgb,
+            order: RowOrder::BottomFirst,
         };
         let payload = match &self.job.sink {
             Sink::Discard => None,
             Sink::Sequence { dir, pattern } => {
                 let path = dir.join(pattern.name(frame));
-                let written = write_image(&img, &path, self.job.compression);
-                kit.image = img.rgb;
-                written.map_err(|source| MovieError::WriteFrame { frame, source })?;
+                write_rgb_rows(
+                    width,
+                    height,
+                    &kit.rgb,
+                    RowOrder::BottomFirst,
+                    &path,
+                    self.job.compression,
+                )
+                .map_err(|source| MovieError::WriteFrame { frame, source })?;
                 None
             }
             Sink::Apng { path, .. } => {
-                let mut png = Vec::with_capacity(img.rgb.len() / 4);
+                let mut png = Vec::with_capacity(kit.rgb.len() / 4);
                 let encode_err = |message: String| MovieError::Encode {
                     frame,
                     file: path.display().to_string(),
                     message,
                 };
-                let encoded = encode_png(&img, self.job.compression, &mut png);
-                kit.image = img.rgb;
-                encoded.map_err(|e| encode_err(e.to_string()))?;
+                encode_png_rows(&rows, self.job.compression, &mut png)
+                    .map_err(|e| encode_err(e.to_string()))?;
                 let (ihdr, idat) = png_ihdr_and_idat(&png).map_err(encode_err)?;
                 Some(Payload::Png { ihdr, idat })
             }
-            // The writer thread keeps these bytes: a fresh buffer each frame.
+            // The writer thread keeps these bytes (top row first): a fresh buffer each frame.
             Sink::Ffmpeg { .. } => Some(Payload::Raw {
                 width,
                 height,
-                rgb: img.rgb,
+                rgb: flip_rows(&kit.rgb, width, height),
             }),
         };
         Timers::add(&self.timers.scene, t_scene);
@@ -1851,7 +1847,7 @@ mod tests {
 mod reuse_tests {
     use super::*;
     use crate::framing::{general_options, CameraSpec, ViewSpec};
-    use crate::io::image::read_image;
+    use crate::io::image::{read_image, RgbImage};
     use crate::render::{render, RenderPath};
     use crate::scene::{build_scene, build_scene_into};
 

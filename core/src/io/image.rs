@@ -2,6 +2,8 @@
 //! first), and PNG / PNM (binary P6 and P5, ASCII P3 and P2) files back to RGB8 pixels.
 
 use crate::io::atomic::write_atomic;
+pub use crate::io::png_encode::{PngRows, RowOrder};
+use crate::io::png_encode::encode_png_fast;
 use crate::Framebuffer;
 use std::io::Write;
 use std::path::Path;
@@ -133,8 +135,18 @@ pub fn encode_png(
     img: &RgbImage,
     compression: PngCompression,
     w: &mut dyn Write,
-) -> Result<(), png::EncodingError> {
-    encode_png_bytes(img.width, img.height, 3, &img.rgb, compression, w)
+) -> std::io::Result<()> {
+    encode_png_rows(
+        &PngRows {
+            width: img.width,
+            height: img.height,
+            channels: 3,
+            pixels: &img.rgb,
+            order: RowOrder::TopFirst,
+        },
+        compression,
+        w,
+    )
 }
 
 /// Encodes a finished picture (RGB, or RGBA when it has an alpha channel) as PNG bytes.
@@ -142,44 +154,68 @@ pub fn encode_png_picture(
     pic: &crate::postprocess::Picture,
     compression: PngCompression,
     w: &mut dyn Write,
-) -> Result<(), png::EncodingError> {
-    encode_png_bytes(
-        pic.width,
-        pic.height,
-        pic.channels,
-        &pic.pixels,
+) -> std::io::Result<()> {
+    encode_png_rows(
+        &PngRows {
+            width: pic.width,
+            height: pic.height,
+            channels: pic.channels,
+            pixels: &pic.pixels,
+            order: RowOrder::TopFirst,
+        },
         compression,
         w,
     )
 }
 
-/// PNG of `channels` (3: RGB, 4: RGBA) 8-bit samples per pixel, top row first.
-fn encode_png_bytes(
-    width: usize,
-    height: usize,
-    channels: usize,
-    bytes: &[u8],
+/// Encodes 8-bit RGB or RGBA rows, in either order, as PNG bytes: `Fast` with meshshot's own
+/// encoder (chunked, parallel in the caller's rayon pool for big pictures; see
+/// [`crate::io::png_encode`]), `Default` and `Best` with the png crate's zlib.
+pub fn encode_png_rows(
+    rows: &PngRows,
     compression: PngCompression,
     w: &mut dyn Write,
-) -> Result<(), png::EncodingError> {
-    let mut enc = png::Encoder::new(w, width as u32, height as u32);
-    enc.set_color(if channels == 4 {
+) -> std::io::Result<()> {
+    let (level, filter) = match compression {
+        PngCompression::Fast => return encode_png_fast(rows, w),
+        PngCompression::Default => (png::Compression::Default, png::FilterType::Paeth),
+        PngCompression::Best => (png::Compression::Best, png::FilterType::Paeth),
+    };
+    let top_first;
+    let bytes = match rows.order {
+        RowOrder::TopFirst => rows.pixels,
+        RowOrder::BottomFirst => {
+            top_first = flip_rows_of(rows.pixels, rows.width * rows.channels, rows.height);
+            &top_first
+        }
+    };
+    let mut enc = png::Encoder::new(w, rows.width as u32, rows.height as u32);
+    enc.set_color(if rows.channels == 4 {
         png::ColorType::Rgba
     } else {
         png::ColorType::Rgb
     });
     enc.set_depth(png::BitDepth::Eight);
-    let (level, filter) = match compression {
-        PngCompression::Fast => (png::Compression::Fast, png::FilterType::Sub),
-        PngCompression::Default => (png::Compression::Default, png::FilterType::Paeth),
-        PngCompression::Best => (png::Compression::Best, png::FilterType::Paeth),
-    };
     enc.set_compression(level);
     enc.set_filter(filter);
     enc.set_adaptive_filter(png::AdaptiveFilterType::NonAdaptive);
-    let mut writer = enc.write_header()?;
-    writer.write_image_data(bytes)?;
-    writer.finish()
+    let encoded = (|| {
+        let mut writer = enc.write_header()?;
+        writer.write_image_data(bytes)?;
+        writer.finish()
+    })();
+    encoded.map_err(std::io::Error::other)
+}
+
+/// Rows of `stride` bytes in the opposite order.
+fn flip_rows_of(bytes: &[u8], stride: usize, height: usize) -> Vec<u8> {
+    let mut out = Vec::with_capacity(bytes.len());
+    if stride > 0 {
+        for row in bytes.chunks_exact(stride).take(height).rev() {
+            out.extend_from_slice(row);
+        }
+    }
+    out
 }
 
 /// Encodes an image as binary PNM (P6, the 2023 course's `P6\n W H\n255\n` header).
@@ -188,13 +224,58 @@ pub fn encode_pnm(img: &RgbImage, w: &mut dyn Write) -> std::io::Result<()> {
     w.write_all(&img.rgb)
 }
 
-/// Writes a framebuffer to `path` atomically, PNG or PNM by extension.
+/// Writes a framebuffer to `path` atomically, PNG or PNM by extension (its rows are encoded
+/// bottom row last, without a flipped copy).
 pub fn write_framebuffer(
     fb: &Framebuffer,
     path: &Path,
     compression: PngCompression,
 ) -> Result<(), ImageError> {
-    write_image(&RgbImage::from_framebuffer(fb), path, compression)
+    write_rgb_rows(
+        fb.width,
+        fb.height,
+        &fb.rgb,
+        RowOrder::BottomFirst,
+        path,
+        compression,
+    )
+}
+
+/// Writes RGB8 rows (in `order`) to `path` atomically, PNG or PNM by extension.
+pub fn write_rgb_rows(
+    width: usize,
+    height: usize,
+    rgb: &[u8],
+    order: RowOrder,
+    path: &Path,
+    compression: PngCompression,
+) -> Result<(), ImageError> {
+    let file = path.display().to_string();
+    let format = ImageFormat::from_path(path)
+        .ok_or_else(|| ImageError::UnknownFormat { file: file.clone() })?;
+    let rows = PngRows {
+        width,
+        height,
+        channels: 3,
+        pixels: rgb,
+        order,
+    };
+    write_atomic(path, |w| match format {
+        ImageFormat::Png => encode_png_rows(&rows, compression, w),
+        ImageFormat::Pnm => {
+            write!(w, "P6\n{width} {height}\n255\n")?;
+            let stride = 3 * width;
+            match order {
+                RowOrder::TopFirst => w.write_all(rgb),
+                _ if stride == 0 => Ok(()),
+                RowOrder::BottomFirst => rgb
+                    .chunks_exact(stride)
+                    .rev()
+                    .try_for_each(|row| w.write_all(row)),
+            }
+        }
+    })
+    .map_err(|source| ImageError::Io { file, source })
 }
 
 /// Writes an image to `path` atomically (temporary file in the same folder, then rename).
@@ -207,7 +288,7 @@ pub fn write_image(
     let format = ImageFormat::from_path(path)
         .ok_or_else(|| ImageError::UnknownFormat { file: file.clone() })?;
     write_atomic(path, |w| match format {
-        ImageFormat::Png => encode_png(img, compression, w).map_err(std::io::Error::other),
+        ImageFormat::Png => encode_png(img, compression, w),
         ImageFormat::Pnm => encode_pnm(img, w),
     })
     .map_err(|source| ImageError::Io { file, source })
@@ -516,7 +597,7 @@ pub fn write_picture(
     let format = ImageFormat::from_path(path)
         .ok_or_else(|| ImageError::UnknownFormat { file: file.clone() })?;
     write_atomic(path, |w| match format {
-        ImageFormat::Png => encode_png_picture(pic, compression, w).map_err(std::io::Error::other),
+        ImageFormat::Png => encode_png_picture(pic, compression, w),
         ImageFormat::Pnm if pic.channels == 3 => {
             write!(w, "P6\n{} {}\n255\n", pic.width, pic.height)?;
             w.write_all(&pic.pixels)

@@ -5,6 +5,7 @@ pub mod atomic;
 pub mod error;
 pub mod image;
 pub mod obj;
+pub mod png_encode;
 pub mod pfm;
 pub mod ply;
 pub mod stl;
