@@ -2,8 +2,8 @@
 //! first), and PNG / PNM (binary P6 and P5, ASCII P3 and P2) files back to RGB8 pixels.
 
 use crate::io::atomic::write_atomic;
-pub use crate::io::png_encode::{PngRows, RowOrder};
 use crate::io::png_encode::encode_png_fast;
+pub use crate::io::png_encode::{PngRows, RowOrder};
 use crate::Framebuffer;
 use std::io::Write;
 use std::path::Path;

@@ -371,10 +371,7 @@ fn deflate_block(data: &[u8], is_final: bool) -> Vec<u8> {
         for (l, entry) in match_table.iter_mut().enumerate().skip(3) {
             let (sym, extra_bits, extra) = length_code(l);
             let n = u32::from(lit_len[sym]);
-            *entry = (
-                u64::from(lit_codes[sym] | (extra << n)),
-                n + extra_bits + 1,
-            );
+            *entry = (u64::from(lit_codes[sym] | (extra << n)), n + extra_bits + 1);
         }
         let mut pos = 0;
         for r in &runs {
@@ -596,7 +593,11 @@ fn canonical_codes(lengths: &[u8]) -> Vec<u32> {
 /// The dynamic block's header after BFINAL and BTYPE: HLIT, HDIST, HCLEN, the code-length
 /// code and the literal/length and distance code lengths in it (RFC 1951, 3.2.7).
 fn write_code_lengths(out: &mut BitWriter, lit_len: &[u8; LITLEN_SYMBOLS], dist_len: &[u8]) {
-    let hlit = lit_len.iter().rposition(|&l| l > 0).map_or(257, |p| p + 1).max(257);
+    let hlit = lit_len
+        .iter()
+        .rposition(|&l| l > 0)
+        .map_or(257, |p| p + 1)
+        .max(257);
     let seq: Vec<u8> = lit_len[..hlit].iter().chain(dist_len).copied().collect();
     // (symbol 0..=18, extra bits' count, their value)
     let mut items: Vec<(usize, u32, u32)> = Vec::new();
