@@ -117,11 +117,13 @@ impl ImageFormat {
     }
 }
 
-/// PNG compression effort. `Fast` is the default everywhere: on a 1000x1000 render it encodes in
-/// ~10 ms against ~150 ms for `Default` (files about twice as large), so encoding never dominates.
+/// PNG compression effort. `Fast` is the default everywhere: a 1000x1000 movie frame encodes in
+/// ~1.7 ms on one thread against ~30 ms for `Default` (files ~1.4x as large), so encoding never
+/// dominates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum PngCompression {
-    /// The png crate's fastest setting (its fdeflate path).
+    /// meshshot's own encoder ([`crate::io::png_encode`]): rows filtered `Up` or `Sub`, runs and
+    /// a Huffman code per chunk of rows, chunks deflated in parallel for big pictures.
     #[default]
     Fast,
     /// zlib level 6 with the Paeth filter: about half the size, ~15x slower.
