@@ -2,7 +2,9 @@
 //! (time per stage, triangles culled, fragments tested and kept) out.
 
 use meshshot_core::io::atomic::write_atomic;
-use meshshot_core::io::image::{encode_png, encode_pnm, ImageFormat, PngCompression, RgbImage};
+use meshshot_core::io::image::{
+    encode_png_rows, encode_pnm, ImageFormat, PngCompression, PngRows, RgbImage, RowOrder,
+};
 use meshshot_core::render::{
     render_plain, FastStats, RenderOptions, Renderer, RendererConfig, Simd,
 };
@@ -67,11 +69,20 @@ impl Stages {
             )
         })?;
         let t = Instant::now();
-        let img = RgbImage::from_framebuffer(fb);
-        let mut bytes = Vec::with_capacity(img.rgb.len() / 2 + 1024);
+        let mut bytes = Vec::with_capacity(fb.rgb.len() / 2 + 1024);
         match format {
-            ImageFormat::Png => encode_png(&img, compression, &mut bytes)?,
-            ImageFormat::Pnm => encode_pnm(&img, &mut bytes)?,
+            // The framebuffer's rows (bottom first) are encoded as they are: no flipped copy.
+            ImageFormat::Png => {
+                let rows = PngRows {
+                    width: fb.width,
+                    height: fb.height,
+                    channels: 3,
+                    pixels: &fb.rgb,
+                    order: RowOrder::BottomFirst,
+                };
+                encode_png_rows(&rows, compression, &mut bytes)?
+            }
+            ImageFormat::Pnm => encode_pnm(&RgbImage::from_framebuffer(fb), &mut bytes)?,
         }
         self.encode = t.elapsed();
         let t = Instant::now();
