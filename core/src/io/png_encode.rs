@@ -459,7 +459,8 @@ impl<'a> BitWriter<'a> {
         self.buf[self.pos..self.pos + 8].copy_from_slice(&self.acc.to_le_bytes());
         let whole = self.used / 8;
         self.pos += whole as usize;
-        self.acc = self.acc.checked_shr(8 * whole).unwrap_or(0);
+        // `used` <= 63 after the add, so the shift is at most 56.
+        self.acc >>= 8 * whole;
         self.used -= 8 * whole;
     }
 
