@@ -1,7 +1,8 @@
-//! The fast PNG encoder (io::png_encode) against independent decoders: the png crate's, and
-//! Python's (PIL, and zlib with the chunks parsed and unfiltered by hand, CRCs checked), on
-//! random, constant, skewed and odd-sized pictures, RGB and RGBA, rows either way up; and the
-//! bytes it writes on one thread against those on several.
+//! Pictures in, the fast PNG encoder's files out, decoded by the png crate and Python.
+//!
+//! The decoders are the png crate's and Python's (PIL, and zlib with the chunks parsed and
+//! unfiltered by hand, CRCs checked); the pictures random, constant, skewed and odd-sized, RGB
+//! and RGBA, rows either way up. The bytes written on one thread are checked against several.
 
 use meshshot_core::io::image::{encode_png_rows, PngCompression, PngRows, RowOrder};
 use std::path::PathBuf;
@@ -231,7 +232,6 @@ fn the_bytes_do_not_depend_on_the_thread_count() {
         assert!(on(threads) == one, "{threads} threads wrote other bytes");
     }
     // Either row order gives the same file.
-    assert!(on(2) == on(2), "deterministic");
     assert!(encode(&case, RowOrder::BottomFirst) == one);
 }
 

@@ -1,6 +1,7 @@
-//! Fast PNG encoding: 8-bit RGB or RGBA rows (top row first or bottom row first) in, a PNG
-//! file's bytes out, deflated in fixed-size chunks of rows that are compressed independently
-//! (in parallel when the caller's rayon pool has threads to spare) into one zlib stream.
+//! Fast PNG encoding: 8-bit RGB or RGBA rows (top or bottom row first) in, PNG bytes out.
+//!
+//! The rows are deflated in fixed-size chunks compressed independently (in parallel when the
+//! caller's rayon pool has threads to spare) and joined into one zlib stream.
 //!
 //! What our pictures are decides the method. A render is mostly constant background with
 //! smoothly shaded patches: each row is filtered `Up` when it equals the row above (all
