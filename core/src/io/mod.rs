@@ -7,6 +7,7 @@ pub mod image;
 pub mod obj;
 pub mod pfm;
 pub mod ply;
+pub mod png_encode;
 pub mod stl;
 pub mod tris_txt;
 pub mod vtk;
