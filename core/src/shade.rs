@@ -892,6 +892,78 @@ pub fn color_byte(c: f64) -> u8 {
     v.clamp(0.0, 255.0) as u8
 }
 
+/// Four pixels of the interpolated shader: `v[k][lane]` holds, per lane, the colour (`k` = 0,
+/// 1, 2) and the shade (`k` = 3). The same bytes as [`shaded_byte`] lane by lane: `c * shade`,
+/// `min(1)` (NaN gives 1, as `f64::min` does), then [`color_byte`]'s rule.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub unsafe fn shaded_pixels_avx2(v: &[[f64; 4]; 4]) -> [[u8; 3]; 4] {
+    use std::arch::x86_64::*;
+    // SAFETY (loads): every pointer is to a 4-element array.
+    let ld = |a: &[f64; 4]| unsafe { _mm256_loadu_pd(a.as_ptr()) };
+    let shade = ld(&v[3]);
+    let one = _mm256_set1_pd(1.0);
+    // `_mm256_min_pd(x, 1)` gives its second operand, 1, when `x` is NaN: `f64::min`'s rule.
+    let c = [0, 1, 2].map(|k| _mm256_min_pd(_mm256_mul_pd(ld(&v[k]), shade), one));
+    // SAFETY: the caller's AVX2.
+    unsafe { pack_color_bytes_avx2(c) }
+}
+
+/// Four pixels of the unlit shader: `v[k][lane]` holds, per lane, the colour (`k` = 0, 1, 2).
+/// The same bytes as [`color_byte`] lane by lane.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub unsafe fn color_pixels_avx2(v: &[[f64; 4]; 3]) -> [[u8; 3]; 4] {
+    use std::arch::x86_64::*;
+    // SAFETY (loads): every pointer is to a 4-element array.
+    let c = [0, 1, 2].map(|k| unsafe { _mm256_loadu_pd(v[k].as_ptr()) });
+    // SAFETY: the caller's AVX2.
+    unsafe { pack_color_bytes_avx2(c) }
+}
+
+/// [`color_byte`] of each lane of the three channels, packed as 4 pixels of RGB bytes:
+/// `ceil(255 c - 0.00001)` (`roundpd` towards +inf: IEEE `ceil`), clamped to [0, 255] with
+/// NaN giving 0 (`_mm256_max_pd(x, 0)` gives its second operand, 0, for NaN, as `as u8` does).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn pack_color_bytes_avx2(c: [std::arch::x86_64::__m256d; 3]) -> [[u8; 3]; 4] {
+    use std::arch::x86_64::*;
+    let byte = |x: __m256d| {
+        let x = _mm256_sub_pd(
+            _mm256_mul_pd(_mm256_set1_pd(255.0), x),
+            _mm256_set1_pd(0.00001),
+        );
+        let x = _mm256_round_pd::<{ _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC }>(x);
+        let x = _mm256_min_pd(_mm256_max_pd(x, _mm256_setzero_pd()), _mm256_set1_pd(255.0));
+        // An integer in 0..=255: the conversion is exact.
+        _mm256_cvttpd_epi32(x)
+    };
+    let [r, g, b] = c.map(byte);
+    // u16 [r0..r3 g0..g3], [b0..b3 b0..b3], then u8 [r0..r3 g0..g3 b0..b3 b0..b3] (no value
+    // saturates: all are in 0..=255), then interleaved r0 g0 b0 r1 ...
+    let rg = _mm_packus_epi32(r, g);
+    let bb = _mm_packus_epi32(b, b);
+    let planar = _mm_packus_epi16(rg, bb);
+    let order = _mm_setr_epi8(0, 4, 8, 1, 5, 9, 2, 6, 10, 3, 7, 11, -1, -1, -1, -1);
+    let mut bytes = [0u8; 16];
+    // SAFETY: 16 bytes into a [u8; 16].
+    unsafe { _mm_storeu_si128(bytes.as_mut_ptr().cast(), _mm_shuffle_epi8(planar, order)) };
+    let mut px = [[0u8; 3]; 4];
+    for (lane, px) in px.iter_mut().enumerate() {
+        px.copy_from_slice(&bytes[3 * lane..3 * lane + 3]);
+    }
+    px
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -17,6 +17,16 @@ use crate::raster::{
 };
 use crate::shade::PhongLanes;
 
+/// How the AVX2 pass 2 may shade a writer's triangle pixels 4 at a time (see
+/// [`PixelWriter::lanes`]).
+#[derive(Clone, Copy)]
+pub(super) enum ColourLanes<'a> {
+    /// The Phong colour bytes these lanes compute.
+    Phong(&'a PhongLanes),
+    /// The unlit or interpolated shader's colour bytes (rules without parameters).
+    Plain,
+}
+
 /// Writes pixel `i` of a band's output: `Some(attrs)` for a covered pixel, `None` for the
 /// background. Inlined into the bands' code (a closure would not be, and would lose AVX2's
 /// `roundsd` for `ceil`).
@@ -47,6 +57,22 @@ pub(super) trait PixelWriter<O>: Sync {
     #[inline(always)]
     fn write_rgb(&self, out: &mut O, i: usize, c: [u8; 3]) {
         let _ = (out, i, c);
+    }
+
+    /// `Some` when this writer's triangle pixels are the colour bytes of the scene's shader
+    /// (then the AVX2 pass 2 shades them 4 at a time and hands them to [`Self::write_rgb`] and
+    /// [`Self::write_rgb4`]). By default the Phong lanes of [`Self::phong_lanes`].
+    #[inline(always)]
+    fn lanes(&self) -> Option<ColourLanes<'_>> {
+        self.phong_lanes().map(ColourLanes::Phong)
+    }
+
+    /// Pixels `i..i + 4`'s colour bytes (as [`Self::write_rgb`] of each).
+    #[inline(always)]
+    fn write_rgb4(&self, out: &mut O, i: usize, c: &[[u8; 3]; 4]) {
+        for (k, c) in c.iter().enumerate() {
+            self.write_rgb(out, i + k, *c);
+        }
     }
 
     /// The band's winning ids (0: uncovered), after pass 2; kept only by writers that return
@@ -117,6 +143,19 @@ impl PixelWriter<&mut [MaybeUninit<u8>]> for RgbWriter {
         out[3 * i].write(c[0]);
         out[3 * i + 1].write(c[1]);
         out[3 * i + 2].write(c[2]);
+    }
+
+    #[inline(always)]
+    fn lanes(&self) -> Option<ColourLanes<'_>> {
+        match self.shader {
+            PixelShader::Phong { .. } => self.lanes.as_ref().map(ColourLanes::Phong),
+            PixelShader::Unlit | PixelShader::Interpolated => Some(ColourLanes::Plain),
+        }
+    }
+
+    #[inline(always)]
+    fn write_rgb4(&self, out: &mut &mut [MaybeUninit<u8>], i: usize, c: &[[u8; 3]; 4]) {
+        out[3 * i..3 * i + 12].write_copy_of_slice(c.as_flattened());
     }
 
     #[inline(always)]
@@ -440,16 +479,50 @@ struct Run {
 /// colour, face shade) fold away.
 trait Slots<const N: usize> {
     const SLOTS: [usize; N];
+
+    /// Whether `lanes` shade this shader's pixels.
+    fn lanes_fit(lanes: &ColourLanes) -> bool;
+
+    /// Four pixels' colour bytes from their slots `v[slot][lane]` (`lanes` fit).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    unsafe fn pixels_avx2(lanes: &ColourLanes, v: &[[f64; 4]; N]) -> [[u8; 3]; 4];
 }
 
 struct UnlitSlots;
 impl Slots<3> for UnlitSlots {
     const SLOTS: [usize; 3] = [ATTR_R, ATTR_R + 1, ATTR_R + 2];
+
+    #[inline(always)]
+    fn lanes_fit(lanes: &ColourLanes) -> bool {
+        matches!(lanes, ColourLanes::Plain)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn pixels_avx2(_: &ColourLanes, v: &[[f64; 4]; 3]) -> [[u8; 3]; 4] {
+        // SAFETY: the caller's AVX2.
+        unsafe { crate::shade::color_pixels_avx2(v) }
+    }
 }
 
 struct InterpolatedSlots;
 impl Slots<4> for InterpolatedSlots {
     const SLOTS: [usize; 4] = [ATTR_R, ATTR_R + 1, ATTR_R + 2, ATTR_SHADE];
+
+    #[inline(always)]
+    fn lanes_fit(lanes: &ColourLanes) -> bool {
+        matches!(lanes, ColourLanes::Plain)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn pixels_avx2(_: &ColourLanes, v: &[[f64; 4]; 4]) -> [[u8; 3]; 4] {
+        // SAFETY: the caller's AVX2.
+        unsafe { crate::shade::shaded_pixels_avx2(v) }
+    }
 }
 
 struct PhongSlots;
@@ -462,6 +535,21 @@ impl Slots<6> for PhongSlots {
         ATTR_NX + 1,
         ATTR_NX + 2,
     ];
+
+    #[inline(always)]
+    fn lanes_fit(lanes: &ColourLanes) -> bool {
+        matches!(lanes, ColourLanes::Phong(_))
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn pixels_avx2(lanes: &ColourLanes, v: &[[f64; 4]; 6]) -> [[u8; 3]; 4] {
+        let ColourLanes::Phong(lanes) = lanes else {
+            unreachable!("pass 2 takes only lanes that fit (`lanes_fit`)")
+        };
+        // SAFETY: the caller's AVX2.
+        unsafe { lanes.pixels_avx2(v) }
+    }
 }
 
 /// A row's two ends for the winning triangle: x and the `N` attribute slots the shader reads,
@@ -578,40 +666,34 @@ fn pass2<const AVX: bool, O, const N: usize, S: Slots<N>, const CELL: bool>(
         let mut c = 0;
         while c < w {
             let id = row[c];
-            if id == 0 {
-                // Background up to the next covered pixel, skipped eight ids at a time.
-                let c0 = c;
-                c += 1;
-                while c + 8 <= w && row[c..c + 8].iter().fold(0, |a, &x| a | x) == 0 {
-                    c += 8;
-                }
-                while c < w && row[c] == 0 {
-                    c += 1;
-                }
-                write.background(out, r * w + c0, c - c0);
-                continue;
-            }
             let c0 = c;
-            while c < w && row[c] == id {
-                c += 1;
+            c = run_end::<AVX>(row, c + 1, id);
+            if id == 0 {
+                write.background(out, r * w + c0, c - c0);
+            } else {
+                runs.push(Run {
+                    row: r as u32,
+                    c0: c0 as u32,
+                    c1: c as u32 - 1,
+                    id,
+                });
             }
-            runs.push(Run {
-                row: r as u32,
-                c0: c0 as u32,
-                c1: c as u32 - 1,
-                id,
-            });
         }
     }
     let tris = &scene.triangles;
     let points = &scene.points;
     let nt = tris.len();
-    // The AVX2 copy shades Phong pixels 4 at a time: pixels of short runs wait in `queue` until
-    // 4 are there, 4 pixels of one run go straight through.
+    // The AVX2 copy shades triangle pixels 4 at a time when the writer's lanes fit the shader:
+    // pixels of short runs wait in `queue` until 4 are there, 4 pixels of one run go straight
+    // through.
     #[cfg(target_arch = "x86_64")]
-    let lanes = if AVX { write.phong_lanes() } else { None };
+    let lanes = if AVX {
+        write.lanes().filter(S::lanes_fit)
+    } else {
+        None
+    };
     #[cfg(target_arch = "x86_64")]
-    let mut queue = Queue::default();
+    let mut queue = Queue::<N>::new();
     for k in 0..runs.len() {
         if let Some(ahead) = runs.get(k + PREFETCH_TRI).filter(|r| r.id as usize <= nt) {
             prefetch(&tris[ahead.id as usize - 1]);
@@ -635,9 +717,9 @@ fn pass2<const AVX: bool, O, const N: usize, S: Slots<N>, const CELL: bool>(
         let e = RowEnds::<N>::new::<S, CELL>(scene, run.id, (b.row0 + run.row as usize) as f64);
         let base = run.row as usize * w;
         #[cfg(target_arch = "x86_64")]
-        if let (Some(lanes), Some(e6)) = (lanes, e.six()) {
+        if let Some(lanes) = &lanes {
             // SAFETY: `lanes` is only `Some` in the AVX2 copy (`AVX`).
-            unsafe { queue.run_avx2(lanes, &e6, base, run.c0, run.c1, out, write) };
+            unsafe { queue.run_avx2::<S, O>(lanes, &e, base, run.c0, run.c1, out, write) };
             continue;
         }
         for c in run.c0..=run.c1 {
@@ -658,38 +740,31 @@ fn pass2<const AVX: bool, O, const N: usize, S: Slots<N>, const CELL: bool>(
         }
     }
     #[cfg(target_arch = "x86_64")]
-    if let Some(lanes) = lanes {
+    if let Some(lanes) = &lanes {
         // SAFETY: as above.
-        unsafe { queue.flush_avx2(lanes, out, write) };
+        unsafe { queue.flush_avx2::<S, O>(lanes, out, write) };
     }
     kept
 }
 
+/// Triangle pixels waiting for a full batch of 4: `v[slot][lane]` and each lane's pixel index.
 #[cfg(target_arch = "x86_64")]
-impl<const N: usize> RowEnds<N> {
-    /// These ends as Phong's 6 slots (colour, normal), when `N` is 6.
-    #[inline(always)]
-    fn six(&self) -> Option<RowEnds<6>> {
-        Some(RowEnds {
-            xl: self.xl,
-            dx: self.dx,
-            l: self.l.as_slice().try_into().ok()?,
-            r: self.r.as_slice().try_into().ok()?,
-        })
-    }
-}
-
-/// Phong pixels waiting for a full batch of 4: `v[slot][lane]` and each lane's pixel index.
-#[cfg(target_arch = "x86_64")]
-#[derive(Default)]
-struct Queue {
+struct Queue<const N: usize> {
     len: usize,
     idx: [usize; 4],
-    v: [[f64; 4]; 6],
+    v: [[f64; 4]; N],
 }
 
 #[cfg(target_arch = "x86_64")]
-impl Queue {
+impl<const N: usize> Queue<N> {
+    fn new() -> Queue<N> {
+        Queue {
+            len: 0,
+            idx: [0; 4],
+            v: [[0.0; 4]; N],
+        }
+    }
+
     /// Shades the run `c0..=c1` of the row starting at pixel `base`, ends `e`.
     ///
     /// # Safety
@@ -697,10 +772,10 @@ impl Queue {
     #[target_feature(enable = "avx2")]
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    unsafe fn run_avx2<O>(
+    unsafe fn run_avx2<S: Slots<N>, O>(
         &mut self,
-        lanes: &PhongLanes,
-        e: &RowEnds<6>,
+        lanes: &ColourLanes,
+        e: &RowEnds<N>,
         base: usize,
         c0: u32,
         c1: u32,
@@ -710,27 +785,34 @@ impl Queue {
         use std::arch::x86_64::*;
         let lane_ids = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
         let (xl, dx) = (_mm256_set1_pd(e.xl), _mm256_set1_pd(e.dx));
-        let mut c = c0;
-        while c <= c1 {
-            // The next `take` pixels of the run go to lanes `len..len + take`: lane `j` gets
-            // column `c + j - len`, its `t` and slots computed 4 lanes wide with the scalar
-            // code's operations (the other lanes keep what they hold).
-            let len = self.len;
-            let take = ((c1 - c) as usize + 1).min(4 - len);
-            let first = f64::from(c) - len as f64;
+        // Lane `j` of a group whose lane 0 is column `first`: its `t` and slots computed 4
+        // lanes wide with the scalar code's operations.
+        let slots = |first: f64| {
             let cols = _mm256_add_pd(_mm256_set1_pd(first), lane_ids);
             let t = if e.dx != 0.0 {
                 _mm256_div_pd(_mm256_sub_pd(cols, xl), dx)
             } else {
                 _mm256_setzero_pd()
             };
+            let mut x = [_mm256_setzero_pd(); N];
+            for (k, x) in x.iter_mut().enumerate() {
+                let (l, r) = (e.l[k], e.r[k]);
+                *x = _mm256_add_pd(_mm256_set1_pd(l), _mm256_mul_pd(t, _mm256_set1_pd(r - l)));
+            }
+            x
+        };
+        let mut c = c0;
+        if self.len > 0 {
+            // Top up the waiting pixels: the next `take` pixels of the run go to lanes
+            // `len..len + take`, lane `j` column `c + j - len` (the other lanes keep theirs).
+            let len = self.len;
+            let take = ((c1 - c) as usize + 1).min(4 - len);
+            let x = slots(f64::from(c) - len as f64);
             let mask = _mm256_and_pd(
                 _mm256_cmp_pd::<_CMP_GE_OQ>(lane_ids, _mm256_set1_pd(len as f64)),
                 _mm256_cmp_pd::<_CMP_LT_OQ>(lane_ids, _mm256_set1_pd((len + take) as f64)),
             );
-            for (k, q) in self.v.iter_mut().enumerate() {
-                let (l, r) = (e.l[k], e.r[k]);
-                let x = _mm256_add_pd(_mm256_set1_pd(l), _mm256_mul_pd(t, _mm256_set1_pd(r - l)));
+            for (q, x) in self.v.iter_mut().zip(x) {
                 // SAFETY: 4 f64 from and into a [f64; 4].
                 unsafe {
                     let old = _mm256_loadu_pd(q.as_ptr());
@@ -743,10 +825,37 @@ impl Queue {
             }
             self.len += take;
             c += take as u32;
-            if self.len == 4 {
-                // SAFETY: the caller's AVX2.
-                unsafe { self.flush_avx2(lanes, out, write) };
+            if self.len < 4 {
+                return;
             }
+            // SAFETY: the caller's AVX2.
+            unsafe { self.flush_avx2::<S, O>(lanes, out, write) };
+        }
+        // Whole groups of 4 pixels straight through, their 12 bytes written at once.
+        let mut v = [[0.0; 4]; N];
+        while c1 >= c + 3 {
+            for (v, x) in v.iter_mut().zip(slots(f64::from(c))) {
+                // SAFETY: 4 f64 into a [f64; 4].
+                unsafe { _mm256_storeu_pd(v.as_mut_ptr(), x) };
+            }
+            // SAFETY: the caller's AVX2.
+            let px = unsafe { S::pixels_avx2(lanes, &v) };
+            write.write_rgb4(out, base + c as usize, &px);
+            c += 4;
+        }
+        // The last 1 to 3 pixels wait in the (empty) queue, in lanes 0.. (the others are
+        // overwritten or padded before they are shaded).
+        if c <= c1 {
+            for (q, x) in self.v.iter_mut().zip(slots(f64::from(c))) {
+                // SAFETY: 4 f64 into a [f64; 4].
+                unsafe { _mm256_storeu_pd(q.as_mut_ptr(), x) };
+            }
+            let take = (c1 - c) as usize + 1;
+            let i = base + c as usize;
+            for j in 0..take {
+                self.idx[j] = i + j;
+            }
+            self.len = take;
         }
     }
 
@@ -756,9 +865,9 @@ impl Queue {
     /// The CPU must have AVX2.
     #[target_feature(enable = "avx2")]
     #[inline]
-    unsafe fn flush_avx2<O>(
+    unsafe fn flush_avx2<S: Slots<N>, O>(
         &mut self,
-        lanes: &PhongLanes,
+        lanes: &ColourLanes,
         out: &mut O,
         write: &impl PixelWriter<O>,
     ) {
@@ -766,17 +875,62 @@ impl Queue {
             return;
         }
         for lane in self.len..4 {
-            for k in 0..6 {
+            for k in 0..N {
                 self.v[k][lane] = self.v[k][0];
             }
         }
         // SAFETY: the caller's AVX2.
-        let px = unsafe { lanes.pixels_avx2(&self.v) };
-        for (lane, px) in px.iter().enumerate().take(self.len) {
-            write.write_rgb(out, self.idx[lane], *px);
+        let px = unsafe { S::pixels_avx2(lanes, &self.v) };
+        if self.len == 4 && self.idx[3] == self.idx[0] + 3 {
+            write.write_rgb4(out, self.idx[0], &px);
+        } else {
+            for (lane, px) in px.iter().enumerate().take(self.len) {
+                write.write_rgb(out, self.idx[lane], *px);
+            }
         }
         self.len = 0;
     }
+}
+
+/// The first column from `c` on whose id is not `id` (`row.len()` when there is none); the
+/// AVX2 copy compares 8 ids at a time.
+#[inline(always)]
+fn run_end<const AVX: bool>(row: &[u32], c: usize, id: u32) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    if AVX {
+        // SAFETY: `AVX` is only true in the AVX2 copy.
+        return unsafe { run_end_avx2(row, c, id) };
+    }
+    c + row[c.min(row.len())..]
+        .iter()
+        .position(|&x| x != id)
+        .unwrap_or(row.len() - c.min(row.len()))
+}
+
+/// [`run_end`], 8 ids at a time.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn run_end_avx2(row: &[u32], mut c: usize, id: u32) -> usize {
+    use std::arch::x86_64::*;
+    let want = _mm256_set1_epi32(id as i32);
+    while c + 8 <= row.len() {
+        // SAFETY: `c + 8 <= row.len()`: 8 u32 inside `row`.
+        let ids = unsafe { _mm256_loadu_si256(row.as_ptr().add(c).cast()) };
+        let same = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(ids, want)));
+        let differ = !same & 0xff;
+        if differ != 0 {
+            return c + differ.trailing_zeros() as usize;
+        }
+        c += 8;
+    }
+    while c < row.len() && row[c] == id {
+        c += 1;
+    }
+    c
 }
 
 /// A run won by a segment or a point: each pixel's attributes as the plain path computes them
