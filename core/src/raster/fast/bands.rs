@@ -9,7 +9,11 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 
 use super::front::{Bins, Span};
-use super::kernels::{depth_test_set, depth_test_span, init_fill, lock, prefetch, row_span};
+#[cfg(target_arch = "x86_64")]
+use super::kernels::depth_test_span_avx2;
+use super::kernels::{
+    depth_test_set, depth_test_span, init_fill, lock, prefetch, row_span, RowSpan,
+};
 use super::{Exec, Geometry, Isa};
 use crate::raster::plain::{lerp_attrs, SegmentSetup};
 use crate::raster::{
@@ -343,9 +347,9 @@ fn render_band_impl<const AVX: bool, O, W: PixelWriter<O>>(
     let ids = &mut ids[..n];
     let band_rows = BandRows { band, row0, rows };
     let fragments = if job.depth_test {
-        pass1::<true>(geo, job.bins, band_rows, depth, ids, spans)
+        pass1::<AVX, true>(geo, job.bins, band_rows, depth, ids, spans)
     } else {
-        pass1::<false>(geo, job.bins, band_rows, depth, ids, spans)
+        pass1::<AVX, false>(geo, job.bins, band_rows, depth, ids, spans)
     };
     let t1 = Instant::now();
     let (scene, write) = (job.scene, &job.write);
@@ -422,7 +426,7 @@ struct BandRows {
 /// Pass 1 of one band: every record's fragments depth-tested. Returns the number of fragments
 /// of the big triangles (the front end counted the others).
 #[inline(always)]
-fn pass1<const DT: bool>(
+fn pass1<const AVX: bool, const DT: bool>(
     geo: Geometry,
     bins: &[Bins],
     b: BandRows,
@@ -438,7 +442,7 @@ fn pass1<const DT: bool>(
         }
         for s in &bin.spans[b.band] {
             let i = s.row as usize * w + s.g.c0 as usize;
-            depth_test_span::<DT>(&mut depth[i..], &mut ids[i..], &s.g, s.id);
+            span_test::<AVX, DT>(&mut depth[i..], &mut ids[i..], &s.g, s.id);
         }
         // The tall triangles' spans first, then their depth tests: two tight loops overlap
         // far better than one that waits on each span's divisions before testing it.
@@ -459,10 +463,26 @@ fn pass1<const DT: bool>(
         for s in spans.iter() {
             fragments += u64::from(s.g.c1 - s.g.c0 + 1);
             let i = s.row as usize * w + s.g.c0 as usize;
-            depth_test_span::<DT>(&mut depth[i..], &mut ids[i..], &s.g, s.id);
+            span_test::<AVX, DT>(&mut depth[i..], &mut ids[i..], &s.g, s.id);
         }
     }
     fragments
+}
+
+/// [`depth_test_span`], 4 pixels at a time in the AVX2 copy.
+#[inline(always)]
+fn span_test<const AVX: bool, const DT: bool>(
+    depth: &mut [f64],
+    ids: &mut [u32],
+    g: &RowSpan,
+    id: u32,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if AVX {
+        // SAFETY: `AVX` is only true in the AVX2 copy.
+        return unsafe { depth_test_span_avx2::<DT>(depth, ids, g, id) };
+    }
+    depth_test_span::<DT>(depth, ids, g, id)
 }
 
 /// A run of pixels of one row won by the same triangle.

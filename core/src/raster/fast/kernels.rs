@@ -189,6 +189,68 @@ pub(super) fn depth_test_span<const DT: bool>(
     }
 }
 
+/// [`depth_test_span`] 4 pixels at a time, the last group masked: per lane the same IEEE
+/// operations (`t = (c - x_left) / dx`, `z_left + t dz`, the `(z, id)` order), without the
+/// scalar tail that short spans spend most of their time in.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) unsafe fn depth_test_span_avx2<const DT: bool>(
+    depth: &mut [f64],
+    ids: &mut [u32],
+    g: &RowSpan,
+    id: u32,
+) {
+    use std::arch::x86_64::*;
+    let n = (g.c1 - g.c0) as usize + 1;
+    let (depth, ids) = (&mut depth[..n], &mut ids[..n]);
+    let lanes = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0);
+    let lane_ids = _mm256_setr_epi64x(0, 1, 2, 3);
+    // The 32-bit halves holding each 64-bit lane's mask, for the 4 ids.
+    let low_halves = _mm256_setr_epi32(0, 2, 4, 6, 0, 0, 0, 0);
+    let (xl, dx) = (_mm256_set1_pd(g.xl), _mm256_set1_pd(g.dx));
+    let (zl, dz) = (_mm256_set1_pd(g.zl), _mm256_set1_pd(g.dz));
+    // A zero-width span: every fragment has `z_at(c0)` (t = 0).
+    let flat = (g.dx == 0.0).then(|| _mm256_set1_pd(g.z_at(g.c0)));
+    let (id64, id32) = (_mm256_set1_epi64x(i64::from(id)), _mm_set1_epi32(id as i32));
+    let c0 = g.c0 as i32;
+    let mut k = 0;
+    while k < n {
+        let live = _mm256_cmpgt_epi64(_mm256_set1_epi64x((n - k).min(4) as i64), lane_ids);
+        let live32 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(live, low_halves));
+        let z = flat.unwrap_or_else(|| {
+            let cols = _mm256_add_pd(_mm256_set1_pd(f64::from(c0 + k as i32)), lanes);
+            let t = _mm256_div_pd(_mm256_sub_pd(cols, xl), dx);
+            _mm256_add_pd(zl, _mm256_mul_pd(t, dz))
+        });
+        // SAFETY: `k < n`, and only the live lanes (`k + lane < n`) are read and written.
+        unsafe {
+            let zp = depth.as_mut_ptr().add(k);
+            let ip = ids.as_mut_ptr().add(k).cast::<i32>();
+            // Zero-extended ids: the signed 64-bit compare is the unsigned one.
+            let ib = _mm256_cvtepu32_epi64(_mm_maskload_epi32(ip, live32));
+            let id_wins = _mm256_castsi256_pd(_mm256_cmpgt_epi64(id64, ib));
+            let w = if DT {
+                let zb = _mm256_maskload_pd(zp, live);
+                _mm256_or_pd(
+                    _mm256_cmp_pd::<_CMP_GT_OQ>(z, zb),
+                    _mm256_and_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(z, zb), id_wins),
+                )
+            } else {
+                id_wins
+            };
+            let w = _mm256_and_si256(_mm256_castpd_si256(w), live);
+            _mm256_maskstore_pd(zp, w, z);
+            let w32 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(w, low_halves));
+            _mm_maskstore_epi32(ip, w32, id32);
+        }
+        k += 4;
+    }
+}
+
 /// Hints the cache about `p` (no effect on results).
 #[inline(always)]
 pub(super) fn prefetch<T>(p: *const T) {
