@@ -9,11 +9,11 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 
 use super::front::{Bins, Span};
-#[cfg(target_arch = "x86_64")]
-use super::kernels::depth_test_span_avx2;
 use super::kernels::{
     depth_test_set, depth_test_span, init_fill, lock, prefetch, row_span, RowSpan,
 };
+#[cfg(target_arch = "x86_64")]
+use super::kernels::{depth_test_span_avx2, row_spans4_avx2};
 use super::{Exec, Geometry, Isa};
 use crate::raster::plain::{lerp_attrs, SegmentSetup};
 use crate::raster::{
@@ -450,7 +450,25 @@ fn pass1<const AVX: bool, const DT: bool>(
         for t in &bin.bigs[b.band] {
             let first = (t.r0 as usize).max(b.row0);
             let last = (t.r1 as usize).min(b.row0 + b.rows - 1);
-            for r in first..=last {
+            let mut r = first;
+            #[cfg(target_arch = "x86_64")]
+            if AVX {
+                while r + 3 <= last {
+                    // SAFETY: `AVX` is only true in the AVX2 copy.
+                    let four = unsafe { row_spans4_avx2(&t.s, r as f64, w) };
+                    for (k, g) in four.into_iter().enumerate() {
+                        if let Some(g) = g {
+                            spans.push(Span {
+                                id: t.id,
+                                row: (r + k - b.row0) as u32,
+                                g,
+                            });
+                        }
+                    }
+                    r += 4;
+                }
+            }
+            while r <= last {
                 if let Some(g) = row_span(&t.s, r as f64, w) {
                     spans.push(Span {
                         id: t.id,
@@ -458,6 +476,7 @@ fn pass1<const AVX: bool, const DT: bool>(
                         g,
                     });
                 }
+                r += 1;
             }
         }
         for s in spans.iter() {

@@ -124,6 +124,96 @@ pub(super) fn row_span(s: &[Pt; 3], y: f64, width: usize) -> Option<RowSpan> {
     })
 }
 
+/// [`row_span`] of the 4 rows `y0 .. y0 + 3` at once, lane by lane the same IEEE operations
+/// (the long edge, the active short edge chosen per row, `clipped_range`'s `ceil441`, `floor441`
+/// and clamps).
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) unsafe fn row_spans4_avx2(s: &[Pt; 3], y0: f64, width: usize) -> [Option<RowSpan>; 4] {
+    use std::arch::x86_64::*;
+    let set1 = |x: f64| _mm256_set1_pd(x);
+    let [lo, mid, hi] = s;
+    let y = _mm256_add_pd(set1(y0), _mm256_setr_pd(0.0, 1.0, 2.0, 3.0));
+    // a + t (b - a) with t = (y - a.y) / (b.y - a.y), per lane.
+    let tl = _mm256_div_pd(_mm256_sub_pd(y, set1(lo.y)), set1(hi.y - lo.y));
+    let x_long = _mm256_add_pd(set1(lo.x), _mm256_mul_pd(tl, set1(hi.x - lo.x)));
+    let z_long = _mm256_add_pd(set1(lo.z), _mm256_mul_pd(tl, set1(hi.z - lo.z)));
+    // `use_lower`: below mid.y when `mid.y != lo.y`, from mid.y on when `hi.y == mid.y`.
+    let all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+    let none = _mm256_setzero_pd();
+    let below = _mm256_cmp_pd::<_CMP_LT_OQ>(y, set1(mid.y));
+    let use_lower = _mm256_blendv_pd(
+        if hi.y == mid.y { all } else { none },
+        if mid.y != lo.y { all } else { none },
+        below,
+    );
+    // The active short edge `(a, b)`: `(lo, mid)` or `(mid, hi)`, its terms chosen per lane.
+    let pick = |lower: f64, upper: f64| _mm256_blendv_pd(set1(upper), set1(lower), use_lower);
+    let ay = pick(lo.y, mid.y);
+    let ts = _mm256_div_pd(_mm256_sub_pd(y, ay), pick(mid.y - lo.y, hi.y - mid.y));
+    let x_short = _mm256_add_pd(
+        pick(lo.x, mid.x),
+        _mm256_mul_pd(ts, pick(mid.x - lo.x, hi.x - mid.x)),
+    );
+    let z_short = _mm256_add_pd(
+        pick(lo.z, mid.z),
+        _mm256_mul_pd(ts, pick(mid.z - lo.z, hi.z - mid.z)),
+    );
+    let short_left = _mm256_cmp_pd::<_CMP_LT_OQ>(x_short, x_long);
+    let xl = _mm256_blendv_pd(x_long, x_short, short_left);
+    let xr = _mm256_blendv_pd(x_short, x_long, short_left);
+    let zl = _mm256_blendv_pd(z_long, z_short, short_left);
+    let zr = _mm256_blendv_pd(z_short, z_long, short_left);
+    // `clipped_range(xl, xr, width)`: NaN ends give no columns; `max(0)` and `min(w - 1)` of
+    // non-NaN values (`_mm256_max_pd`/`_mm256_min_pd` agree with `f64::max`/`min` there).
+    let first = _mm256_max_pd(
+        _mm256_round_pd::<{ _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC }>(_mm256_sub_pd(
+            xl,
+            set1(0.00001),
+        )),
+        none,
+    );
+    let last = _mm256_min_pd(
+        _mm256_round_pd::<{ _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC }>(_mm256_add_pd(
+            xr,
+            set1(0.00001),
+        )),
+        set1(width as f64 - 1.0),
+    );
+    let ordered = _mm256_and_pd(
+        _mm256_cmp_pd::<_CMP_ORD_Q>(xl, xr),
+        _mm256_cmp_pd::<_CMP_LE_OQ>(first, last),
+    );
+    let ok = _mm256_movemask_pd(ordered);
+    let st = |v: __m256d| {
+        let mut a = [0.0; 4];
+        // SAFETY: 4 f64 into a [f64; 4].
+        unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
+        a
+    };
+    let (first, last) = (st(first), st(last));
+    let (xl, dx) = (st(xl), st(_mm256_sub_pd(xr, xl)));
+    let (zl, dz) = (st(zl), st(_mm256_sub_pd(zr, zl)));
+    let mut out = [None; 4];
+    for (k, o) in out.iter_mut().enumerate() {
+        if ok & (1 << k) != 0 {
+            *o = Some(RowSpan {
+                c0: first[k] as u32,
+                c1: last[k] as u32,
+                xl: xl[k],
+                dx: dx[k],
+                zl: zl[k],
+                dz: dz[k],
+            });
+        }
+    }
+    out
+}
+
 /// Fills `s` with `v` and returns it as initialised.
 #[inline(always)]
 pub(super) fn init_fill<T: Copy>(s: &mut [MaybeUninit<T>], v: T) -> &mut [T] {
