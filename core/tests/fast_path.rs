@@ -7,7 +7,7 @@ use meshshot_core::camera::get_camera;
 use meshshot_core::color_map::ColorMap;
 use meshshot_core::mesh::{ArrayKind, DataArray, Mesh};
 use meshshot_core::raster::plain::{rasterize_triangle, FragmentSink};
-use meshshot_core::raster::Attrs;
+use meshshot_core::raster::{Attrs, DeviceScene, PixelShader, N_ATTRS};
 use meshshot_core::render::{
     render_plain, render_shade_map, RenderOptions, Renderer, RendererConfig, Simd,
 };
@@ -1217,4 +1217,221 @@ fn phong_lanes_with_several_lights_match_the_scalar_rule() {
         }
     }
     assert_eq!(checked, 120_000);
+}
+
+/// A colour or shade value for [`lanes_scene`]: mostly in [0, 1], often on the k/255 grid,
+/// sometimes beyond [0, 1], a signed zero, or huge (interpolating between huge values of
+/// opposite signs overflows to infinities and NaN at the pixels).
+fn lanes_value(rng: &mut Lcg) -> f64 {
+    match (rng.next() * 12.0) as usize {
+        0..=4 => rng.next(),
+        5 | 6 => (rng.next() * 256.0).floor() / 255.0,
+        7 => [1.5, 3.0, 1.0000001, 255.0][(rng.next() * 4.0) as usize % 4],
+        8 => [-0.2, -1e-9, -0.0, 0.0][(rng.next() * 4.0) as usize % 4],
+        9 => [1e308, -1e308, 1.7e308, -1.7e308][(rng.next() * 4.0) as usize % 4],
+        _ => rng.next() * 2.0 - 0.5,
+    }
+}
+
+/// A shade that puts `c * shade` within about 1e-12 (relative) of a byte boundary of
+/// `shaded_byte`, `(k + 0.00001) / 255` for a random `k`.
+fn boundary_shade(rng: &mut Lcg, c: f64) -> f64 {
+    let k = (rng.next() * 255.0).floor();
+    let e = (rng.next() * 2.0 - 1.0) * 1e-12;
+    (k + 0.00001) / 255.0 * (1.0 + e) / c
+}
+
+/// A random scene for the unlit and interpolated shaders, made directly in device space:
+/// small triangles (runs of 1 to 9 pixels), some tall ones (the bands' own rows), some with
+/// one colour and shade on every corner (so that the pixels get exactly the value chosen:
+/// byte boundaries), colours and shades beyond [0, 1] and huge; flat colour, cell colours and
+/// face shades at random.
+fn lanes_scene(rng: &mut Lcg, shader: PixelShader) -> Scene {
+    use meshshot_core::raster::{CellColors, RasterVertex, ATTR_R, ATTR_SHADE, ATTR_Z};
+    let w = 1 + (rng.next() * 40.0) as usize;
+    let h = 1 + (rng.next() * 24.0) as usize;
+    let n = 1 + (rng.next() * 60.0) as usize;
+    let (flat_color, cells, faces) = (rng.next() < 0.25, rng.next() < 0.25, rng.next() < 0.3);
+    let mut points = Vec::new();
+    let mut triangles = Vec::new();
+    let mut cell_tris = Vec::new();
+    let mut face = Vec::new();
+    for _ in 0..n {
+        let tall = rng.next() < 0.15;
+        let (sx, sy) = if tall { (30.0, 30.0) } else { (9.0, 4.0) };
+        let (cx, cy) = (
+            rng.next() * (w as f64 + 4.0) - 2.0,
+            rng.next() * (h as f64 + 4.0) - 2.0,
+        );
+        let constant = rng.next() < 0.4;
+        let color = [lanes_value(rng), lanes_value(rng), lanes_value(rng)];
+        let shade = if rng.next() < 0.5 && color[0] != 0.0 && color[0].abs() < 1e300 {
+            boundary_shade(rng, color[0])
+        } else {
+            lanes_value(rng)
+        };
+        let b = points.len() as u32;
+        for _ in 0..3 {
+            let mut attrs = [0.0; N_ATTRS];
+            attrs[ATTR_Z] = [-0.5, 0.0, 0.5][(rng.next() * 3.0) as usize % 3] + rng.next() * 0.1;
+            for k in 0..3 {
+                attrs[ATTR_R + k] = if constant { color[k] } else { lanes_value(rng) };
+            }
+            attrs[ATTR_SHADE] = if constant { shade } else { lanes_value(rng) };
+            // Corners on pixel centres or a hair off them, or anywhere.
+            let jitter = |rng: &mut Lcg, v: f64| {
+                if rng.next() < 0.3 {
+                    v.round() + [0.0, 1e-6, -1e-6, 1e-5, 0.5][(rng.next() * 5.0) as usize % 5]
+                } else {
+                    v
+                }
+            };
+            let x = cx + (rng.next() - 0.5) * sx;
+            let x = jitter(rng, x);
+            let y = cy + (rng.next() - 0.5) * sy;
+            let y = jitter(rng, y);
+            points.push(RasterVertex { x, y, attrs });
+        }
+        triangles.push([b, b + 1, b + 2]);
+        cell_tris.push(if rng.next() < 0.5 {
+            color
+        } else {
+            [lanes_value(rng), lanes_value(rng), lanes_value(rng)]
+        });
+        face.push(if rng.next() < 0.5 {
+            shade
+        } else {
+            lanes_value(rng)
+        });
+    }
+    let mut scene = Scene::default();
+    scene.device = DeviceScene {
+        width: w,
+        height: h,
+        points,
+        triangles,
+        face_shade: faces.then_some(face),
+        segments: Vec::new(),
+        dots: Vec::new(),
+        flat_color,
+        cell_colors: cells.then(|| CellColors {
+            triangles: cell_tris,
+            segments: Vec::new(),
+            dots: Vec::new(),
+        }),
+        shader,
+        opacity: None,
+    };
+    scene
+}
+
+/// The unlit and interpolated shaders (4 lanes wide in the AVX2 pass 2) against the plain
+/// path on random scenes built for them, AVX2 and portable, at several thread counts and band
+/// heights, with and without the depth test.
+#[test]
+fn unlit_and_interpolated_scenes_match_plain() {
+    let mut rng = Lcg(0x1a2b3c4d5e6f);
+    let mut covered = 0usize;
+    for case in 0..240 {
+        let shader = if case % 2 == 0 {
+            PixelShader::Interpolated
+        } else {
+            PixelShader::Unlit
+        };
+        let scene = lanes_scene(&mut rng, shader);
+        let opts = RenderOptions {
+            depth_test: case % 5 != 0,
+            background: [9, 9, 9],
+            ..RenderOptions::default()
+        };
+        let plain = render_plain(&scene, &opts);
+        covered += plain.rgb.chunks(3).filter(|p| p != &[9, 9, 9]).count();
+        check_scene(&scene, &opts, &CONFIGS);
+        check_scene_with(Simd::Portable, &scene, &opts, &[(1, 0), (2, 3)]);
+    }
+    // The scenes must actually draw (a few thousand pixels over all cases).
+    assert!(covered > 5000, "only {covered} covered pixels");
+}
+
+/// `shaded_pixels_avx2` and `color_pixels_avx2` against `shaded_byte` and `color_byte` lane
+/// by lane (specials, colours beyond [0, 1], products within 1e-12 of a byte boundary), and a
+/// few values worked by hand.
+#[test]
+fn unlit_and_interpolated_lanes_match_the_scalar_rule() {
+    use meshshot_core::shade::{color_byte, color_pixels_avx2, shaded_byte, shaded_pixels_avx2};
+    if !std::arch::is_x86_feature_detected!("avx2") {
+        println!("skipped: this CPU has no AVX2 (the lanes are not used here)");
+        return;
+    }
+    // By hand: 255 * 0.5 = 127.5, ceil(127.49999) = 128; 255 * 1 - 1e-5 rounds up to 255;
+    // NaN * 0.5 is NaN, min(NaN, 1) = 1: 255 shaded, 0 unlit; inf * 0 is NaN: 255.
+    let v = [
+        [1.0, f64::NAN, 2.0, f64::INFINITY],
+        [0.5, 0.5, -1.0, 1.0 / 255.0],
+        [0.0, -0.0, 1.0, 128.0 / 255.0],
+        [0.5, 0.5, 0.25, 0.0],
+    ];
+    // SAFETY: AVX2 checked above.
+    let shaded = unsafe { shaded_pixels_avx2(&v) };
+    assert_eq!(
+        shaded,
+        [[128, 64, 0], [255, 64, 0], [128, 0, 64], [255, 0, 0]]
+    );
+    let unlit = unsafe { color_pixels_avx2(&[v[0], v[1], v[2]]) };
+    assert_eq!(
+        unlit,
+        [[255, 128, 0], [0, 128, 0], [255, 0, 255], [255, 1, 128]]
+    );
+
+    let mut rng = Lcg(0x77aa55);
+    let specials = [
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        0.0,
+        -0.0,
+        1e300,
+        -1e300,
+        5e-324,
+        1.0,
+    ];
+    for case in 0..100_000 {
+        let mut v = [[0.0f64; 4]; 4];
+        for lane in 0..4 {
+            for k in 0..3 {
+                v[k][lane] = if rng.next() < 0.1 {
+                    specials[(rng.next() * 9.0) as usize % 9]
+                } else {
+                    lanes_value(&mut rng)
+                };
+            }
+            let c0 = v[0][lane];
+            v[3][lane] = match (rng.next() * 4.0) as usize {
+                0 if c0 != 0.0 && c0.is_finite() => boundary_shade(&mut rng, c0),
+                1 => specials[(rng.next() * 9.0) as usize % 9],
+                _ => lanes_value(&mut rng),
+            };
+        }
+        // SAFETY: AVX2 checked above.
+        let (got_shaded, got_unlit) = unsafe {
+            (
+                shaded_pixels_avx2(&v),
+                color_pixels_avx2(&[v[0], v[1], v[2]]),
+            )
+        };
+        for lane in 0..4 {
+            let c = [v[0][lane], v[1][lane], v[2][lane]];
+            let s = v[3][lane];
+            assert_eq!(
+                got_shaded[lane],
+                c.map(|ck| shaded_byte(ck, s)),
+                "case {case} lane {lane}: c {c:?} shade {s:e}"
+            );
+            assert_eq!(
+                got_unlit[lane],
+                c.map(color_byte),
+                "case {case} lane {lane}: c {c:?}"
+            );
+        }
+    }
 }
