@@ -1304,25 +1304,26 @@ fn lanes_scene(rng: &mut Lcg, shader: PixelShader) -> Scene {
             lanes_value(rng)
         });
     }
-    let mut scene = Scene::default();
-    scene.device = DeviceScene {
-        width: w,
-        height: h,
-        points,
-        triangles,
-        face_shade: faces.then_some(face),
-        segments: Vec::new(),
-        dots: Vec::new(),
-        flat_color,
-        cell_colors: cells.then(|| CellColors {
-            triangles: cell_tris,
+    Scene {
+        device: DeviceScene {
+            width: w,
+            height: h,
+            points,
+            triangles,
+            face_shade: faces.then_some(face),
             segments: Vec::new(),
             dots: Vec::new(),
-        }),
-        shader,
-        opacity: None,
-    };
-    scene
+            flat_color,
+            cell_colors: cells.then(|| CellColors {
+                triangles: cell_tris,
+                segments: Vec::new(),
+                dots: Vec::new(),
+            }),
+            shader,
+            opacity: None,
+        },
+        ..Scene::default()
+    }
 }
 
 /// The unlit and interpolated shaders (4 lanes wide in the AVX2 pass 2) against the plain
@@ -1357,6 +1358,8 @@ fn unlit_and_interpolated_scenes_match_plain() {
 /// by lane (specials, colours beyond [0, 1], products within 1e-12 of a byte boundary), and a
 /// few values worked by hand.
 #[test]
+// `v[slot][lane]` is filled lane by lane, as the lanes are laid out.
+#[allow(clippy::needless_range_loop)]
 fn unlit_and_interpolated_lanes_match_the_scalar_rule() {
     use meshshot_core::shade::{color_byte, color_pixels_avx2, shaded_byte, shaded_pixels_avx2};
     if !std::arch::is_x86_feature_detected!("avx2") {
