@@ -209,6 +209,8 @@ impl PixelWriter<&mut [MaybeUninit<f32>]> for ShadeWriter {
 pub(super) struct Scratch {
     /// The band's depth, when the caller keeps no depth buffer (it stays in the cache).
     depth: Vec<f64>,
+    /// The band's winning ids; all 0 between bands (pass 2 clears the ids it reads), so that
+    /// a band need not clear them first.
     ids: Vec<u32>,
     runs: Vec<Run>,
     /// Spans of the band's tall triangles, computed before they are depth-tested.
@@ -342,7 +344,7 @@ fn render_band_impl<const AVX: bool, O, W: PixelWriter<O>>(
             &mut own_depth[..]
         }
     };
-    ids.clear();
+    // Zeros from the last band (see `Scratch::ids`); new elements are zeros too.
     ids.resize(n, 0);
     let ids = &mut ids[..n];
     let band_rows = BandRows { band, row0, rows };
@@ -352,6 +354,7 @@ fn render_band_impl<const AVX: bool, O, W: PixelWriter<O>>(
         pass1::<AVX, false>(geo, job.bins, band_rows, depth, ids, spans)
     };
     let t1 = Instant::now();
+    job.write.winners(out, ids);
     let (scene, write) = (job.scene, &job.write);
     // One instance per shader and per colour rule, so that the per-slot rules fold away.
     macro_rules! pass2_for {
@@ -372,7 +375,6 @@ fn render_band_impl<const AVX: bool, O, W: PixelWriter<O>>(
         PixelShader::Interpolated => pass2_for!(4, InterpolatedSlots),
         PixelShader::Phong { .. } => pass2_for!(6, PhongSlots),
     };
-    job.write.winners(out, ids);
     BandStats {
         raster: t1 - t0,
         shade: t1.elapsed(),
@@ -683,15 +685,15 @@ impl<const N: usize> RowEnds<N> {
 const PREFETCH_TRI: usize = 12;
 const PREFETCH_POINTS: usize = 6;
 
-/// Pass 2 of one band: every pixel written once, shaded from its winner. Returns the number of
-/// covered pixels.
+/// Pass 2 of one band: every pixel written once, shaded from its winner; `ids` left all 0.
+/// Returns the number of covered pixels.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn pass2<const AVX: bool, O, const N: usize, S: Slots<N>, const CELL: bool>(
     scene: &DeviceScene,
     geo: Geometry,
     b: BandRows,
-    ids: &[u32],
+    ids: &mut [u32],
     depth: &[f64],
     runs: &mut Vec<Run>,
     out: &mut O,
@@ -701,7 +703,7 @@ fn pass2<const AVX: bool, O, const N: usize, S: Slots<N>, const CELL: bool>(
     runs.clear();
     let mut kept = 0u64;
     for r in 0..b.rows {
-        let row = &ids[r * w..(r + 1) * w];
+        let row = &mut ids[r * w..(r + 1) * w];
         let mut c = 0;
         while c < w {
             let id = row[c];
@@ -710,6 +712,8 @@ fn pass2<const AVX: bool, O, const N: usize, S: Slots<N>, const CELL: bool>(
             if id == 0 {
                 write.background(out, r * w + c0, c - c0);
             } else {
+                // Read once: cleared for the next band (see `Scratch::ids`).
+                row[c0..c].fill(0);
                 runs.push(Run {
                     row: r as u32,
                     c0: c0 as u32,
