@@ -336,12 +336,10 @@ fn render_band_impl<const AVX: bool, O, W: PixelWriter<O>>(
     let depth = match depth {
         Some(d) => init_fill(&mut d[..n], -1.0),
         None => {
-            own_depth.clear();
-            own_depth.reserve(n);
-            init_fill(&mut own_depth.spare_capacity_mut()[..n], -1.0);
-            // SAFETY: `init_fill` wrote the first `n` elements.
-            unsafe { own_depth.set_len(n) };
-            &mut own_depth[..]
+            // Not cleared: an uncovered pixel's depth is never read (`wins` takes it as -1,
+            // pass 2 reads covered pixels only).
+            own_depth.resize(n, -1.0);
+            &mut own_depth[..n]
         }
     };
     // Zeros from the last band (see `Scratch::ids`); new elements are zeros too.

@@ -224,10 +224,13 @@ pub(super) fn init_fill<T: Copy>(s: &mut [MaybeUninit<T>], v: T) -> &mut [T] {
     unsafe { &mut *(s as *mut [MaybeUninit<T>] as *mut [T]) }
 }
 
-/// Whether fragment `(z, id)` beats the stored `(zb, ib)` (see the module docs of `fast`).
+/// Whether fragment `(z, id)` beats the stored `(zb, ib)` (see the module docs of `fast`). An
+/// uncovered pixel (`ib == 0`) has the initial depth -1 whatever `zb` holds, so that a band's
+/// own depth need not be cleared.
 #[inline(always)]
 pub(super) fn wins<const DT: bool>(z: f64, id: u32, zb: f64, ib: u32) -> bool {
     if DT {
+        let zb = if ib == 0 { -1.0 } else { zb };
         (z > zb) | ((z == zb) & (id > ib))
     } else {
         id > ib
@@ -324,7 +327,13 @@ pub(super) unsafe fn depth_test_span_avx2<const DT: bool>(
             let ib = _mm256_cvtepu32_epi64(_mm_maskload_epi32(ip, live32));
             let id_wins = _mm256_castsi256_pd(_mm256_cmpgt_epi64(id64, ib));
             let w = if DT {
-                let zb = _mm256_maskload_pd(zp, live);
+                // `wins`: an uncovered pixel's depth is -1.
+                let uncovered = _mm256_cmpeq_epi64(ib, _mm256_setzero_si256());
+                let zb = _mm256_blendv_pd(
+                    _mm256_maskload_pd(zp, live),
+                    _mm256_set1_pd(-1.0),
+                    _mm256_castsi256_pd(uncovered),
+                );
                 _mm256_or_pd(
                     _mm256_cmp_pd::<_CMP_GT_OQ>(z, zb),
                     _mm256_and_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(z, zb), id_wins),
