@@ -124,6 +124,96 @@ pub(super) fn row_span(s: &[Pt; 3], y: f64, width: usize) -> Option<RowSpan> {
     })
 }
 
+/// [`row_span`] of the 4 rows `y0 .. y0 + 3` at once, lane by lane the same IEEE operations
+/// (the long edge, the active short edge chosen per row, `clipped_range`'s `ceil441`, `floor441`
+/// and clamps).
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) unsafe fn row_spans4_avx2(s: &[Pt; 3], y0: f64, width: usize) -> [Option<RowSpan>; 4] {
+    use std::arch::x86_64::*;
+    let set1 = |x: f64| _mm256_set1_pd(x);
+    let [lo, mid, hi] = s;
+    let y = _mm256_add_pd(set1(y0), _mm256_setr_pd(0.0, 1.0, 2.0, 3.0));
+    // a + t (b - a) with t = (y - a.y) / (b.y - a.y), per lane.
+    let tl = _mm256_div_pd(_mm256_sub_pd(y, set1(lo.y)), set1(hi.y - lo.y));
+    let x_long = _mm256_add_pd(set1(lo.x), _mm256_mul_pd(tl, set1(hi.x - lo.x)));
+    let z_long = _mm256_add_pd(set1(lo.z), _mm256_mul_pd(tl, set1(hi.z - lo.z)));
+    // `use_lower`: below mid.y when `mid.y != lo.y`, from mid.y on when `hi.y == mid.y`.
+    let all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+    let none = _mm256_setzero_pd();
+    let below = _mm256_cmp_pd::<_CMP_LT_OQ>(y, set1(mid.y));
+    let use_lower = _mm256_blendv_pd(
+        if hi.y == mid.y { all } else { none },
+        if mid.y != lo.y { all } else { none },
+        below,
+    );
+    // The active short edge `(a, b)`: `(lo, mid)` or `(mid, hi)`, its terms chosen per lane.
+    let pick = |lower: f64, upper: f64| _mm256_blendv_pd(set1(upper), set1(lower), use_lower);
+    let ay = pick(lo.y, mid.y);
+    let ts = _mm256_div_pd(_mm256_sub_pd(y, ay), pick(mid.y - lo.y, hi.y - mid.y));
+    let x_short = _mm256_add_pd(
+        pick(lo.x, mid.x),
+        _mm256_mul_pd(ts, pick(mid.x - lo.x, hi.x - mid.x)),
+    );
+    let z_short = _mm256_add_pd(
+        pick(lo.z, mid.z),
+        _mm256_mul_pd(ts, pick(mid.z - lo.z, hi.z - mid.z)),
+    );
+    let short_left = _mm256_cmp_pd::<_CMP_LT_OQ>(x_short, x_long);
+    let xl = _mm256_blendv_pd(x_long, x_short, short_left);
+    let xr = _mm256_blendv_pd(x_short, x_long, short_left);
+    let zl = _mm256_blendv_pd(z_long, z_short, short_left);
+    let zr = _mm256_blendv_pd(z_short, z_long, short_left);
+    // `clipped_range(xl, xr, width)`: NaN ends give no columns; `max(0)` and `min(w - 1)` of
+    // non-NaN values (`_mm256_max_pd`/`_mm256_min_pd` agree with `f64::max`/`min` there).
+    let first = _mm256_max_pd(
+        _mm256_round_pd::<{ _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC }>(_mm256_sub_pd(
+            xl,
+            set1(0.00001),
+        )),
+        none,
+    );
+    let last = _mm256_min_pd(
+        _mm256_round_pd::<{ _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC }>(_mm256_add_pd(
+            xr,
+            set1(0.00001),
+        )),
+        set1(width as f64 - 1.0),
+    );
+    let ordered = _mm256_and_pd(
+        _mm256_cmp_pd::<_CMP_ORD_Q>(xl, xr),
+        _mm256_cmp_pd::<_CMP_LE_OQ>(first, last),
+    );
+    let ok = _mm256_movemask_pd(ordered);
+    let st = |v: __m256d| {
+        let mut a = [0.0; 4];
+        // SAFETY: 4 f64 into a [f64; 4].
+        unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
+        a
+    };
+    let (first, last) = (st(first), st(last));
+    let (xl, dx) = (st(xl), st(_mm256_sub_pd(xr, xl)));
+    let (zl, dz) = (st(zl), st(_mm256_sub_pd(zr, zl)));
+    let mut out = [None; 4];
+    for (k, o) in out.iter_mut().enumerate() {
+        if ok & (1 << k) != 0 {
+            *o = Some(RowSpan {
+                c0: first[k] as u32,
+                c1: last[k] as u32,
+                xl: xl[k],
+                dx: dx[k],
+                zl: zl[k],
+                dz: dz[k],
+            });
+        }
+    }
+    out
+}
+
 /// Fills `s` with `v` and returns it as initialised.
 #[inline(always)]
 pub(super) fn init_fill<T: Copy>(s: &mut [MaybeUninit<T>], v: T) -> &mut [T] {
@@ -134,10 +224,13 @@ pub(super) fn init_fill<T: Copy>(s: &mut [MaybeUninit<T>], v: T) -> &mut [T] {
     unsafe { &mut *(s as *mut [MaybeUninit<T>] as *mut [T]) }
 }
 
-/// Whether fragment `(z, id)` beats the stored `(zb, ib)` (see the module docs of `fast`).
+/// Whether fragment `(z, id)` beats the stored `(zb, ib)` (see the module docs of `fast`). An
+/// uncovered pixel (`ib == 0`) has the initial depth -1 whatever `zb` holds, so that a band's
+/// own depth need not be cleared.
 #[inline(always)]
 pub(super) fn wins<const DT: bool>(z: f64, id: u32, zb: f64, ib: u32) -> bool {
     if DT {
+        let zb = if ib == 0 { -1.0 } else { zb };
         (z > zb) | ((z == zb) & (id > ib))
     } else {
         id > ib
@@ -186,6 +279,74 @@ pub(super) fn depth_test_span<const DT: bool>(
             *zb = if w { z } else { *zb };
             *ib = if w { id } else { *ib };
         }
+    }
+}
+
+/// [`depth_test_span`] 4 pixels at a time, the last group masked: per lane the same IEEE
+/// operations (`t = (c - x_left) / dx`, `z_left + t dz`, the `(z, id)` order), without the
+/// scalar tail that short spans spend most of their time in.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) unsafe fn depth_test_span_avx2<const DT: bool>(
+    depth: &mut [f64],
+    ids: &mut [u32],
+    g: &RowSpan,
+    id: u32,
+) {
+    use std::arch::x86_64::*;
+    let n = (g.c1 - g.c0) as usize + 1;
+    let (depth, ids) = (&mut depth[..n], &mut ids[..n]);
+    let lanes = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0);
+    let lane_ids = _mm256_setr_epi64x(0, 1, 2, 3);
+    // The 32-bit halves holding each 64-bit lane's mask, for the 4 ids.
+    let low_halves = _mm256_setr_epi32(0, 2, 4, 6, 0, 0, 0, 0);
+    let (xl, dx) = (_mm256_set1_pd(g.xl), _mm256_set1_pd(g.dx));
+    let (zl, dz) = (_mm256_set1_pd(g.zl), _mm256_set1_pd(g.dz));
+    // A zero-width span: every fragment has `z_at(c0)` (t = 0).
+    let flat = (g.dx == 0.0).then(|| _mm256_set1_pd(g.z_at(g.c0)));
+    let (id64, id32) = (_mm256_set1_epi64x(i64::from(id)), _mm_set1_epi32(id as i32));
+    let c0 = g.c0 as i32;
+    let mut k = 0;
+    while k < n {
+        let live = _mm256_cmpgt_epi64(_mm256_set1_epi64x((n - k).min(4) as i64), lane_ids);
+        let live32 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(live, low_halves));
+        let z = flat.unwrap_or_else(|| {
+            let cols = _mm256_add_pd(_mm256_set1_pd(f64::from(c0 + k as i32)), lanes);
+            let t = _mm256_div_pd(_mm256_sub_pd(cols, xl), dx);
+            _mm256_add_pd(zl, _mm256_mul_pd(t, dz))
+        });
+        // SAFETY: `k < n`, and only the live lanes (`k + lane < n`) are read and written.
+        unsafe {
+            let zp = depth.as_mut_ptr().add(k);
+            let ip = ids.as_mut_ptr().add(k).cast::<i32>();
+            // Zero-extended ids: the signed 64-bit compare is the unsigned one.
+            let ib = _mm256_cvtepu32_epi64(_mm_maskload_epi32(ip, live32));
+            let id_wins = _mm256_castsi256_pd(_mm256_cmpgt_epi64(id64, ib));
+            let w = if DT {
+                // `wins`: an uncovered pixel's depth is -1.
+                let uncovered = _mm256_cmpeq_epi64(ib, _mm256_setzero_si256());
+                let zb = _mm256_blendv_pd(
+                    _mm256_maskload_pd(zp, live),
+                    _mm256_set1_pd(-1.0),
+                    _mm256_castsi256_pd(uncovered),
+                );
+                _mm256_or_pd(
+                    _mm256_cmp_pd::<_CMP_GT_OQ>(z, zb),
+                    _mm256_and_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(z, zb), id_wins),
+                )
+            } else {
+                id_wins
+            };
+            let w = _mm256_and_si256(_mm256_castpd_si256(w), live);
+            _mm256_maskstore_pd(zp, w, z);
+            let w32 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(w, low_halves));
+            _mm_maskstore_epi32(ip, w32, id32);
+        }
+        k += 4;
     }
 }
 

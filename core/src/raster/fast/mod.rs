@@ -654,6 +654,16 @@ impl<'a, C, W: PixelWriter<&'a mut [MaybeUninit<C>]>> PixelWriter<BandOut<'a, C>
     }
 
     #[inline(always)]
+    fn lanes(&self) -> Option<bands::ColourLanes<'_>> {
+        self.0.lanes()
+    }
+
+    #[inline(always)]
+    fn write_rgb4(&self, out: &mut BandOut<'a, C>, i: usize, c: &[[u8; 3]; 4]) {
+        self.0.write_rgb4(&mut out.0, i, c);
+    }
+
+    #[inline(always)]
     fn winners(&self, out: &mut BandOut<'a, C>, ids: &[u32]) {
         if let Some(kept) = out.1.as_deref_mut() {
             for (o, &id) in kept.iter_mut().zip(ids) {
