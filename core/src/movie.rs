@@ -31,8 +31,8 @@
 
 use crate::io::atomic::{temp_owner_is_gone, temp_target, TempFile};
 use crate::io::image::{
-    encode_png_rows, flip_rows, write_rgb_rows, ImageError, ImageFormat, PngCompression, PngRows,
-    RowOrder,
+    encode_png_rows, flip_rows, write_rgb_rows, Durability, ImageError, ImageFormat,
+    PngCompression, PngRows, RowOrder,
 };
 use crate::overlay::Overlay;
 use crate::raster::fast::{Renderer, Simd};
@@ -574,7 +574,7 @@ pub struct MovieJob {
     pub last: i64,
     /// Make only this shard's frames of the range (sequences only); `None`: all of them.
     pub shard: Option<Shard>,
-    /// Skip frames whose file already exists (sequences only).
+    /// Skip frames whose file already exists and is whole ([`crate::io::image::is_whole_image_file`]; sequences only).
     pub resume: bool,
     /// Where the frames go.
     pub sink: Sink,
@@ -847,7 +847,11 @@ fn prepare_sink(job: &MovieJob) -> Result<Prepared, MovieError> {
                     let name = entry.file_name();
                     let frame = name.to_str().and_then(|n| pattern.frame_of(n));
                     if let Some(f) = frame.filter(|&f| in_job(f)) {
-                        if entry.path().is_file() {
+                        // A whole file only: frames are renamed into place complete but not
+                        // flushed one by one (`Durability::Unsynced`), so after a power loss
+                        // a frame may be empty or cut short; it is made again.
+                        let path = entry.path();
+                        if path.is_file() && crate::io::image::is_whole_image_file(&path) {
                             done.insert(f);
                         }
                     }
@@ -1062,6 +1066,7 @@ where
                     RowOrder::BottomFirst,
                     &path,
                     self.job.compression,
+                    Durability::Unsynced,
                 )
                 .map_err(|source| MovieError::WriteFrame { frame, source })?;
                 None
@@ -1111,8 +1116,13 @@ impl<F> FrameMaker<'_, F> {
             Sink::Discard => None,
             Sink::Sequence { dir, pattern } => {
                 let path = dir.join(pattern.name(frame));
-                crate::io::image::write_picture(&picture, &path, self.job.compression)
-                    .map_err(|source| MovieError::WriteFrame { frame, source })?;
+                crate::io::image::write_picture_as(
+                    &picture,
+                    &path,
+                    self.job.compression,
+                    Durability::Unsynced,
+                )
+                .map_err(|source| MovieError::WriteFrame { frame, source })?;
                 None
             }
             Sink::Apng { path, .. } => {

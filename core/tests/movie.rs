@@ -176,9 +176,14 @@ fn shards_partition_the_movie() {
 fn resume_skips_finished_frames_and_removes_only_our_stale_temporaries() {
     let frames = 12;
     let dir = tmp("resume");
-    // Frame 3 "finished" (with a marker content: it must not be rewritten), stale temporaries
-    // of frame 5 (ours) and of a frame outside the range, and someone else's hidden file.
-    std::fs::write(dir.join("frame0003.png"), b"marker").unwrap();
+    // Frame 3 "finished" (a whole PNG of another picture, written by the png crate: it must
+    // not be rewritten), frames 6 and 7 cut short as a power loss may leave them (empty; a PNG
+    // without its IEND chunk: made again), stale temporaries of frame 5 (ours) and of a frame
+    // outside the range, and someone else's hidden file.
+    let marker = png_by_the_png_crate(2, 1, &[255, 0, 0, 0, 255, 0]);
+    std::fs::write(dir.join("frame0003.png"), &marker).unwrap();
+    std::fs::write(dir.join("frame0006.png"), b"").unwrap();
+    std::fs::write(dir.join("frame0007.png"), &marker[..marker.len() - 12]).unwrap();
     std::fs::write(dir.join(".frame0005.png.tmp-999999-0"), b"half").unwrap();
     std::fs::write(dir.join(".frame0011.png.tmp-999999-1"), b"half").unwrap();
     std::fs::write(dir.join(".notes.txt.tmp-1-0"), b"keep").unwrap();
@@ -190,7 +195,7 @@ fn resume_skips_finished_frames_and_removes_only_our_stale_temporaries() {
         (r.planned, r.rendered, r.skipped, r.removed_temps),
         (10, 9, 1, 1)
     );
-    assert_eq!(std::fs::read(dir.join("frame0003.png")).unwrap(), b"marker");
+    assert_eq!(std::fs::read(dir.join("frame0003.png")).unwrap(), marker);
     let left = names(&dir);
     assert!(left.contains(&".notes.txt.tmp-1-0".to_string()));
     assert!(
@@ -205,6 +210,18 @@ fn resume_skips_finished_frames_and_removes_only_our_stale_temporaries() {
     // Everything done: a second resume makes nothing.
     let r = run_movie(&job, |i| scene_of(i, frames, W, H), &NoProgress).unwrap();
     assert_eq!((r.rendered, r.skipped), (0, 10));
+}
+
+/// A `w` x `h` RGB picture encoded by the png crate (not by meshshot's encoder).
+fn png_by_the_png_crate(w: u32, h: u32, rgb: &[u8]) -> Vec<u8> {
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut writer = enc.write_header().unwrap();
+    writer.write_image_data(rgb).unwrap();
+    writer.finish().unwrap();
+    out
 }
 
 /// Every frame of an APNG, decoded with the png crate.

@@ -102,7 +102,9 @@ pub struct MovieArgs {
     /// Make only the frames i with i % N == I (sequences only).
     #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
     pub shard: Option<Shard>,
-    /// Skip frames whose file exists (an interrupted run's finished frames are complete).
+    /// Skip frames whose file exists and is whole (a PNG ending in its IEND chunk, a PNM of
+    /// its header's size): a killed run leaves only whole frames, and a frame a power loss cut
+    /// short (frames are not flushed to disk one by one) is made again
     #[arg(long)]
     pub resume: bool,
     /// Write one animated PNG (.png or .apng, in a folder that exists) instead of a frame

@@ -28,11 +28,36 @@ pub fn write_atomic(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
+    write_atomic_as(path, Durability::Synced, fill)
+}
+
+/// Whether [`write_atomic_as`] flushes the file's data to the disk before the rename.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Durability {
+    /// `fdatasync` before the rename: after a power loss the file is the old one or the whole
+    /// new one (what [`write_atomic`] does).
+    #[default]
+    Synced,
+    /// No flush: a killed process still leaves the old file or the whole new one, but after a
+    /// power loss the new name may hold an empty or cut-short file. For the many frames of a
+    /// movie, where a flush per frame cost 0.4–0.8 s of a 5 s run on the machines measured and
+    /// `--resume` checks that each frame it keeps is whole.
+    Unsynced,
+}
+
+/// [`write_atomic`] with the choice of [`Durability`].
+pub fn write_atomic_as(
+    path: &Path,
+    durability: Durability,
+    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
     let (tmp, file) = TempFile::new_for(path, "")?;
     let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
     fill(&mut w)?;
     let file = w.into_inner().map_err(|e| e.into_error())?;
-    file.sync_data().ok();
+    if durability == Durability::Synced {
+        file.sync_data().ok();
+    }
     drop(file);
     tmp.persist(path)
 }

@@ -1,7 +1,8 @@
 //! Images in and out: a [`Framebuffer`] (row 0 at the bottom) to PNG / binary PNM (top row
 //! first), and PNG / PNM (binary P6 and P5, ASCII P3 and P2) files back to RGB8 pixels.
 
-use crate::io::atomic::write_atomic;
+pub use crate::io::atomic::Durability;
+use crate::io::atomic::{write_atomic, write_atomic_as};
 use crate::io::png_encode::encode_png_fast;
 pub use crate::io::png_encode::{PngRows, RowOrder};
 use crate::Framebuffer;
@@ -240,10 +241,13 @@ pub fn write_framebuffer(
         RowOrder::BottomFirst,
         path,
         compression,
+        Durability::Synced,
     )
 }
 
-/// Writes RGB8 rows (in `order`) to `path` atomically, PNG or PNM by extension.
+/// Writes RGB8 rows (in `order`) to `path` atomically, PNG or PNM by extension, flushed to
+/// the disk or not as `durability` says.
+#[allow(clippy::too_many_arguments)]
 pub fn write_rgb_rows(
     width: usize,
     height: usize,
@@ -251,6 +255,7 @@ pub fn write_rgb_rows(
     order: RowOrder,
     path: &Path,
     compression: PngCompression,
+    durability: Durability,
 ) -> Result<(), ImageError> {
     let file = path.display().to_string();
     let format = ImageFormat::from_path(path)
@@ -262,7 +267,7 @@ pub fn write_rgb_rows(
         pixels: rgb,
         order,
     };
-    write_atomic(path, |w| match format {
+    write_atomic_as(path, durability, |w| match format {
         ImageFormat::Png => encode_png_rows(&rows, compression, w),
         ImageFormat::Pnm => {
             write!(w, "P6\n{width} {height}\n255\n")?;
@@ -488,6 +493,68 @@ fn pnm_number(bytes: &[u8], pos: &mut usize) -> Result<usize, String> {
         .ok_or_else(|| format!("bad number at byte {start}"))
 }
 
+/// Whether the file at `path` is a whole PNG or binary PNM as this module writes them: a PNG
+/// that starts with the signature and ends with its `IEND` chunk, a P6 PNM whose length is its
+/// header's. Cheap (two short reads); for `--resume`, which must not keep a frame that a power
+/// loss cut short or left empty ([`Durability::Unsynced`]). Not a full check of the contents.
+pub fn is_whole_image_file(path: &Path) -> bool {
+    use std::io::{Read, Seek, SeekFrom};
+    const PNG_SIGNATURE: &[u8] = b"\x89PNG\r\n\x1a\n";
+    const IEND: &[u8] = b"\0\0\0\0IEND\xaeB`\x82";
+    let Ok(mut f) = std::fs::File::open(path) else {
+        return false;
+    };
+    let Ok(len) = f.metadata().map(|m| m.len()) else {
+        return false;
+    };
+    let mut head = [0u8; 64];
+    let n = match f.read(&mut head) {
+        Ok(n) => n,
+        Err(_) => return false,
+    };
+    let head = &head[..n];
+    if head.starts_with(PNG_SIGNATURE) {
+        let mut tail = [0u8; 12];
+        return len >= 8 + 25 + 12
+            && f.seek(SeekFrom::End(-12)).is_ok()
+            && f.read_exact(&mut tail).is_ok()
+            && tail == IEND;
+    }
+    pnm_whole(head, len)
+}
+
+/// `head` (a file's first bytes) is a P6 header `P6 W H 255` followed by one whitespace byte,
+/// and `len` is that header's length plus `3 W H`.
+fn pnm_whole(head: &[u8], len: u64) -> bool {
+    let mut fields = Vec::with_capacity(4);
+    let mut i = 0;
+    while fields.len() < 4 && i < head.len() {
+        while i < head.len() && head[i].is_ascii_whitespace() {
+            i += 1;
+        }
+        let start = i;
+        while i < head.len() && !head[i].is_ascii_whitespace() {
+            i += 1;
+        }
+        if start == i || i == head.len() {
+            return false;
+        }
+        fields.push(&head[start..i]);
+    }
+    if fields.len() != 4 || fields[0] != b"P6" || fields[3] != b"255" {
+        return false;
+    }
+    let num = |b: &[u8]| std::str::from_utf8(b).ok()?.parse::<u64>().ok();
+    let (Some(w), Some(h)) = (num(fields[1]), num(fields[2])) else {
+        return false;
+    };
+    let header = i as u64 + 1;
+    w.checked_mul(h)
+        .and_then(|p| p.checked_mul(3))
+        .and_then(|p| p.checked_add(header))
+        == Some(len)
+}
+
 #[cfg(test)]
 mod tests {
     #[test]
@@ -526,6 +593,41 @@ mod tests {
         encode_pnm(&img, &mut bytes).unwrap();
         assert!(bytes.starts_with(b"P6\n3 2\n255\n"));
         assert_eq!(decode_image(&bytes, "t").unwrap(), img);
+    }
+
+    #[test]
+    fn whole_image_files_are_told_from_cut_short_ones() {
+        let dir = std::env::temp_dir().join(format!("meshshot-whole-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let check = |name: &str, bytes: &[u8]| {
+            let p = dir.join(name);
+            std::fs::write(&p, bytes).unwrap();
+            is_whole_image_file(&p)
+        };
+        let img = sample();
+        for c in [PngCompression::Fast, PngCompression::Default] {
+            let mut png = Vec::new();
+            encode_png(&img, c, &mut png).unwrap();
+            assert!(check("a.png", &png));
+            assert!(!check("a.png", &png[..png.len() - 1]));
+            assert!(!check("a.png", &png[..8]));
+        }
+        let mut pnm = Vec::new();
+        encode_pnm(&img, &mut pnm).unwrap();
+        // 11 header bytes ("P6\n3 2\n255\n") + 18 pixel bytes.
+        assert_eq!(pnm.len(), 29);
+        assert!(check("a.pnm", &pnm));
+        assert!(!check("a.pnm", &pnm[..28]));
+        let mut longer = pnm.clone();
+        longer.push(0);
+        assert!(!check("a.pnm", &longer));
+        assert!(check("b.pnm", b"P6 1 1 255\n\x01\x02\x03"));
+        assert!(!check("b.pnm", b"P6 1 1 255"));
+        assert!(!check("b.pnm", b"P5 1 1 255\n\x01"));
+        assert!(!check("e.png", b""));
+        assert!(!check("t.png", b"marker"));
+        assert!(!is_whole_image_file(&dir.join("missing.png")));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
@@ -595,10 +697,20 @@ pub fn write_picture(
     path: &Path,
     compression: PngCompression,
 ) -> Result<(), ImageError> {
+    write_picture_as(pic, path, compression, Durability::Synced)
+}
+
+/// [`write_picture`], flushed to the disk or not as `durability` says.
+pub fn write_picture_as(
+    pic: &crate::postprocess::Picture,
+    path: &Path,
+    compression: PngCompression,
+    durability: Durability,
+) -> Result<(), ImageError> {
     let file = path.display().to_string();
     let format = ImageFormat::from_path(path)
         .ok_or_else(|| ImageError::UnknownFormat { file: file.clone() })?;
-    write_atomic(path, |w| match format {
+    write_atomic_as(path, durability, |w| match format {
         ImageFormat::Png => encode_png_picture(pic, compression, w),
         ImageFormat::Pnm if pic.channels == 3 => {
             write!(w, "P6\n{} {}\n255\n", pic.width, pic.height)?;
