@@ -1698,7 +1698,7 @@ fn png_ihdr_and_idat(png: &[u8]) -> Result<(Vec<u8>, Vec<u8>), String> {
 /// An animated PNG assembled from per-frame zlib streams: frame 0 is also the default image.
 ///
 /// The frames arrive already compressed: each movie worker encodes its own frame to PNG
-/// (deflate is the costliest stage after rendering: ~10 ms for a 1000x1000 frame at `Fast`,
+/// (deflate is the costliest stage after rendering: ~1.7 ms for a 1000x1000 frame at `Fast`,
 /// ~150 ms at `Default`), and this writer only copies the zlib streams into `IDAT` / `fdAT`
 /// chunks. Compressing here, on the one writer thread, would make the whole movie run at one
 /// core's compression speed.
