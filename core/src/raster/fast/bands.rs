@@ -677,6 +677,36 @@ impl<const N: usize> RowEnds<N> {
     }
 }
 
+#[cfg(target_arch = "x86_64")]
+impl<const N: usize> RowEnds<N> {
+    /// Lane `j` of a group whose lane 0 is column `first`: its `t` and slots computed 4 lanes
+    /// wide with the scalar code's operations.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2; inlined into the AVX2 copy (a closure there would not inherit
+    /// its target features, nor inline the intrinsics).
+    #[inline(always)]
+    unsafe fn slots_avx2(&self, first: f64) -> [std::arch::x86_64::__m256d; N] {
+        use std::arch::x86_64::*;
+        let lane_ids = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
+        let cols = _mm256_add_pd(_mm256_set1_pd(first), lane_ids);
+        let t = if self.dx != 0.0 {
+            _mm256_div_pd(
+                _mm256_sub_pd(cols, _mm256_set1_pd(self.xl)),
+                _mm256_set1_pd(self.dx),
+            )
+        } else {
+            _mm256_setzero_pd()
+        };
+        let mut x = [_mm256_setzero_pd(); N];
+        for (k, x) in x.iter_mut().enumerate() {
+            let (l, r) = (self.l[k], self.r[k]);
+            *x = _mm256_add_pd(_mm256_set1_pd(l), _mm256_mul_pd(t, _mm256_set1_pd(r - l)));
+        }
+        x
+    }
+}
+
 /// Prefetch distances (in runs) for the winner's triangle record and for its corners: pass 2
 /// visits triangles in screen order, far apart in memory, and the shading between two visits
 /// is too long for the out-of-order window to overlap the misses by itself.
@@ -809,9 +839,9 @@ impl<const N: usize> Queue<N> {
     /// Shades the run `c0..=c1` of the row starting at pixel `base`, ends `e`.
     ///
     /// # Safety
-    /// The CPU must have AVX2.
-    #[target_feature(enable = "avx2")]
-    #[inline]
+    /// The CPU must have AVX2; called only from the AVX2 copy of the bands' code, into which
+    /// it is inlined (a call per run costs its register saves: runs average ~4 pixels).
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     unsafe fn run_avx2<S: Slots<N>, O>(
         &mut self,
@@ -825,30 +855,14 @@ impl<const N: usize> Queue<N> {
     ) {
         use std::arch::x86_64::*;
         let lane_ids = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
-        let (xl, dx) = (_mm256_set1_pd(e.xl), _mm256_set1_pd(e.dx));
-        // Lane `j` of a group whose lane 0 is column `first`: its `t` and slots computed 4
-        // lanes wide with the scalar code's operations.
-        let slots = |first: f64| {
-            let cols = _mm256_add_pd(_mm256_set1_pd(first), lane_ids);
-            let t = if e.dx != 0.0 {
-                _mm256_div_pd(_mm256_sub_pd(cols, xl), dx)
-            } else {
-                _mm256_setzero_pd()
-            };
-            let mut x = [_mm256_setzero_pd(); N];
-            for (k, x) in x.iter_mut().enumerate() {
-                let (l, r) = (e.l[k], e.r[k]);
-                *x = _mm256_add_pd(_mm256_set1_pd(l), _mm256_mul_pd(t, _mm256_set1_pd(r - l)));
-            }
-            x
-        };
         let mut c = c0;
         if self.len > 0 {
             // Top up the waiting pixels: the next `take` pixels of the run go to lanes
             // `len..len + take`, lane `j` column `c + j - len` (the other lanes keep theirs).
             let len = self.len;
             let take = ((c1 - c) as usize + 1).min(4 - len);
-            let x = slots(f64::from(c) - len as f64);
+            // SAFETY: the caller's AVX2.
+            let x = unsafe { e.slots_avx2(f64::from(c) - len as f64) };
             let mask = _mm256_and_pd(
                 _mm256_cmp_pd::<_CMP_GE_OQ>(lane_ids, _mm256_set1_pd(len as f64)),
                 _mm256_cmp_pd::<_CMP_LT_OQ>(lane_ids, _mm256_set1_pd((len + take) as f64)),
@@ -875,7 +889,8 @@ impl<const N: usize> Queue<N> {
         // Whole groups of 4 pixels straight through, their 12 bytes written at once.
         let mut v = [[0.0; 4]; N];
         while c1 >= c + 3 {
-            for (v, x) in v.iter_mut().zip(slots(f64::from(c))) {
+            // SAFETY: the caller's AVX2.
+            for (v, x) in v.iter_mut().zip(unsafe { e.slots_avx2(f64::from(c)) }) {
                 // SAFETY: 4 f64 into a [f64; 4].
                 unsafe { _mm256_storeu_pd(v.as_mut_ptr(), x) };
             }
@@ -887,7 +902,8 @@ impl<const N: usize> Queue<N> {
         // The last 1 to 3 pixels wait in the (empty) queue, in lanes 0.. (the others are
         // overwritten or padded before they are shaded).
         if c <= c1 {
-            for (q, x) in self.v.iter_mut().zip(slots(f64::from(c))) {
+            // SAFETY: the caller's AVX2.
+            for (q, x) in self.v.iter_mut().zip(unsafe { e.slots_avx2(f64::from(c)) }) {
                 // SAFETY: 4 f64 into a [f64; 4].
                 unsafe { _mm256_storeu_pd(q.as_mut_ptr(), x) };
             }
@@ -903,9 +919,8 @@ impl<const N: usize> Queue<N> {
     /// Shades the waiting pixels (the empty lanes repeat lane 0) and empties the queue.
     ///
     /// # Safety
-    /// The CPU must have AVX2.
-    #[target_feature(enable = "avx2")]
-    #[inline]
+    /// The CPU must have AVX2; inlined into the AVX2 copy as [`Self::run_avx2`].
+    #[inline(always)]
     unsafe fn flush_avx2<S: Slots<N>, O>(
         &mut self,
         lanes: &ColourLanes,
