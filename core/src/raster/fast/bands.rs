@@ -733,6 +733,7 @@ fn pass2<const AVX: bool, O, const N: usize, S: Slots<N>, const CELL: bool>(
     for r in 0..b.rows {
         let row = &mut ids[r * w..(r + 1) * w];
         let mut c = 0;
+        let first_run = runs.len();
         while c < w {
             let id = row[c];
             let c0 = c;
@@ -740,14 +741,26 @@ fn pass2<const AVX: bool, O, const N: usize, S: Slots<N>, const CELL: bool>(
             if id == 0 {
                 write.background(out, r * w + c0, c - c0);
             } else {
-                // Read once: cleared for the next band (see `Scratch::ids`).
-                row[c0..c].fill(0);
                 runs.push(Run {
                     row: r as u32,
                     c0: c0 as u32,
                     c1: c as u32 - 1,
                     id,
                 });
+            }
+        }
+        // Read once: cleared for the next band (see `Scratch::ids`), once the whole row is read:
+        // 8 ids at a time, spilling past a run's end (a `fill` per run cost a `memset` call per
+        // ~4 pixels; the whole row, more).
+        for run in &runs[first_run..] {
+            let (mut k, end) = (run.c0 as usize, run.c1 as usize + 1);
+            while k < end {
+                if k + 8 <= w {
+                    row[k..k + 8].copy_from_slice(&[0; 8]);
+                } else {
+                    row[k..end].fill(0);
+                }
+                k += 8;
             }
         }
     }
