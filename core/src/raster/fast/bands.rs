@@ -831,6 +831,26 @@ fn pass2<const AVX: bool, O, const N: usize, S: Slots<N>, const CELL: bool>(
     kept
 }
 
+/// `LANE_MASKS[hi][lo]`: all ones in lanes `lo..=hi`, the lanes a top-up of the queue fills.
+#[cfg(target_arch = "x86_64")]
+const LANE_MASKS: [[[i64; 4]; 4]; 4] = {
+    let mut m = [[[0; 4]; 4]; 4];
+    let mut hi = 0;
+    while hi < 4 {
+        let mut lo = 0;
+        while lo <= hi {
+            let mut j = lo;
+            while j <= hi {
+                m[hi][lo][j] = -1;
+                j += 1;
+            }
+            lo += 1;
+        }
+        hi += 1;
+    }
+    m
+};
+
 /// Triangle pixels waiting for a full batch of 4: `v[slot][lane]` and each lane's pixel index.
 #[cfg(target_arch = "x86_64")]
 struct Queue<const N: usize> {
@@ -867,7 +887,6 @@ impl<const N: usize> Queue<N> {
         write: &impl PixelWriter<O>,
     ) {
         use std::arch::x86_64::*;
-        let lane_ids = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
         let mut c = c0;
         if self.len > 0 {
             // Top up the waiting pixels: the next `take` pixels of the run go to lanes
@@ -876,10 +895,12 @@ impl<const N: usize> Queue<N> {
             let take = ((c1 - c) as usize + 1).min(4 - len);
             // SAFETY: the caller's AVX2.
             let x = unsafe { e.slots_avx2(f64::from(c) - len as f64) };
-            let mask = _mm256_and_pd(
-                _mm256_cmp_pd::<_CMP_GE_OQ>(lane_ids, _mm256_set1_pd(len as f64)),
-                _mm256_cmp_pd::<_CMP_LT_OQ>(lane_ids, _mm256_set1_pd((len + take) as f64)),
-            );
+            // SAFETY: 4 i64 of a [i64; 4].
+            let mask = unsafe {
+                _mm256_castsi256_pd(_mm256_loadu_si256(
+                    LANE_MASKS[len + take - 1][len].as_ptr().cast(),
+                ))
+            };
             for (q, x) in self.v.iter_mut().zip(x) {
                 // SAFETY: 4 f64 from and into a [f64; 4].
                 unsafe {
@@ -887,9 +908,13 @@ impl<const N: usize> Queue<N> {
                     _mm256_storeu_pd(q.as_mut_ptr(), _mm256_blendv_pd(old, x, mask));
                 }
             }
-            let i = base + c as usize;
-            for j in 0..take {
-                self.idx[len + j] = i + j;
+            // Lanes `len..4` get their columns' pixels (those past `len + take` are
+            // overwritten before they are read): 4 fixed stores, not a loop of `take`.
+            let i = (base + c as usize).wrapping_sub(len);
+            for j in 0..4 {
+                if j >= len {
+                    self.idx[j] = i.wrapping_add(j);
+                }
             }
             self.len += take;
             c += take as u32;
@@ -920,12 +945,9 @@ impl<const N: usize> Queue<N> {
                 // SAFETY: 4 f64 into a [f64; 4].
                 unsafe { _mm256_storeu_pd(q.as_mut_ptr(), x) };
             }
-            let take = (c1 - c) as usize + 1;
             let i = base + c as usize;
-            for j in 0..take {
-                self.idx[j] = i + j;
-            }
-            self.len = take;
+            self.idx = [i, i + 1, i + 2, i + 3];
+            self.len = (c1 - c) as usize + 1;
         }
     }
 
