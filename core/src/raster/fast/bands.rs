@@ -1065,3 +1065,27 @@ fn line_or_point_run<O>(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    /// Each top-up mask selects exactly lanes `lo..=hi` (worked out by hand: lane `j` is
+    /// all ones iff `lo <= j <= hi`), so a top-up keeps the waiting lanes and fills the rest.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn lane_masks_select_lo_to_hi() {
+        assert_eq!(super::LANE_MASKS[3][1], [0, -1, -1, -1]);
+        assert_eq!(super::LANE_MASKS[2][2], [0, 0, -1, 0]);
+        for hi in 0..4 {
+            for lo in 0..=hi {
+                for j in 0..4 {
+                    let want = if lo <= j && j <= hi { -1 } else { 0 };
+                    assert_eq!(
+                        super::LANE_MASKS[hi][lo][j],
+                        want,
+                        "hi {hi} lo {lo} lane {j}"
+                    );
+                }
+            }
+        }
+    }
+}
