@@ -677,6 +677,36 @@ impl<const N: usize> RowEnds<N> {
     }
 }
 
+#[cfg(target_arch = "x86_64")]
+impl<const N: usize> RowEnds<N> {
+    /// Lane `j` of a group whose lane 0 is column `first`: its `t` and slots computed 4 lanes
+    /// wide with the scalar code's operations.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2; inlined into the AVX2 copy (a closure there would not inherit
+    /// its target features, nor inline the intrinsics).
+    #[inline(always)]
+    unsafe fn slots_avx2(&self, first: f64) -> [std::arch::x86_64::__m256d; N] {
+        use std::arch::x86_64::*;
+        let lane_ids = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
+        let cols = _mm256_add_pd(_mm256_set1_pd(first), lane_ids);
+        let t = if self.dx != 0.0 {
+            _mm256_div_pd(
+                _mm256_sub_pd(cols, _mm256_set1_pd(self.xl)),
+                _mm256_set1_pd(self.dx),
+            )
+        } else {
+            _mm256_setzero_pd()
+        };
+        let mut x = [_mm256_setzero_pd(); N];
+        for (k, x) in x.iter_mut().enumerate() {
+            let (l, r) = (self.l[k], self.r[k]);
+            *x = _mm256_add_pd(_mm256_set1_pd(l), _mm256_mul_pd(t, _mm256_set1_pd(r - l)));
+        }
+        x
+    }
+}
+
 /// Prefetch distances (in runs) for the winner's triangle record and for its corners: pass 2
 /// visits triangles in screen order, far apart in memory, and the shading between two visits
 /// is too long for the out-of-order window to overlap the misses by itself.
@@ -703,6 +733,7 @@ fn pass2<const AVX: bool, O, const N: usize, S: Slots<N>, const CELL: bool>(
     for r in 0..b.rows {
         let row = &mut ids[r * w..(r + 1) * w];
         let mut c = 0;
+        let first_run = runs.len();
         while c < w {
             let id = row[c];
             let c0 = c;
@@ -710,14 +741,26 @@ fn pass2<const AVX: bool, O, const N: usize, S: Slots<N>, const CELL: bool>(
             if id == 0 {
                 write.background(out, r * w + c0, c - c0);
             } else {
-                // Read once: cleared for the next band (see `Scratch::ids`).
-                row[c0..c].fill(0);
                 runs.push(Run {
                     row: r as u32,
                     c0: c0 as u32,
                     c1: c as u32 - 1,
                     id,
                 });
+            }
+        }
+        // Read once: cleared for the next band (see `Scratch::ids`), once the whole row is read:
+        // 8 ids at a time, spilling past a run's end (a `fill` per run cost a `memset` call per
+        // ~4 pixels; the whole row, more).
+        for run in &runs[first_run..] {
+            let (mut k, end) = (run.c0 as usize, run.c1 as usize + 1);
+            while k < end {
+                if k + 8 <= w {
+                    row[k..k + 8].copy_from_slice(&[0; 8]);
+                } else {
+                    row[k..end].fill(0);
+                }
+                k += 8;
             }
         }
     }
@@ -788,6 +831,26 @@ fn pass2<const AVX: bool, O, const N: usize, S: Slots<N>, const CELL: bool>(
     kept
 }
 
+/// `LANE_MASKS[hi][lo]`: all ones in lanes `lo..=hi`, the lanes a top-up of the queue fills.
+#[cfg(target_arch = "x86_64")]
+const LANE_MASKS: [[[i64; 4]; 4]; 4] = {
+    let mut m = [[[0; 4]; 4]; 4];
+    let mut hi = 0;
+    while hi < 4 {
+        let mut lo = 0;
+        while lo <= hi {
+            let mut j = lo;
+            while j <= hi {
+                m[hi][lo][j] = -1;
+                j += 1;
+            }
+            lo += 1;
+        }
+        hi += 1;
+    }
+    m
+};
+
 /// Triangle pixels waiting for a full batch of 4: `v[slot][lane]` and each lane's pixel index.
 #[cfg(target_arch = "x86_64")]
 struct Queue<const N: usize> {
@@ -809,9 +872,9 @@ impl<const N: usize> Queue<N> {
     /// Shades the run `c0..=c1` of the row starting at pixel `base`, ends `e`.
     ///
     /// # Safety
-    /// The CPU must have AVX2.
-    #[target_feature(enable = "avx2")]
-    #[inline]
+    /// The CPU must have AVX2; called only from the AVX2 copy of the bands' code, into which
+    /// it is inlined (a call per run costs its register saves: runs average ~4 pixels).
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     unsafe fn run_avx2<S: Slots<N>, O>(
         &mut self,
@@ -824,35 +887,20 @@ impl<const N: usize> Queue<N> {
         write: &impl PixelWriter<O>,
     ) {
         use std::arch::x86_64::*;
-        let lane_ids = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
-        let (xl, dx) = (_mm256_set1_pd(e.xl), _mm256_set1_pd(e.dx));
-        // Lane `j` of a group whose lane 0 is column `first`: its `t` and slots computed 4
-        // lanes wide with the scalar code's operations.
-        let slots = |first: f64| {
-            let cols = _mm256_add_pd(_mm256_set1_pd(first), lane_ids);
-            let t = if e.dx != 0.0 {
-                _mm256_div_pd(_mm256_sub_pd(cols, xl), dx)
-            } else {
-                _mm256_setzero_pd()
-            };
-            let mut x = [_mm256_setzero_pd(); N];
-            for (k, x) in x.iter_mut().enumerate() {
-                let (l, r) = (e.l[k], e.r[k]);
-                *x = _mm256_add_pd(_mm256_set1_pd(l), _mm256_mul_pd(t, _mm256_set1_pd(r - l)));
-            }
-            x
-        };
         let mut c = c0;
         if self.len > 0 {
             // Top up the waiting pixels: the next `take` pixels of the run go to lanes
             // `len..len + take`, lane `j` column `c + j - len` (the other lanes keep theirs).
             let len = self.len;
             let take = ((c1 - c) as usize + 1).min(4 - len);
-            let x = slots(f64::from(c) - len as f64);
-            let mask = _mm256_and_pd(
-                _mm256_cmp_pd::<_CMP_GE_OQ>(lane_ids, _mm256_set1_pd(len as f64)),
-                _mm256_cmp_pd::<_CMP_LT_OQ>(lane_ids, _mm256_set1_pd((len + take) as f64)),
-            );
+            // SAFETY: the caller's AVX2.
+            let x = unsafe { e.slots_avx2(f64::from(c) - len as f64) };
+            // SAFETY: 4 i64 of a [i64; 4].
+            let mask = unsafe {
+                _mm256_castsi256_pd(_mm256_loadu_si256(
+                    LANE_MASKS[len + take - 1][len].as_ptr().cast(),
+                ))
+            };
             for (q, x) in self.v.iter_mut().zip(x) {
                 // SAFETY: 4 f64 from and into a [f64; 4].
                 unsafe {
@@ -860,9 +908,13 @@ impl<const N: usize> Queue<N> {
                     _mm256_storeu_pd(q.as_mut_ptr(), _mm256_blendv_pd(old, x, mask));
                 }
             }
-            let i = base + c as usize;
-            for j in 0..take {
-                self.idx[len + j] = i + j;
+            // Lanes `len..4` get their columns' pixels (those past `len + take` are
+            // overwritten before they are read): 4 fixed stores, not a loop of `take`.
+            let i = (base + c as usize).wrapping_sub(len);
+            for j in 0..4 {
+                if j >= len {
+                    self.idx[j] = i.wrapping_add(j);
+                }
             }
             self.len += take;
             c += take as u32;
@@ -875,7 +927,8 @@ impl<const N: usize> Queue<N> {
         // Whole groups of 4 pixels straight through, their 12 bytes written at once.
         let mut v = [[0.0; 4]; N];
         while c1 >= c + 3 {
-            for (v, x) in v.iter_mut().zip(slots(f64::from(c))) {
+            // SAFETY: the caller's AVX2.
+            for (v, x) in v.iter_mut().zip(unsafe { e.slots_avx2(f64::from(c)) }) {
                 // SAFETY: 4 f64 into a [f64; 4].
                 unsafe { _mm256_storeu_pd(v.as_mut_ptr(), x) };
             }
@@ -887,25 +940,22 @@ impl<const N: usize> Queue<N> {
         // The last 1 to 3 pixels wait in the (empty) queue, in lanes 0.. (the others are
         // overwritten or padded before they are shaded).
         if c <= c1 {
-            for (q, x) in self.v.iter_mut().zip(slots(f64::from(c))) {
+            // SAFETY: the caller's AVX2.
+            for (q, x) in self.v.iter_mut().zip(unsafe { e.slots_avx2(f64::from(c)) }) {
                 // SAFETY: 4 f64 into a [f64; 4].
                 unsafe { _mm256_storeu_pd(q.as_mut_ptr(), x) };
             }
-            let take = (c1 - c) as usize + 1;
             let i = base + c as usize;
-            for j in 0..take {
-                self.idx[j] = i + j;
-            }
-            self.len = take;
+            self.idx = [i, i + 1, i + 2, i + 3];
+            self.len = (c1 - c) as usize + 1;
         }
     }
 
     /// Shades the waiting pixels (the empty lanes repeat lane 0) and empties the queue.
     ///
     /// # Safety
-    /// The CPU must have AVX2.
-    #[target_feature(enable = "avx2")]
-    #[inline]
+    /// The CPU must have AVX2; inlined into the AVX2 copy as [`Self::run_avx2`].
+    #[inline(always)]
     unsafe fn flush_avx2<S: Slots<N>, O>(
         &mut self,
         lanes: &ColourLanes,
@@ -1012,6 +1062,30 @@ fn line_or_point_run<O>(
             let i = base + c as usize;
             attrs[ATTR_Z] = depth[i];
             write.write_unlit(out, i, &attrs);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// Each top-up mask selects exactly lanes `lo..=hi` (worked out by hand: lane `j` is
+    /// all ones iff `lo <= j <= hi`), so a top-up keeps the waiting lanes and fills the rest.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn lane_masks_select_lo_to_hi() {
+        assert_eq!(super::LANE_MASKS[3][1], [0, -1, -1, -1]);
+        assert_eq!(super::LANE_MASKS[2][2], [0, 0, -1, 0]);
+        for hi in 0..4 {
+            for lo in 0..=hi {
+                for j in 0..4 {
+                    let want = if lo <= j && j <= hi { -1 } else { 0 };
+                    assert_eq!(
+                        super::LANE_MASKS[hi][lo][j],
+                        want,
+                        "hi {hi} lo {lo} lane {j}"
+                    );
+                }
+            }
         }
     }
 }
