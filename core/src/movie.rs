@@ -31,8 +31,8 @@
 
 use crate::io::atomic::{temp_owner_is_gone, temp_target, TempFile};
 use crate::io::image::{
-    encode_png_rows, flip_rows, write_rgb_rows, Durability, ImageError, ImageFormat,
-    PngCompression, PngRows, RowOrder,
+    encode_png_rows, flip_rows, write_rows, Durability, ImageError, ImageFormat, PngCompression,
+    PngRows, RowOrder,
 };
 use crate::overlay::Overlay;
 use crate::raster::fast::{Renderer, Simd};
@@ -1056,39 +1056,13 @@ where
             order: RowOrder::BottomFirst,
         };
         let payload = match &self.job.sink {
-            Sink::Discard => None,
-            Sink::Sequence { dir, pattern } => {
-                let path = dir.join(pattern.name(frame));
-                write_rgb_rows(
-                    width,
-                    height,
-                    &kit.rgb,
-                    RowOrder::BottomFirst,
-                    &path,
-                    self.job.compression,
-                    Durability::Unsynced,
-                )
-                .map_err(|source| MovieError::WriteFrame { frame, source })?;
-                None
-            }
-            Sink::Apng { path, .. } => {
-                let mut png = Vec::with_capacity(kit.rgb.len() / 4);
-                let encode_err = |message: String| MovieError::Encode {
-                    frame,
-                    file: path.display().to_string(),
-                    message,
-                };
-                encode_png_rows(&rows, self.job.compression, &mut png)
-                    .map_err(|e| encode_err(e.to_string()))?;
-                let (ihdr, idat) = png_ihdr_and_idat(&png).map_err(encode_err)?;
-                Some(Payload::Png { ihdr, idat })
-            }
             // The writer thread keeps these bytes (top row first): a fresh buffer each frame.
             Sink::Ffmpeg { .. } => Some(Payload::Raw {
                 width,
                 height,
                 rgb: flip_rows(&kit.rgb, width, height),
             }),
+            _ => self.encoded(frame, &rows)?,
         };
         Timers::add(&self.timers.scene, t_scene);
         Timers::add(&self.timers.render, t_render);
@@ -1113,41 +1087,47 @@ impl<F> FrameMaker<'_, F> {
         self.timers.width.store(picture.width, Ordering::Relaxed);
         self.timers.height.store(picture.height, Ordering::Relaxed);
         let payload = match &self.job.sink {
-            Sink::Discard => None,
-            Sink::Sequence { dir, pattern } => {
-                let path = dir.join(pattern.name(frame));
-                crate::io::image::write_picture_as(
-                    &picture,
-                    &path,
-                    self.job.compression,
-                    Durability::Unsynced,
-                )
-                .map_err(|source| MovieError::WriteFrame { frame, source })?;
-                None
-            }
-            Sink::Apng { path, .. } => {
-                let mut png = Vec::with_capacity(picture.pixels.len() / 4);
-                let encode_err = |message: String| MovieError::Encode {
-                    frame,
-                    file: path.display().to_string(),
-                    message,
-                };
-                crate::io::image::encode_png_picture(&picture, self.job.compression, &mut png)
-                    .map_err(|e| encode_err(e.to_string()))?;
-                let (ihdr, idat) = png_ihdr_and_idat(&png).map_err(encode_err)?;
-                Some(Payload::Png { ihdr, idat })
-            }
             // RGB: `validate_for` refuses transparent video frames.
             Sink::Ffmpeg { .. } => Some(Payload::Raw {
                 width: picture.width,
                 height: picture.height,
                 rgb: picture.pixels,
             }),
+            _ => self.encoded(frame, &picture.rows())?,
         };
         Timers::add(&self.timers.scene, t_scene);
         Timers::add(&self.timers.render, t_render);
         Timers::add(&self.timers.encode, t.elapsed() - t_scene - t_render);
         Ok(payload)
+    }
+}
+
+impl<F> FrameMaker<'_, F> {
+    /// Frame `frame`'s rows for a sink that takes them encoded: written as the sequence's file
+    /// (`None`), or PNG-encoded for the APNG writer. Not for ffmpeg (raw rows, top first).
+    fn encoded(&self, frame: i64, rows: &PngRows) -> Result<Option<Payload>, MovieError> {
+        match &self.job.sink {
+            Sink::Discard => Ok(None),
+            Sink::Sequence { dir, pattern } => {
+                let path = dir.join(pattern.name(frame));
+                write_rows(rows, &path, self.job.compression, Durability::Unsynced)
+                    .map_err(|source| MovieError::WriteFrame { frame, source })?;
+                Ok(None)
+            }
+            Sink::Apng { path, .. } => {
+                let mut png = Vec::with_capacity(rows.pixels.len() / 4);
+                let encode_err = |message: String| MovieError::Encode {
+                    frame,
+                    file: path.display().to_string(),
+                    message,
+                };
+                encode_png_rows(rows, self.job.compression, &mut png)
+                    .map_err(|e| encode_err(e.to_string()))?;
+                let (ihdr, idat) = png_ihdr_and_idat(&png).map_err(encode_err)?;
+                Ok(Some(Payload::Png { ihdr, idat }))
+            }
+            Sink::Ffmpeg { .. } => unreachable!("ffmpeg frames are raw rows, not encoded"),
+        }
     }
 }
 

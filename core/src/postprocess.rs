@@ -27,6 +27,17 @@ pub struct Picture {
 }
 
 impl Picture {
+    /// The picture as rows to encode (top row first).
+    pub fn rows(&self) -> crate::io::image::PngRows<'_> {
+        crate::io::image::PngRows {
+            width: self.width,
+            height: self.height,
+            channels: self.channels,
+            pixels: &self.pixels,
+            order: crate::io::image::RowOrder::TopFirst,
+        }
+    }
+
     /// The bytes of pixel `(col, row)` (row 0 at the top).
     pub fn pixel(&self, col: usize, row: usize) -> &[u8] {
         let i = self.channels * (row * self.width + col);

@@ -152,25 +152,6 @@ pub fn encode_png(
     )
 }
 
-/// Encodes a finished picture (RGB, or RGBA when it has an alpha channel) as PNG bytes.
-pub fn encode_png_picture(
-    pic: &crate::postprocess::Picture,
-    compression: PngCompression,
-    w: &mut dyn Write,
-) -> std::io::Result<()> {
-    encode_png_rows(
-        &PngRows {
-            width: pic.width,
-            height: pic.height,
-            channels: pic.channels,
-            pixels: &pic.pixels,
-            order: RowOrder::TopFirst,
-        },
-        compression,
-        w,
-    )
-}
-
 /// Encodes 8-bit RGB or RGBA rows, in either order, as PNG bytes: `Fast` with meshshot's own
 /// encoder (chunked, parallel in the caller's rayon pool for big pictures; see
 /// [`crate::io::png_encode`]), `Default` and `Best` with the png crate's zlib.
@@ -234,25 +215,20 @@ pub fn write_framebuffer(
     path: &Path,
     compression: PngCompression,
 ) -> Result<(), ImageError> {
-    write_rgb_rows(
-        fb.width,
-        fb.height,
-        &fb.rgb,
-        RowOrder::BottomFirst,
-        path,
-        compression,
-        Durability::Synced,
-    )
+    let rows = PngRows {
+        width: fb.width,
+        height: fb.height,
+        channels: 3,
+        pixels: &fb.rgb,
+        order: RowOrder::BottomFirst,
+    };
+    write_rows(&rows, path, compression, Durability::Synced)
 }
 
-/// Writes RGB8 rows (in `order`) to `path` atomically, PNG or PNM by extension, flushed to
-/// the disk or not as `durability` says.
-#[allow(clippy::too_many_arguments)]
-pub fn write_rgb_rows(
-    width: usize,
-    height: usize,
-    rgb: &[u8],
-    order: RowOrder,
+/// Writes 8-bit RGB or RGBA rows (in either order) to `path` atomically, PNG or PNM by
+/// extension (PNM for RGB only), flushed to the disk or not as `durability` says.
+pub fn write_rows(
+    rows: &PngRows,
     path: &Path,
     compression: PngCompression,
     durability: Durability,
@@ -260,27 +236,24 @@ pub fn write_rgb_rows(
     let file = path.display().to_string();
     let format = ImageFormat::from_path(path)
         .ok_or_else(|| ImageError::UnknownFormat { file: file.clone() })?;
-    let rows = PngRows {
-        width,
-        height,
-        channels: 3,
-        pixels: rgb,
-        order,
-    };
     write_atomic_as(path, durability, |w| match format {
-        ImageFormat::Png => encode_png_rows(&rows, compression, w),
-        ImageFormat::Pnm => {
-            write!(w, "P6\n{width} {height}\n255\n")?;
-            let stride = 3 * width;
-            match order {
-                RowOrder::TopFirst => w.write_all(rgb),
+        ImageFormat::Png => encode_png_rows(rows, compression, w),
+        ImageFormat::Pnm if rows.channels == 3 => {
+            write!(w, "P6\n{} {}\n255\n", rows.width, rows.height)?;
+            let stride = 3 * rows.width;
+            match rows.order {
+                RowOrder::TopFirst => w.write_all(rows.pixels),
                 _ if stride == 0 => Ok(()),
-                RowOrder::BottomFirst => rgb
+                RowOrder::BottomFirst => rows
+                    .pixels
                     .chunks_exact(stride)
                     .rev()
                     .try_for_each(|row| w.write_all(row)),
             }
         }
+        ImageFormat::Pnm => Err(std::io::Error::other(
+            "PNM has no alpha channel: write a .png for a transparent background",
+        )),
     })
     .map_err(|source| ImageError::Io { file, source })
 }
@@ -697,28 +670,5 @@ pub fn write_picture(
     path: &Path,
     compression: PngCompression,
 ) -> Result<(), ImageError> {
-    write_picture_as(pic, path, compression, Durability::Synced)
-}
-
-/// [`write_picture`], flushed to the disk or not as `durability` says.
-pub fn write_picture_as(
-    pic: &crate::postprocess::Picture,
-    path: &Path,
-    compression: PngCompression,
-    durability: Durability,
-) -> Result<(), ImageError> {
-    let file = path.display().to_string();
-    let format = ImageFormat::from_path(path)
-        .ok_or_else(|| ImageError::UnknownFormat { file: file.clone() })?;
-    write_atomic_as(path, durability, |w| match format {
-        ImageFormat::Png => encode_png_picture(pic, compression, w),
-        ImageFormat::Pnm if pic.channels == 3 => {
-            write!(w, "P6\n{} {}\n255\n", pic.width, pic.height)?;
-            w.write_all(&pic.pixels)
-        }
-        ImageFormat::Pnm => Err(std::io::Error::other(
-            "PNM has no alpha channel: write a .png for a transparent background",
-        )),
-    })
-    .map_err(|source| ImageError::Io { file, source })
+    write_rows(&pic.rows(), path, compression, Durability::Synced)
 }
