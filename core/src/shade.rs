@@ -591,13 +591,13 @@ impl PhongLanes {
     #[target_feature(enable = "avx2")]
     #[inline]
     unsafe fn pixels_avx2_lights(&self, lights: &Lights, v: &[[f64; 4]; 6]) -> [[u8; 3]; 4] {
-        use lanes4::{dot3, normalize4, shaded_bytes4};
+        use lanes4::{dot3, normalize4, pack4, power, shaded_bytes4};
         use std::arch::x86_64::*;
         let p = &self.params;
         let set1 = |x: f64| _mm256_set1_pd(x);
         // SAFETY (loads and stores below): every pointer is to a 4-element array.
         let ld = |a: &[f64; 4]| unsafe { _mm256_loadu_pd(a.as_ptr()) };
-        let (zero, one) = (_mm256_setzero_pd(), set1(1.0));
+        let zero = _mm256_setzero_pd();
         let mut px = [[0u8; 3]; 4];
         let scalar = |px: &mut [[u8; 3]; 4], done: i32| {
             for (lane, px) in px.iter_mut().enumerate() {
@@ -654,19 +654,7 @@ impl PhongLanes {
                 _mm256_cmp_pd::<_CMP_LT_OQ>(x, set1(plan.x_max)),
             );
             ok = _mm256_and_pd(ok, _mm256_or_pd(no_power, x_ok));
-            let mut result = one;
-            let mut b = x;
-            let mut j = plan.k;
-            while j > 0 {
-                if j & 1 == 1 {
-                    result = _mm256_mul_pd(result, b);
-                }
-                b = _mm256_mul_pd(b, b);
-                j >>= 1;
-            }
-            if plan.half {
-                result = _mm256_mul_pd(result, _mm256_sqrt_pd(x));
-            }
+            let result = power(x, &plan);
             let ends = [
                 _mm256_mul_pd(result, set1(1.0 - 1e-12)),
                 _mm256_mul_pd(result, set1(1.0 + 1e-12)),
@@ -696,14 +684,10 @@ impl PhongLanes {
             _mm256_cmp_pd::<_CMP_EQ_OQ>(at_lo[2], at_hi[2]),
         );
         let done = _mm256_movemask_pd(_mm256_and_pd(same, ok));
-        let mut ch = [[0i32; 4]; 3];
-        for (k, o) in at_lo.iter().enumerate() {
-            // SAFETY: 4 i32 into a [i32; 4].
-            unsafe { _mm_storeu_si128(ch[k].as_mut_ptr().cast(), _mm256_cvttpd_epi32(*o)) };
-        }
+        let bytes = pack4(at_lo);
         for (lane, px) in px.iter_mut().enumerate() {
             if done & (1 << lane) != 0 {
-                *px = [ch[0][lane] as u8, ch[1][lane] as u8, ch[2][lane] as u8];
+                *px = bytes[lane];
             }
         }
         scalar(&mut px, done);
@@ -719,7 +703,7 @@ impl PhongLanes {
     #[target_feature(enable = "avx2")]
     #[inline]
     pub unsafe fn pixels_avx2(&self, v: &[[f64; 4]; 6]) -> [[u8; 3]; 4] {
-        use lanes4::{dot3, normalize4, shaded_bytes4};
+        use lanes4::{dot3, normalize4, pack4, power, shaded_bytes4};
         use std::arch::x86_64::*;
         if let Some(lights) = &self.lights {
             // SAFETY: the caller's AVX2.
@@ -729,7 +713,7 @@ impl PhongLanes {
         let set1 = |x: f64| _mm256_set1_pd(x);
         // SAFETY (loads and stores below): every pointer is to a 4-element array.
         let ld = |a: &[f64; 4]| unsafe { _mm256_loadu_pd(a.as_ptr()) };
-        let (zero, one) = (_mm256_setzero_pd(), set1(1.0));
+        let zero = _mm256_setzero_pd();
         let c = [ld(&v[0]), ld(&v[1]), ld(&v[2])];
         let mut n = [ld(&v[3]), ld(&v[4]), ld(&v[5])];
         if self.renormalize {
@@ -768,19 +752,7 @@ impl PhongLanes {
                 None => (with_specular(zero), no_power),
                 Some(plan) => {
                     let x = r_dot_v;
-                    let mut result = one;
-                    let mut b = x;
-                    let mut j = plan.k;
-                    while j > 0 {
-                        if j & 1 == 1 {
-                            result = _mm256_mul_pd(result, b);
-                        }
-                        b = _mm256_mul_pd(b, b);
-                        j >>= 1;
-                    }
-                    if plan.half {
-                        result = _mm256_mul_pd(result, _mm256_sqrt_pd(x));
-                    }
+                    let result = power(x, &plan);
                     let ks = set1(p.ks);
                     let lo = _mm256_mul_pd(result, set1(1.0 - 1e-12));
                     let hi = _mm256_mul_pd(result, set1(1.0 + 1e-12));
@@ -811,16 +783,12 @@ impl PhongLanes {
                 }
             }
         };
-        let mut ch = [[0i32; 4]; 3];
-        for (k, o) in out.iter().enumerate() {
-            // SAFETY: 4 i32 into a [i32; 4].
-            unsafe { _mm_storeu_si128(ch[k].as_mut_ptr().cast(), _mm256_cvttpd_epi32(*o)) };
-        }
+        let bytes = pack4(out);
         let done = _mm256_movemask_pd(done);
         let mut px = [[0u8; 3]; 4];
         for (lane, px) in px.iter_mut().enumerate() {
             *px = if done & (1 << lane) != 0 {
-                [ch[0][lane] as u8, ch[1][lane] as u8, ch[2][lane] as u8]
+                bytes[lane]
             } else {
                 self.pixel(
                     [v[3][lane], v[4][lane], v[5][lane]],
@@ -861,17 +829,69 @@ mod lanes4 {
     }
 
     /// [`super::shaded_byte`] per channel of the colour `c`, as floats (integers in 0..=255):
-    /// min(1, c s), 255 x, ceil441, clamp (no NaN is left after `min`).
+    /// min(1, c s) (NaN gives 1: `_mm256_min_pd` returns its second operand, as `f64::min`
+    /// returns the non-NaN one), then [`color_bytes4`].
     #[target_feature(enable = "avx2")]
     #[inline]
     pub(super) fn shaded_bytes4(c: [__m256d; 3], shade: __m256d) -> [__m256d; 3] {
+        color_bytes4(c.map(|ck| _mm256_min_pd(_mm256_mul_pd(ck, shade), _mm256_set1_pd(1.0))))
+    }
+
+    /// [`super::color_byte`] per channel, as floats (integers in 0..=255): `ceil(255 c -
+    /// 0.00001)` (`roundpd` towards +inf: IEEE `ceil`), clamped to [0, 255] with NaN giving 0
+    /// (`_mm256_max_pd(x, 0)` returns its second operand for NaN, as `as u8` gives 0).
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub(super) fn color_bytes4(c: [__m256d; 3]) -> [__m256d; 3] {
         let set1 = |x: f64| _mm256_set1_pd(x);
         c.map(|ck| {
-            let x = _mm256_min_pd(_mm256_mul_pd(ck, shade), set1(1.0));
-            let x = _mm256_sub_pd(_mm256_mul_pd(set1(255.0), x), set1(0.00001));
+            let x = _mm256_sub_pd(_mm256_mul_pd(set1(255.0), ck), set1(0.00001));
             let x = _mm256_round_pd::<{ _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC }>(x);
             _mm256_min_pd(_mm256_max_pd(x, _mm256_setzero_pd()), set1(255.0))
         })
+    }
+
+    /// The byte values of [`color_bytes4`] (integers in 0..=255, so each conversion is exact)
+    /// as 4 pixels of RGB bytes.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub(super) fn pack4(c: [__m256d; 3]) -> [[u8; 3]; 4] {
+        let [r, g, b] = c.map(|x| _mm256_cvttpd_epi32(x));
+        // u16 [r0..r3 g0..g3], [b0..b3 b0..b3], then u8 [r0..r3 g0..g3 b0..b3 b0..b3] (no
+        // value saturates: all are in 0..=255), then interleaved r0 g0 b0 r1 ...
+        let rg = _mm_packus_epi32(r, g);
+        let bb = _mm_packus_epi32(b, b);
+        let planar = _mm_packus_epi16(rg, bb);
+        let order = _mm_setr_epi8(0, 4, 8, 1, 5, 9, 2, 6, 10, 3, 7, 11, -1, -1, -1, -1);
+        let mut bytes = [0u8; 16];
+        // SAFETY: 16 bytes into a [u8; 16].
+        unsafe { _mm_storeu_si128(bytes.as_mut_ptr().cast(), _mm_shuffle_epi8(planar, order)) };
+        let mut px = [[0u8; 3]; 4];
+        for (lane, px) in px.iter_mut().enumerate() {
+            px.copy_from_slice(&bytes[3 * lane..3 * lane + 3]);
+        }
+        px
+    }
+
+    /// [`super::pow_bounds`]' central value per lane: `x^k` by squaring, times `sqrt(x)`
+    /// when `half` (the caller brackets it by `1 ± 1e-12`).
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub(super) fn power(x: __m256d, plan: &super::PowPlan) -> __m256d {
+        let mut result = _mm256_set1_pd(1.0);
+        let mut b = x;
+        let mut j = plan.k;
+        while j > 0 {
+            if j & 1 == 1 {
+                result = _mm256_mul_pd(result, b);
+            }
+            b = _mm256_mul_pd(b, b);
+            j >>= 1;
+        }
+        if plan.half {
+            result = _mm256_mul_pd(result, _mm256_sqrt_pd(x));
+        }
+        result
     }
 }
 
@@ -938,12 +958,8 @@ pub unsafe fn shaded_pixels_avx2(v: &[[f64; 4]; 4]) -> [[u8; 3]; 4] {
     use std::arch::x86_64::*;
     // SAFETY (loads): every pointer is to a 4-element array.
     let ld = |a: &[f64; 4]| unsafe { _mm256_loadu_pd(a.as_ptr()) };
-    let shade = ld(&v[3]);
-    let one = _mm256_set1_pd(1.0);
-    // `_mm256_min_pd(x, 1)` gives its second operand, 1, when `x` is NaN: `f64::min`'s rule.
-    let c = [0, 1, 2].map(|k| _mm256_min_pd(_mm256_mul_pd(ld(&v[k]), shade), one));
-    // SAFETY: the caller's AVX2.
-    unsafe { pack_color_bytes_avx2(c) }
+    let c = [0, 1, 2].map(|k| ld(&v[k]));
+    lanes4::pack4(lanes4::shaded_bytes4(c, ld(&v[3])))
 }
 
 /// Four pixels of the unlit shader: `v[k][lane]` holds, per lane, the colour (`k` = 0, 1, 2).
@@ -958,43 +974,7 @@ pub unsafe fn color_pixels_avx2(v: &[[f64; 4]; 3]) -> [[u8; 3]; 4] {
     use std::arch::x86_64::*;
     // SAFETY (loads): every pointer is to a 4-element array.
     let c = [0, 1, 2].map(|k| unsafe { _mm256_loadu_pd(v[k].as_ptr()) });
-    // SAFETY: the caller's AVX2.
-    unsafe { pack_color_bytes_avx2(c) }
-}
-
-/// [`color_byte`] of each lane of the three channels, packed as 4 pixels of RGB bytes:
-/// `ceil(255 c - 0.00001)` (`roundpd` towards +inf: IEEE `ceil`), clamped to [0, 255] with
-/// NaN giving 0 (`_mm256_max_pd(x, 0)` gives its second operand, 0, for NaN, as `as u8` does).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline]
-unsafe fn pack_color_bytes_avx2(c: [std::arch::x86_64::__m256d; 3]) -> [[u8; 3]; 4] {
-    use std::arch::x86_64::*;
-    let byte = |x: __m256d| {
-        let x = _mm256_sub_pd(
-            _mm256_mul_pd(_mm256_set1_pd(255.0), x),
-            _mm256_set1_pd(0.00001),
-        );
-        let x = _mm256_round_pd::<{ _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC }>(x);
-        let x = _mm256_min_pd(_mm256_max_pd(x, _mm256_setzero_pd()), _mm256_set1_pd(255.0));
-        // An integer in 0..=255: the conversion is exact.
-        _mm256_cvttpd_epi32(x)
-    };
-    let [r, g, b] = c.map(byte);
-    // u16 [r0..r3 g0..g3], [b0..b3 b0..b3], then u8 [r0..r3 g0..g3 b0..b3 b0..b3] (no value
-    // saturates: all are in 0..=255), then interleaved r0 g0 b0 r1 ...
-    let rg = _mm_packus_epi32(r, g);
-    let bb = _mm_packus_epi32(b, b);
-    let planar = _mm_packus_epi16(rg, bb);
-    let order = _mm_setr_epi8(0, 4, 8, 1, 5, 9, 2, 6, 10, 3, 7, 11, -1, -1, -1, -1);
-    let mut bytes = [0u8; 16];
-    // SAFETY: 16 bytes into a [u8; 16].
-    unsafe { _mm_storeu_si128(bytes.as_mut_ptr().cast(), _mm_shuffle_epi8(planar, order)) };
-    let mut px = [[0u8; 3]; 4];
-    for (lane, px) in px.iter_mut().enumerate() {
-        px.copy_from_slice(&bytes[3 * lane..3 * lane + 3]);
-    }
-    px
+    lanes4::pack4(lanes4::color_bytes4(c))
 }
 
 #[cfg(test)]
