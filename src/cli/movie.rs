@@ -4,7 +4,9 @@
 use crate::cli::output::{check_file_folder, check_image_memory};
 
 use crate::cli::inputs::{styled_inputs, InputArg};
-use crate::cli::render::{overlay_for, with_hint, Background, PictureArgs, ViewArgs};
+use crate::cli::render::{
+    overlay_for, picture_error, with_hint, Background, PictureArgs, ViewArgs,
+};
 use anyhow::bail;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use meshshot_core::course::{self, Edition};
@@ -372,21 +374,7 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         let inputs_of =
             |spec: &ViewSpec| styled_inputs(&meshes, &styles, spec, args.view.edge_width);
         let name = |i: usize| list[i].0.display().to_string();
-        let picture_error = |e: PictureError| -> anyhow::Error {
-            match e {
-                PictureError::Framing {
-                    input: None,
-                    source,
-                } => with_hint(source),
-                PictureError::Framing {
-                    input: Some(i),
-                    source,
-                } => with_hint(source).context(name(i)),
-                PictureError::Scene { input, source } => anyhow::Error::new(source)
-                    .context(format!("{}: building the scene", name(input))),
-                other => anyhow::Error::new(other),
-            }
-        };
+        let picture_error = |e: PictureError| picture_error(e, &name);
         let spec0 = spec_of(0);
         note_fixed_camera(&spec0, args.quiet);
         let inputs0 = inputs_of(&spec0);

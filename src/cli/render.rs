@@ -182,6 +182,24 @@ pub fn with_hint(e: FramingError) -> anyhow::Error {
     }
 }
 
+/// A picture error in one readable line, naming input `i` by `name(i)`.
+pub fn picture_error(e: PictureError, name: &dyn Fn(usize) -> String) -> anyhow::Error {
+    match e {
+        PictureError::Framing {
+            input: None,
+            source,
+        } => with_hint(source),
+        PictureError::Framing {
+            input: Some(i),
+            source,
+        } => with_hint(source).context(name(i)),
+        PictureError::Scene { input, source } => {
+            anyhow::Error::new(source).context(format!("{}: building the scene", name(input)))
+        }
+        other => anyhow::Error::new(other),
+    }
+}
+
 impl ViewArgs {
     /// The library's view spec for camera frame `frame` (orbit cameras only move with it).
     pub fn spec(&self, frame_override: Option<(i64, i64)>) -> ViewSpec {
@@ -426,22 +444,7 @@ fn run_inputs(
     let styles: Vec<&InputStyle> = list.iter().map(|(_, style)| style).collect();
     let inputs = super::inputs::styled_inputs(&meshes, &styles, spec, args.view.edge_width);
     let name = |i: usize| list[i].0.display().to_string();
-    let picture_error = |e: PictureError| -> anyhow::Error {
-        match e {
-            PictureError::Framing {
-                input: None,
-                source,
-            } => with_hint(source),
-            PictureError::Framing {
-                input: Some(i),
-                source,
-            } => with_hint(source).context(name(i)),
-            PictureError::Scene { input, source } => {
-                anyhow::Error::new(source).context(format!("{}: building the scene", name(input)))
-            }
-            other => anyhow::Error::new(other),
-        }
-    };
+    let picture_error = |e: PictureError| picture_error(e, &name);
     let (scene, render) = scene_of_inputs(&inputs, spec).map_err(picture_error)?;
     stages.setup = t.elapsed();
     let bar = || -> anyhow::Result<_> {
