@@ -51,6 +51,15 @@ impl Picture {
 pub fn finish(fb: &Framebuffer, ssaa: usize, transparent: bool) -> Picture {
     let n = ssaa.max(1);
     let (w, h) = (fb.width / n, fb.height / n);
+    if n == 1 && !transparent {
+        // One sample a pixel and no alpha: the rows top first, nothing to average.
+        return Picture {
+            width: w,
+            height: h,
+            channels: 3,
+            pixels: crate::io::image::flip_rows(&fb.rgb, w, h),
+        };
+    }
     let channels = if transparent { 4 } else { 3 };
     let mut pixels = vec![0u8; w * h * channels];
     let samples = (n * n) as u32;

@@ -1280,19 +1280,8 @@ fn _render<'py>(
                 "scalar_bar: the mesh is not coloured by a scalar (it has a solid colour or a colour array); see color_by".into(),
             ),
         })?;
-        let img = if ssaa == 1 && !transparent && overlay.is_empty() {
-            let img = RgbImage::from_framebuffer(&fb);
-            Picture {
-                width: img.width,
-                height: img.height,
-                channels: 3,
-                pixels: img.rgb,
-            }
-        } else {
-            let mut picture = meshshot_core::postprocess::finish(&fb, ssaa, transparent);
-            meshshot_core::overlay::draw(&mut picture, &overlay);
-            picture
-        };
+        let mut img = meshshot_core::postprocess::finish(&fb, ssaa, transparent);
+        meshshot_core::overlay::draw(&mut img, &overlay);
         let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
         let stats = (
             [ms(t0, t1), ms(t1, t2), ms(t2, t3)],
@@ -1353,19 +1342,8 @@ fn render_several(
             "scalar_bar: no input is coloured by a scalar (each has a solid colour or a colour array); see color_by".into(),
         ),
     })?;
-    let img = if spec.ssaa == 1 && !spec.transparent && overlay.is_empty() {
-        let img = RgbImage::from_framebuffer(&fb);
-        Picture {
-            width: img.width,
-            height: img.height,
-            channels: 3,
-            pixels: img.rgb,
-        }
-    } else {
-        let mut picture = meshshot_core::postprocess::finish(&fb, spec.ssaa, spec.transparent);
-        meshshot_core::overlay::draw(&mut picture, &overlay);
-        picture
-    };
+    let mut img = meshshot_core::postprocess::finish(&fb, spec.ssaa, spec.transparent);
+    meshshot_core::overlay::draw(&mut img, &overlay);
     let clamped = inputs
         .iter()
         .zip(sources)
