@@ -28,6 +28,26 @@ pub enum PixelShader {
 }
 
 impl PixelShader {
+    /// This shader 4 lanes wide ([`crate::shade::PhongLanes`]), when it is Phong.
+    pub fn phong_lanes(&self) -> Option<crate::shade::PhongLanes> {
+        match *self {
+            PixelShader::Phong {
+                params,
+                lights,
+                view,
+                term,
+                renormalize,
+            } => Some(crate::shade::PhongLanes::with_lights(
+                params,
+                lights,
+                view,
+                term,
+                renormalize,
+            )),
+            _ => None,
+        }
+    }
+
     /// The shade of a fragment (1 when unlit): the value the pixel's colour is multiplied by.
     #[inline(always)]
     pub fn shade_of(&self, attrs: &Attrs) -> f64 {

@@ -97,22 +97,7 @@ pub(super) struct RgbWriter {
 
 impl RgbWriter {
     pub(super) fn new(shader: PixelShader, bg: [u8; 3]) -> RgbWriter {
-        let lanes = match shader {
-            PixelShader::Phong {
-                params,
-                lights,
-                view,
-                term,
-                renormalize,
-            } => Some(PhongLanes::with_lights(
-                params,
-                lights,
-                view,
-                term,
-                renormalize,
-            )),
-            _ => None,
-        };
+        let lanes = shader.phong_lanes();
         RgbWriter { shader, bg, lanes }
     }
 }

@@ -52,7 +52,7 @@ use crate::raster::blend::{
     render_blended as plain_blended, start_rgb,
 };
 use crate::raster::plain::clipped_range;
-use crate::raster::{Attrs, DeviceScene, PixelShader, RenderOptions, ATTR_NX, ATTR_R, ATTR_Z};
+use crate::raster::{Attrs, DeviceScene, RenderOptions, ATTR_NX, ATTR_R, ATTR_Z};
 use crate::shade::PhongLanes;
 use crate::Framebuffer;
 
@@ -253,23 +253,8 @@ pub(super) fn render_blended(
         let hide = opacity.len() < scene.primitives()
             || (0..opacity.len()).any(|id| alpha_of(opacity, id) == 1.0);
         // With AVX2, Phong-shaded triangle fragments are shaded 4 at a time.
-        let lanes = match (renderer.isa, scene.shader) {
-            (
-                Isa::Avx2,
-                PixelShader::Phong {
-                    params,
-                    lights,
-                    view,
-                    term,
-                    renormalize,
-                },
-            ) => Some(PhongLanes::with_lights(
-                params,
-                lights,
-                view,
-                term,
-                renormalize,
-            )),
+        let lanes = match renderer.isa {
+            Isa::Avx2 => scene.shader.phong_lanes(),
             _ => None,
         };
         let setup = t0.elapsed();
