@@ -108,6 +108,7 @@
 pub mod api;
 pub mod bench;
 pub mod camera;
+pub mod chunked;
 pub mod color_map;
 pub mod composite;
 pub mod course;

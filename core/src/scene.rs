@@ -1551,3 +1551,13 @@ crate::named::named_enum!(ShadingMode, "shading mode", {
     Gouraud => "gouraud",
     Phong => "phong",
 });
+
+/// How many points' colours the scene of `mesh` clamps to the map (its
+/// [`SceneStats::clamped_scalars`] for point colours), counted without building it: for
+/// [`crate::chunked`], whose chunks share their border points.
+pub(crate) fn clamped_points(mesh: &Mesh, opts: &SceneOptions) -> Result<usize, SceneError> {
+    let colors = PointColors::new(mesh, &opts.colors)?;
+    Ok((0..mesh.positions.len())
+        .filter(|&i| colors.at(i).1)
+        .count())
+}
