@@ -6,25 +6,29 @@
 //! A scene of the whole mesh keeps, at every pixel, the fragment with the largest `(z, id)`
 //! (ids number the triangles in mesh order; without the depth test the largest id), and the
 //! pixel's colour depends on that winner alone ([`crate::composite`] gives the argument and
-//! the merge rule, [`crate::composite::wins`]). A chunk is a range of the mesh's triangles with
-//! a range of its points: its scene is built from a copy of those points (their positions and
-//! every point array's tuples) and those triangles re-indexed, so each point's device position,
-//! colour, normal and shade are computed by the same code from the same values, and each
-//! triangle's winner in its chunk carries its mesh index. Merging the chunks' winners by the
-//! rule gives the whole scene's winners, and so its colours and depths.
+//! the merge rule, [`crate::composite::wins`]). A chunk is a range of the mesh's triangles: its
+//! scene is built from a copy of the points they use (positions and every point array's
+//! tuples) and those triangles re-indexed, so each point's device position, colour, normal and
+//! shade are computed by the same code from the same values, and each triangle's winner in its
+//! chunk carries its mesh index. Merging the chunks' winners by the rule gives the whole scene's
+//! winners, and so its colours and depths.
 //!
 //! What depends on the whole mesh is computed on the whole mesh: vertex normals when the file
-//! has none (handed to every chunk as a normals array), the count of clamped scalars. The
-//! chunks' point ranges tile `0..points` in order, so every point is evaluated (a course-mode
-//! scalar outside the map is reported for the first such point, as one scene reports it).
+//! has none (handed to every chunk as a normals array), and the point-colour checks (a missing
+//! array; a course-mode scalar outside the map, reported for the first such point of the mesh,
+//! used or not, as one scene reports it; the count of clamped scalars).
 //!
 //! # When it applies
 //! [`plan`] declines (the caller builds one scene) when one scene fits the limits, and for what
 //! a chunk cannot reproduce: segments and drawn points, colours from cell data, traces (per
-//! vertex shading), point arrays shorter than the points, an index out of range (one scene
-//! reports it), or triangles whose point ranges are so scattered that chunks would not save
-//! memory. Opacity and edge overlays are the caller's to exclude (they are added to a built
-//! scene).
+//! vertex shading), point arrays shorter than the points, or an index out of range (one scene
+//! reports it). Opacity and edge overlays are the caller's to exclude (they are added to a
+//! built scene).
+//!
+//! # Memory
+//! Beyond the mesh: 4 bytes a point (the re-indexing table), one chunk's mesh and scene (at
+//! most [`ChunkLimits::points`] points and [`ChunkLimits::triangles`] triangles), and the
+//! merged picture's winners (8 bytes a pixel) beside two framebuffers.
 
 use crate::composite::wins;
 use crate::mesh::{ArrayKind, DataArray, Mesh, ScalarType};
@@ -43,14 +47,14 @@ use std::ops::Range;
 pub struct ChunkLimits {
     /// Triangles per chunk, at most.
     pub triangles: usize,
-    /// Points per chunk (the span of the point indices its triangles use), at most.
+    /// Distinct points per chunk (the corners of its triangles), at most.
     pub points: usize,
 }
 
 impl Default for ChunkLimits {
-    /// 2^21 triangles and 2^20 points: a chunk's scene is about 100 MB (80-byte points, the
-    /// triangles copied twice, the front end's 32-byte points), and a mesh of up to 2M triangles
-    /// on 1M points (the torus 4M benchmark has 2M points) is one scene as before.
+    /// 2^21 triangles on at most 2^20 points: a chunk's scene is at most about 200 MB (80-byte
+    /// points, the triangles copied twice, the front end's 32-byte points), and a mesh of up to
+    /// 2M triangles on 1M points is one scene, as before.
     fn default() -> Self {
         ChunkLimits {
             triangles: 1 << 21,
@@ -59,22 +63,25 @@ impl Default for ChunkLimits {
     }
 }
 
-/// One chunk: a range of the mesh's triangles and the range of points it is built from (every
-/// index of those triangles lies in it).
+/// One chunk: a range of the mesh's triangles, and how many distinct points they use.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Part {
     /// Mesh triangles drawn by this chunk.
     pub triangles: Range<usize>,
-    /// Mesh points copied into this chunk's scene.
-    pub points: Range<usize>,
+    /// The distinct points of those triangles (copied into the chunk's scene).
+    pub points: usize,
 }
 
 /// The name of the normals array a chunk gets when the mesh has none (computed on the whole
 /// mesh); a name no file can give an array (NUL is not allowed in VTK names).
 const COMPUTED_NORMALS: &str = "\0computed normals";
 
+/// Marks a point no triangle of the current chunk uses yet.
+const UNUSED: u32 = u32::MAX;
+
 /// The chunks to draw `mesh` in, or `None` when one scene should be built instead (see the
-/// module docs for when).
+/// module docs for when): runs of triangles in mesh order, each cut before the triangle that
+/// would take it past either limit.
 pub fn plan(mesh: &Mesh, opts: &SceneOptions, limits: ChunkLimits) -> Option<Vec<Part>> {
     let n = mesh.positions.len();
     let nt = mesh.triangles.len();
@@ -102,49 +109,42 @@ pub fn plan(mesh: &Mesh, opts: &SceneOptions, limits: ChunkLimits) -> Option<Vec
     {
         return None;
     }
+    // `seen[k]` is the number (from 1) of the last chunk that uses point `k`.
+    let mut seen = vec![0u32; n];
     let mut parts: Vec<Part> = Vec::new();
-    let mut start = 0;
-    let (mut lo, mut hi) = (usize::MAX, 0usize);
-    let cut = |parts: &mut Vec<Part>, tris: Range<usize>, lo: usize, hi: usize| {
-        // Tile the points: begin where the previous chunk ended (or lower, when this chunk's
-        // triangles reach back), so that points no triangle uses are evaluated too.
-        let from = parts.last().map_or(0, |p| p.points.end.min(lo));
-        let to = (hi + 1).max(parts.last().map_or(0, |p| p.points.end));
-        parts.push(Part {
-            triangles: tris,
-            points: from..to,
-        });
-    };
+    let (mut start, mut used) = (0, 0);
     for (i, t) in mesh.triangles.iter().enumerate() {
-        let tlo = t[0].min(t[1]).min(t[2]) as usize;
-        let thi = t[0].max(t[1]).max(t[2]) as usize;
-        if thi >= n {
+        if t.iter().any(|&k| k as usize >= n) {
             return None; // one scene reports the bad index
         }
-        let (nlo, nhi) = (lo.min(tlo), hi.max(thi));
-        if i > start && (i - start == limits.triangles || nhi - nlo + 1 > limits.points) {
-            cut(&mut parts, start..i, lo, hi);
-            start = i;
-            (lo, hi) = (tlo, thi);
-        } else {
-            (lo, hi) = (nlo, nhi);
+        let mark = parts.len() as u32 + 1;
+        let fresh = t
+            .iter()
+            .enumerate()
+            .filter(|&(c, &k)| seen[k as usize] != mark && !t[..c].contains(&k))
+            .count();
+        if i > start && (i - start == limits.triangles || used + fresh > limits.points) {
+            parts.push(Part {
+                triangles: start..i,
+                points: used,
+            });
+            (start, used) = (i, 0);
+        }
+        let mark = parts.len() as u32 + 1;
+        for &k in t {
+            if seen[k as usize] != mark {
+                seen[k as usize] = mark;
+                used += 1;
+            }
         }
     }
     if nt > start {
-        cut(&mut parts, start..nt, lo, hi);
+        parts.push(Part {
+            triangles: start..nt,
+            points: used,
+        });
     }
-    match parts.last_mut() {
-        Some(last) => last.points.end = n,
-        None => return None,
-    }
-    // Scattered indices (or many points no triangle uses) make chunks as big as the mesh, or
-    // copy each point many times over.
-    let too_big = parts.iter().any(|p| p.points.len() > 2 * limits.points);
-    let copied: usize = parts.iter().map(|p| p.points.len()).sum();
-    if parts.len() < 2 || too_big || copied > 4 * n {
-        return None;
-    }
-    Some(parts)
+    (parts.len() >= 2).then_some(parts)
 }
 
 /// The merged picture and what building and drawing the chunks counted.
@@ -159,23 +159,51 @@ pub struct ChunkedRender {
     pub fast: FastStats,
     /// Chunks drawn.
     pub parts: usize,
+    /// Time spent building the chunks' scenes (the rest of the call is drawing and merging).
+    pub build: std::time::Duration,
 }
 
+/// What a caller does to each chunk's mesh before its scene is built (e.g.
+/// [`crate::framing::OrthoMap::apply`], the orthographic view's map to device coordinates):
+/// the one scene is then the scene of the whole mesh so mapped.
+pub type MapChunk<'a> = &'a (dyn Fn(&mut Mesh) + Sync);
+
 /// Builds and draws `parts` (from [`plan`]) of `mesh` with `renderer`, merging them: the bytes
-/// and depths of one scene of the mesh drawn by [`Renderer::render`]. A scene error is the
-/// one scene's error (a course-mode scalar names its point in the mesh).
+/// and depths of one scene of the mesh (mapped by `map`, when given) drawn by
+/// [`Renderer::render`]. A scene error is the one scene's error (a course-mode scalar names its
+/// point in the mesh).
 pub fn render_parts(
     mesh: &Mesh,
     opts: &SceneOptions,
     render: &RenderOptions,
     renderer: &Renderer,
     parts: &[Part],
+    map: Option<MapChunk>,
 ) -> Result<ChunkedRender, SceneError> {
     let n = mesh.positions.len();
+    // One scene's errors in its order: the size, then the colour arrays and a course-mode
+    // scalar outside the map (the first in the mesh, used or not), checked here on the whole
+    // mesh, with its count of clamped scalars.
+    let size_ok = (1..=32768).contains(&opts.width) && (1..=32768).contains(&opts.height);
+    if !size_ok {
+        return Err(SceneError::BadSize(opts.width, opts.height));
+    }
+    let clamped = crate::scene::check_point_colors(mesh, opts)?;
     let computed = (opts.shading != ShadingMode::None
         && mesh.point_normals().filter(|a| a.tuples() >= n).is_none())
     .then(|| {
-        let normals = crate::normals::vertex_normals(&mesh.positions, &mesh.triangles);
+        // From the positions the one scene sees: mapped, when a map is given.
+        let normals = match map {
+            None => crate::normals::vertex_normals(&mesh.positions, &mesh.triangles),
+            Some(map) => {
+                let mut mapped = Mesh {
+                    positions: mesh.positions.clone(),
+                    ..Mesh::default()
+                };
+                map(&mut mapped);
+                crate::normals::vertex_normals(&mapped.positions, &mesh.triangles)
+            }
+        };
         DataArray {
             name: COMPUTED_NORMALS.to_string(),
             kind: ArrayKind::Normals,
@@ -197,34 +225,31 @@ pub fn render_parts(
     let mut scene = Scene::default();
     let mut fb = Framebuffer::new(0, 0);
     let mut ids: Vec<u32> = Vec::new();
+    let mut local = vec![UNUSED; n];
+    let mut gather: Vec<u32> = Vec::new();
     let mut stats = SceneStats {
         input_triangles: mesh.triangles.len(),
+        clamped_scalars: clamped,
         computed_normals: computed.is_some(),
         ..SceneStats::default()
     };
     let mut fast = FastStats::default();
-    let mut any_clamped = false;
+    let mut build = std::time::Duration::ZERO;
     for (k, part) in parts.iter().enumerate() {
-        part_mesh(mesh, part, computed.as_ref(), &mut sub);
-        build_scene_into(&mut scene, &sub, opts).map_err(|e| match e {
-            SceneError::ScalarOutOfRange {
-                point,
-                name,
-                value,
-                lo,
-                hi,
-            } => SceneError::ScalarOutOfRange {
-                point: point + part.points.start,
-                name,
-                value,
-                lo,
-                hi,
-            },
-            e => e,
-        })?;
+        let t = std::time::Instant::now();
+        part_mesh(mesh, part, (&mut local, &mut gather), &mut sub);
+        if let Some(map) = map {
+            map(&mut sub);
+        }
+        if let Some(normals) = &computed {
+            // After the map: these normals are of the mapped positions already.
+            sub.point_arrays.insert(0, gathered(normals, &gather));
+        }
+        let built = build_scene_into(&mut scene, &sub, opts);
+        build += t.elapsed();
+        built?;
         stats.behind_eye += scene.stats.behind_eye;
         stats.nonfinite += scene.stats.nonfinite;
-        any_clamped |= scene.stats.clamped_scalars > 0;
         let f = renderer.render_with_ids(&scene, render, &mut fb, &mut ids);
         add_stats(&mut fast, &f);
         // Local id `j` is the scene's triangle `j - 1`, mesh triangle
@@ -269,56 +294,77 @@ pub fn render_parts(
             });
     }
     fast.fragments_kept = merged_ids.iter().filter(|&&g| g != 0).count() as u64;
-    if any_clamped {
-        // Chunks share their border points: count over the mesh, as one scene does.
-        stats.clamped_scalars = crate::scene::clamped_points(mesh, opts)?;
-    }
     Ok(ChunkedRender {
         framebuffer: merged,
         scene_stats: stats,
         fast,
         parts: parts.len(),
+        build,
     })
 }
 
-/// `mesh`'s part `part` as a mesh of its own, into `out` (allocations reused): the part's
-/// points and every point array's tuples for them (the computed normals first, when given),
-/// its triangles re-indexed to the part's points. Nothing else (no cells, lines or fields:
-/// [`plan`] declines the meshes that need them).
-fn part_mesh(mesh: &Mesh, part: &Part, computed: Option<&DataArray>, out: &mut Mesh) {
-    let base = part.points.start;
+/// `mesh`'s part `part` as a mesh of its own, into `out` (allocations reused): the distinct
+/// points of its triangles in order of first use, every point array's tuples for them, and its
+/// triangles re-indexed to them. Nothing else (no cells, lines or fields: [`plan`] declines the
+/// meshes that need them). `local` (every entry [`UNUSED`] on entry and on return) is scratch;
+/// `gather` receives the mesh index of each of the part's points.
+fn part_mesh(
+    mesh: &Mesh,
+    part: &Part,
+    (local, gather): (&mut [u32], &mut Vec<u32>),
+    out: &mut Mesh,
+) {
+    gather.clear();
+    out.triangles.clear();
+    for t in &mesh.triangles[part.triangles.clone()] {
+        out.triangles.push(t.map(|k| {
+            let slot = &mut local[k as usize];
+            if *slot == UNUSED {
+                *slot = gather.len() as u32;
+                gather.push(k);
+            }
+            *slot
+        }));
+    }
+    for &k in gather.iter() {
+        local[k as usize] = UNUSED;
+    }
     out.positions.clear();
     out.positions
-        .extend_from_slice(&mesh.positions[part.points.clone()]);
-    out.triangles.clear();
-    let shift = base as u32;
-    out.triangles.extend(
-        mesh.triangles[part.triangles.clone()]
-            .iter()
-            .map(|t| t.map(|k| k - shift)),
-    );
-    let arrays = computed.into_iter().chain(&mesh.point_arrays);
-    out.point_arrays
-        .truncate(computed.is_some() as usize + mesh.point_arrays.len());
-    for (k, a) in arrays.enumerate() {
-        let values = &a.values[base * a.components..part.points.end * a.components];
-        match out.point_arrays.get_mut(k) {
-            Some(o) => {
-                o.name.clone_from(&a.name);
-                o.kind = a.kind;
-                o.data_type = a.data_type;
-                o.components = a.components;
-                o.values.clear();
-                o.values.extend_from_slice(values);
-            }
-            None => out.point_arrays.push(DataArray {
-                name: a.name.clone(),
-                kind: a.kind,
-                data_type: a.data_type,
-                components: a.components,
-                values: values.to_vec(),
-            }),
+        .extend(gather.iter().map(|&k| mesh.positions[k as usize]));
+    out.point_arrays.truncate(mesh.point_arrays.len());
+    for (j, a) in mesh.point_arrays.iter().enumerate() {
+        match out.point_arrays.get_mut(j) {
+            Some(o) => gather_into(a, gather, o),
+            None => out.point_arrays.push(gathered(a, gather)),
         }
+    }
+}
+
+/// Array `a`'s tuples at `gather`, as a new array.
+fn gathered(a: &DataArray, gather: &[u32]) -> DataArray {
+    let mut out = DataArray {
+        name: String::new(),
+        kind: a.kind,
+        data_type: a.data_type,
+        components: a.components,
+        values: Vec::new(),
+    };
+    gather_into(a, gather, &mut out);
+    out
+}
+
+/// Array `a`'s tuples at `gather`, into `out` (its allocations reused).
+fn gather_into(a: &DataArray, gather: &[u32], out: &mut DataArray) {
+    out.name.clone_from(&a.name);
+    out.kind = a.kind;
+    out.data_type = a.data_type;
+    out.components = a.components;
+    out.values.clear();
+    let c = a.components;
+    for &k in gather {
+        let k = k as usize;
+        out.values.extend_from_slice(&a.values[k * c..(k + 1) * c]);
     }
 }
 

@@ -975,14 +975,89 @@ fn prepare_framed<'a>(
     colors: ColorSource,
     spec: &ViewSpec,
 ) -> Result<Prepared<'a>, FramingError> {
+    let view = view_framed(frame, colors, spec)?;
+    let mesh = match &view.ortho {
+        None => std::borrow::Cow::Borrowed(mesh),
+        Some(ortho) => {
+            let mut out = mesh.clone();
+            ortho.apply(&mut out);
+            std::borrow::Cow::Owned(out)
+        }
+    };
+    Ok(Prepared {
+        mesh,
+        scene: view.scene,
+        render: view.render,
+    })
+}
+
+/// [`prepare`] without the mesh: the options, and for an orthographic view the map that takes
+/// a mesh (the input, or any part of it) to the device coordinates the options expect, so that
+/// a caller drawing the mesh in parts ([`crate::chunked`]) maps each part instead of copying
+/// the whole mesh.
+#[derive(Debug, Clone)]
+pub struct PreparedView {
+    /// Scene options at the rendered size (`Projection::Identity` for orthographic).
+    pub scene: SceneOptions,
+    /// Depth test, background, line width and point size.
+    pub render: RenderOptions,
+    /// Orthographic: what [`prepare`] applies to its copy of the mesh.
+    pub ortho: Option<OrthoMap>,
+}
+
+/// The orthographic view's map to device coordinates ([`prepare`]'s formula): positions
+/// rotated into the camera's frame, scaled and shifted; three-component normals rotated.
+#[derive(Debug, Clone, Copy)]
+pub struct OrthoMap {
+    frame: crate::camera::CameraFrame,
+    scale: f64,
+    half_width: f64,
+    half_height: f64,
+    far: f64,
+}
+
+impl OrthoMap {
+    /// Maps `mesh`'s positions and its three-component normals arrays in place.
+    pub fn apply(&self, mesh: &mut Mesh) {
+        let f = &self.frame;
+        let rotate = |n: Vec3| [dot(n, f.u), dot(n, f.v), dot(n, f.w)];
+        let (s, hw, hh) = (self.scale, self.half_width, self.half_height);
+        for p in &mut mesh.positions {
+            let c = rotate(sub(*p, f.o));
+            *p = [hw + s * c[0], hh + s * c[1], s * (c[2] + self.far) - 1.0];
+        }
+        for a in &mut mesh.point_arrays {
+            if a.kind == ArrayKind::Normals && a.components == 3 {
+                for t in a.values.chunks_exact_mut(3) {
+                    let r = rotate([t[0], t[1], t[2]]);
+                    t.copy_from_slice(&r);
+                }
+            }
+        }
+    }
+}
+
+/// [`prepare`]'s options and map, without touching the mesh.
+pub fn prepare_view(mesh: &Mesh, spec: &ViewSpec) -> Result<PreparedView, FramingError> {
+    spec.validate()?;
+    let colors = color_source(mesh, spec)?;
+    view_framed(mesh, colors, spec)
+}
+
+/// [`prepare_view`] with the camera framed on `frame` and the colours given.
+fn view_framed(
+    frame: &Mesh,
+    colors: ColorSource,
+    spec: &ViewSpec,
+) -> Result<PreparedView, FramingError> {
     let width = spec.width * spec.ssaa;
     let height = spec.height * spec.ssaa;
     let (mut scene, render) = general_options_at(frame, colors, spec, width, height)?;
     if spec.projection == ProjectionKind::Perspective {
-        return Ok(Prepared {
-            mesh: std::borrow::Cow::Borrowed(mesh),
+        return Ok(PreparedView {
             scene,
             render,
+            ortho: None,
         });
     }
     let Projection::Camera(camera) = scene.projection else {
@@ -1000,27 +1075,20 @@ fn prepare_framed<'a>(
     let s = (height as f64 / 2.0) / half_height;
     let (hw, hh) = (width as f64 / 2.0, height as f64 / 2.0);
     let rotate = |n: Vec3| [dot(n, f.u), dot(n, f.v), dot(n, f.w)];
-    let mut out = mesh.clone();
-    for p in &mut out.positions {
-        let c = rotate(sub(*p, f.o));
-        *p = [hw + s * c[0], hh + s * c[1], s * (c[2] + camera.far) - 1.0];
-    }
-    for a in &mut out.point_arrays {
-        if a.kind == ArrayKind::Normals && a.components == 3 {
-            for t in a.values.chunks_exact_mut(3) {
-                let r = rotate([t[0], t[1], t[2]]);
-                t.copy_from_slice(&r);
-            }
-        }
-    }
     scene.projection = Projection::Identity;
     if let Some(l) = spec.light {
         scene.lighting.light_dir = normalize(rotate(normalize(l)));
     }
-    Ok(Prepared {
-        mesh: std::borrow::Cow::Owned(out),
+    Ok(PreparedView {
         scene,
         render,
+        ortho: Some(OrthoMap {
+            frame: f,
+            scale: s,
+            half_width: hw,
+            half_height: hh,
+            far: camera.far,
+        }),
     })
 }
 

@@ -1552,12 +1552,16 @@ crate::named::named_enum!(ShadingMode, "shading mode", {
     Phong => "phong",
 });
 
-/// How many points' colours the scene of `mesh` clamps to the map (its
-/// [`SceneStats::clamped_scalars`] for point colours), counted without building it: for
-/// [`crate::chunked`], whose chunks share their border points.
-pub(crate) fn clamped_points(mesh: &Mesh, opts: &SceneOptions) -> Result<usize, SceneError> {
+/// The point-colour checks of a scene of `mesh`, without building it: its error for a missing
+/// colour array or a course-mode scalar outside the map (the first such point), else how many
+/// points' colours it clamps ([`SceneStats::clamped_scalars`] for point colours). For
+/// [`crate::chunked`], whose chunks each see only some of the points.
+pub(crate) fn check_point_colors(mesh: &Mesh, opts: &SceneOptions) -> Result<usize, SceneError> {
     let colors = PointColors::new(mesh, &opts.colors)?;
-    Ok((0..mesh.positions.len())
-        .filter(|&i| colors.at(i).1)
-        .count())
+    let clamped = |i: &usize| colors.at(*i).1;
+    let n = mesh.positions.len();
+    if let Some(err) = (0..n).find(clamped).and_then(|i| colors.course_error(i)) {
+        return Err(err);
+    }
+    Ok((0..n).filter(clamped).count())
 }

@@ -102,7 +102,7 @@ fn check(
     check_parts(mesh, &parts, limits);
     for threads in [1, 2] {
         let r = common::renderer(threads, 8, Simd::Auto);
-        let got = render_parts(mesh, o, render, &r, &parts);
+        let got = render_parts(mesh, o, render, &r, &parts, None);
         match (&whole, got) {
             (Ok(scene), Ok(got)) => {
                 let want = render_plain(scene, render);
@@ -123,28 +123,27 @@ fn check(
     parts.len()
 }
 
-/// The parts tile the triangles in order and cover every point, each within the limits' point
-/// span (a part may exceed it only when a single triangle's span does) and every triangle's
-/// corners inside its part's points.
+/// The parts tile the triangles in order, each within the limits, and count their distinct
+/// corners.
 fn check_parts(mesh: &Mesh, parts: &[Part], limits: ChunkLimits) {
     assert!(parts.len() >= 2);
     assert_eq!(parts[0].triangles.start, 0);
-    assert_eq!(parts[0].points.start, 0);
     assert_eq!(parts.last().unwrap().triangles.end, mesh.triangles.len());
-    assert_eq!(parts.last().unwrap().points.end, mesh.positions.len());
     for w in parts.windows(2) {
         assert_eq!(w[0].triangles.end, w[1].triangles.start, "triangles tiled");
-        assert!(w[1].points.start <= w[0].points.end, "no point skipped");
-        assert!(w[1].points.end >= w[0].points.end, "points in order");
     }
     for p in parts {
         assert!(!p.triangles.is_empty());
         assert!(p.triangles.len() <= limits.triangles);
-        for t in &mesh.triangles[p.triangles.clone()] {
-            for &k in t {
-                assert!(p.points.contains(&(k as usize)), "corner {k} outside {p:?}");
-            }
-        }
+        let mut corners: Vec<u32> = mesh.triangles[p.triangles.clone()]
+            .iter()
+            .flatten()
+            .copied()
+            .collect();
+        corners.sort_unstable();
+        corners.dedup();
+        assert_eq!(p.points, corners.len(), "{p:?}");
+        assert!(p.points <= limits.points);
     }
 }
 
@@ -353,13 +352,51 @@ fn plan_declines_what_chunks_cannot_draw() {
     let mut bad = mesh.clone();
     bad.triangles[5][1] = mesh.positions.len() as u32;
     assert!(plan(&bad, &o, small()).is_none());
-    // Scattered indices: every chunk would span the whole mesh.
-    let mut scattered = mesh.clone();
+}
+
+#[test]
+fn scattered_indices_and_unused_points_chunk_the_same() {
+    // Triangles whose corners lie far apart in the point list, and points no triangle uses
+    // (their scalars are checked all the same: one out of the course map's range is an error).
+    let mut mesh = sphere(24);
     let n = mesh.positions.len() as u32;
-    for (i, t) in scattered.triangles.iter_mut().enumerate() {
+    for (i, t) in mesh.triangles.iter_mut().enumerate() {
         if i % 2 == 0 {
-            t[0] = (t[0] + n / 2) % n;
+            t.reverse();
+            t[0] = (t[0] * 7 + 11) % n;
         }
     }
-    assert!(plan(&scattered, &o, small()).is_none());
+    mesh.positions.push([0.1, 0.2, 0.3]);
+    for a in &mut mesh.point_arrays {
+        let last = a.values[a.values.len() - a.components..].to_vec();
+        a.values.extend(last);
+    }
+    let o = opts(
+        Projection::Camera(camera(2, 2.5)),
+        scalar(false),
+        ShadingMode::Phong,
+    );
+    check(&mesh, &o, &RenderOptions::default(), small(), "scattered");
+    let s = mesh
+        .point_arrays
+        .iter_mut()
+        .find(|a| a.name == "s")
+        .unwrap();
+    for v in &mut s.values {
+        *v = v.clamp(1.0, 5.9);
+    }
+    *s.values.last_mut().unwrap() = 0.5;
+    let o = SceneOptions {
+        colors: scalar(true),
+        ..o
+    };
+    let err = build_scene(&mesh, &o).unwrap_err().to_string();
+    assert!(err.contains(&format!("point {n}:")), "{err}");
+    check(
+        &mesh,
+        &o,
+        &RenderOptions::default(),
+        small(),
+        "unused point out of range",
+    );
 }

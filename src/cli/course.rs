@@ -2,15 +2,16 @@
 //! (plus traces and component images on request) out.
 
 use super::output::{check_file_folder, check_image_output, make_output_folder};
-use super::stages::Stages;
+use super::stages::{in_mpi_job, Stages};
 use anyhow::{bail, Context};
 use clap::ValueEnum;
 use meshshot_core::course::{self, Edition};
 use meshshot_core::io::image::{write_framebuffer, PngCompression};
 use meshshot_core::render::{render, RenderOptions, RenderPath};
-use meshshot_core::scene::{build_scene, SceneOptions, ShadingMode};
+use meshshot_core::scene::{build_scene, SceneOptions, SceneStats, ShadingMode};
 use meshshot_core::shade::ShadeTerm;
 use meshshot_core::trace::TraceFormat;
+use meshshot_core::Framebuffer;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -82,6 +83,11 @@ pub struct CourseArgs {
     /// (created when missing; its parent must exist).
     #[arg(long, value_name = "DIR")]
     pub components: Option<PathBuf>,
+    /// Meshes of more triangles than this (or of more than half as many points) are built and
+    /// drawn that many triangles at a time, in chunks merged into the same picture: memory
+    /// beyond the mesh stays that of one chunk (about 100 bytes a triangle). 0: one scene.
+    #[arg(long, value_name = "N", default_value_t = meshshot_core::chunked::ChunkLimits::default().triangles)]
+    pub chunk_triangles: usize,
     /// Render on the plain (one-triangle-at-a-time) path instead of the fast path.
     #[arg(long)]
     pub plain: bool,
@@ -254,18 +260,30 @@ pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
         );
     }
     opts.keep_vertex_shading = args.trace.is_some() && opts.shading != ShadingMode::None;
-    let t = Instant::now();
-    let scene = build_scene(&mesh, &opts).with_context(|| match &args.input {
+    let building = || match &args.input {
         Some(p) => format!("{}: building the scene", p.display()),
         None => "building the scene".to_string(),
-    })?;
-    stages.setup = t.elapsed();
-    if scene.stats.behind_eye + scene.stats.nonfinite > 0 {
-        eprintln!(
-            "note: {} triangles behind the eye and {} with non-finite coordinates were dropped",
-            scene.stats.behind_eye, scene.stats.nonfinite
-        );
+    };
+    // A mesh too big for one scene, drawn as the picture alone: in chunks.
+    let plain_picture = args.trace.is_none() && args.components.is_none() && !args.plain;
+    if plain_picture && !in_mpi_job() {
+        if let Some(done) = stages.render_chunked(
+            &mesh,
+            &opts,
+            &render_opts,
+            (args.threads, args.chunk_triangles),
+            None,
+        ) {
+            let (fb, stats) = done.with_context(building)?;
+            note_dropped(&stats);
+            write_picture(&fb, &stats, &output, &mut stages, &args)?;
+            return Ok(0);
+        }
     }
+    let t = Instant::now();
+    let scene = build_scene(&mesh, &opts).with_context(building)?;
+    stages.setup = t.elapsed();
+    note_dropped(&scene.stats);
     let fb = match &args.trace {
         Some(trace_path) => {
             let traced = Traced {
@@ -319,16 +337,38 @@ pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
         #[cfg(not(feature = "mpi"))]
         None => stages.render(&scene, &render_opts, args.plain, args.threads),
     };
-    stages.write(&fb, &output, args.compression)?;
-    if args.stats {
-        eprintln!("{}", stages.report(&scene));
-    }
-    super::output::warn_if_empty(&fb, &scene, "");
-    eprintln!("wrote {}", output.display());
+    write_picture(&fb, &scene.stats, &output, &mut stages, &args)?;
     if let Some(dir) = &args.components {
         write_components(&mesh, &scene, &opts, &render_opts, dir, &args)?;
     }
     Ok(0)
+}
+
+/// The note on triangles the scene dropped (behind the eye, non-finite), when there are any.
+fn note_dropped(stats: &SceneStats) {
+    if stats.behind_eye + stats.nonfinite > 0 {
+        eprintln!(
+            "note: {} triangles behind the eye and {} with non-finite coordinates were dropped",
+            stats.behind_eye, stats.nonfinite
+        );
+    }
+}
+
+/// Writes the picture, then the `--stats` report, the empty-image warning and the `wrote` line.
+fn write_picture(
+    fb: &Framebuffer,
+    stats: &SceneStats,
+    output: &Path,
+    stages: &mut Stages,
+    args: &CourseArgs,
+) -> anyhow::Result<()> {
+    stages.write(fb, output, args.compression)?;
+    if args.stats {
+        eprintln!("{}", stages.report(stats));
+    }
+    super::output::warn_if_empty(fb, stats, "");
+    eprintln!("wrote {}", output.display());
+    Ok(())
 }
 
 /// What a trace needs: the mesh, its scene, the range and the format.

@@ -37,6 +37,11 @@ thread_local! {
     static JOB: RefCell<Option<Job>> = const { RefCell::new(None) };
 }
 
+/// Whether this process is a rank of an MPI job (the ranks share a picture by compositing).
+pub fn in_job() -> bool {
+    JOB.with(|j| j.borrow().is_some())
+}
+
 /// Keeps MPI initialised while alive; finalises it when dropped (before the process exits).
 pub struct Guard(#[allow(dead_code)] Option<mpi::environment::Universe>);
 

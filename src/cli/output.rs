@@ -10,7 +10,7 @@
 
 use anyhow::{bail, Context};
 use meshshot_core::io::image::ImageFormat;
-use meshshot_core::scene::Scene;
+use meshshot_core::scene::SceneStats;
 use meshshot_core::Framebuffer;
 use std::io::Read;
 use std::path::Path;
@@ -133,11 +133,10 @@ pub fn covered_pixels(fb: &Framebuffer) -> usize {
 }
 
 /// Warns on stderr when no pixel was covered, saying why as far as the scene knows.
-pub fn warn_if_empty(fb: &Framebuffer, scene: &Scene, camera_hint: &str) {
+pub fn warn_if_empty(fb: &Framebuffer, st: &SceneStats, camera_hint: &str) {
     if covered_pixels(fb) > 0 {
         return;
     }
-    let st = &scene.stats;
     let why = if st.input_triangles == 0 {
         "the mesh has no triangles".to_string()
     } else if st.behind_eye + st.nonfinite >= st.input_triangles {

@@ -2,17 +2,17 @@
 //! in, an image out.
 
 use super::output::{check_image_memory, check_image_output, warn_if_empty};
-use super::stages::Stages;
+use super::stages::{in_mpi_job, Stages};
 use anyhow::{bail, Context};
 use meshshot_core::api::{self, OverlayError, OverlaySpec};
 use meshshot_core::framing::{
     clamped_by, clamped_scalars, combine, dress_scene, input_color_sources, parse_vec3, prepare,
-    scalar_bar_source, scene_of_inputs, CameraSpec, EdgeStyle, FramingError, InputStyle, MapName,
-    PictureError, ProjectionKind, ViewPreset, ViewSpec,
+    prepare_view, scalar_bar_source, scene_of_inputs, CameraSpec, EdgeStyle, FramingError,
+    InputStyle, MapName, PictureError, ProjectionKind, ViewPreset, ViewSpec,
 };
 use meshshot_core::io::image::PngCompression;
 use meshshot_core::overlay::{BarPosition, Overlay};
-use meshshot_core::scene::{build_scene, ShadingMode};
+use meshshot_core::scene::{build_scene, SceneStats, ShadingMode};
 use meshshot_core::shade::LightingPreset;
 use meshshot_core::text::{Color, Size};
 use std::path::PathBuf;
@@ -295,6 +295,11 @@ pub struct RenderArgs {
     /// Worker threads (0 = all cores).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    /// Meshes of more triangles than this (or of more than half as many points) are built and
+    /// drawn that many triangles at a time, in chunks merged into the same picture: memory
+    /// beyond the mesh stays that of one chunk (about 100 bytes a triangle). 0: one scene.
+    #[arg(long, value_name = "N", default_value_t = meshshot_core::chunked::ChunkLimits::default().triangles)]
+    pub chunk_triangles: usize,
     /// Render on the plain (specification) path.
     #[arg(long)]
     pub plain: bool,
@@ -387,18 +392,49 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
     };
     stages.read = t.elapsed();
     let t = Instant::now();
-    let prepared = prepare(&mesh, &spec).map_err(with_hint)?;
-    let mut scene = build_scene(&prepared.mesh, &prepared.scene).with_context(|| {
+    let building = || {
         let names: Vec<String> = args.input.iter().map(|p| p.display().to_string()).collect();
         if names.is_empty() {
             "building the scene".to_string()
         } else {
             format!("{}: building the scene", names.join(", "))
         }
-    })?;
+    };
+    let bar = || scalar_bar_source(&mesh, &spec).map_err(with_hint);
+    // A mesh too big for one scene, drawn without edges or translucency by one process: in
+    // chunks, the orthographic map applied to each chunk rather than to a copy of the mesh.
+    #[cfg(feature = "mpi")]
+    let whole_file = share.is_none();
+    #[cfg(not(feature = "mpi"))]
+    let whole_file = true;
+    if whole_file && spec.edges.is_none() && spec.opacity >= 1.0 && !args.plain && !in_mpi_job() {
+        let view = prepare_view(&mesh, &spec).map_err(with_hint)?;
+        let ortho = view.ortho;
+        let map = |m: &mut meshshot_core::Mesh| {
+            if let Some(o) = &ortho {
+                o.apply(m)
+            }
+        };
+        stages.setup = t.elapsed();
+        let chunked = stages.render_chunked(
+            &mesh,
+            &view.scene,
+            &view.render,
+            (args.threads, args.chunk_triangles),
+            Some(&map),
+        );
+        if let Some(done) = chunked {
+            let (fb, stats) = done.with_context(building)?;
+            write_out(&args, &spec, &fb, &stats, stages, bar)?;
+            warn_clamped(&mesh, &spec)?;
+            eprintln!("wrote {}", args.output.display());
+            return Ok(0);
+        }
+    }
+    let prepared = prepare(&mesh, &spec).map_err(with_hint)?;
+    let mut scene = build_scene(&prepared.mesh, &prepared.scene).with_context(building)?;
     dress_scene(&mut scene, &prepared.mesh, &spec);
     stages.setup = t.elapsed();
-    let bar = || scalar_bar_source(&mesh, &spec).map_err(with_hint);
     #[cfg(feature = "mpi")]
     let share = share.as_ref();
     #[cfg(not(feature = "mpi"))]
@@ -406,15 +442,21 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
     if !finish(&args, &spec, &scene, &prepared.render, stages, bar, share)? {
         return Ok(0); // another rank of an MPI job: rank 0 writes the image
     }
-    if let Some((n, lo, hi)) = clamped_scalars(&mesh, &spec).map_err(with_hint)? {
+    warn_clamped(&mesh, &spec)?;
+    eprintln!("wrote {}", args.output.display());
+    Ok(0)
+}
+
+/// The warning on point scalars the colour map clamped, when there are any.
+fn warn_clamped(mesh: &meshshot_core::Mesh, spec: &ViewSpec) -> anyhow::Result<()> {
+    if let Some((n, lo, hi)) = clamped_scalars(mesh, spec).map_err(with_hint)? {
         if n > 0 {
             eprintln!(
                 "warning: {n} point scalars outside the colour map's range [{lo}, {hi}] were clamped"
             );
         }
     }
-    eprintln!("wrote {}", args.output.display());
-    Ok(0)
+    Ok(())
 }
 
 /// `render` with `--input`s: every input (the positional ones with the shared options, then
@@ -481,8 +523,6 @@ fn finish(
     bar: impl FnOnce() -> anyhow::Result<Option<(String, meshshot_core::color_map::ColorMap)>>,
     share: Option<&Share>,
 ) -> anyhow::Result<bool> {
-    let ssaa = args.picture.ssaa;
-    let transparent = args.view.background == Background::Transparent;
     #[cfg(feature = "mpi")]
     let Some(fb) = super::distributed::render_stage_of(
         &mut stages,
@@ -501,12 +541,28 @@ fn finish(
         let _: Option<&Share> = share;
         stages.render(scene, render, args.plain, args.threads)
     };
+    write_out(args, spec, &fb, &scene.stats, stages, bar)?;
+    Ok(true)
+}
+
+/// Writes the picture of `fb` (finished: downsampled, transparent, with its overlay, as the
+/// options ask), then the `--stats` report and the empty-image warning.
+fn write_out(
+    args: &RenderArgs,
+    spec: &ViewSpec,
+    fb: &meshshot_core::Framebuffer,
+    stats: &SceneStats,
+    mut stages: Stages,
+    bar: impl FnOnce() -> anyhow::Result<Option<(String, meshshot_core::color_map::ColorMap)>>,
+) -> anyhow::Result<()> {
+    let ssaa = args.picture.ssaa;
+    let transparent = args.view.background == Background::Transparent;
     let overlay = overlay_for(&args.picture, spec, bar)?;
     if ssaa == 1 && !transparent && overlay.is_empty() {
-        stages.write(&fb, &args.output, args.compression)?;
+        stages.write(fb, &args.output, args.compression)?;
     } else {
         let t = Instant::now();
-        let mut picture = meshshot_core::postprocess::finish(&fb, ssaa, transparent);
+        let mut picture = meshshot_core::postprocess::finish(fb, ssaa, transparent);
         meshshot_core::overlay::draw(&mut picture, &overlay);
         stages.encode = t.elapsed();
         let t = Instant::now();
@@ -514,10 +570,10 @@ fn finish(
         stages.write = t.elapsed();
     }
     if args.stats {
-        eprintln!("{}", stages.report(scene));
+        eprintln!("{}", stages.report(stats));
     }
-    warn_if_empty(&fb, scene, " (see --camera)");
-    Ok(true)
+    warn_if_empty(fb, stats, " (see --camera)");
+    Ok(())
 }
 
 /// Where this rank's share of an MPI job sits (nothing without the `mpi` feature).

@@ -1,6 +1,7 @@
 //! Timed rendering for the CLI: a scene and the path in, the framebuffer and a `--stats` line
 //! (time per stage, triangles culled, fragments tested and kept) out.
 
+use meshshot_core::chunked::{plan, render_parts, ChunkLimits, MapChunk};
 use meshshot_core::io::atomic::write_atomic;
 use meshshot_core::io::image::{
     encode_png_rows, encode_pnm, ImageFormat, PngCompression, PngRows, RgbImage, RowOrder,
@@ -8,8 +9,9 @@ use meshshot_core::io::image::{
 use meshshot_core::render::{
     render_plain, FastStats, RenderOptions, Renderer, RendererConfig, Simd,
 };
-use meshshot_core::scene::Scene;
+use meshshot_core::scene::{Scene, SceneError, SceneOptions, SceneStats};
 use meshshot_core::Framebuffer;
+use meshshot_core::Mesh;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -22,13 +24,66 @@ pub struct Stages {
     pub encode: Duration,
     pub write: Duration,
     pub fast: Option<FastStats>,
+    /// Chunks the picture was drawn in (0: one scene).
+    pub chunks: usize,
 }
 
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
 }
 
+/// True when this process is a rank of an MPI job: its ranks share a picture by compositing,
+/// not by chunks.
+pub fn in_mpi_job() -> bool {
+    #[cfg(feature = "mpi")]
+    return super::distributed::in_job();
+    #[cfg(not(feature = "mpi"))]
+    false
+}
+
+/// The fast path's renderer with `threads` workers; a pool that does not start renders on this
+/// thread (the same bytes).
+fn renderer(threads: usize) -> Renderer {
+    Renderer::new(RendererConfig {
+        threads,
+        ..RendererConfig::default()
+    })
+    .unwrap_or_else(|_| Renderer::single_threaded(Simd::Auto))
+}
+
 impl Stages {
+    /// For a mesh too big for one scene (see `meshshot_core::chunked`): its picture built and
+    /// drawn in chunks of `chunk_triangles` on the fast path (0: one scene; each chunk's mesh
+    /// mapped by `map` first, when given),
+    /// timing the scene builds as setup and the rest as the render; `None` when one scene is to
+    /// be built instead.
+    pub fn render_chunked(
+        &mut self,
+        mesh: &Mesh,
+        opts: &SceneOptions,
+        render: &RenderOptions,
+        (threads, chunk_triangles): (usize, usize),
+        map: Option<MapChunk>,
+    ) -> Option<Result<(Framebuffer, SceneStats), SceneError>> {
+        if chunk_triangles == 0 {
+            return None;
+        }
+        let limits = ChunkLimits {
+            triangles: chunk_triangles,
+            points: chunk_triangles.div_ceil(2),
+        };
+        let parts = plan(mesh, opts, limits)?;
+        let t = Instant::now();
+        let done = render_parts(mesh, opts, render, &renderer(threads), &parts, map).map(|c| {
+            self.setup += c.build;
+            self.render = t.elapsed().saturating_sub(c.build);
+            self.fast = Some(c.fast);
+            self.chunks = c.parts;
+            (c.framebuffer, c.scene_stats)
+        });
+        Some(done)
+    }
+
     /// Renders on the plain path or the fast path with `threads` workers, timing it.
     pub fn render(
         &mut self,
@@ -42,11 +97,7 @@ impl Stages {
             render_plain(scene, opts)
         } else {
             // A pool that does not start renders on this thread (the same bytes).
-            let renderer = Renderer::new(RendererConfig {
-                threads,
-                ..RendererConfig::default()
-            })
-            .unwrap_or_else(|_| Renderer::single_threaded(Simd::Auto));
+            let renderer = renderer(threads);
             let mut fb = Framebuffer::new(0, 0);
             self.fast = Some(renderer.render(scene, opts, &mut fb));
             fb
@@ -93,13 +144,16 @@ impl Stages {
     }
 
     /// The `--stats` report: one line of stage times, one of counts.
-    pub fn report(&self, scene: &Scene) -> String {
+    pub fn report(&self, scene: &SceneStats) -> String {
         let mut s = format!(
             "stats: read {:.1} ms, setup {:.1} ms, render {:.1} ms",
             ms(self.read),
             ms(self.setup),
             ms(self.render)
         );
+        if self.chunks > 0 {
+            s.push_str(&format!(" (in {} chunks)", self.chunks));
+        }
         if let Some(f) = &self.fast {
             s.push_str(&format!(
                 " (binning {:.1} ms; raster {:.1} ms and shade {:.1} ms busy over {} threads, bands of {} rows)",
@@ -117,7 +171,7 @@ impl Stages {
         ));
         s.push_str(&format!(
             "stats: {} triangles in the mesh, {} behind the eye, {} non-finite",
-            scene.stats.input_triangles, scene.stats.behind_eye, scene.stats.nonfinite
+            scene.input_triangles, scene.behind_eye, scene.nonfinite
         ));
         if let Some(f) = &self.fast {
             s.push_str(&format!(
