@@ -3,6 +3,7 @@
 //! in, the course's image out. Front ends parse their own arguments and print their own errors;
 //! everything between is here, so that the same options give the same bytes everywhere.
 
+use crate::chunked::{ChunkLimits, ChunkedRender};
 use crate::color_map::ColorMap;
 use crate::course::{self, Edition};
 use crate::dataset::DataSet;
@@ -68,6 +69,45 @@ pub fn view_scene(mesh: &Mesh, spec: &ViewSpec) -> Result<(Scene, RenderOptions)
     let mut scene = build_scene(&prepared.mesh, &prepared.scene).map_err(ApiError::Scene)?;
     crate::framing::dress_scene(&mut scene, &prepared.mesh, spec);
     Ok((scene, prepared.render))
+}
+
+/// A general render of `mesh` drawn in chunks ([`crate::chunked`]) on the fast path with
+/// `threads` workers: the picture [`view_scene`] and the fast path give, byte for byte, in the
+/// memory of one chunk beyond the mesh (an orthographic view maps each chunk, not a copy of the
+/// mesh). `None` when one scene is to be built instead: the mesh fits `limits`, or its scene
+/// carries what a chunk cannot (edges, translucency; see [`crate::chunked::plan`]).
+pub fn view_in_chunks(
+    mesh: &Mesh,
+    spec: &ViewSpec,
+    threads: usize,
+    limits: ChunkLimits,
+) -> Option<Result<ChunkedRender, ApiError>> {
+    if spec.edges.is_some() || spec.opacity < 1.0 {
+        return None;
+    }
+    let view = match crate::framing::prepare_view(mesh, spec) {
+        Ok(v) => v,
+        Err(e) => return Some(Err(e.into())),
+    };
+    let parts = crate::chunked::plan(mesh, &view.scene, limits)?;
+    let ortho = view.ortho;
+    let map = |m: &mut Mesh| {
+        if let Some(o) = &ortho {
+            o.apply(m)
+        }
+    };
+    let renderer = crate::render::renderer_for(threads);
+    Some(
+        crate::chunked::render_parts(
+            mesh,
+            &view.scene,
+            &view.render,
+            &renderer,
+            &parts,
+            Some(&map),
+        )
+        .map_err(ApiError::Scene),
+    )
 }
 
 /// A general render of `mesh` as `meshshot render` makes it, on the chosen path: the image, top

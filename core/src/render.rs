@@ -30,19 +30,22 @@ pub enum RenderPath {
 pub fn render(scene: &DeviceScene, opts: &RenderOptions, path: RenderPath) -> Framebuffer {
     match path {
         RenderPath::Plain => render_plain(scene, opts),
-        RenderPath::Fast { threads } => {
-            let threads = if threads == rayon::current_num_threads() {
-                0
-            } else {
-                threads
-            };
-            let config = RendererConfig {
-                threads,
-                ..RendererConfig::default()
-            };
-            let renderer =
-                Renderer::new(config).unwrap_or_else(|_| Renderer::single_threaded(config.simd));
-            renderer.render_new(scene, opts)
-        }
+        RenderPath::Fast { threads } => renderer_for(threads).render_new(scene, opts),
     }
+}
+
+/// The fast path's renderer with `threads` workers, as [`render`] makes it: a count equal to
+/// the current rayon pool's renders in that pool, and when a pool of the asked size cannot be
+/// started the calling thread renders alone (the same bytes).
+pub fn renderer_for(threads: usize) -> Renderer {
+    let threads = if threads == rayon::current_num_threads() {
+        0
+    } else {
+        threads
+    };
+    let config = RendererConfig {
+        threads,
+        ..RendererConfig::default()
+    };
+    Renderer::new(config).unwrap_or_else(|_| Renderer::single_threaded(config.simd))
 }

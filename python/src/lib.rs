@@ -8,6 +8,7 @@
 //! read and rendered.
 
 use meshshot_core::api::{self, ApiError, CourseProject, CourseSpec, OverlayError, OverlaySpec};
+use meshshot_core::chunked::ChunkLimits;
 use meshshot_core::course::Edition;
 use meshshot_core::dataset::{CellType, Cells, DataSet, DataSetKind};
 use meshshot_core::framing::{
@@ -1264,9 +1265,24 @@ fn _render<'py>(
             None => Arc::new(api::demo_mesh(resolution)?),
         };
         let t1 = Instant::now();
-        let (scene, render_opts) = api::view_scene(&mesh, &spec)?;
-        let t2 = Instant::now();
-        let fb = render(&scene, &render_opts, path);
+        // A mesh too big for one scene is drawn in chunks (the same bytes, less memory).
+        let chunked = match path {
+            RenderPath::Fast { threads } => {
+                api::view_in_chunks(&mesh, &spec, threads, ChunkLimits::default())
+            }
+            RenderPath::Plain => None,
+        };
+        let (fb, scene_stats, t2) = match chunked {
+            Some(done) => {
+                let done = done?;
+                (done.framebuffer, done.scene_stats, t1 + done.build)
+            }
+            None => {
+                let (scene, render_opts) = api::view_scene(&mesh, &spec)?;
+                let t2 = Instant::now();
+                (render(&scene, &render_opts, path), scene.stats, t2)
+            }
+        };
         let t3 = Instant::now();
         let covered = fb.depth.iter().filter(|&&d| d != -1.0).count();
         // As `meshshot render`: the plain image, or the finished picture (filtered down by
@@ -1286,9 +1302,9 @@ fn _render<'py>(
         let stats = (
             [ms(t0, t1), ms(t1, t2), ms(t2, t3)],
             [
-                scene.stats.input_triangles,
-                scene.stats.behind_eye,
-                scene.stats.nonfinite,
+                scene_stats.input_triangles,
+                scene_stats.behind_eye,
+                scene_stats.nonfinite,
                 covered,
             ],
             vec![meshshot_core::framing::clamped_scalars(&mesh, &spec)?],

@@ -2,12 +2,13 @@
 //! (plus traces and component images on request) out.
 
 use super::output::{check_file_folder, check_image_output, make_output_folder};
-use super::stages::{in_mpi_job, Stages};
+use super::stages::{chunk_limits, in_mpi_job, Stages};
 use anyhow::{bail, Context};
 use clap::ValueEnum;
+use meshshot_core::chunked;
 use meshshot_core::course::{self, Edition};
 use meshshot_core::io::image::{write_framebuffer, PngCompression};
-use meshshot_core::render::{render, RenderOptions, RenderPath};
+use meshshot_core::render::{render, renderer_for, RenderOptions, RenderPath};
 use meshshot_core::scene::{build_scene, SceneOptions, SceneStats, ShadingMode};
 use meshshot_core::shade::ShadeTerm;
 use meshshot_core::trace::TraceFormat;
@@ -266,19 +267,16 @@ pub fn run(args: CourseArgs) -> anyhow::Result<i32> {
     };
     // A mesh too big for one scene, drawn as the picture alone: in chunks.
     let plain_picture = args.trace.is_none() && args.components.is_none() && !args.plain;
-    if plain_picture && !in_mpi_job() {
-        if let Some(done) = stages.render_chunked(
-            &mesh,
-            &opts,
-            &render_opts,
-            (args.threads, args.chunk_triangles),
-            None,
-        ) {
-            let (fb, stats) = done.with_context(building)?;
-            note_dropped(&stats);
-            write_picture(&fb, &stats, &output, &mut stages, &args)?;
-            return Ok(0);
-        }
+    let chunks = chunk_limits(args.chunk_triangles).filter(|_| plain_picture && !in_mpi_job());
+    if let Some(parts) = chunks.and_then(|limits| chunked::plan(&mesh, &opts, limits)) {
+        let t = Instant::now();
+        let renderer = renderer_for(args.threads);
+        let done = chunked::render_parts(&mesh, &opts, &render_opts, &renderer, &parts, None)
+            .with_context(building)?;
+        let (fb, stats) = stages.chunked(done, t.elapsed());
+        note_dropped(&stats);
+        write_picture(&fb, &stats, &output, &mut stages, &args)?;
+        return Ok(0);
     }
     let t = Instant::now();
     let scene = build_scene(&mesh, &opts).with_context(building)?;

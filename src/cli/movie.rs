@@ -338,7 +338,7 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         let spec0 = spec_of(0);
         note_fixed_camera(&spec0, args.quiet);
         // Fail on a bad option before starting the workers.
-        prepare(&mesh, &spec0).map_err(with_hint)?;
+        meshshot_core::framing::prepare_view(&mesh, &spec0).map_err(with_hint)?;
         let finish = FrameFinish {
             ssaa,
             transparent,

@@ -2,13 +2,13 @@
 //! in, an image out.
 
 use super::output::{check_image_memory, check_image_output, warn_if_empty};
-use super::stages::{in_mpi_job, Stages};
+use super::stages::{chunk_limits, in_mpi_job, Stages};
 use anyhow::{bail, Context};
 use meshshot_core::api::{self, OverlayError, OverlaySpec};
 use meshshot_core::framing::{
     clamped_by, clamped_scalars, combine, dress_scene, input_color_sources, parse_vec3, prepare,
-    prepare_view, scalar_bar_source, scene_of_inputs, CameraSpec, EdgeStyle, FramingError,
-    InputStyle, MapName, PictureError, ProjectionKind, ViewPreset, ViewSpec,
+    scalar_bar_source, scene_of_inputs, CameraSpec, EdgeStyle, FramingError, InputStyle, MapName,
+    PictureError, ProjectionKind, ViewPreset, ViewSpec,
 };
 use meshshot_core::io::image::PngCompression;
 use meshshot_core::overlay::{BarPosition, Overlay};
@@ -401,35 +401,27 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
         }
     };
     let bar = || scalar_bar_source(&mesh, &spec).map_err(with_hint);
-    // A mesh too big for one scene, drawn without edges or translucency by one process: in
-    // chunks, the orthographic map applied to each chunk rather than to a copy of the mesh.
+    // A mesh too big for one scene, drawn by one process: in chunks, when its scene carries
+    // nothing a chunk cannot (edges, translucency).
     #[cfg(feature = "mpi")]
     let whole_file = share.is_none();
     #[cfg(not(feature = "mpi"))]
     let whole_file = true;
-    if whole_file && spec.edges.is_none() && spec.opacity >= 1.0 && !args.plain && !in_mpi_job() {
-        let view = prepare_view(&mesh, &spec).map_err(with_hint)?;
-        let ortho = view.ortho;
-        let map = |m: &mut meshshot_core::Mesh| {
-            if let Some(o) = &ortho {
-                o.apply(m)
-            }
-        };
-        stages.setup = t.elapsed();
-        let chunked = stages.render_chunked(
-            &mesh,
-            &view.scene,
-            &view.render,
-            (args.threads, args.chunk_triangles),
-            Some(&map),
-        );
-        if let Some(done) = chunked {
-            let (fb, stats) = done.with_context(building)?;
-            write_out(&args, &spec, &fb, &stats, stages, bar)?;
-            warn_clamped(&mesh, &spec)?;
-            eprintln!("wrote {}", args.output.display());
-            return Ok(0);
-        }
+    let chunks = chunk_limits(args.chunk_triangles).filter(|_| whole_file && !args.plain);
+    let chunked = chunks
+        .filter(|_| !in_mpi_job())
+        .and_then(|limits| api::view_in_chunks(&mesh, &spec, args.threads, limits));
+    if let Some(done) = chunked {
+        let done = done.map_err(|e| match e {
+            api::ApiError::Framing(e) => with_hint(e),
+            api::ApiError::Scene(e) => anyhow::Error::new(e).context(building()),
+            e => anyhow::Error::new(e),
+        })?;
+        let (fb, stats) = stages.chunked(done, t.elapsed());
+        write_out(&args, &spec, &fb, &stats, stages, bar)?;
+        warn_clamped(&mesh, &spec)?;
+        eprintln!("wrote {}", args.output.display());
+        return Ok(0);
     }
     let prepared = prepare(&mesh, &spec).map_err(with_hint)?;
     let mut scene = build_scene(&prepared.mesh, &prepared.scene).with_context(building)?;

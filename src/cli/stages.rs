@@ -1,17 +1,14 @@
 //! Timed rendering for the CLI: a scene and the path in, the framebuffer and a `--stats` line
 //! (time per stage, triangles culled, fragments tested and kept) out.
 
-use meshshot_core::chunked::{plan, render_parts, ChunkLimits, MapChunk};
+use meshshot_core::chunked::{ChunkLimits, ChunkedRender};
 use meshshot_core::io::atomic::write_atomic;
 use meshshot_core::io::image::{
     encode_png_rows, encode_pnm, ImageFormat, PngCompression, PngRows, RgbImage, RowOrder,
 };
-use meshshot_core::render::{
-    render_plain, FastStats, RenderOptions, Renderer, RendererConfig, Simd,
-};
-use meshshot_core::scene::{Scene, SceneError, SceneOptions, SceneStats};
+use meshshot_core::render::{render_plain, renderer_for, FastStats, RenderOptions};
+use meshshot_core::scene::{Scene, SceneStats};
 use meshshot_core::Framebuffer;
-use meshshot_core::Mesh;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -32,6 +29,15 @@ fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
 }
 
+/// The chunks of `--chunk-triangles N`: N triangles on at most N/2 points (a closed surface has
+/// about twice as many triangles as points); `None` for 0 (one scene).
+pub fn chunk_limits(chunk_triangles: usize) -> Option<ChunkLimits> {
+    (chunk_triangles > 0).then(|| ChunkLimits {
+        triangles: chunk_triangles,
+        points: chunk_triangles.div_ceil(2),
+    })
+}
+
 /// True when this process is a rank of an MPI job: its ranks share a picture by compositing,
 /// not by chunks.
 pub fn in_mpi_job() -> bool {
@@ -41,47 +47,15 @@ pub fn in_mpi_job() -> bool {
     false
 }
 
-/// The fast path's renderer with `threads` workers; a pool that does not start renders on this
-/// thread (the same bytes).
-fn renderer(threads: usize) -> Renderer {
-    Renderer::new(RendererConfig {
-        threads,
-        ..RendererConfig::default()
-    })
-    .unwrap_or_else(|_| Renderer::single_threaded(Simd::Auto))
-}
-
 impl Stages {
-    /// For a mesh too big for one scene (see `meshshot_core::chunked`): its picture built and
-    /// drawn in chunks of `chunk_triangles` on the fast path (0: one scene; each chunk's mesh
-    /// mapped by `map` first, when given),
-    /// timing the scene builds as setup and the rest as the render; `None` when one scene is to
-    /// be built instead.
-    pub fn render_chunked(
-        &mut self,
-        mesh: &Mesh,
-        opts: &SceneOptions,
-        render: &RenderOptions,
-        (threads, chunk_triangles): (usize, usize),
-        map: Option<MapChunk>,
-    ) -> Option<Result<(Framebuffer, SceneStats), SceneError>> {
-        if chunk_triangles == 0 {
-            return None;
-        }
-        let limits = ChunkLimits {
-            triangles: chunk_triangles,
-            points: chunk_triangles.div_ceil(2),
-        };
-        let parts = plan(mesh, opts, limits)?;
-        let t = Instant::now();
-        let done = render_parts(mesh, opts, render, &renderer(threads), &parts, map).map(|c| {
-            self.setup += c.build;
-            self.render = t.elapsed().saturating_sub(c.build);
-            self.fast = Some(c.fast);
-            self.chunks = c.parts;
-            (c.framebuffer, c.scene_stats)
-        });
-        Some(done)
+    /// Records a render drawn in chunks (see `meshshot_core::chunked`) that took `elapsed`: its
+    /// scene builds as setup, the rest as the render. Returns its picture and scene counts.
+    pub fn chunked(&mut self, done: ChunkedRender, elapsed: Duration) -> (Framebuffer, SceneStats) {
+        self.setup += done.build;
+        self.render = elapsed.saturating_sub(done.build);
+        self.fast = Some(done.fast);
+        self.chunks = done.parts;
+        (done.framebuffer, done.scene_stats)
     }
 
     /// Renders on the plain path or the fast path with `threads` workers, timing it.
@@ -97,7 +71,7 @@ impl Stages {
             render_plain(scene, opts)
         } else {
             // A pool that does not start renders on this thread (the same bytes).
-            let renderer = renderer(threads);
+            let renderer = renderer_for(threads);
             let mut fb = Framebuffer::new(0, 0);
             self.fast = Some(renderer.render(scene, opts, &mut fb));
             fb
