@@ -83,3 +83,45 @@ fn one_scene_when_asked_or_when_a_chunk_cannot_draw_it() {
     let out = ok(&[&base[..], &edges[..], &[s(&tmp("edges.png"))]].concat());
     assert!(!stderr(&out).contains("chunks)"), "{}", stderr(&out));
 }
+
+#[test]
+fn movie_frames_in_chunks_are_the_one_scene_frames() {
+    let input = mesh("torus");
+    for extra in [
+        &[][..],
+        &["--ssaa", "2", "--projection", "orthographic"][..],
+    ] {
+        let dirs = [tmp_dir("movie-chunked"), tmp_dir("movie-one")];
+        for (dir, chunk) in dirs.iter().zip(["1500", "0"]) {
+            let mut args = vec![
+                "movie",
+                s(&input),
+                "-q",
+                "--frames",
+                "5",
+                "--size",
+                "120x90",
+                "--chunk-triangles",
+                chunk,
+                "-o",
+                s(dir),
+            ];
+            args.extend_from_slice(extra);
+            ok(&args);
+        }
+        let names = |d: &std::path::Path| {
+            let mut v: Vec<_> = std::fs::read_dir(d)
+                .unwrap()
+                .map(|e| e.unwrap().file_name())
+                .collect();
+            v.sort();
+            v
+        };
+        let frames = names(&dirs[0]);
+        assert_eq!(frames.len(), 5);
+        assert_eq!(frames, names(&dirs[1]));
+        for f in &frames {
+            same_files(&dirs[0].join(f), &dirs[1].join(f));
+        }
+    }
+}

@@ -1007,7 +1007,7 @@ struct FrameMaker<'a, F> {
 
 impl<F, E> FrameMaker<'_, F>
 where
-    F: Fn(i64, &mut Scene) -> Result<RenderOptions, E> + Sync,
+    F: Fn(i64, &mut Scene) -> Result<FrameScene, E> + Sync,
     E: Into<BoxError>,
 {
     fn make(&self, frame: i64) -> Result<Option<Payload>, MovieError> {
@@ -1026,26 +1026,37 @@ where
 
     fn make_with(&self, frame: i64, kit: &mut FrameKit) -> Result<Option<Payload>, MovieError> {
         let t = Instant::now();
-        let render_opts =
-            (self.frame_scene)(frame, &mut kit.scene).map_err(|e| MovieError::Scene {
-                frame,
-                source: e.into(),
-            })?;
+        let made = (self.frame_scene)(frame, &mut kit.scene).map_err(|e| MovieError::Scene {
+            frame,
+            source: e.into(),
+        })?;
         let t_scene = t.elapsed();
-        if !self.finish.is_identity() {
-            // Finishing reads the depth (coverage for transparency): a full framebuffer, kept
-            // in the kit too.
-            let mut fb = std::mem::replace(&mut kit.fb, crate::Framebuffer::new(0, 0));
-            kit.renderer.render(&kit.scene, &render_opts, &mut fb);
-            let t_render = t.elapsed() - t_scene;
-            let made = self.make_finished(frame, &fb, t, t_scene, t_render);
-            kit.fb = fb;
-            return made;
-        }
-        kit.renderer
-            .render_rgb(&kit.scene, &render_opts, &mut kit.rgb);
-        let t_render = t.elapsed() - t_scene;
-        let (width, height) = (kit.scene.width, kit.scene.height);
+        let (width, height, t_scene, t_render) = match made {
+            FrameScene::Drawn(fb) => {
+                // Built and drawn in one call: counted as the render.
+                if !self.finish.is_identity() {
+                    return self.make_finished(frame, &fb, t, Duration::ZERO, t_scene);
+                }
+                kit.rgb = fb.rgb;
+                (fb.width, fb.height, Duration::ZERO, t_scene)
+            }
+            FrameScene::Built(render_opts) if !self.finish.is_identity() => {
+                // Finishing reads the depth (coverage for transparency): a full framebuffer,
+                // kept in the kit too.
+                let mut fb = std::mem::replace(&mut kit.fb, crate::Framebuffer::new(0, 0));
+                kit.renderer.render(&kit.scene, &render_opts, &mut fb);
+                let t_render = t.elapsed() - t_scene;
+                let made = self.make_finished(frame, &fb, t, t_scene, t_render);
+                kit.fb = fb;
+                return made;
+            }
+            FrameScene::Built(render_opts) => {
+                kit.renderer
+                    .render_rgb(&kit.scene, &render_opts, &mut kit.rgb);
+                let t_render = t.elapsed() - t_scene;
+                (kit.scene.width, kit.scene.height, t_scene, t_render)
+            }
+        };
         self.timers.width.store(width, Ordering::Relaxed);
         self.timers.height.store(height, Ordering::Relaxed);
         let rows = PngRows {
@@ -1167,11 +1178,29 @@ where
     F: Fn(i64, &mut Scene) -> Result<RenderOptions, E> + Sync,
     E: Into<BoxError>,
 {
-    run_movie_finished(job, &FrameFinish::default(), frame_scene, progress)
+    let built = |i, scene: &mut Scene| frame_scene(i, scene).map(FrameScene::Built);
+    run_movie_finished(job, &FrameFinish::default(), built, progress)
+}
+
+/// What a frame function of [`run_movie_finished`] gives for its frame.
+#[derive(Debug, Clone)]
+pub enum FrameScene {
+    /// The frame's scene was built into the worker's scene: these are its render options.
+    Built(RenderOptions),
+    /// The frame is drawn already (e.g. in chunks, [`crate::api::view_in_chunks`], for a mesh
+    /// too big for one scene per worker): its framebuffer, at the scenes' size.
+    Drawn(crate::Framebuffer),
+}
+
+impl From<RenderOptions> for FrameScene {
+    fn from(opts: RenderOptions) -> FrameScene {
+        FrameScene::Built(opts)
+    }
 }
 
 /// [`run_movie_reusing`] with every frame finished by `finish` (supersampling, transparency,
-/// overlay; see the module docs): `frame_scene` gives scenes at `finish.ssaa` times the
+/// overlay; see the module docs), and frame functions that may draw their frame themselves
+/// ([`FrameScene`]): `frame_scene` gives scenes (or frames) at `finish.ssaa` times the
 /// picture's size.
 pub fn run_movie_finished<F, E>(
     job: &MovieJob,
@@ -1180,7 +1209,7 @@ pub fn run_movie_finished<F, E>(
     progress: &dyn Progress,
 ) -> Result<MovieReport, MovieError>
 where
-    F: Fn(i64, &mut Scene) -> Result<RenderOptions, E> + Sync,
+    F: Fn(i64, &mut Scene) -> Result<FrameScene, E> + Sync,
     E: Into<BoxError>,
 {
     let t0 = Instant::now();
@@ -1258,7 +1287,7 @@ struct Work<'a, F> {
 
 impl<F, E> Work<'_, F>
 where
-    F: Fn(i64, &mut Scene) -> Result<RenderOptions, E> + Sync,
+    F: Fn(i64, &mut Scene) -> Result<FrameScene, E> + Sync,
     E: Into<BoxError>,
 {
     /// Sequences and discard: each worker finishes its frames itself. No writer time.
@@ -1424,7 +1453,7 @@ impl OrderedWriter {
         ssaa: usize,
     ) -> Result<Self, MovieError>
     where
-        F: Fn(i64, &mut Scene) -> Result<RenderOptions, E> + Sync,
+        F: Fn(i64, &mut Scene) -> Result<FrameScene, E> + Sync,
         E: Into<BoxError>,
     {
         match &job.sink {
@@ -1441,13 +1470,17 @@ impl OrderedWriter {
                 })
             }
             Sink::Ffmpeg { path, bin, fps } => {
-                // The frame size, from the first frame's scene.
+                // The frame size, from the first frame's scene (or frame).
                 let mut scene = Scene::default();
-                frame_scene(job.first, &mut scene).map_err(|e| MovieError::Scene {
+                let made = frame_scene(job.first, &mut scene).map_err(|e| MovieError::Scene {
                     frame: job.first,
                     source: e.into(),
                 })?;
-                let (width, height) = (scene.width / ssaa, scene.height / ssaa);
+                let (width, height) = match made {
+                    FrameScene::Built(_) => (scene.width, scene.height),
+                    FrameScene::Drawn(fb) => (fb.width, fb.height),
+                };
+                let (width, height) = (width / ssaa, height / ssaa);
                 drop(scene);
                 FfmpegWriter::start(path, bin, *fps, width, height, job.first)
                     .map(OrderedWriter::Ffmpeg)

@@ -7,6 +7,7 @@ use crate::cli::inputs::{styled_inputs, InputArg};
 use crate::cli::render::{
     overlay_for, picture_error, with_hint, Background, PictureArgs, ViewArgs,
 };
+use crate::cli::stages::chunk_limits;
 use anyhow::bail;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use meshshot_core::course::{self, Edition};
@@ -16,8 +17,8 @@ use meshshot_core::framing::{
 };
 use meshshot_core::io::image::PngCompression;
 use meshshot_core::movie::{
-    run_movie_finished, run_movie_reusing, FrameFinish, FramePattern, FrameRate, MovieError,
-    MovieJob, MovieReport, NoProgress, Progress, Shard, Sink,
+    run_movie_finished, run_movie_reusing, FrameFinish, FramePattern, FrameRate, FrameScene,
+    MovieError, MovieJob, MovieReport, NoProgress, Progress, Shard, Sink,
 };
 use meshshot_core::render::RenderOptions;
 use meshshot_core::scene::build_scene_into;
@@ -129,6 +130,11 @@ pub struct MovieArgs {
     /// Worker threads, one frame each (0 = all cores).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    /// Meshes of more triangles than this (or of more than half as many points) are built and
+    /// drawn that many triangles at a time, each frame in chunks merged into the same picture:
+    /// each worker's memory beyond the mesh stays that of one chunk. 0: one scene a frame.
+    #[arg(long, value_name = "N", default_value_t = meshshot_core::chunked::ChunkLimits::default().triangles)]
+    pub chunk_triangles: usize,
     /// No progress and no summary.
     #[arg(short, long)]
     pub quiet: bool,
@@ -349,12 +355,18 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
         run_movie_finished(
             &job,
             &finish,
-            |i, scene| -> anyhow::Result<_> {
+            |i, scene| -> anyhow::Result<FrameScene> {
                 let spec = spec_of(i);
+                // A mesh too big for one scene a worker: the frame drawn in chunks.
+                let chunked = chunk_limits(args.chunk_triangles)
+                    .and_then(|limits| meshshot_core::api::view_in_chunks(&mesh, &spec, 1, limits));
+                if let Some(done) = chunked {
+                    return Ok(FrameScene::Drawn(done?.framebuffer));
+                }
                 let prepared = prepare(&mesh, &spec)?;
                 build_scene_into(scene, &prepared.mesh, &prepared.scene)?;
                 meshshot_core::framing::dress_scene(scene, &prepared.mesh, &spec);
-                Ok(prepared.render)
+                Ok(prepared.render.into())
             },
             progress.as_ref(),
         )
@@ -396,7 +408,7 @@ pub fn run(args: MovieArgs) -> anyhow::Result<i32> {
                 let (built, render) =
                     scene_of_inputs(&inputs_of(&spec), &spec).map_err(picture_error)?;
                 *scene = built;
-                Ok(render)
+                Ok(render.into())
             },
             progress.as_ref(),
         )
