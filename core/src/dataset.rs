@@ -6,7 +6,7 @@
 //! POLYDATA: vertices, lines, polygons, strips), because input order decides depth ties.
 
 use crate::mesh::DataArray;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, TryReserveError};
 
 /// A VTK cell type code (`vtkCellType.h`); unknown codes are kept and reported, not drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -123,60 +123,358 @@ impl CellType {
     }
 }
 
-/// Explicit cells: cell `c` has type `types[c]` and points
-/// `connectivity[offsets[c]..offsets[c + 1]]` (so `offsets.len() == types.len() + 1`, `offsets[0] == 0`).
-#[derive(Debug, Clone, PartialEq, Default)]
+/// Explicit cells, in file order: cell `c` has type [`Cells::cell_type`]`(c)` and the point ids
+/// [`Cells::cell`]`(c)`.
+///
+/// Stored compactly while every cell has one type and one size (the common case: a list of
+/// triangles costs 12 bytes a cell, with no type byte and no offset per cell), and as types +
+/// offsets + connectivity once a cell of another type or size is pushed. Which form a list
+/// takes changes nothing a reader of it sees ([`Cells::uniform`] tells).
+#[derive(Debug, Clone, Default)]
 pub struct Cells {
-    /// The type of each cell, in file order.
-    pub types: Vec<CellType>,
-    /// Where each cell's point ids start in `connectivity`, plus one final entry for the end
-    /// (non-decreasing, last == `connectivity.len()`).
-    pub offsets: Vec<usize>,
-    /// Every cell's point ids (indices into [`DataSet::points`]; readers check the range, a set
-    /// built by hand may not), cell after cell.
-    pub connectivity: Vec<u32>,
+    layout: Layout,
     /// The faces of each `POLYHEDRON` cell, by cell index: each face a list of point ids.
     pub polyhedron_faces: BTreeMap<usize, Vec<Vec<u32>>>,
 }
 
+/// How [`Cells`] holds its cells.
+#[derive(Debug, Clone)]
+enum Layout {
+    /// No cell yet; room asked for by [`Cells::try_reserve`], as triples (so that a list of
+    /// triangles uses it as it is, and any other list as the flat ids it converts to for free).
+    Empty(Vec<[u32; 3]>),
+    /// Every cell has type `ty` and three points.
+    Threes { ty: CellType, cells: Vec<[u32; 3]> },
+    /// Every cell has type `ty` and `size` points (not three): cell `c` is
+    /// `ids[c * size..(c + 1) * size]`; `len` counts the cells (`size` may be 0).
+    Uniform {
+        ty: CellType,
+        size: usize,
+        len: usize,
+        ids: Vec<u32>,
+    },
+    /// Any types and sizes: cell `c` is `ids[offsets[c]..offsets[c + 1]]`
+    /// (`offsets.len() == types.len() + 1`, `offsets[0] == 0`, non-decreasing).
+    Mixed {
+        types: Vec<CellType>,
+        offsets: Vec<usize>,
+        ids: Vec<u32>,
+    },
+}
+
+impl Default for Layout {
+    fn default() -> Layout {
+        Layout::Empty(Vec::new())
+    }
+}
+
+/// Equal when they hold the same cells (types, point ids, polyhedron faces), whichever form.
+impl PartialEq for Cells {
+    fn eq(&self, other: &Cells) -> bool {
+        self.len() == other.len()
+            && self.polyhedron_faces == other.polyhedron_faces
+            && (0..self.len())
+                .all(|c| self.cell_type(c) == other.cell_type(c) && self.cell(c) == other.cell(c))
+    }
+}
+
 impl Cells {
-    /// No cells (`offsets == [0]`).
+    /// No cells.
     pub fn new() -> Cells {
+        Cells::default()
+    }
+
+    /// Cells that are all `TRIANGLE`s, from their corners (moved, not copied).
+    pub fn from_triangles(triangles: Vec<[u32; 3]>) -> Cells {
         Cells {
-            offsets: vec![0],
-            ..Cells::default()
+            layout: Layout::Threes {
+                ty: CellType::TRIANGLE,
+                cells: triangles,
+            },
+            polyhedron_faces: BTreeMap::new(),
         }
     }
 
     /// Number of cells.
     pub fn len(&self) -> usize {
-        self.types.len()
+        match &self.layout {
+            Layout::Empty(_) => 0,
+            Layout::Threes { cells, .. } => cells.len(),
+            Layout::Uniform { len, .. } => *len,
+            Layout::Mixed { types, .. } => types.len(),
+        }
     }
 
     /// True when there are no cells.
     pub fn is_empty(&self) -> bool {
-        self.types.is_empty()
+        self.len() == 0
+    }
+
+    /// `Some((type, points per cell))` while every cell (and there is at least one) has that
+    /// type and size: the compact form. `None` for no cells or mixed ones.
+    pub fn uniform(&self) -> Option<(CellType, usize)> {
+        match &self.layout {
+            Layout::Threes { ty, cells } if !cells.is_empty() => Some((*ty, 3)),
+            Layout::Uniform { ty, size, len, .. } if *len > 0 => Some((*ty, *size)),
+            _ => None,
+        }
+    }
+
+    /// Room for `cells` more cells of `ids` more point ids in all, or the allocator's refusal
+    /// (for lists whose size comes from a file: an error, never an abort).
+    pub fn try_reserve(&mut self, cells: usize, ids: usize) -> Result<(), TryReserveError> {
+        match &mut self.layout {
+            Layout::Empty(room) => room.try_reserve_exact(cells.max(ids.div_ceil(3))),
+            Layout::Threes { cells: v, .. } => v.try_reserve_exact(cells.max(ids.div_ceil(3))),
+            Layout::Uniform { ids: v, .. } => v.try_reserve_exact(ids),
+            Layout::Mixed {
+                types,
+                offsets,
+                ids: v,
+            } => {
+                types.try_reserve_exact(cells)?;
+                offsets.try_reserve_exact(cells)?;
+                v.try_reserve_exact(ids)
+            }
+        }
     }
 
     /// Appends one cell.
+    ///
+    /// # Panics
+    /// When memory runs out (as `Vec::push`); readers use [`Cells::try_push`].
     pub fn push(&mut self, ty: CellType, points: &[u32]) {
-        if self.offsets.is_empty() {
-            self.offsets.push(0);
+        if let Err(e) = self.try_push(ty, points) {
+            panic!("Cells::push: {e}");
         }
-        self.types.push(ty);
-        self.connectivity.extend_from_slice(points);
-        self.offsets.push(self.connectivity.len());
+    }
+
+    /// Appends one cell, or returns the allocator's refusal (nothing appended then). A cell of
+    /// another type or size than a compact list's turns the list into the mixed form.
+    pub fn try_push(&mut self, ty: CellType, points: &[u32]) -> Result<(), TryReserveError> {
+        let n = points.len();
+        if let Layout::Empty(room) = &mut self.layout {
+            let room = std::mem::take(room);
+            self.layout = if n == 3 {
+                Layout::Threes { ty, cells: room }
+            } else {
+                Layout::Uniform {
+                    ty,
+                    size: n,
+                    len: 0,
+                    ids: room.into_flattened(),
+                }
+            };
+        }
+        let same = match &self.layout {
+            Layout::Threes { ty: t, .. } => *t == ty && n == 3,
+            Layout::Uniform { ty: t, size, .. } => *t == ty && *size == n,
+            _ => true,
+        };
+        if !same {
+            self.make_mixed()?;
+        }
+        match &mut self.layout {
+            Layout::Empty(_) => unreachable!("set above"),
+            Layout::Threes { cells, .. } => {
+                cells.try_reserve(1)?;
+                cells.push([points[0], points[1], points[2]]);
+            }
+            Layout::Uniform { len, ids, .. } => {
+                ids.try_reserve(n)?;
+                ids.extend_from_slice(points);
+                *len += 1;
+            }
+            Layout::Mixed {
+                types,
+                offsets,
+                ids,
+            } => {
+                types.try_reserve(1)?;
+                offsets.try_reserve(1)?;
+                ids.try_reserve(n)?;
+                types.push(ty);
+                ids.extend_from_slice(points);
+                offsets.push(ids.len());
+            }
+        }
+        Ok(())
+    }
+
+    /// Turns a compact list into the mixed form (types and offsets written out; the point ids
+    /// move, they are not copied). On an allocation failure nothing changes.
+    fn make_mixed(&mut self) -> Result<(), TryReserveError> {
+        let (ty, size, len, cap) = match &self.layout {
+            Layout::Empty(_) | Layout::Mixed { .. } => return Ok(()),
+            Layout::Threes { ty, cells } => (*ty, 3, cells.len(), cells.capacity()),
+            Layout::Uniform { ty, size, len, ids } => {
+                (*ty, *size, *len, (ids.capacity() / size.max(&1)).max(*len))
+            }
+        };
+        let mut types = Vec::new();
+        types.try_reserve_exact(cap.max(len + 1))?;
+        let mut offsets = Vec::new();
+        offsets.try_reserve_exact(cap.max(len + 1) + 1)?;
+        types.resize(len, ty);
+        offsets.extend((0..=len).map(|c| c * size));
+        let ids = match std::mem::take(&mut self.layout) {
+            Layout::Threes { cells, .. } => cells.into_flattened(),
+            Layout::Uniform { ids, .. } => ids,
+            _ => unreachable!("matched above"),
+        };
+        self.layout = Layout::Mixed {
+            types,
+            offsets,
+            ids,
+        };
+        Ok(())
+    }
+
+    /// Appends every cell of `other` (and its polyhedron faces) after these. An empty list
+    /// takes `other` as it is (moved, not copied); otherwise `other`'s ids are copied once and
+    /// `other` is dropped right after. On an allocation failure `self` may have turned mixed
+    /// but holds the same cells.
+    pub fn try_append(&mut self, other: Cells) -> Result<(), TryReserveError> {
+        if other.is_empty() {
+            return Ok(());
+        }
+        let base = self.len();
+        if base == 0 {
+            let faces = std::mem::take(&mut self.polyhedron_faces);
+            *self = other;
+            self.polyhedron_faces.extend(faces);
+            return Ok(());
+        }
+        let Cells {
+            layout,
+            polyhedron_faces,
+        } = other;
+        match (&mut self.layout, layout) {
+            (Layout::Threes { ty, cells }, Layout::Threes { ty: t, cells: more }) if *ty == t => {
+                cells.try_reserve_exact(more.len())?;
+                cells.extend_from_slice(&more);
+            }
+            (
+                Layout::Uniform { ty, size, len, ids },
+                Layout::Uniform {
+                    ty: t,
+                    size: s,
+                    len: l,
+                    ids: more,
+                },
+            ) if *ty == t && *size == s => {
+                ids.try_reserve_exact(more.len())?;
+                ids.extend_from_slice(&more);
+                *len += l;
+            }
+            (_, layout) => {
+                let other = Cells {
+                    layout,
+                    polyhedron_faces: BTreeMap::new(),
+                };
+                self.make_mixed()?;
+                let Layout::Mixed {
+                    types,
+                    offsets,
+                    ids,
+                } = &mut self.layout
+                else {
+                    unreachable!("made mixed above");
+                };
+                let n = other.len();
+                let more = other.connectivity();
+                types.try_reserve_exact(n)?;
+                offsets.try_reserve_exact(n)?;
+                ids.try_reserve_exact(more.len())?;
+                let start = ids.len();
+                ids.extend_from_slice(more);
+                for c in 0..n {
+                    types.push(other.cell_type(c));
+                    offsets.push(start + other.offset(c + 1));
+                }
+            }
+        }
+        self.polyhedron_faces
+            .extend(polyhedron_faces.into_iter().map(|(c, f)| (base + c, f)));
+        Ok(())
+    }
+
+    /// The type of cell `c` (`c < len()`).
+    pub fn cell_type(&self, c: usize) -> CellType {
+        match &self.layout {
+            Layout::Empty(_) => panic!("cell {c} of an empty cell list"),
+            Layout::Threes { ty, cells } => {
+                assert!(c < cells.len(), "cell {c} of {}", cells.len());
+                *ty
+            }
+            Layout::Uniform { ty, len, .. } => {
+                assert!(c < *len, "cell {c} of {len}");
+                *ty
+            }
+            Layout::Mixed { types, .. } => types[c],
+        }
+    }
+
+    /// Every cell's type, in order.
+    pub fn types(&self) -> impl ExactSizeIterator<Item = CellType> + '_ {
+        (0..self.len()).map(|c| self.cell_type(c))
     }
 
     /// The point ids of cell `c`.
     pub fn cell(&self, c: usize) -> &[u32] {
-        &self.connectivity[self.offsets[c]..self.offsets[c + 1]]
+        match &self.layout {
+            Layout::Empty(_) => panic!("cell {c} of an empty cell list"),
+            Layout::Threes { cells, .. } => &cells[c],
+            Layout::Uniform { size, len, ids, .. } => {
+                assert!(c < *len, "cell {c} of {len}");
+                &ids[c * size..(c + 1) * size]
+            }
+            Layout::Mixed { offsets, ids, .. } => &ids[offsets[c]..offsets[c + 1]],
+        }
+    }
+
+    /// Where cell `c`'s point ids start in [`Cells::connectivity`] (`c <= len()`: `offset(len())`
+    /// is the end).
+    pub fn offset(&self, c: usize) -> usize {
+        match &self.layout {
+            Layout::Empty(_) => 0,
+            Layout::Threes { .. } => 3 * c,
+            Layout::Uniform { size, .. } => c * size,
+            Layout::Mixed { offsets, .. } => offsets[c],
+        }
+    }
+
+    /// Every cell's point ids, cell after cell (indices into [`DataSet::points`]; readers check
+    /// the range, a set built by hand may not).
+    pub fn connectivity(&self) -> &[u32] {
+        match &self.layout {
+            Layout::Empty(_) => &[],
+            Layout::Threes { cells, .. } => cells.as_flattened(),
+            Layout::Uniform { ids, .. } | Layout::Mixed { ids, .. } => ids,
+        }
+    }
+
+    /// The triangles themselves when every cell is a `TRIANGLE` (moved out, not copied: what
+    /// the geometry stage draws as it is); the cells back otherwise.
+    #[allow(clippy::result_large_err)] // the cells given back are the caller's own
+    pub fn into_triangles(self) -> Result<Vec<[u32; 3]>, Cells> {
+        match self.layout {
+            Layout::Threes { ty, cells }
+                if ty == CellType::TRIANGLE && self.polyhedron_faces.is_empty() =>
+            {
+                Ok(cells)
+            }
+            layout => Err(Cells { layout, ..self }),
+        }
     }
 
     /// How many cells of each type, in type order.
     pub fn count_by_type(&self) -> Vec<(CellType, usize)> {
+        if let Some((ty, _)) = self.uniform() {
+            return vec![(ty, self.len())];
+        }
         let mut m: BTreeMap<CellType, usize> = BTreeMap::new();
-        for &t in &self.types {
+        for t in self.types() {
             *m.entry(t).or_default() += 1;
         }
         m.into_iter().collect()

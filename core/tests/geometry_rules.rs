@@ -230,8 +230,9 @@ fn kuhn_tetra(n: usize) -> DataSet {
     }
     let id = |i: usize, j: usize, k: usize| (i + m * (j + m * k)) as u32;
     let mut cells = Cells::new();
-    cells.types.reserve(6 * n * n * n);
-    cells.connectivity.reserve(24 * n * n * n);
+    cells
+        .try_reserve(6 * n * n * n, 24 * n * n * n)
+        .expect("room for the cells");
     let perms = [
         [0, 1, 2],
         [0, 2, 1],

@@ -261,7 +261,7 @@ fn our_faces(set: &DataSet) -> Vec<Listed> {
     let classes = volume::classify_faces(set);
     let mut out = Vec::new();
     for c in 0..set.cells.len() {
-        let ty = set.cells.types[c];
+        let ty = set.cells.cell_type(c);
         let pts = set.cells.cell(c).to_vec();
         match volume::cell_faces(set, c) {
             volume::Volume::Faces(f) => {

@@ -159,7 +159,7 @@ fn read_one(p: &Path) -> DataSet {
 /// Our cells of the given types, as point lists.
 fn cells_of(set: &DataSet, types: &[CellType]) -> Vec<Vec<u32>> {
     (0..set.cells.len())
-        .filter(|&c| types.contains(&set.cells.types[c]))
+        .filter(|&c| types.contains(&set.cells.cell_type(c)))
         .map(|c| set.cells.cell(c).to_vec())
         .collect()
 }
@@ -189,7 +189,7 @@ fn readers_give_what_vtk_readers_give() {
             set.cells.count_by_type()
         );
         // Cell types follow the corner counts.
-        for (c, &t) in set.cells.types.iter().enumerate() {
+        for (c, t) in set.cells.types().enumerate() {
             let k = set.cells.cell(c).len();
             let want = match t {
                 CellType::TRIANGLE | CellType::POLYGON => {

@@ -226,14 +226,15 @@ fn differences(got: &DataSet, want: &Expected) -> Vec<String> {
                 }
             })
             .collect();
-        let types: Vec<u8> = got.cells.types.iter().map(|t| t.0).collect();
+        let types: Vec<u8> = got.cells.types().map(|t| t.0).collect();
         if types != want_types {
             d.push(format!("cell types {types:?} vs VTK's {want_types:?}"));
         }
-        if got.cells.offsets != want.offsets {
+        let offsets: Vec<usize> = (0..=got.cells.len()).map(|c| got.cells.offset(c)).collect();
+        if offsets != want.offsets {
             d.push("cell offsets differ".into());
         }
-        if got.cells.connectivity != want.conn {
+        if got.cells.connectivity() != want.conn {
             d.push("connectivity differs".into());
         }
         if got.cells.polyhedron_faces != want.faces {
@@ -643,7 +644,10 @@ fn nesting_without_end_is_refused() {
     let sets = read_datasets(&d.join("n35.vtm")).unwrap();
     assert_eq!(sets.len(), 1);
     assert_eq!(sets[0].block_name, "b0");
-    assert_eq!(sets[0].cells.types, vec![CellType::TRIANGLE]);
+    assert_eq!(
+        sets[0].cells.types().collect::<Vec<_>>(),
+        [CellType::TRIANGLE]
+    );
 }
 
 #[test]

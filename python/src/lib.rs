@@ -520,9 +520,7 @@ fn reserve(py: Python<'_>, w: &Where<'_>, cells: &mut Cells, n: usize, ids: usiz
             format!("{}: cells: {n} cells cannot be allocated", w.name),
         )
     };
-    cells.types.try_reserve(n).map_err(fail)?;
-    cells.offsets.try_reserve(n).map_err(fail)?;
-    cells.connectivity.try_reserve(ids).map_err(fail)?;
+    cells.try_reserve(n, ids).map_err(fail)?;
     Ok(())
 }
 

@@ -354,7 +354,7 @@ impl<'a> Builder<'a> {
             return;
         }
         let cell = c as u32;
-        let ty = set.cells.types[c];
+        let ty = set.cells.cell_type(c);
         match volume::cell_faces(set, c) {
             Volume::Faces(faces) => match volume::face_table(ty) {
                 Some((_, 4)) => {

@@ -218,7 +218,7 @@ pub(crate) fn primitives_of(set: &DataSet) -> Primitives {
     let cells = &set.cells;
     let points = &set.points;
     let n_points = points.len();
-    let has_volume = cells.types.iter().any(|&t| volume::is_volume(t));
+    let has_volume = cells.types().any(volume::is_volume);
     let classes = if has_volume {
         volume::classify_faces(set)
     } else {
@@ -234,7 +234,7 @@ pub(crate) fn primitives_of(set: &DataSet) -> Primitives {
             continue;
         }
         let cell = c as u32;
-        let ty = cells.types[c];
+        let ty = cells.cell_type(c);
         if cell_primitives(points, ty, pts, cell, &mut out) {
             continue;
         }
@@ -268,14 +268,50 @@ fn drop_nonfinite(points: &[[f64; 3]], prims: &mut Primitives) {
     prims.triangle_cells.truncate(kept);
 }
 
+/// The primitives of a set whose cells are all `TRIANGLE`s with their points in range: the
+/// cells' own triangle list, moved (not copied), each triangle its own cell — what
+/// [`primitives_of`] makes of such a set, without a second copy of its largest array.
+/// `None` (the set untouched) for any other set.
+fn triangles_as_they_are(set: &mut DataSet) -> Option<Primitives> {
+    let n_points = set.points.len();
+    if set.kind.is_structured()
+        || set.cells.uniform() != Some((CellType::TRIANGLE, 3))
+        || !set.cells.polyhedron_faces.is_empty()
+        || set.cells.len() > u32::MAX as usize
+        || set
+            .cells
+            .connectivity()
+            .iter()
+            .any(|&p| p as usize >= n_points)
+    {
+        return None;
+    }
+    let triangles = match std::mem::take(&mut set.cells).into_triangles() {
+        Ok(t) => t,
+        Err(cells) => {
+            set.cells = cells;
+            return None;
+        }
+    };
+    Some(Primitives {
+        triangle_cells: (0..triangles.len() as u32).collect(),
+        triangles,
+        ..Primitives::default()
+    })
+}
+
 /// The drawable mesh of one data set.
-pub fn mesh_of(set: DataSet) -> Mesh {
-    let mut prims = primitives_of(&set);
+pub fn mesh_of(mut set: DataSet) -> Mesh {
+    let cell_types = set.cells.count_by_type();
+    let mut prims = match triangles_as_they_are(&mut set) {
+        Some(prims) => prims,
+        None => primitives_of(&set),
+    };
     drop_nonfinite(&set.points, &mut prims);
     let source = SourceSummary {
         dataset_kind: set.kind,
         blocks: 1,
-        cell_types: set.cells.count_by_type(),
+        cell_types,
     };
     Mesh {
         format: set.format,

@@ -181,7 +181,7 @@ pub enum Volume<'a> {
 
 /// The faces of cell `c` of `set` (its point ids are known to be in range).
 pub fn cell_faces(set: &DataSet, c: usize) -> Volume<'_> {
-    let ty = set.cells.types[c];
+    let ty = set.cells.cell_type(c);
     let pts = set.cells.cell(c);
     if ty == CellType::POLYHEDRON {
         let n = set.points.len();

@@ -128,6 +128,8 @@ struct State {
     /// For each connectivity entry, the normal its face corner names (NONE: none, or not a face).
     corner_normals: Vec<u32>,
     any_corner_normal: bool,
+    /// The corners of the statement being read (a scratch list).
+    corners: Vec<u32>,
     /// The largest 1-based point index used before that point was defined, and its line.
     forward: Option<(usize, usize)>,
 }
@@ -252,7 +254,8 @@ fn statement(st: &mut State, line: &[u8], line_no: usize, name: &str) -> Result<
         }
         b"vt" => st.texcoords += 1,
         b"f" | b"l" | b"p" => {
-            let first = st.cells.connectivity.len();
+            let first = st.cells.connectivity().len();
+            st.corners.clear();
             let mut count = 0usize;
             for t in w {
                 let mut parts = t.split(|&c| c == b'/');
@@ -328,7 +331,7 @@ fn statement(st: &mut State, line: &[u8], line_no: usize, name: &str) -> Result<
                     }
                     nrm = k as u32;
                 }
-                st.cells.connectivity.push(v as u32);
+                st.corners.push(v as u32);
                 if kw == b"f" && nrm != NONE {
                     st.any_corner_normal = true;
                 }
@@ -350,8 +353,9 @@ fn statement(st: &mut State, line: &[u8], line_no: usize, name: &str) -> Result<
                 (_, 1) => CellType::VERTEX,
                 _ => CellType::POLY_VERTEX,
             };
-            st.cells.types.push(ty);
-            st.cells.offsets.push(st.cells.connectivity.len());
+            st.cells
+                .try_push(ty, &st.corners)
+                .map_err(|e| err(format!("not enough memory for the cells: {e}")))?;
         }
         _ if IGNORED.contains(&kw) => {}
         _ => {
@@ -413,12 +417,13 @@ fn point_normals(st: &State) -> Option<Vec<f64>> {
     const WITHOUT: u32 = u32::MAX - 1;
     let mut per_point = vec![UNSEEN; st.points.len()];
     let bits = |k: u32| st.normals[k as usize].map(f32::to_bits);
-    for (c, &ty) in st.cells.types.iter().enumerate() {
+    let ids = st.cells.connectivity();
+    for (c, ty) in st.cells.types().enumerate() {
         if ty != CellType::TRIANGLE && ty != CellType::POLYGON {
             continue;
         }
-        for k in st.cells.offsets[c]..st.cells.offsets[c + 1] {
-            let p = st.cells.connectivity[k] as usize;
+        for k in st.cells.offset(c)..st.cells.offset(c + 1) {
+            let p = ids[k] as usize;
             let nk = st.corner_normals.get(k).copied().unwrap_or(NONE);
             let nk = if nk == NONE { WITHOUT } else { nk };
             let cur = per_point[p];
@@ -524,7 +529,7 @@ mod tests {
         );
         assert_eq!(s.points.len(), 4);
         assert_eq!(
-            s.cells.types,
+            s.cells.types().collect::<Vec<_>>(),
             vec![
                 CellType::TRIANGLE,
                 CellType::TRIANGLE,

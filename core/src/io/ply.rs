@@ -326,6 +326,20 @@ trait Values: Sized {
     }
 }
 
+/// A face's cell type: three corners a triangle, any other number a polygon.
+fn face_type(n: usize) -> CellType {
+    if n == 3 {
+        CellType::TRIANGLE
+    } else {
+        CellType::POLYGON
+    }
+}
+
+/// The message for a cell list that memory cannot hold.
+fn no_room(count: usize, e: std::collections::TryReserveError) -> String {
+    format!("not enough memory for {count} cells: {e}")
+}
+
 /// Reads `count` faces whose only property is their index list onto `cells`; errors carry the
 /// face number.
 fn faces_generic<V: Values>(
@@ -336,16 +350,15 @@ fn faces_generic<V: Values>(
     limit: usize,
     cells: &mut Cells,
 ) -> Result<(), (usize, ValueError)> {
+    let mut buf = Vec::new();
     for i in 0..count {
-        let n = src
-            .index_list(count_ty, item, limit, &mut cells.connectivity)
+        buf.clear();
+        let at = src.location();
+        src.index_list(count_ty, item, limit, &mut buf)
             .map_err(|e| (i, e))?;
-        cells.types.push(if n == 3 {
-            CellType::TRIANGLE
-        } else {
-            CellType::POLYGON
-        });
-        cells.offsets.push(cells.connectivity.len());
+        cells
+            .try_push(face_type(buf.len()), &buf)
+            .map_err(|e| (i, (at, no_room(count, e))))?;
     }
     Ok(())
 }
@@ -497,7 +510,9 @@ impl<const BIG: bool> Values for Binary<'_, BIG> {
             return faces_generic(self, count_ty, item, count, limit, cells);
         }
         let b = self.b;
+        let mut buf: Vec<u32> = Vec::new();
         for i in 0..count {
+            buf.clear();
             let at = self.pos;
             let Some(&n) = b.get(at) else {
                 return Err((i, (Location::Byte(at), "unexpected end of file".into())));
@@ -533,15 +548,12 @@ impl<const BIG: bool> Values for Binary<'_, BIG> {
                         ),
                     ));
                 }
-                cells.connectivity.push(v as u32);
+                buf.push(v as u32);
             }
             self.pos = at + 1 + 4 * n;
-            cells.types.push(if n == 3 {
-                CellType::TRIANGLE
-            } else {
-                CellType::POLYGON
-            });
-            cells.offsets.push(cells.connectivity.len());
+            cells
+                .try_push(face_type(n), &buf)
+                .map_err(|e| (i, (Location::Byte(at), no_room(count, e))))?;
         }
         Ok(())
     }
@@ -965,14 +977,6 @@ fn read_body<V: Values>(h: &Header, mut src: V, name: &str) -> Result<DataSet, R
                     color_at = Some(arrays.len() - 1);
                 }
                 let first = cells.len();
-                cells
-                    .types
-                    .try_reserve_exact(el.count)
-                    .map_err(|e| alloc(e.to_string()))?;
-                cells
-                    .offsets
-                    .try_reserve_exact(el.count)
-                    .map_err(|e| alloc(e.to_string()))?;
                 if let (
                     [p @ Prop {
                         kind: PropKind::List { count, item },
@@ -986,8 +990,7 @@ fn read_body<V: Values>(h: &Header, mut src: V, name: &str) -> Result<DataSet, R
                     let (count, item) = (*count, *item);
                     let hint = (3 * el.count).min(src.remaining() / item.size().max(1));
                     cells
-                        .connectivity
-                        .try_reserve(hint)
+                        .try_reserve(el.count, hint)
                         .map_err(|e| alloc(e.to_string()))?;
                     src.index_faces(count, item, el.count, n_vertices, &mut cells)
                         .map_err(|(i, e)| {
@@ -1006,6 +1009,10 @@ fn read_body<V: Values>(h: &Header, mut src: V, name: &str) -> Result<DataSet, R
                         .try_reserve_exact(el.count * a.components)
                         .map_err(|e| alloc(e.to_string()))?;
                 }
+                cells
+                    .try_reserve(el.count, 0)
+                    .map_err(|e| alloc(e.to_string()))?;
+                let mut buf: Vec<u32> = Vec::new();
                 for i in 0..el.count {
                     let mut col = [0.0; 4];
                     for (p, d) in el.props.iter().zip(&dests) {
@@ -1019,15 +1026,13 @@ fn read_body<V: Values>(h: &Header, mut src: V, name: &str) -> Result<DataSet, R
                         };
                         match (*d, &p.kind) {
                             (Dest::FaceIndices, PropKind::List { count, item }) => {
-                                let n = src
-                                    .index_list(*count, *item, n_vertices, &mut cells.connectivity)
+                                let loc = src.location();
+                                buf.clear();
+                                src.index_list(*count, *item, n_vertices, &mut buf)
                                     .map_err(at)?;
-                                cells.types.push(if n == 3 {
-                                    CellType::TRIANGLE
-                                } else {
-                                    CellType::POLYGON
-                                });
-                                cells.offsets.push(cells.connectivity.len());
+                                cells
+                                    .try_push(face_type(buf.len()), &buf)
+                                    .map_err(|e| at((loc, no_room(el.count, e))))?;
                             }
                             (Dest::Color(k), PropKind::Scalar(t)) => {
                                 col[k] = src.value(*t).map_err(at)?
@@ -1068,16 +1073,7 @@ fn read_body<V: Values>(h: &Header, mut src: V, name: &str) -> Result<DataSet, R
                     });
                 }
                 cells
-                    .types
-                    .try_reserve_exact(el.count)
-                    .map_err(|e| alloc(e.to_string()))?;
-                cells
-                    .offsets
-                    .try_reserve_exact(el.count)
-                    .map_err(|e| alloc(e.to_string()))?;
-                cells
-                    .connectivity
-                    .try_reserve_exact(2 * el.count)
+                    .try_reserve(el.count, 2 * el.count)
                     .map_err(|e| alloc(e.to_string()))?;
                 for i in 0..el.count {
                     let mut ends = [0u32; 2];
@@ -1110,7 +1106,9 @@ fn read_body<V: Values>(h: &Header, mut src: V, name: &str) -> Result<DataSet, R
                             _ => skip(&mut src, &p.kind).map_err(at)?,
                         }
                     }
-                    cells.push(CellType::LINE, &ends);
+                    cells
+                        .try_push(CellType::LINE, &ends)
+                        .map_err(|e| alloc(e.to_string()))?;
                 }
             }
             _ => {
@@ -1402,8 +1400,11 @@ element face 2\nproperty list uchar int vertex_indices\nproperty int tag\nend_he
         let s = parse_ply(t, "t.ply").unwrap();
         assert_eq!(s.format, "PLY ascii 1.0");
         assert_eq!(s.points[3], [0.0, 1.0, 0.0]);
-        assert_eq!(s.cells.types, vec![CellType::TRIANGLE, CellType::POLYGON]);
-        assert_eq!(s.cells.connectivity, vec![0, 1, 2, 0, 1, 2, 3]);
+        assert_eq!(
+            s.cells.types().collect::<Vec<_>>(),
+            [CellType::TRIANGLE, CellType::POLYGON]
+        );
+        assert_eq!(s.cells.connectivity(), [0, 1, 2, 0, 1, 2, 3]);
         let rgb = s.point_arrays.iter().find(|a| a.name == "RGB").unwrap();
         assert_eq!(
             (rgb.kind, rgb.data_type, rgb.components),
@@ -1452,7 +1453,7 @@ property double z\nelement face 1\nproperty list uchar ushort vertex_indices\nen
         }
         let s = parse_ply(&t, "t.ply").unwrap();
         assert_eq!(s.points[0], [0.1, 0.0, 0.0]);
-        assert_eq!(s.cells.connectivity, vec![0, 1, 2]);
+        assert_eq!(s.cells.connectivity(), [0, 1, 2]);
         let n = t.len();
         t[n - 1] = 3;
         let e = parse_ply(&t, "t.ply").unwrap_err();

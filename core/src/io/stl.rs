@@ -18,7 +18,7 @@
 //! `n` in bytes 80..84 and its text does not parse as facets. A binary file whose count
 //! disagrees with its length is an error naming both.
 
-use crate::dataset::{CellType, Cells, DataSet};
+use crate::dataset::{Cells, DataSet};
 use crate::io::error::{Location, ReadError};
 use crate::math::{cross, normalize, sub};
 use crate::Mesh;
@@ -221,19 +221,20 @@ impl PointMerger {
 /// Triangles being collected: merged corners in, cells out (degenerate ones dropped).
 struct Builder {
     merger: PointMerger,
-    connectivity: Vec<u32>,
+    /// The triangles kept (moved as they are into the data set's cells).
+    triangles: Vec<[u32; 3]>,
 }
 
 impl Builder {
     fn new(triangles_hint: usize) -> Result<Builder, String> {
-        let mut connectivity = Vec::new();
-        connectivity
-            .try_reserve_exact(triangles_hint.saturating_mul(3))
+        let mut triangles = Vec::new();
+        triangles
+            .try_reserve_exact(triangles_hint)
             .map_err(|e| e.to_string())?;
         // A closed triangle mesh has about half as many points as triangles.
         Ok(Builder {
             merger: PointMerger::new(triangles_hint / 2)?,
-            connectivity,
+            triangles,
         })
     }
 
@@ -243,33 +244,17 @@ impl Builder {
         let b = self.merger.insert(c[1])?;
         let d = self.merger.insert(c[2])?;
         if a != b && a != d && b != d {
-            self.connectivity
-                .try_reserve(3)
-                .map_err(|e| e.to_string())?;
-            self.connectivity.extend_from_slice(&[a, b, d]);
+            self.triangles.try_reserve(1).map_err(|e| e.to_string())?;
+            self.triangles.push([a, b, d]);
         }
         Ok(())
     }
 
     fn finish(self, format: String, block_name: String) -> Result<DataSet, String> {
-        let n = self.connectivity.len() / 3;
-        let mut offsets = Vec::new();
-        offsets
-            .try_reserve_exact(n + 1)
-            .map_err(|e| e.to_string())?;
-        offsets.extend((0..=n).map(|i| 3 * i));
-        let mut types = Vec::new();
-        types.try_reserve_exact(n).map_err(|e| e.to_string())?;
-        types.resize(n, CellType::TRIANGLE);
         Ok(DataSet {
             format,
             points: self.merger.points,
-            cells: Cells {
-                types,
-                offsets,
-                connectivity: self.connectivity,
-                ..Cells::default()
-            },
+            cells: Cells::from_triangles(self.triangles),
             block_name,
             ..DataSet::default()
         })
@@ -674,8 +659,15 @@ mod tests {
                 [0.5, 0.5, 0.5]
             ]
         );
-        assert_eq!(s.cells.connectivity, vec![0, 1, 2, 0, 2, 4]);
-        assert_eq!(s.cells.offsets, vec![0, 3, 6]);
+        assert_eq!(s.cells.connectivity(), [0, 1, 2, 0, 2, 4]);
+        assert_eq!(
+            s.cells.uniform(),
+            Some((crate::dataset::CellType::TRIANGLE, 3))
+        );
+        assert_eq!(
+            (s.cells.len(), s.cells.offset(1), s.cells.offset(2)),
+            (2, 3, 6)
+        );
         assert_eq!(s.format, "STL binary");
     }
 

@@ -222,14 +222,18 @@ pub fn read_datasets(
         };
         crate::io::ReadError::invalid(&e.file, "triangles", loc, e.message)
     })?;
-    let mut cells = crate::dataset::Cells::new();
     let n = mesh.positions.len() / 3;
-    for i in 0..n as u32 {
-        cells.push(
-            crate::dataset::CellType::TRIANGLE,
-            &[3 * i, 3 * i + 1, 3 * i + 2],
-        );
-    }
+    let mut triangles = Vec::new();
+    triangles.try_reserve_exact(n).map_err(|e| {
+        crate::io::ReadError::invalid(
+            &name,
+            "triangles",
+            crate::io::Location::File,
+            format!("not enough memory for {n} triangles: {e}"),
+        )
+    })?;
+    triangles.extend((0..n as u32).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]));
+    let cells = crate::dataset::Cells::from_triangles(triangles);
     Ok(vec![crate::dataset::DataSet {
         format: mesh.format,
         points: mesh.positions,

@@ -47,6 +47,7 @@
 use crate::dataset::{CellType, DataSet, DataSetKind};
 use crate::mesh::{ArrayKind, DataArray, ScalarType};
 use crate::Mesh;
+use std::collections::TryReserveError;
 use std::path::Path;
 
 pub use crate::io::error::{Location, ReadError};
@@ -412,13 +413,26 @@ struct Builder {
     grid: crate::dataset::Cells,
     /// Cells of every kind (what CELL_DATA counts).
     total_cells: usize,
+    /// Where each list (grid, verts, lines, polys, strips) first came from: its section and
+    /// the start of its values, for an error in [`Builder::into_cells`].
+    starts: [Option<(&'static str, usize)>; 5],
     /// Largest index of cells read before POINTS: (value, section, block), checked at the end.
     deferred: Option<(u32, &'static str, Block, bool)>,
 }
 
+/// Why [`Builder::add`] refused a cell.
+enum AddError {
+    /// Value `k` of the cell's list is a point index not below the limit (or, in a polyhedron's
+    /// face stream, the value where the stream goes wrong).
+    Index(usize),
+    /// The list could not grow: no memory for it.
+    Memory(TryReserveError),
+}
+
 impl Builder {
-    /// Adds one cell; `Err(k)` when corner `k` is not below `limit`. Returns the largest index.
-    fn add(&mut self, shape: Shape, ty: u32, pts: &[u32], limit: u32) -> Result<u32, usize> {
+    /// Adds one cell; [`AddError::Index`]`(k)` when corner `k` is not below `limit`. Returns the
+    /// largest index.
+    fn add(&mut self, shape: Shape, ty: u32, pts: &[u32], limit: u32) -> Result<u32, AddError> {
         let ct = match shape {
             Shape::Vertices if pts.len() == 1 => CellType::VERTEX,
             Shape::Vertices => CellType::POLY_VERTEX,
@@ -433,7 +447,7 @@ impl Builder {
             return self.polyhedron(pts, limit);
         }
         if let Some(k) = pts.iter().position(|&v| v >= limit) {
-            return Err(k);
+            return Err(AddError::Index(k));
         }
         let list = match shape {
             Shape::Vertices => &mut self.verts,
@@ -442,28 +456,31 @@ impl Builder {
             Shape::Strips => &mut self.strips,
             Shape::Typed => &mut self.grid,
         };
-        list.push(ct, pts);
+        list.try_push(ct, pts).map_err(AddError::Memory)?;
         Ok(pts.iter().copied().max().unwrap_or(0))
     }
 
     /// A POLYHEDRON cell: its list is a face stream `nfaces, n0, ids.., n1, ids..`; the cell's
     /// points are the distinct ids in order of first use. A malformed stream is `Err(0)`-like:
     /// the position of the bad value.
-    fn polyhedron(&mut self, stream: &[u32], limit: u32) -> Result<u32, usize> {
-        let nfaces = *stream.first().ok_or(0usize)? as usize;
+    fn polyhedron(&mut self, stream: &[u32], limit: u32) -> Result<u32, AddError> {
+        let nfaces = *stream.first().ok_or(AddError::Index(0))? as usize;
         let mut faces = Vec::new();
         let mut i = 1;
         for _ in 0..nfaces {
-            let n = *stream.get(i).ok_or(i.min(stream.len().saturating_sub(1)))? as usize;
-            let ids = stream.get(i + 1..i + 1 + n).ok_or(i)?;
+            let n = *stream
+                .get(i)
+                .ok_or(AddError::Index(i.min(stream.len().saturating_sub(1))))?
+                as usize;
+            let ids = stream.get(i + 1..i + 1 + n).ok_or(AddError::Index(i))?;
             if let Some(k) = ids.iter().position(|&v| v >= limit) {
-                return Err(i + 1 + k);
+                return Err(AddError::Index(i + 1 + k));
             }
             faces.push(ids.to_vec());
             i += 1 + n;
         }
         if i != stream.len() {
-            return Err(i.min(stream.len().saturating_sub(1)));
+            return Err(AddError::Index(i.min(stream.len().saturating_sub(1))));
         }
         let mut pts: Vec<u32> = Vec::new();
         for f in &faces {
@@ -474,20 +491,25 @@ impl Builder {
             }
         }
         let c = self.grid.len();
-        self.grid.push(CellType::POLYHEDRON, &pts);
+        self.grid
+            .try_push(CellType::POLYHEDRON, &pts)
+            .map_err(AddError::Memory)?;
         self.grid.polyhedron_faces.insert(c, faces);
         Ok(pts.iter().copied().max().unwrap_or(0))
     }
 
-    /// Every cell in VTK's order.
-    fn into_cells(self) -> crate::dataset::Cells {
-        let mut out = self.grid;
-        for list in [self.verts, self.lines, self.polys, self.strips] {
-            for c in 0..list.len() {
-                out.push(list.types[c], list.cell(c));
-            }
+    /// Every cell in VTK's order. A file with one kind of list (the common case) has its list
+    /// moved as it is; several are appended one after the other, each dropped once copied (so
+    /// never two full copies of all cells). On no memory: the error's section and byte (the
+    /// start of the list that could not be appended).
+    fn into_cells(self) -> Result<crate::dataset::Cells, (TryReserveError, &'static str, usize)> {
+        let mut out = crate::dataset::Cells::new();
+        let lists = [self.grid, self.verts, self.lines, self.polys, self.strips];
+        for (list, start) in lists.into_iter().zip(self.starts) {
+            let (section, at) = start.unwrap_or(("CELLS", 0));
+            out.try_append(list).map_err(|e| (e, section, at))?;
         }
-        out
+        Ok(out)
     }
 }
 
@@ -968,6 +990,15 @@ impl<'a> Parser<'a> {
         )
     }
 
+    /// The error for a cell list that memory cannot hold, at the start of its values.
+    fn no_room(&self, section: &str, cells: &Cells, e: TryReserveError) -> VtkError {
+        self.err(
+            section,
+            self.value_pos(cells.block, 0),
+            format!("not enough memory for {} cells: {e}", cells.cells),
+        )
+    }
+
     /// Turns cells into triangles (`types` gives each cell's VTK type; `None`: all `shape`).
     /// `npts`: the number of points, when POINTS has been read (indices are checked here then,
     /// at the end otherwise).
@@ -981,6 +1012,14 @@ impl<'a> Parser<'a> {
         out: &mut Builder,
     ) -> R<()> {
         out.total_cells += cells.cells;
+        let which = match shape {
+            Shape::Typed => 0,
+            Shape::Vertices => 1,
+            Shape::Lines => 2,
+            Shape::Polygons => 3,
+            Shape::Strips => 4,
+        };
+        out.starts[which].get_or_insert((section, cells.block.start));
         let limit = npts.map_or(u32::MAX, |n| u32::try_from(n).unwrap_or(u32::MAX));
         let max = match (&cells.offsets, &cells.conn) {
             (Some(off), Conn::Decoded(conn)) => {
@@ -990,10 +1029,11 @@ impl<'a> Parser<'a> {
                     let pts = &conn[s..e];
                     match out.add(shape, types.map_or(0, |t| t[c]), pts, limit) {
                         Ok(m) => max = max.max(m),
-                        Err(k) => {
+                        Err(AddError::Index(k)) => {
                             let (b, sg) = (cells.block, cells.signed32);
                             return Err(self.index_err(section, b, s + k, pts[k], sg, npts));
                         }
+                        Err(AddError::Memory(e)) => return Err(self.no_room(section, cells, e)),
                     }
                 }
                 max
@@ -1051,18 +1091,8 @@ impl<'a> Parser<'a> {
             // Every cell's type, its end offset (after the list's leading 0: without the `+ 1`
             // the last push doubled a 160 MB offset list at 20M triangles) and 3 corners; a
             // list too large for the memory there is is an error, not an abort.
-            let polys = &mut out.polys;
-            let reserved = polys
-                .types
-                .try_reserve(cells.cells)
-                .and_then(|()| polys.offsets.try_reserve(cells.cells + 1))
-                .and_then(|()| polys.connectivity.try_reserve(3 * cells.cells));
-            if let Err(e) = reserved {
-                return Err(self.err(
-                    section,
-                    self.value_pos(cells.block, 0),
-                    format!("not enough memory for {} cells: {e}", cells.cells),
-                ));
+            if let Err(e) = out.polys.try_reserve(cells.cells, 3 * cells.cells) {
+                return Err(self.no_room(section, cells, e));
             }
         }
         let mut buf: Vec<u32> = Vec::new();
@@ -1107,13 +1137,16 @@ impl<'a> Parser<'a> {
                     ));
                 }
                 max = max.max(m);
-                out.polys.push(CellType::TRIANGLE, &t);
+                if let Err(e) = out.polys.try_push(CellType::TRIANGLE, &t) {
+                    return Err(self.no_room(section, cells, e));
+                }
             } else {
                 buf.clear();
                 buf.extend((i + 1..i + 1 + k).map(&get));
                 match out.add(shape, types.map_or(0, |t| t[c]), &buf, limit) {
                     Ok(m) => max = max.max(m),
-                    Err(j) => {
+                    Err(AddError::Memory(e)) => return Err(self.no_room(section, cells, e)),
+                    Err(AddError::Index(j)) => {
                         return Err(self.index_err(
                             section,
                             cells.block,
@@ -1752,7 +1785,13 @@ impl<'a> Parser<'a> {
             }
         }
 
-        st.set.cells = st.out.into_cells();
+        st.set.cells = st.out.into_cells().map_err(|(e, section, at)| {
+            self.err(
+                section,
+                at,
+                format!("not enough memory to gather the cells: {e}"),
+            )
+        })?;
         Ok(st.set)
     }
 

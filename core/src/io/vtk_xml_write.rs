@@ -366,7 +366,7 @@ mod tests {
             let sets = crate::io::vtk_xml::read_datasets(&bytes, Path::new("x.vtp")).unwrap();
             let s = &sets[0];
             assert_eq!(s.points, mesh.positions);
-            assert_eq!(s.cells.connectivity, vec![0, 1, 0, 1, 2]);
+            assert_eq!(s.cells.connectivity(), [0, 1, 0, 1, 2]);
             assert_eq!(s.point_arrays[0].name, "a<b");
             assert_eq!(s.point_arrays[0].data_type, ScalarType::F64); // 300 is not a u8
             assert_eq!(s.point_arrays[0].values, vec![1.0, 2.0, 300.0]);

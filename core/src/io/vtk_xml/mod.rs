@@ -522,18 +522,16 @@ impl<'a> FileReader<'a> {
                     return Err(self.at_el(&sec, piece, format!("{attr}=\"{n}\" but no <{tag}>")));
                 };
                 let (conn, offs) = self.conn_offsets(el, &sec, n, n_points)?;
+                let no_room = |e: std::collections::TryReserveError| {
+                    self.at_el(&sec, el, format!("not enough memory for {n} cells: {e}"))
+                };
+                let used = offs.last().copied().unwrap_or(0);
+                cells.try_reserve(n, used).map_err(no_room)?;
                 let mut start = 0;
                 for &end in &offs {
-                    cells.types.push(type_of(end - start));
+                    let pts = &conn[start..end];
+                    cells.try_push(type_of(pts.len()), pts).map_err(no_room)?;
                     start = end;
-                }
-                let base = cells.connectivity.len();
-                cells.offsets.extend(offs.iter().map(|&o| o + base));
-                if base == 0 {
-                    cells.connectivity = conn;
-                    cells.connectivity.truncate(start);
-                } else {
-                    cells.connectivity.extend_from_slice(&conn[..start]);
                 }
             }
         } else {
@@ -557,7 +555,10 @@ impl<'a> FileReader<'a> {
                         format!("{} cell types for {n} cells", t.values.len()),
                     ));
                 }
-                let mut types = Vec::with_capacity(n);
+                let mut types = Vec::new();
+                types.try_reserve_exact(n).map_err(|e| {
+                    self.at_el(&sec, el, format!("not enough memory for {n} cells: {e}"))
+                })?;
                 for (c, &v) in t.values.iter().enumerate() {
                     let Ok(ty) = u8::try_from(v) else {
                         return Err(self.invalid(
@@ -569,11 +570,17 @@ impl<'a> FileReader<'a> {
                     types.push(CellType(ty));
                 }
                 let used = offs.last().copied().unwrap_or(0);
-                cells.types = types;
-                cells.offsets.extend_from_slice(&offs);
-                cells.connectivity = conn;
-                cells.connectivity.truncate(used);
-                cells.polyhedron_faces = self.polyhedra(el, &sec, &cells.types, n_points)?;
+                let no_room = |e: std::collections::TryReserveError| {
+                    self.at_el(&sec, el, format!("not enough memory for {n} cells: {e}"))
+                };
+                cells.try_reserve(n, used).map_err(no_room)?;
+                let mut start = 0;
+                for (&end, &ty) in offs.iter().zip(&types) {
+                    cells.try_push(ty, &conn[start..end]).map_err(no_room)?;
+                    start = end;
+                }
+                drop(conn);
+                cells.polyhedron_faces = self.polyhedra(el, &sec, &types, n_points)?;
             }
         }
         Ok(DataSet {
@@ -1371,7 +1378,9 @@ struct ArrayHead {
 /// End offsets (VTK XML's layout: one per cell, no leading 0) checked to be non-negative,
 /// non-decreasing and within `len`; returned as `usize`.
 fn check_offsets(offs: &[i64], len: usize) -> Result<Vec<usize>, String> {
-    let mut out = Vec::with_capacity(offs.len());
+    let mut out = Vec::new();
+    out.try_reserve_exact(offs.len())
+        .map_err(|e| format!("not enough memory for {} offsets: {e}", offs.len()))?;
     let mut prev = 0i64;
     for (i, &o) in offs.iter().enumerate() {
         if o < prev {
@@ -1444,7 +1453,10 @@ mod tests {
         .unwrap();
         assert_eq!(sets.len(), 1);
         assert_eq!(sets[0].cells.cell(0), &[0, 1, 2]);
-        assert_eq!(sets[0].cells.types, vec![CellType::TRIANGLE]);
+        assert_eq!(
+            sets[0].cells.types().collect::<Vec<_>>(),
+            [CellType::TRIANGLE]
+        );
         assert_eq!(sets[0].point_arrays[0].kind, ArrayKind::Scalars);
         assert_eq!(sets[0].point_arrays[0].values, vec![1.0, 2.0, 3.0]);
     }
