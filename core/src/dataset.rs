@@ -562,3 +562,166 @@ impl DataSet {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every cell as (type, points), through the accessors a reader of `Cells` uses.
+    fn listed(c: &Cells) -> Vec<(CellType, Vec<u32>)> {
+        (0..c.len())
+            .map(|i| (c.cell_type(i), c.cell(i).to_vec()))
+            .collect()
+    }
+
+    #[test]
+    fn a_list_stays_compact_while_uniform_and_turns_mixed_on_another_push() {
+        let mut c = Cells::new();
+        assert_eq!((c.len(), c.uniform(), c.connectivity()), (0, None, &[][..]));
+        c.push(CellType::TRIANGLE, &[0, 1, 2]);
+        c.push(CellType::TRIANGLE, &[2, 1, 3]);
+        assert_eq!(c.uniform(), Some((CellType::TRIANGLE, 3)));
+        assert_eq!(c.connectivity(), [0, 1, 2, 2, 1, 3]);
+        assert_eq!((c.offset(0), c.offset(1), c.offset(2)), (0, 3, 6));
+        // Same size, another type: mixed.
+        c.push(CellType::POLYGON, &[4, 5, 6]);
+        assert_eq!(c.uniform(), None);
+        // Another size.
+        c.push(CellType::QUAD, &[0, 1, 2, 3]);
+        c.push(CellType::VERTEX, &[7]);
+        c.push(CellType::POLYGON, &[]);
+        assert_eq!(c.len(), 6);
+        assert_eq!(
+            listed(&c),
+            vec![
+                (CellType::TRIANGLE, vec![0, 1, 2]),
+                (CellType::TRIANGLE, vec![2, 1, 3]),
+                (CellType::POLYGON, vec![4, 5, 6]),
+                (CellType::QUAD, vec![0, 1, 2, 3]),
+                (CellType::VERTEX, vec![7]),
+                (CellType::POLYGON, vec![]),
+            ]
+        );
+        assert_eq!(
+            (0..=6).map(|i| c.offset(i)).collect::<Vec<_>>(),
+            [0, 3, 6, 9, 13, 14, 14]
+        );
+        assert_eq!(c.connectivity(), [0, 1, 2, 2, 1, 3, 4, 5, 6, 0, 1, 2, 3, 7]);
+        assert_eq!(
+            c.count_by_type(),
+            // In type order: VERTEX (1), TRIANGLE (5), POLYGON (7), QUAD (9).
+            [
+                (CellType::VERTEX, 1),
+                (CellType::TRIANGLE, 2),
+                (CellType::POLYGON, 2),
+                (CellType::QUAD, 1)
+            ]
+        );
+        // A mixed list is not handed out as triangles.
+        assert!(c.into_triangles().is_err());
+    }
+
+    #[test]
+    fn uniform_lists_of_other_sizes_and_empty_cells() {
+        let mut c = Cells::new();
+        c.try_reserve(2, 8).unwrap();
+        c.push(CellType::TETRA, &[0, 1, 2, 3]);
+        c.push(CellType::TETRA, &[1, 2, 3, 4]);
+        assert_eq!(c.uniform(), Some((CellType::TETRA, 4)));
+        assert_eq!(c.cell(1), [1, 2, 3, 4]);
+        assert_eq!(c.offset(2), 8);
+        assert_eq!(c.count_by_type(), [(CellType::TETRA, 2)]);
+        let mut e = Cells::new();
+        e.push(CellType::POLYGON, &[]);
+        e.push(CellType::POLYGON, &[]);
+        assert_eq!((e.len(), e.uniform()), (2, Some((CellType::POLYGON, 0))));
+        assert_eq!(e.cell(1), [] as [u32; 0]);
+        // Triangles of one type but not TRIANGLE stay compact but are not "the triangles".
+        let mut s = Cells::new();
+        s.push(CellType::TRIANGLE_STRIP, &[0, 1, 2]);
+        assert_eq!(s.uniform(), Some((CellType::TRIANGLE_STRIP, 3)));
+        assert!(s.into_triangles().is_err());
+    }
+
+    #[test]
+    fn the_same_cells_compare_equal_in_either_form() {
+        let mut compact = Cells::new();
+        compact.push(CellType::TRIANGLE, &[0, 1, 2]);
+        compact.push(CellType::TRIANGLE, &[1, 2, 3]);
+        // The same two triangles, the list having been mixed on the way (a quad appended to a
+        // copy, then a list built as mixed from the start).
+        let mut mixed = Cells::new();
+        mixed.push(CellType::QUAD, &[0, 1, 2, 3]);
+        assert_ne!(mixed, compact);
+        let mut other = Cells::new();
+        other.push(CellType::TRIANGLE, &[0, 1, 2]);
+        other.push(CellType::POLYGON, &[9, 9, 9, 9]);
+        assert_ne!(other, compact);
+        let mut m = Cells::new();
+        m.push(CellType::TRIANGLE, &[0, 1, 2]);
+        m.make_mixed().unwrap();
+        m.push(CellType::TRIANGLE, &[1, 2, 3]);
+        assert_eq!(m.uniform(), None);
+        assert_eq!(m, compact);
+        assert_eq!(Cells::new(), Cells::default());
+    }
+
+    #[test]
+    fn append_moves_a_lone_list_and_copies_several_in_order() {
+        let tris = vec![[0, 1, 2], [2, 1, 3]];
+        let lone = Cells::from_triangles(tris.clone());
+        let ptr = lone.connectivity().as_ptr();
+        let mut out = Cells::new();
+        out.try_append(Cells::new()).unwrap();
+        out.try_append(lone).unwrap();
+        // Moved: the very same buffer.
+        assert_eq!(out.connectivity().as_ptr(), ptr);
+        let mut lines = Cells::new();
+        lines.push(CellType::LINE, &[5, 6]);
+        let mut grid = Cells::new();
+        grid.push(CellType::POLYHEDRON, &[0, 1, 2, 3]);
+        grid.polyhedron_faces
+            .insert(0, vec![vec![0, 1, 2], vec![0, 1, 3]]);
+        let mut all = Cells::new();
+        all.try_append(grid).unwrap();
+        all.try_append(out).unwrap();
+        all.try_append(lines).unwrap();
+        assert_eq!(
+            listed(&all),
+            vec![
+                (CellType::POLYHEDRON, vec![0, 1, 2, 3]),
+                (CellType::TRIANGLE, vec![0, 1, 2]),
+                (CellType::TRIANGLE, vec![2, 1, 3]),
+                (CellType::LINE, vec![5, 6]),
+            ]
+        );
+        assert_eq!(all.polyhedron_faces.keys().collect::<Vec<_>>(), [&0]);
+        // Faces of a later list are renumbered by the cells before it.
+        let mut poly = Cells::new();
+        poly.push(CellType::POLYHEDRON, &[0, 1, 2, 3]);
+        poly.polyhedron_faces.insert(0, vec![vec![0, 1, 2]]);
+        let mut two = Cells::from_triangles(tris.clone());
+        two.try_append(poly).unwrap();
+        assert_eq!(two.polyhedron_faces.keys().collect::<Vec<_>>(), [&2]);
+        // Two triangle lists stay compact.
+        let mut t = Cells::from_triangles(tris.clone());
+        t.try_append(Cells::from_triangles(vec![[7, 8, 9]]))
+            .unwrap();
+        assert_eq!(t.uniform(), Some((CellType::TRIANGLE, 3)));
+        assert_eq!(
+            t.into_triangles().unwrap(),
+            [[0, 1, 2], [2, 1, 3], [7, 8, 9]]
+        );
+    }
+
+    #[test]
+    fn room_that_cannot_exist_is_an_error() {
+        let mut c = Cells::new();
+        assert!(c.try_reserve(usize::MAX / 4, 0).is_err());
+        c.push(CellType::LINE, &[0, 1]);
+        assert!(c.try_reserve(0, usize::MAX / 2).is_err());
+        c.push(CellType::VERTEX, &[0]);
+        assert!(c.try_reserve(usize::MAX / 2, 0).is_err());
+        assert_eq!(c.len(), 2);
+    }
+}

@@ -32,7 +32,13 @@ pub struct Format {
     /// Decodes a whole file. `path` names it in errors and locates the files a summary file
     /// (`.pvtu`, `.vtm`) refers to. Returns the file's data sets (blocks, pieces) in order.
     pub read: fn(bytes: &[u8], path: &Path) -> Result<Vec<DataSet>, ReadError>,
+    /// [`Format::read`] for a file as [`read_file_bytes`] gives it, when the reader gives a
+    /// mapped file's pages back as it consumes them ([`FileBytes::release`]); `None`: `read`.
+    pub read_file: Option<ReadFile>,
 }
+
+/// A reader of a file as [`read_file_bytes`] gives it ([`Format::read_file`]).
+pub type ReadFile = fn(bytes: &FileBytes, path: &Path) -> Result<Vec<DataSet>, ReadError>;
 
 /// How many leading bytes [`Format::sniff`] sees.
 pub const SNIFF_LEN: usize = 1024;
@@ -45,6 +51,7 @@ pub static FORMATS: &[Format] = &[
         extensions: &["vtk"],
         sniff: vtk::sniff,
         read: vtk::read_datasets,
+        read_file: Some(vtk::read_datasets_mapped),
     },
     Format {
         name: "VTK XML",
@@ -53,30 +60,35 @@ pub static FORMATS: &[Format] = &[
         ],
         sniff: vtk_xml::sniff,
         read: vtk_xml::read_datasets,
+        read_file: None,
     },
     Format {
         name: "triangle text",
         extensions: &["txt"],
         sniff: tris_txt::sniff,
         read: tris_txt::read_datasets,
+        read_file: None,
     },
     Format {
         name: "STL",
         extensions: &["stl"],
         sniff: stl::sniff,
         read: stl::read_datasets,
+        read_file: None,
     },
     Format {
         name: "PLY",
         extensions: &["ply"],
         sniff: ply::sniff,
         read: ply::read_datasets,
+        read_file: None,
     },
     Format {
         name: "Wavefront OBJ",
         extensions: &["obj"],
         sniff: obj::sniff,
         read: obj::read_datasets,
+        read_file: None,
     },
 ];
 
@@ -98,6 +110,55 @@ pub enum FileBytes {
     Mapped(memmap2::Mmap),
     /// The file read.
     Read(Vec<u8>),
+}
+
+impl FileBytes {
+    /// Makes bytes `range` of a mapped file resident in one call (Linux's
+    /// `MADV_POPULATE_READ`), before a block of them is decoded: one call instead of a page
+    /// fault every few pages. Nothing for a read file, or where the kernel lacks the advice.
+    pub fn prefault(&self, range: std::ops::Range<usize>) {
+        let FileBytes::Mapped(map) = self else {
+            return;
+        };
+        let end = range.end.min(map.len());
+        if range.start >= end {
+            return;
+        }
+        #[cfg(target_os = "linux")]
+        let _ = map.advise_range(
+            memmap2::Advice::PopulateRead,
+            range.start,
+            end - range.start,
+        );
+    }
+
+    /// Tells the kernel that bytes `range` of a mapped file are not needed any more: their
+    /// pages leave this process's memory (they stay in the file cache). A read file (a vector)
+    /// is left as it is.
+    ///
+    /// Sound for any range: the map is a read-only shared map of a file, so a dropped page
+    /// holds nothing that is not in the file, and touching it again reads it back from the
+    /// file (the kernel's `MADV_DONTNEED` on a file map); the bytes seen through the map are
+    /// the same as before, under the one condition every map has (the file is not changed
+    /// while it is mapped). Nothing writes through the map. A failed advice changes nothing.
+    pub fn release(&self, range: std::ops::Range<usize>) {
+        let FileBytes::Mapped(map) = self else {
+            return;
+        };
+        let end = range.end.min(map.len());
+        if range.start >= end {
+            return;
+        }
+        // SAFETY: see above: DONTNEED on a read-only file map only drops pages the file holds.
+        #[cfg(unix)]
+        let _ = unsafe {
+            map.unchecked_advise_range(
+                memmap2::UncheckedAdvice::DontNeed,
+                range.start,
+                end - range.start,
+            )
+        };
+    }
 }
 
 impl std::ops::Deref for FileBytes {
@@ -139,7 +200,7 @@ pub fn read_file_bytes(path: &Path) -> Result<FileBytes, ReadError> {
         let file = std::fs::File::open(path).map_err(|e| ReadError::io(&name, e))?;
         // SAFETY: the map is read-only; see the doc comment for the one condition
         // (the file is not truncated while it is mapped).
-        if let Ok(map) = unsafe { memmap2::MmapOptions::new().populate().map(&file) } {
+        if let Ok(map) = unsafe { memmap2::MmapOptions::new().map(&file) } {
             return Ok(FileBytes::Mapped(map));
         }
     }
@@ -168,7 +229,10 @@ pub fn read_datasets(path: &Path) -> Result<Vec<DataSet>, ReadError> {
             ),
         ));
     };
-    (format.read)(&bytes, path)
+    match format.read_file {
+        Some(read) => read(&bytes, path),
+        None => (format.read)(&bytes, path),
+    }
 }
 
 /// Reads a mesh file: the reader [`detect`] picks, then the geometry stage.

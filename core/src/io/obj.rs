@@ -417,13 +417,13 @@ fn point_normals(st: &State) -> Option<Vec<f64>> {
     const WITHOUT: u32 = u32::MAX - 1;
     let mut per_point = vec![UNSEEN; st.points.len()];
     let bits = |k: u32| st.normals[k as usize].map(f32::to_bits);
-    let ids = st.cells.connectivity();
     for (c, ty) in st.cells.types().enumerate() {
         if ty != CellType::TRIANGLE && ty != CellType::POLYGON {
             continue;
         }
-        for k in st.cells.offset(c)..st.cells.offset(c + 1) {
-            let p = ids[k] as usize;
+        let first = st.cells.offset(c);
+        for (k, &p) in (first..).zip(st.cells.cell(c)) {
+            let p = p as usize;
             let nk = st.corner_normals.get(k).copied().unwrap_or(NONE);
             let nk = if nk == NONE { WITHOUT } else { nk };
             let cur = per_point[p];

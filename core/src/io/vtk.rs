@@ -59,7 +59,10 @@ pub type VtkError = ReadError;
 /// drawn: [`crate::io::read_mesh`] adds that).
 pub fn read_vtk_file(path: &Path) -> Result<Mesh, ReadError> {
     let bytes = crate::io::read_file_bytes(path)?;
-    parse_vtk(&bytes, &path.display().to_string())
+    let set = Parser::new(&bytes, &path.display().to_string())
+        .releasing(&bytes)
+        .parse()?;
+    Ok(crate::geometry::mesh_of(set))
 }
 
 /// Parses the bytes of a legacy VTK file into its drawn mesh; `name` is used in error messages.
@@ -69,13 +72,7 @@ pub fn parse_vtk(bytes: &[u8], name: &str) -> Result<Mesh, ReadError> {
 
 /// Parses the bytes of a legacy VTK file into its data set, cells as the file gives them.
 pub fn parse_dataset(bytes: &[u8], name: &str) -> Result<DataSet, ReadError> {
-    Parser {
-        b: bytes,
-        pos: 0,
-        file: name,
-        binary: false,
-    }
-    .parse()
+    Parser::new(bytes, name).parse()
 }
 
 /// True when the head of a file is a legacy VTK header (`# vtk DataFile Version`).
@@ -97,6 +94,17 @@ pub fn sniff(head: &[u8]) -> bool {
 /// The format table's entry: the file's one data set.
 pub fn read_datasets(bytes: &[u8], path: &Path) -> Result<Vec<DataSet>, ReadError> {
     Ok(vec![parse_dataset(bytes, &path.display().to_string())?])
+}
+
+/// [`read_datasets`] of a file as [`crate::io::read_file_bytes`] gives it: a mapped file's
+/// pages are given back to the kernel as the parser leaves them behind
+/// ([`crate::io::FileBytes::release`]), so the file is not all resident at once.
+pub fn read_datasets_mapped(
+    bytes: &crate::io::FileBytes,
+    path: &Path,
+) -> Result<Vec<DataSet>, ReadError> {
+    let name = path.display().to_string();
+    Ok(vec![Parser::new(bytes, &name).releasing(bytes).parse()?])
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -546,16 +554,58 @@ struct ParseState<'a> {
     cell_data_at: Option<(usize, usize)>,
 }
 
+#[derive(Clone, Copy)]
 struct Parser<'a> {
     b: &'a [u8],
     pos: usize,
     file: &'a str,
     binary: bool,
+    /// The mapped file `b` is, whose consumed pages are given back ([`Parser::release_consumed`]).
+    pages: Option<&'a crate::io::FileBytes>,
+    /// Bytes before this have been given back.
+    released: usize,
 }
+
+/// Consumed bytes are given back in steps of at least this (one `madvise` call each).
+const RELEASE_STEP: usize = 4 << 20;
 
 type R<T> = Result<T, VtkError>;
 
 impl<'a> Parser<'a> {
+    fn new(b: &'a [u8], file: &'a str) -> Parser<'a> {
+        Parser {
+            b,
+            pos: 0,
+            file,
+            binary: false,
+            pages: None,
+            released: 0,
+        }
+    }
+
+    /// The same parser, giving back the pages of `pages` (the bytes it parses) as it goes.
+    fn releasing(self, pages: &'a crate::io::FileBytes) -> Parser<'a> {
+        Parser {
+            pages: Some(pages),
+            ..self
+        }
+    }
+
+    /// Gives the pages before `keep` (at most the current position) back to the kernel once a
+    /// step's worth has been consumed: every section before has been decoded into the data set,
+    /// so they are not read again unless an error message counts lines (a released page is read
+    /// back from the file then).
+    fn release_consumed(&mut self, keep: usize) {
+        let Some(pages) = self.pages else {
+            return;
+        };
+        let end = keep.min(self.pos);
+        if end >= self.released + RELEASE_STEP {
+            pages.release(self.released..end);
+            self.released = end;
+        }
+    }
+
     // --- errors -------------------------------------------------------------------------------
 
     fn err(&self, section: &str, at: usize, message: impl Into<String>) -> VtkError {
@@ -582,10 +632,9 @@ impl<'a> Parser<'a> {
             return block.start.saturating_add(block.elem.saturating_mul(i));
         }
         let mut p = Parser {
-            b: self.b,
             pos: block.start,
-            file: self.file,
             binary: false,
+            ..*self
         };
         let mut last = block.start;
         for _ in 0..=i {
@@ -755,6 +804,9 @@ impl<'a> Parser<'a> {
             }
         };
         self.pos += need;
+        if let Some(pages) = self.pages {
+            pages.prefault(start..start + need);
+        }
         Ok((start, &self.b[start..start + need]))
     }
 
@@ -1882,6 +1934,10 @@ impl<'a> Parser<'a> {
                 | "pedigree_ids" => self.attribute_section(&mut st, at, kw)?,
                 _ => return Err(self.unknown_keyword(&st, at, kw, tok)),
             }
+            // UNSTRUCTURED_GRID's CELLS are walked (in place, BINARY) once CELL_TYPES is read:
+            // kept resident until then.
+            let keep = st.grid.as_ref().map_or(self.pos, |g| g.cells.block.start);
+            self.release_consumed(keep);
         }
         self.finish(st)
     }
