@@ -106,7 +106,8 @@ pub fn detect(head: &[u8], path: &Path) -> Option<&'static Format> {
 /// of the kernel's file cache, so no copy and no fresh memory), or read into a vector where a
 /// map is not possible (an empty file, a file system without maps).
 pub enum FileBytes {
-    /// The file mapped (pre-faulted in one call, `MAP_POPULATE`).
+    /// The file mapped, not pre-faulted: a reader that knows its blocks faults each in one call
+    /// ([`FileBytes::prefault`]) and gives it back once consumed ([`FileBytes::release`]).
     Mapped(memmap2::Mmap),
     /// The file read.
     Read(Vec<u8>),
@@ -176,7 +177,10 @@ const MAP_MIN: u64 = 1 << 20;
 
 /// Reads a file's bytes: refuses what is not a regular file (a FIFO, a device, a folder).
 /// Files of a megabyte or more are mapped ([`FileBytes::Mapped`]): a 128 MB file read into a
-/// vector is a 128 MB copy and ~31k first-touch page faults (~2 µs each here). A mapped file
+/// vector is a 128 MB copy and ~31k first-touch page faults (~2 µs each here). The map is not
+/// populated up front (`MAP_POPULATE` made the whole file resident at once: 640 MB of a 640 MB
+/// file while its arrays were being built; measured, the legacy VTK reader's per-block
+/// [`FileBytes::prefault`] reads as fast and keeps only the block being decoded). A mapped file
 /// must not be truncated by another program while it is being parsed (the operating system
 /// stops a process that reads a mapped page that no longer exists), as with every program that
 /// maps its input.

@@ -40,6 +40,11 @@
 //!   ([`crate::mesh::ReadStats::degenerate_cells`],
 //!   [`crate::mesh::ReadStats::nonfinite_triangles`]); they are not errors.
 //! - Counts are checked against the bytes left before anything is allocated.
+//! - Cell lists are kept compact ([`crate::dataset::Cells`]: a list of triangles is 12 bytes a
+//!   cell; classic BINARY lists are walked in place, not decoded first), and one list is moved,
+//!   not copied, into the data set. A mapped file ([`read_datasets_mapped`]) has each BINARY
+//!   block faulted in one call and its pages given back once the sections before the current
+//!   one are decoded, so the file is never all resident.
 //!
 //! Errors are one line: `file: SECTION at byte N: what` (BINARY) or `file: SECTION at line N:
 //! what` (ASCII and the header of any file).
