@@ -47,7 +47,7 @@ fn every_kind_writes_a_readable_file() {
         );
         let s = mesh.point_array("hardyglobal").expect("hardyglobal");
         assert_eq!((s.data_type.legacy_name(), s.components), ("double", 1));
-        assert!(s.values.iter().all(|v| (1.0..6.0).contains(v)));
+        assert!(s.values.iter().all(|v| (1.0..6.0).contains(&v)));
         let n = mesh.point_normals().expect("Normals");
         assert_eq!(n.data_type.legacy_name(), "float");
         assert_eq!(n.tuples(), mesh.positions.len());

@@ -25,7 +25,7 @@ fn two_meshes(dir: &Path) -> (PathBuf, PathBuf) {
     meshshot_core::io::vtk_write::write_vtk(&meshshot_core::generate::sphere(10), &a, true)
         .unwrap();
     let mut torus = meshshot_core::generate::torus(12);
-    for p in &mut torus.positions {
+    for p in torus.positions.make_f64_mut() {
         p[0] += 1.75;
         p[1] += 0.5;
     }

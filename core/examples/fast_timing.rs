@@ -94,7 +94,7 @@ fn main() {
         // As `meshshot bench` does: x' = k x + 10 (k - 1) fills a size x size image.
         let k = size as f64 / 1000.0;
         if size != 1000 {
-            for p in &mut mesh.positions {
+            for p in mesh.positions.make_f64_mut() {
                 p[0] = k * p[0] + 10.0 * (k - 1.0);
                 p[1] = k * p[1] + 10.0 * (k - 1.0);
             }

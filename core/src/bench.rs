@@ -195,7 +195,7 @@ pub fn scale_for_size(mesh: &mut Mesh, size: usize) {
         return;
     }
     let k = size as f64 / 1000.0;
-    for p in &mut mesh.positions {
+    for p in mesh.positions.make_f64_mut() {
         p[0] = k * p[0] + 10.0 * (k - 1.0);
         p[1] = k * p[1] + 10.0 * (k - 1.0);
     }
@@ -857,9 +857,9 @@ mod tests {
     #[test]
     fn scaling_maps_the_square_onto_the_image() {
         let mut m = crate::generate::torus(3);
-        m.positions[0] = [-10.0, 10.0, 1.0];
+        m.positions.make_f64_mut()[0] = [-10.0, 10.0, 1.0];
         scale_for_size(&mut m, 4000);
-        let p = m.positions[0];
+        let p = m.positions.get(0);
         assert_eq!([(p[0] + 10.0) * 50.0, (p[1] + 10.0) * 50.0], [0.0, 4000.0]);
         assert_eq!(p[2], 1.0);
     }

@@ -79,7 +79,7 @@ pub fn project_1b_mesh() -> Mesh {
     }
     Mesh {
         format: "course 1B generator (2016)".into(),
-        positions,
+        positions: positions.into(),
         triangles,
         point_arrays: vec![color_array(colors)],
         ..Mesh::default()
@@ -92,7 +92,7 @@ fn color_array(values: Vec<f64>) -> DataArray {
         kind: ArrayKind::ColorScalars,
         data_type: crate::mesh::ScalarType::F64,
         components: 3,
-        values,
+        values: values.into(),
     }
 }
 

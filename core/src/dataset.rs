@@ -5,7 +5,7 @@
 //! them into a drawable [`crate::Mesh`]. Cell order is the file's order (VTK's order for legacy
 //! POLYDATA: vertices, lines, polygons, strips), because input order decides depth ties.
 
-use crate::mesh::DataArray;
+use crate::mesh::{Coords, DataArray};
 use std::collections::BTreeMap;
 
 /// A VTK cell type code (`vtkCellType.h`); unknown codes are kept and reported, not drawn.
@@ -229,7 +229,8 @@ pub struct DataSet {
     pub kind: DataSetKind,
     /// Every point; for structured kinds, `dims[0] * dims[1] * dims[2]` of them with `i` fastest,
     /// then `j`, then `k` (readers expand origin/spacing and coordinate arrays into points).
-    pub points: Vec<[f64; 3]>,
+    /// Stored as `f32` when the file's points are `f32`.
+    pub points: Coords,
     /// Points per axis of a structured kind (`[0, 0, 0]` otherwise). Cells are implicit: the
     /// lattice's hexahedra (3-D), quads (2-D) or segments (1-D), `i` fastest.
     pub dims: [usize; 3],

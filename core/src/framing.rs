@@ -1001,13 +1001,14 @@ fn prepare_framed<'a>(
     let (hw, hh) = (width as f64 / 2.0, height as f64 / 2.0);
     let rotate = |n: Vec3| [dot(n, f.u), dot(n, f.v), dot(n, f.w)];
     let mut out = mesh.clone();
-    for p in &mut out.positions {
+    // The pixel positions are any `f64`: `f64` storage whatever the input's.
+    for p in out.positions.make_f64_mut() {
         let c = rotate(sub(*p, f.o));
         *p = [hw + s * c[0], hh + s * c[1], s * (c[2] + camera.far) - 1.0];
     }
     for a in &mut out.point_arrays {
         if a.kind == ArrayKind::Normals && a.components == 3 {
-            for t in a.values.chunks_exact_mut(3) {
+            for t in a.values.make_f64_mut().chunks_exact_mut(3) {
                 let r = rotate([t[0], t[1], t[2]]);
                 t.copy_from_slice(&r);
             }
@@ -1038,6 +1039,8 @@ pub fn combine(meshes: &[Mesh]) -> Result<Mesh, FramingError> {
     }
     let mut out = Mesh {
         format: first.format.clone(),
+        // `f32` storage stays so while every mesh has it (`extend_from` widens otherwise).
+        positions: first.positions.empty_like(),
         ..Mesh::default()
     };
     for m in meshes {
@@ -1048,7 +1051,7 @@ pub fn combine(meshes: &[Mesh]) -> Result<Mesh, FramingError> {
                     && m.positions.len() < u32::MAX as usize
             })
             .ok_or(FramingError::TooManyPoints)?;
-        out.positions.extend_from_slice(&m.positions);
+        out.positions.extend_from(&m.positions);
         out.triangles
             .extend(m.triangles.iter().map(|t| t.map(|k| k + base)));
         out.lines
@@ -1074,10 +1077,10 @@ pub fn combine(meshes: &[Mesh]) -> Result<Mesh, FramingError> {
             .collect();
         if let Some(parts) = parts {
             let mut merged = a.clone();
-            merged.values = parts
-                .iter()
-                .flat_map(|p| p.values.iter().copied())
-                .collect();
+            merged.values = a.values.empty_like();
+            for p in &parts {
+                merged.values.extend_from(p.values.as_slice());
+            }
             out.point_arrays.push(merged);
         }
     }
@@ -1285,7 +1288,7 @@ fn union_frame(meshes: &[&Mesh]) -> Option<Mesh> {
         }
     }
     out.map(|(lo, hi)| Mesh {
-        positions: vec![lo, hi],
+        positions: vec![lo, hi].into(),
         ..Mesh::default()
     })
 }
@@ -1540,7 +1543,7 @@ mod tests {
         // Scalars 1, 2, 3 on three points: their own range [1, 3] clamps none; [1, 2.5] clamps
         // the 3; [1.5, 2.5] clamps the 1 and the 3.
         let mut mesh = Mesh {
-            positions: vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            positions: vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]].into(),
             triangles: vec![[0, 1, 2]],
             ..Mesh::default()
         };
@@ -1549,7 +1552,7 @@ mod tests {
             kind: ArrayKind::Scalars,
             data_type: crate::mesh::ScalarType::F64,
             components: 1,
-            values: vec![1.0, 2.0, 3.0],
+            values: vec![1.0, 2.0, 3.0].into(),
         });
         let count = |range| {
             let spec = ViewSpec {

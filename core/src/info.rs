@@ -120,7 +120,7 @@ fn section(s: &mut String, title: &str, arrays: &[DataArray]) {
             a.data_type,
         );
         if !a.values.is_empty() && a.values.len() <= 12 {
-            let vals: Vec<String> = a.values.iter().map(|&v| g(v)).collect();
+            let vals: Vec<String> = a.values.iter().map(g).collect();
             let _ = writeln!(s, "    values {}", vals.join(" "));
         }
         let (ranges, bad) = ranges(a);
@@ -155,8 +155,9 @@ fn ranges(a: &DataArray) -> (Vec<Option<(f64, f64)>>, usize) {
     let mut lo = vec![f64::INFINITY; c];
     let mut hi = vec![f64::NEG_INFINITY; c];
     let mut bad = 0;
-    for t in a.values.chunks_exact(c) {
-        for (k, &v) in t.iter().enumerate() {
+    crate::with_values!(&a.values, |values| for t in values.chunks_exact(c) {
+        for (k, v) in t.iter().enumerate() {
+            let v = crate::mesh::Real::wide(*v);
             if v.is_finite() {
                 lo[k] = lo[k].min(v);
                 hi[k] = hi[k].max(v);
@@ -164,7 +165,7 @@ fn ranges(a: &DataArray) -> (Vec<Option<(f64, f64)>>, usize) {
                 bad += 1;
             }
         }
-    }
+    });
     let r = (0..c)
         .map(|k| (lo[k] <= hi[k]).then_some((lo[k], hi[k])))
         .collect();
@@ -228,13 +229,13 @@ mod tests {
     fn report_lists_arrays() {
         let m = Mesh {
             format: "test".into(),
-            positions: vec![[0.0, 0.0, 0.0], [1.0, 2.0, 3.0]],
+            positions: vec![[0.0, 0.0, 0.0], [1.0, 2.0, 3.0]].into(),
             point_arrays: vec![DataArray {
                 name: "s".into(),
                 kind: ArrayKind::Scalars,
                 data_type: crate::mesh::ScalarType::F32,
                 components: 1,
-                values: vec![1.0, f64::NAN],
+                values: vec![1.0, f64::NAN].into(),
             }],
             ..Mesh::default()
         };

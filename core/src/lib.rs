@@ -130,6 +130,7 @@ pub mod raster;
 pub mod render;
 pub mod scene;
 pub mod shade;
+pub mod storage;
 pub mod text;
 pub mod trace;
 

@@ -1,9 +1,13 @@
 //! Mesh: what a mesh file holds (positions, triangles, named point/cell/field arrays), nothing more.
 //!
 //! Readers (`io::vtk`, `io::tris_txt`, `generate`) produce a [`Mesh`]; nothing downstream knows
-//! the file format. Values are stored as `f64` whatever their type on disk (every integer type up
-//! to 32 bits and every `f32` converts to `f64` exactly); the on-disk type is kept as a name so
-//! that `meshshot info` can report it and the course's `f32` cast of scalars can be applied.
+//! the file format. Positions and values are read as `f64` whatever their type on disk; a file's
+//! `f32` ones are stored as `f32` ([`Coords`], [`Values`]: half the memory, widened exactly at
+//! every read), everything else as `f64` (every integer type up to 32 bits converts exactly). The
+//! on-disk type is kept as a name so that `meshshot info` can report it and the course's `f32`
+//! cast of scalars can be applied.
+
+pub use crate::storage::{Coords, Point, Real, Slice, Values};
 
 /// What role a data array plays, as its VTK keyword says.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -122,9 +126,9 @@ pub struct DataArray {
     pub data_type: ScalarType,
     /// Values per tuple (1 for a plain scalar, 3 for normals and vectors).
     pub components: usize,
-    /// Every value as `f64`, tuple after tuple (`values[t * components + c]` is component `c`
-    /// of tuple `t`).
-    pub values: Vec<f64>,
+    /// Every value, tuple after tuple (`values.get(t * components + c)` is component `c` of
+    /// tuple `t`), stored as `f32` when the file's type is `f32`, else as `f64`.
+    pub values: Values,
 }
 
 impl DataArray {
@@ -133,24 +137,29 @@ impl DataArray {
         self.values.len().checked_div(self.components).unwrap_or(0)
     }
 
-    /// Tuple `i` as a slice of `components` values.
-    pub fn tuple(&self, i: usize) -> &[f64] {
-        &self.values[i * self.components..(i + 1) * self.components]
+    /// Tuple `i`: its `components` values, borrowed in their storage width.
+    #[inline]
+    pub fn tuple(&self, i: usize) -> Slice<'_> {
+        self.values
+            .slice(i * self.components..(i + 1) * self.components)
     }
 
     /// Smallest and largest finite value of component `c` (`None` when there is none).
     pub fn range(&self, c: usize) -> Option<(f64, f64)> {
-        let mut out: Option<(f64, f64)> = None;
-        for t in 0..self.tuples() {
-            let v = self.values[t * self.components + c];
-            if v.is_finite() {
-                out = Some(match out {
-                    None => (v, v),
-                    Some((lo, hi)) => (lo.min(v), hi.max(v)),
-                });
+        let (n, k) = (self.tuples(), self.components);
+        crate::with_values!(&self.values, |v| {
+            let mut out: Option<(f64, f64)> = None;
+            for t in 0..n {
+                let v = v[t * k + c].wide();
+                if v.is_finite() {
+                    out = Some(match out {
+                        None => (v, v),
+                        Some((lo, hi)) => (lo.min(v), hi.max(v)),
+                    });
+                }
             }
-        }
-        out
+            out
+        })
     }
 }
 
@@ -197,7 +206,8 @@ pub struct Mesh {
     pub format: String,
     /// Every point of the input (world coordinates, as read, non-finite ones included); the
     /// primitives index into it, and points no primitive uses are kept for the point arrays.
-    pub positions: Vec<[f64; 3]>,
+    /// Stored as `f32` when the file's points are `f32`.
+    pub positions: Coords,
     /// Indices into `positions`, in input order (the order decides depth ties).
     pub triangles: Vec<[u32; 3]>,
     /// POINT_DATA arrays, one tuple per position.
@@ -250,19 +260,22 @@ impl Mesh {
 
     /// Axis-aligned bounds of the finite positions, `None` for an empty mesh.
     pub fn bounds(&self) -> Option<([f64; 3], [f64; 3])> {
-        let mut out: Option<([f64; 3], [f64; 3])> = None;
-        for p in &self.positions {
-            if !p.iter().all(|v| v.is_finite()) {
-                continue;
+        crate::with_coords!(&self.positions, |v| {
+            let mut out: Option<([f64; 3], [f64; 3])> = None;
+            for p in v {
+                let p = p.wide();
+                if !p.iter().all(|v| v.is_finite()) {
+                    continue;
+                }
+                out = Some(match out {
+                    None => (p, p),
+                    Some((lo, hi)) => (
+                        [lo[0].min(p[0]), lo[1].min(p[1]), lo[2].min(p[2])],
+                        [hi[0].max(p[0]), hi[1].max(p[1]), hi[2].max(p[2])],
+                    ),
+                });
             }
-            out = Some(match out {
-                None => (*p, *p),
-                Some((lo, hi)) => (
-                    [lo[0].min(p[0]), lo[1].min(p[1]), lo[2].min(p[2])],
-                    [hi[0].max(p[0]), hi[1].max(p[1]), hi[2].max(p[2])],
-                ),
-            });
-        }
-        out
+            out
+        })
     }
 }

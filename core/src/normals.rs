@@ -21,6 +21,7 @@
 //!   added anywhere).
 
 use crate::math::{cross, normalize, sub, Vec3};
+use crate::storage::{Coords, Point};
 
 /// The lecture's face normal `normalize((c - a) x (b - a))`; (0, 0, 0) for a degenerate triangle.
 #[inline]
@@ -31,7 +32,13 @@ pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
 /// One normal per position: the normalised average of the incident triangles' [`face_normal`]s.
 ///
 /// See the module documentation for the order of operations and the edge cases.
-pub fn vertex_normals(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<[f64; 3]> {
+pub fn vertex_normals(positions: &Coords, triangles: &[[u32; 3]]) -> Vec<[f64; 3]> {
+    crate::with_coords!(positions, |v| vertex_normals_of(v, triangles))
+}
+
+/// [`vertex_normals`] of positions in either storage width (`[f64; 3]` or `[f32; 3]`, read as
+/// `f64`).
+pub fn vertex_normals_of<P: Point>(positions: &[P], triangles: &[[u32; 3]]) -> Vec<[f64; 3]> {
     let n = positions.len();
     let mut sums = vec![[0.0f64; 3]; n];
     let mut counts = vec![0u32; n];
@@ -40,7 +47,7 @@ pub fn vertex_normals(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<[f6
         if a >= n || b >= n || c >= n {
             continue;
         }
-        let f = face_normal(positions[a], positions[b], positions[c]);
+        let f = face_normal(positions[a].wide(), positions[b].wide(), positions[c].wide());
         for v in [a, b, c] {
             let s = &mut sums[v];
             s[0] += f[0];
@@ -88,10 +95,10 @@ mod tests {
             [0.0, 1.0, 0.0],
         ];
         let tris = [[0, 1, 2], [0, 2, 3]];
-        let n = vertex_normals(&pos, &tris);
+        let n = vertex_normals_of(&pos, &tris);
         assert_eq!(n, vec![[0.0, 0.0, -1.0]; 4]);
         // Reversing the winding flips every normal.
-        let n = vertex_normals(&pos, &[[0, 2, 1], [0, 3, 2]]);
+        let n = vertex_normals_of(&pos, &[[0, 2, 1], [0, 3, 2]]);
         assert_eq!(n, vec![[0.0, 0.0, 1.0]; 4]);
     }
 
@@ -111,7 +118,7 @@ mod tests {
         let tris = [[0, 1, 2], [0, 2, 3], [0, 3, 1]];
         assert_eq!(face_normal(pos[0], pos[2], pos[3]), [-1.0, 0.0, 0.0]);
         assert_eq!(face_normal(pos[0], pos[3], pos[1]), [0.0, -1.0, 0.0]);
-        let n = vertex_normals(&pos, &tris);
+        let n = vertex_normals_of(&pos, &tris);
         let s = -1.0 / 3.0f64.sqrt();
         for (got, want) in n[0].iter().zip([s, s, s]) {
             assert!((got - want).abs() < 1e-15, "{:?}", n[0]);
@@ -126,7 +133,7 @@ mod tests {
     #[test]
     fn unused_vertex_and_bad_index() {
         let pos = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [5.0; 3]];
-        let n = vertex_normals(&pos, &[[0, 1, 2], [0, 1, 99]]);
+        let n = vertex_normals_of(&pos, &[[0, 1, 2], [0, 1, 99]]);
         assert_eq!(n[0], [0.0, 0.0, -1.0]);
         assert_eq!(n[3], [0.0; 3]);
     }

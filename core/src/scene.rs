@@ -6,7 +6,8 @@
 use crate::camera::{to_device, Camera};
 use crate::color_map::{ColorMap, Lookup};
 use crate::math::{normalize, scale, sub, Mat4, Vec3};
-use crate::mesh::{ArrayKind, DataArray, Mesh};
+use crate::mesh::{ArrayKind, DataArray, Mesh, Point, Real, Slice, Values};
+use crate::{with_coords, with_slice, with_values};
 use crate::raster::{
     CellColors, DeviceScene, RasterVertex, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS,
 };
@@ -102,11 +103,24 @@ pub enum Component {
 impl Component {
     /// The value of one tuple.
     #[inline]
-    pub fn value(self, tuple: &[f64]) -> f64 {
+    pub fn value(self, tuple: Slice<'_>) -> f64 {
+        with_slice!(tuple, |t| self.value_of(t))
+    }
+
+    /// The value of one tuple in its storage width (read as `f64`).
+    #[inline(always)]
+    pub fn value_of<T: Real>(self, tuple: &[T]) -> f64 {
         match self {
-            Component::Index(k) => tuple[k],
-            Component::Magnitude if tuple.len() == 1 => tuple[0],
-            Component::Magnitude => tuple.iter().map(|v| v * v).sum::<f64>().sqrt(),
+            Component::Index(k) => tuple[k].wide(),
+            Component::Magnitude if tuple.len() == 1 => tuple[0].wide(),
+            Component::Magnitude => tuple
+                .iter()
+                .map(|v| {
+                    let v = v.wide();
+                    v * v
+                })
+                .sum::<f64>()
+                .sqrt(),
         }
     }
 
@@ -118,17 +132,20 @@ impl Component {
                 return None;
             }
         }
-        let mut out: Option<(f64, f64)> = None;
-        for t in 0..arr.tuples() {
-            let v = self.value(arr.tuple(t));
-            if v.is_finite() {
-                out = Some(match out {
-                    None => (v, v),
-                    Some((lo, hi)) => (lo.min(v), hi.max(v)),
-                });
+        let (n, c) = (arr.tuples(), arr.components);
+        with_values!(&arr.values, |values| {
+            let mut out: Option<(f64, f64)> = None;
+            for t in 0..n {
+                let v = self.value_of(&values[t * c..(t + 1) * c]);
+                if v.is_finite() {
+                    out = Some(match out {
+                        None => (v, v),
+                        Some((lo, hi)) => (lo.min(v), hi.max(v)),
+                    });
+                }
             }
-        }
-        out
+            out
+        })
     }
 }
 
@@ -509,11 +526,19 @@ impl<'a> TupleColor<'a> {
     /// Tuple `i`'s colour in [0, 1], and whether its value was outside the map (clamped).
     #[inline(always)]
     fn at(&self, i: usize) -> ([f64; 3], bool) {
+        with_values!(&self.array().values, |v| self.at_in(v, i))
+    }
+
+    /// [`TupleColor::at`] with the array's values given in their storage width (`values` is
+    /// `self.array().values`), so that a loop matches on the storage once.
+    #[inline(always)]
+    fn at_in<T: Real>(&self, values: &[T], i: usize) -> ([f64; 3], bool) {
         match self {
             TupleColor::Rgb { arr, div } => {
-                let t = arr.tuple(i);
+                let b = i * arr.components;
+                let t = [values[b].wide(), values[b + 1].wide(), values[b + 2].wide()];
                 if *div == 1.0 {
-                    ([t[0], t[1], t[2]], false)
+                    (t, false)
                 } else {
                     ([t[0] / div, t[1] / div, t[2] / div], false)
                 }
@@ -522,10 +547,13 @@ impl<'a> TupleColor<'a> {
                 arr,
                 map,
                 component,
-            } => match map.lookup(component.value(arr.tuple(i))) {
-                Lookup::Inside(c) => (c, false),
-                Lookup::Clamped(c) => (c, true),
-            },
+            } => {
+                let c = arr.components;
+                match map.lookup(component.value_of(&values[i * c..(i + 1) * c])) {
+                    Lookup::Inside(c) => (c, false),
+                    Lookup::Clamped(c) => (c, true),
+                }
+            }
         }
     }
 
@@ -622,11 +650,68 @@ impl<'a> PointColors<'a> {
     /// The scalar as the map sees it (course mode reads it as a float).
     #[inline]
     fn scalar(arr: &DataArray, course: bool, i: usize) -> f64 {
-        let raw = arr.values[i * arr.components];
+        with_values!(&arr.values, |v| Self::scalar_in(v, arr.components, course, i))
+    }
+
+    /// [`PointColors::scalar`] with the array's values in their storage width.
+    #[inline(always)]
+    fn scalar_in<T: Real>(values: &[T], components: usize, course: bool, i: usize) -> f64 {
+        let raw = values[i * components].wide();
         if course {
             raw as f32 as f64
         } else {
             raw
+        }
+    }
+
+    /// The colours of points `start..start + out.len()` into `out`, as [`PointColors::at`]
+    /// gives them, with one `match` (colour kind, storage width) for the run; returns how many
+    /// were clamped.
+    fn batch(&self, start: usize, out: &mut [[f64; 3]]) -> usize {
+        #[inline(always)]
+        fn run(
+            out: &mut [[f64; 3]],
+            start: usize,
+            at: impl Fn(usize) -> ([f64; 3], bool),
+        ) -> usize {
+            let mut clamped = 0;
+            for (k, o) in out.iter_mut().enumerate() {
+                let (c, cl) = at(start + k);
+                *o = c;
+                clamped += usize::from(cl);
+            }
+            clamped
+        }
+        match self {
+            PointColors::Constant(c) => {
+                out.fill(*c);
+                0
+            }
+            PointColors::Rgb { arr, div } => {
+                let t = TupleColor::Rgb { arr, div: *div };
+                with_values!(&arr.values, |v| run(out, start, |i| t.at_in(v, i)))
+            }
+            PointColors::Mapped {
+                arr,
+                map,
+                component,
+            } => {
+                let t = TupleColor::Mapped {
+                    arr,
+                    map,
+                    component: *component,
+                };
+                with_values!(&arr.values, |v| run(out, start, |i| t.at_in(v, i)))
+            }
+            PointColors::Scalar { arr, map, course } => {
+                let (c, course) = (arr.components, *course);
+                with_values!(&arr.values, |v| run(out, start, |i| {
+                    match map.lookup(Self::scalar_in(v, c, course, i)) {
+                        Lookup::Inside(c) => (c, false),
+                        Lookup::Clamped(c) => (c, true),
+                    }
+                }))
+            }
         }
     }
 
@@ -705,8 +790,9 @@ impl std::fmt::Debug for SceneCache {
 #[derive(Debug, Clone)]
 struct ColorTable {
     key: ColorKey,
-    /// The array's values the lookups read (`values[..points * components]`).
-    values: Vec<f64>,
+    /// The array's values the lookups read (`values[..points * components]`), in their
+    /// storage width.
+    values: Values,
     colors: Vec<[f64; 3]>,
     /// How many points were clamped by the map.
     clamped: usize,
@@ -740,6 +826,18 @@ impl ColorKey {
             && bits(&self.map.breakpoints, &other.map.breakpoints)
             && rows(&self.map.colors, &other.map.colors)
             && self.map == other.map
+    }
+}
+
+/// The same storage width, equal lengths and equal bits (a copy in another width is not the
+/// same: the colours are then computed afresh).
+fn same_stored(a: &Values, b: Slice<'_>) -> bool {
+    match (a, b) {
+        (Values::F64(a), Slice::F64(b)) => same_bits(a, b),
+        (Values::F32(a), Slice::F32(b)) => {
+            a.len() == b.len() && a.iter().zip(b).all(|(p, q)| p.to_bits() == q.to_bits())
+        }
+        _ => false,
     }
 }
 
@@ -789,12 +887,13 @@ impl SceneCache {
             }
         };
         // `PointColors::new` checked that the array has a tuple per point.
-        let values = &arr.values[..n * arr.components];
-        let hint = Some((values.as_ptr() as usize, values.len(), n));
+        let values = arr.values.slice(0..n * arr.components);
+        let address = with_slice!(values, |v| v.as_ptr() as usize);
+        let hint = Some((address, values.len(), n));
         let fresh = self
             .table
             .as_ref()
-            .is_some_and(|t| t.key.same(&key) && same_bits(&t.values, values));
+            .is_some_and(|t| t.key.same(&key) && same_stored(&t.values, values));
         if !fresh {
             let second = self.hint == hint;
             self.hint = hint;
@@ -804,23 +903,20 @@ impl SceneCache {
             }
             let mut table = self.table.take().unwrap_or(ColorTable {
                 key: key.clone(),
-                values: Vec::new(),
+                values: Values::new(),
                 colors: Vec::new(),
                 clamped: 0,
             });
             table.key = key;
-            table.values.clear();
-            table.values.extend_from_slice(values);
+            table.values = values.to_values();
             table.colors.clear();
             table.colors.resize(n, [0.0; 3]);
             let fill = |(k, chunk): (usize, &mut [[f64; 3]])| {
-                let mut clamped = 0;
-                for (j, c) in chunk.iter_mut().enumerate() {
-                    let (rgb, cl) = colors.at(k * CHUNK + j);
-                    *c = rgb;
-                    clamped += usize::from(cl);
-                }
-                clamped
+                chunk
+                    .chunks_mut(BATCH)
+                    .enumerate()
+                    .map(|(j, run)| colors.batch(k * CHUNK + j * BATCH, run))
+                    .sum::<usize>()
             };
             table.clamped = if n < PAR_MIN {
                 table.colors.chunks_mut(CHUNK).enumerate().map(fill).sum()
@@ -882,7 +978,7 @@ fn primitive_colors(
     };
     let mut out = Vec::with_capacity(ids.len());
     let mut clamped = 0;
-    for &id in ids {
+    with_values!(&arr.values, |values| for &id in ids {
         let id = id as usize;
         let cell = *cells.get(id).ok_or_else(|| {
             no_cell(
@@ -896,10 +992,10 @@ fn primitive_colors(
                 format!("its cell is {cell}, the array has {} tuples", arr.tuples()),
             ));
         }
-        let (c, cl) = colors.at(cell);
+        let (c, cl) = colors.at_in(values, cell);
         clamped += usize::from(cl);
         out.push(c);
-    }
+    });
     Ok((out, clamped))
 }
 
@@ -974,10 +1070,7 @@ impl<'a> Normals<'a> {
     #[inline(always)]
     fn at(&self, i: usize) -> Vec3 {
         match self {
-            Normals::File(a) => {
-                let t = a.tuple(i);
-                [t[0], t[1], t[2]]
-            }
+            Normals::File(a) => a.tuple(i).xyz(),
             Normals::Computed(c) => c[i],
             Normals::None => [0.0; 3],
         }
@@ -1076,7 +1169,6 @@ const BATCH: usize = 64;
 
 /// What the point pass reads, resolved once per frame.
 struct PointPass<'a> {
-    mesh: &'a Mesh,
     opts: &'a SceneOptions,
     device: DeviceMap,
     colors: &'a PointColors<'a>,
@@ -1098,9 +1190,14 @@ impl PointPass<'_> {
     /// position (NaN when unmapped), colour, normal and shade, as `point_pass` documents.
     /// Returns the union of their flags.
     #[inline(always)]
-    fn batch(&self, start: usize, out: &mut [MaybeUninit<RasterVertex>]) -> u8 {
+    fn batch<P: Point>(
+        &self,
+        positions: &[P],
+        start: usize,
+        out: &mut [MaybeUninit<RasterVertex>],
+    ) -> u8 {
         let len = out.len();
-        let pos = &self.mesh.positions[start..start + len];
+        let pos = &positions[start..start + len];
         let mut all = 0;
 
         let mut xyz = [[f64::NAN; 3]; BATCH];
@@ -1111,24 +1208,22 @@ impl PointPass<'_> {
         match &self.device {
             DeviceMap::Camera(m) => {
                 for (o, &p) in xyz.iter_mut().zip(pos) {
-                    put(o, to_device(m, p));
+                    put(o, to_device(m, p.wide()));
                 }
             }
             device => {
                 for (o, &p) in xyz.iter_mut().zip(pos) {
-                    put(o, device.map(p));
+                    put(o, device.map(p.wide()));
                 }
             }
         }
 
         let mut nrm = [[0.0; 3]; BATCH];
         match self.normals {
-            Normals::File(a) => {
-                for (k, o) in nrm[..len].iter_mut().enumerate() {
-                    let t = a.tuple(start + k);
-                    *o = [t[0], t[1], t[2]];
-                }
-            }
+            // `Normals::new` checked that the array has a tuple of three per point.
+            Normals::File(a) => a
+                .values
+                .copy_into(3 * start, nrm[..len].as_flattened_mut()),
             Normals::Computed(c) => nrm[..len].copy_from_slice(&c[start..start + len]),
             Normals::None => {}
         }
@@ -1144,12 +1239,8 @@ impl PointPass<'_> {
             }
             (None, PointColors::Constant(c)) => rgb[..len].fill(*c),
             (None, colors) => {
-                for (k, o) in rgb[..len].iter_mut().enumerate() {
-                    let (c, clamped) = colors.at(start + k);
-                    *o = c;
-                    if clamped {
-                        all |= PT_CLAMPED;
-                    }
+                if colors.batch(start, &mut rgb[..len]) > 0 {
+                    all |= PT_CLAMPED;
                 }
             }
         }
@@ -1162,7 +1253,7 @@ impl PointPass<'_> {
             match (l.toward_eye, l.eye) {
                 (true, Some(eye)) => {
                     for k in 0..len {
-                        shade[k] = term(nrm[k], normalize(sub(eye, pos[k])));
+                        shade[k] = term(nrm[k], normalize(sub(eye, pos[k].wide())));
                     }
                 }
                 _ => {
@@ -1204,7 +1295,6 @@ fn point_pass(
     points: &mut Vec<RasterVertex>,
 ) -> u8 {
     let pass = PointPass {
-        mesh,
         opts,
         device: DeviceMap::new(opts),
         colors,
@@ -1215,32 +1305,38 @@ fn point_pass(
     let n = mesh.positions.len();
     points.clear();
     points.reserve(n);
-    // Each point written in place, chunk by chunk (in parallel when there are many), the
-    // chunk's flags folded beside it.
-    let chunk = |(k, chunk): (usize, &mut [MaybeUninit<RasterVertex>])| {
-        chunk
-            .chunks_mut(BATCH)
-            .enumerate()
-            .fold(0, |all, (j, b)| all | pass.batch(k * CHUNK + j * BATCH, b))
-    };
     let spare = &mut points.spare_capacity_mut()[..n];
-    let all = if n < PAR_MIN {
-        spare
-            .chunks_mut(CHUNK)
-            .enumerate()
-            .map(chunk)
-            .fold(0, |a, b| a | b)
-    } else {
-        spare
-            .par_chunks_mut(CHUNK)
-            .enumerate()
-            .map(chunk)
-            .reduce(|| 0, |a, b| a | b)
-    };
+    // One body per storage width of the positions (the batches read them without a `match`).
+    let all = with_coords!(&mesh.positions, |positions| pass.all(positions, spare));
     // SAFETY: the chunks cover `0..n`, the batches each chunk, and `batch` writes every slot of
     // its batch.
     unsafe { points.set_len(n) };
     all
+}
+
+impl PointPass<'_> {
+    /// Every point into `spare` (`positions.len()` slots), chunk by chunk (in parallel when
+    /// there are many), the chunks' flags folded beside them.
+    fn all<P: Point>(&self, positions: &[P], spare: &mut [MaybeUninit<RasterVertex>]) -> u8 {
+        let chunk = |(k, chunk): (usize, &mut [MaybeUninit<RasterVertex>])| {
+            chunk.chunks_mut(BATCH).enumerate().fold(0, |all, (j, b)| {
+                all | self.batch(positions, k * CHUNK + j * BATCH, b)
+            })
+        };
+        if spare.len() < PAR_MIN {
+            spare
+                .chunks_mut(CHUNK)
+                .enumerate()
+                .map(chunk)
+                .fold(0, |a, b| a | b)
+        } else {
+            spare
+                .par_chunks_mut(CHUNK)
+                .enumerate()
+                .map(chunk)
+                .reduce(|| 0, |a, b| a | b)
+        }
+    }
 }
 
 /// The triangles that can be drawn and their mesh indices, into `triangles` and `source_ids`
@@ -1295,7 +1391,7 @@ fn triangle_pass(
             let behind = matches!(opts.projection, Projection::Camera(_))
                 && tri
                     .iter()
-                    .all(|&k| mesh.positions[k as usize].iter().all(|v| v.is_finite()));
+                    .all(|&k| mesh.positions.get(k as usize).iter().all(|v| v.is_finite()));
             if behind {
                 stats.behind_eye += 1;
             } else {
@@ -1369,8 +1465,21 @@ fn face_shades(
     triangles: &[[u32; 3]],
     out: &mut Vec<f64>,
 ) {
+    with_coords!(&mesh.positions, |positions| {
+        face_shades_in(positions, opts, lighting, triangles, out)
+    })
+}
+
+/// [`face_shades`] with the positions in their storage width.
+fn face_shades_in<P: Point>(
+    positions: &[P],
+    opts: &SceneOptions,
+    lighting: &Lighting,
+    triangles: &[[u32; 3]],
+    out: &mut Vec<f64>,
+) {
     let face = |i: usize| {
-        let [a, b, c] = triangles[i].map(|k| mesh.positions[k as usize]);
+        let [a, b, c] = triangles[i].map(|k| positions[k as usize].wide());
         let n = crate::normals::face_normal(a, b, c);
         let centroid = scale(
             [a[0] + b[0] + c[0], a[1] + b[1] + c[1], a[2] + b[2] + c[2]],
@@ -1504,9 +1613,11 @@ fn fill_scene(scene: &mut Scene, mesh: &Mesh, opts: &SceneOptions) -> Result<(),
         stats.clamped_scalars = (0..n).filter(clamped).count();
     }
     scene.vertex_shading = opts.keep_vertex_shading.then(|| {
-        map_indices(mesh.positions.len(), |i| {
-            let view = lighting.view_at(mesh.positions[i]);
-            shade_lights(&opts.lighting, normals.at(i), &lighting.lights, view)
+        with_coords!(&mesh.positions, |positions| {
+            map_indices(positions.len(), |i| {
+                let view = lighting.view_at(positions[i].wide());
+                shade_lights(&opts.lighting, normals.at(i), &lighting.lights, view)
+            })
         })
     });
     let kept = (&mut dev.triangles, &mut scene.source_ids);

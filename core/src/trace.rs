@@ -273,7 +273,7 @@ pub fn write_vertex_shading_trace(
             writeln!(
                 out,
                 "\t({}), color = ({},{},{})",
-                v3(&mesh.positions[p]),
+                v3(&mesh.positions.get(p)),
                 n(c[0]),
                 n(c[1]),
                 n(c[2])
@@ -284,7 +284,7 @@ pub fn write_vertex_shading_trace(
             writeln!(out, "\tshading = (0, 0, 0)")?;
         }
         for (k, &p) in corners.iter().enumerate() {
-            let pos = mesh.positions[p];
+            let pos = mesh.positions.get(p);
             let a = &scene.points[p].attrs;
             let normal = [a[ATTR_NX], a[ATTR_NX + 1], a[ATTR_NX + 2]];
             let view = view_of(pos);

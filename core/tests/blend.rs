@@ -274,7 +274,7 @@ fn array(name: &str, kind: ArrayKind, components: usize, values: Vec<f64>) -> Da
         kind,
         data_type: ScalarType::F64,
         components,
-        values,
+        values: values.into(),
     }
 }
 
@@ -388,7 +388,7 @@ fn build(c: &RandomCase, all_opaque: bool) -> (DeviceScene, RenderOptions) {
         .collect();
     let (nt, nl, nv) = (c.triangles.len(), c.lines.len(), c.vertices.len());
     let mesh = Mesh {
-        positions: c.positions.clone(),
+        positions: c.positions.clone().into(),
         triangles: c.triangles.clone(),
         lines: c.lines.clone(),
         vertices: c.vertices.clone(),

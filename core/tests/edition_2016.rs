@@ -136,20 +136,20 @@ fn components_add_up_to_the_full_image_where_nothing_clamps() {
 fn sphere_input(mesh: &meshshot_core::Mesh) -> independent::Input {
     let normals = mesh.point_normals().unwrap();
     independent::Input {
-        positions: mesh.positions.clone(),
+        positions: mesh.positions.to_f64_vec(),
         triangles: mesh
             .triangles
             .iter()
             .map(|t| t.map(|i| i as usize))
             .collect(),
-        scalars: Some(mesh.point_array("hardyglobal").unwrap().values.clone()),
+        scalars: Some(mesh.point_array("hardyglobal").unwrap().values.to_vec()),
         normals: Some(
             (0..normals.tuples())
                 .map(|i| {
                     [
-                        normals.tuple(i)[0],
-                        normals.tuple(i)[1],
-                        normals.tuple(i)[2],
+                        normals.tuple(i).get(0),
+                        normals.tuple(i).get(1),
+                        normals.tuple(i).get(2),
                     ]
                 })
                 .collect(),

@@ -269,7 +269,7 @@ fn array(name: &str, kind: ArrayKind, components: usize, values: Vec<f64>) -> Da
         kind,
         data_type: meshshot_core::mesh::ScalarType::F64,
         components,
-        values,
+        values: values.into(),
     }
 }
 
@@ -308,7 +308,7 @@ fn to_mesh(m: &RandomMesh, with_normals: bool) -> Mesh {
         ),
     ];
     Mesh {
-        positions: m.positions.clone(),
+        positions: m.positions.clone().into(),
         triangles: m.triangles.clone(),
         lines: m.lines.clone(),
         vertices: m.vertices.clone(),
@@ -666,7 +666,7 @@ fn odd_size_scene(shading: ShadingMode) -> Scene {
     let normals: Vec<f64> = (0..3 * np).map(|_| rng.next() * 2.0 - 1.0).collect();
     let colors: Vec<f64> = (0..3 * np).map(|_| rng.next()).collect();
     let mesh = Mesh {
-        positions,
+        positions: positions.into(),
         triangles,
         point_arrays: vec![
             array("rgb", ArrayKind::ColorScalars, 3, colors),
@@ -850,7 +850,7 @@ fn very_wide_and_very_tall_images() {
                 [1.0, 1.0, 0.9],
                 [fw * 0.25, 2.0, 0.9],
                 [1.0, fh * 0.75, 0.9],
-            ],
+            ].into(),
             triangles: vec![[0, 1, 2], [3, 4, 5], [6, 7, 8]],
             ..Mesh::default()
         };
@@ -869,7 +869,7 @@ fn very_wide_and_very_tall_images() {
 #[test]
 fn empty_and_one_pixel_scenes() {
     let mesh = Mesh {
-        positions: vec![[0.0, 0.0, 0.0], [0.2, 0.0, 0.0], [0.0, 0.3, 0.0]],
+        positions: vec![[0.0, 0.0, 0.0], [0.2, 0.0, 0.0], [0.0, 0.3, 0.0]].into(),
         triangles: vec![[0, 1, 2]],
         ..Mesh::default()
     };

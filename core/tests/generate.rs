@@ -12,12 +12,12 @@ use std::io::Write;
 fn normals(m: &Mesh) -> Vec<[f64; 3]> {
     let a = m.point_normals().expect("Normals array");
     (0..a.tuples())
-        .map(|i| [a.tuple(i)[0], a.tuple(i)[1], a.tuple(i)[2]])
+        .map(|i| [a.tuple(i).get(0), a.tuple(i).get(1), a.tuple(i).get(2)])
         .collect()
 }
 
-fn scalars(m: &Mesh) -> &[f64] {
-    &m.point_array("hardyglobal").expect("hardyglobal").values
+fn scalars(m: &Mesh) -> Vec<f64> {
+    m.point_array("hardyglobal").expect("hardyglobal").values.to_vec()
 }
 
 /// What every generated mesh must satisfy.
@@ -74,7 +74,7 @@ fn winding_agreement(m: &Mesh) -> (f64, f64) {
     let nrm = normals(m);
     let (mut ccw, mut lecture) = (0usize, 0usize);
     for t in &m.triangles {
-        let [a, b, c] = t.map(|i| m.positions[i as usize]);
+        let [a, b, c] = t.map(|i| m.positions.get(i as usize));
         let g = cross(sub(b, a), sub(c, a));
         let f = face_normal(a, b, c);
         if t.iter().all(|&i| dot(nrm[i as usize], g) > 0.0) {
@@ -145,14 +145,14 @@ fn torus_points_follow_gen_mesh_formulas() {
     let nrm = normals(&m);
     let sc = scalars(&m);
     // Point 0 is (R + r, 0, 0), normal +x, scalar 1 + 4.999 / 2.
-    assert_eq!(m.positions[0], [8.5, 0.0, 0.0]);
+    assert_eq!(m.positions.get(0), [8.5, 0.0, 0.0]);
     assert_eq!(nrm[0], [1.0, 0.0, 0.0]);
     assert_eq!(sc[0], 3.4995);
     for (i, j) in [(0, 1), (0, 7), (1, 0), (3, 4), (57, 13), (nu - 1, nv - 1)] {
         let k = i * nv + j;
         let (p, n, s) = expect(i, j);
         for d in 0..3 {
-            assert!((m.positions[k][d] - p[d]).abs() < 1e-12, "point {k}");
+            assert!((m.positions.get(k)[d] - p[d]).abs() < 1e-12, "point {k}");
             assert!((nrm[k][d] - n[d]).abs() < 1e-12, "normal {k}");
         }
         assert!((sc[k] - s).abs() < 1e-12, "scalar {k}");
@@ -177,12 +177,12 @@ fn height_field_counts_and_formulas() {
     check_common(&m);
     assert_eq!(generate::height_field_with_triangles(10_000), m);
     let z = |x: f64, y: f64| 3.0 * (0.5 * x).sin() * (0.4 * y).cos() + 1.5 * (0.1 * x * y).sin();
-    let first = m.positions[0];
+    let first = m.positions.get(0);
     assert_eq!((first[0], first[1]), (-10.0, -10.0));
     assert!((first[2] - z(-10.0, -10.0)).abs() < 1e-12);
-    let last = m.positions[72 * 72 - 1];
+    let last = m.positions.get(72 * 72 - 1);
     assert_eq!((last[0], last[1]), (10.0, 10.0));
-    let p = m.positions[5 * 72 + 9];
+    let p = m.positions.get(5 * 72 + 9);
     let step = 20.0 / 71.0;
     assert!((p[0] - (-10.0 + 5.0 * step)).abs() < 1e-12);
     assert!((p[1] - (-10.0 + 9.0 * step)).abs() < 1e-12);
@@ -204,8 +204,8 @@ fn sphere_counts_and_shape() {
         check_common(&m);
         assert_watertight(&m);
         for (p, n) in m.positions.iter().zip(normals(&m)) {
-            assert!((length(*p) - 8.0).abs() < 1e-12);
-            assert!(dot(*p, n) > 7.99);
+            assert!((length(p) - 8.0).abs() < 1e-12);
+            assert!(dot(p, n) > 7.99);
         }
         let (ccw, lecture) = winding_agreement(&m);
         assert_eq!((ccw, lecture), (1.0, 1.0));
@@ -240,7 +240,7 @@ fn isosurface_is_watertight_with_outward_normals() {
         .count();
     assert!(agree as f64 > 0.99 * lec.len() as f64);
     // Inside radius 9 (the field decays well before the grid's boundary).
-    assert!(m.positions.iter().all(|p| length(*p) < 9.0));
+    assert!(m.positions.iter().all(|p| length(p) < 9.0));
     // Deterministic.
     assert_eq!(generate::isosurface(r), m);
 }
@@ -366,19 +366,19 @@ fn equal_to_gen_mesh_py() {
             _ => generate::height_field(n),
         };
         let stem = format!("{shape}_{n}");
-        let pts: Vec<f64> = m.positions.iter().flatten().copied().collect();
+        let pts: Vec<f64> = m.positions.iter().flatten().collect();
         assert_eq!(
             bits(&pts),
             bits(&f64s(format!("{stem}_pts.bin"))),
             "{stem}: positions"
         );
         assert_eq!(
-            bits(&m.point_normals().unwrap().values),
+            bits(&m.point_normals().unwrap().values.to_vec()),
             bits(&f64s(format!("{stem}_nrm.bin"))),
             "{stem}: normals"
         );
         assert_eq!(
-            bits(scalars(&m)),
+            bits(&scalars(&m)),
             bits(&f64s(format!("{stem}_scal.bin"))),
             "{stem}: scalars"
         );

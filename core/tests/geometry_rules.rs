@@ -10,7 +10,7 @@ use std::time::Instant;
 fn grid(points: Vec<[f64; 3]>, cells: Cells) -> DataSet {
     DataSet {
         kind: DataSetKind::UnstructuredGrid,
-        points,
+        points: points.into(),
         cells,
         ..DataSet::default()
     }
@@ -111,7 +111,7 @@ fn structured_block_draws_six_sheets() {
     }
     let set = DataSet {
         kind: DataSetKind::ImageData,
-        points,
+        points: points.into(),
         dims: [3, 3, 3],
         ..DataSet::default()
     };
@@ -158,7 +158,7 @@ fn quads_fan_unless_concave() {
     // The dart 1 2 3 4: reflex at 4 (1.5, 1.5), inside the triangle 1 2 3.
     cells.push(CellType::QUAD, &[1, 2, 3, 4]);
     let m = mesh_of(DataSet {
-        points,
+        points: points.into(),
         cells,
         ..DataSet::default()
     });
@@ -180,7 +180,7 @@ fn no_geometry(sets: Vec<DataSet>) -> String {
 #[test]
 fn nothing_to_draw_says_what_there_is() {
     let set = DataSet {
-        points: vec![[0.0; 3]; 16],
+        points: vec![[0.0; 3]; 16].into(),
         ..DataSet::default()
     };
     assert!(no_geometry(vec![set]).ends_with("it holds 16 points, no cells"));
@@ -199,7 +199,7 @@ fn nothing_to_draw_says_what_there_is() {
     );
     let lattice = DataSet {
         kind: DataSetKind::ImageData,
-        points: vec![[0.0; 3]; 10],
+        points: vec![[0.0; 3]; 10].into(),
         dims: [4, 4, 4],
         ..DataSet::default()
     };
@@ -306,7 +306,7 @@ fn scalar(values: Vec<f64>) -> meshshot_core::mesh::DataArray {
         kind: meshshot_core::mesh::ArrayKind::Scalars,
         data_type: meshshot_core::mesh::ScalarType::F64,
         components: 1,
-        values,
+        values: values.into(),
     }
 }
 
@@ -319,7 +319,7 @@ fn closed_oriented_area(m: &meshshot_core::Mesh) -> f64 {
         for k in 0..3 {
             *edges.entry((t[k], t[(k + 1) % 3])).or_default() += 1;
         }
-        let [a, b, c] = t.map(|i| m.positions[i as usize]);
+        let [a, b, c] = t.map(|i| m.positions.get(i as usize));
         let (u, v) = (
             [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
             [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
@@ -356,7 +356,7 @@ fn contours_are_closed_and_oriented() {
     let sphere = 4.0 * std::f64::consts::PI * 0.49;
     let image = DataSet {
         kind: DataSetKind::ImageData,
-        points: points.clone(),
+        points: points.clone().into(),
         dims: [m, m, m],
         point_arrays: vec![scalar(d.clone())],
         ..DataSet::default()

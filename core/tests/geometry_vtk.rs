@@ -142,7 +142,7 @@ fn read_dump(path: &Path) -> DataSet {
                     kind: ArrayKind::Scalars,
                     data_type: ScalarType::F64,
                     components: 1,
-                    values,
+                    values: values.into(),
                 });
             }
             k => panic!("{}: unknown record {k}", path.display()),
@@ -535,7 +535,7 @@ fn contours_match_vtk_contour_filter() {
         let (diff, covered, isolated) = coverage_diff(&ours, &theirs);
         let (lo, hi) = ours.bounds().unwrap();
         let tol = length(sub(hi, lo)) * 1e-6;
-        let (m_ours, m_theirs) = matched_points(&ours.positions, &theirs.positions, tol);
+        let (m_ours, m_theirs) = matched_points(&ours.positions.to_f64_vec(), &theirs.positions.to_f64_vec(), tol);
         println!(
             "{}: {} / {} triangles, {} / {} points ({m_ours} matched); {diff} of {covered} \
              covered pixels differ ({isolated} away from the common area)",
@@ -608,8 +608,8 @@ fn legacy_files_read_as_given_and_drawn_alike() {
                 && set
                     .points
                     .iter()
-                    .zip(&dump.points)
-                    .all(|(a, b)| length(sub(*a, *b)) <= 1e-6 * (1.0 + length(*b)));
+                    .zip(dump.points.iter())
+                    .all(|(a, b)| length(sub(a, b)) <= 1e-6 * (1.0 + length(b)));
             if !close {
                 failures.push(format!("{what}: points differ"));
                 continue;

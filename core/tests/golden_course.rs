@@ -95,13 +95,13 @@ fn project_1d_phase_1_matches_the_2023_answer() {
 /// The 1D mesh as the naive renderer's input (positions, triangles, `hardyglobal`).
 fn independent_input(mesh: &meshshot_core::Mesh) -> independent::Input {
     independent::Input {
-        positions: mesh.positions.clone(),
+        positions: mesh.positions.to_f64_vec(),
         triangles: mesh
             .triangles
             .iter()
             .map(|t| t.map(|i| i as usize))
             .collect(),
-        scalars: Some(mesh.point_array("hardyglobal").unwrap().values.clone()),
+        scalars: Some(mesh.point_array("hardyglobal").unwrap().values.to_vec()),
         ..independent::Input::default()
     }
 }

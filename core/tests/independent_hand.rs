@@ -36,7 +36,7 @@ fn mesh_of(tris: &[Tri]) -> Mesh {
         kind,
         data_type: ScalarType::F64,
         components,
-        values,
+        values: values.into(),
     };
     let (mut positions, mut triangles) = (Vec::new(), Vec::new());
     let (mut scalars, mut colors, mut normals) = (Vec::new(), Vec::new(), Vec::new());
@@ -52,7 +52,7 @@ fn mesh_of(tris: &[Tri]) -> Mesh {
     }
     Mesh {
         format: "hand-made".into(),
-        positions,
+        positions: positions.into(),
         triangles,
         point_arrays: vec![
             array("hardyglobal", ArrayKind::Scalars, 1, scalars),
@@ -220,7 +220,7 @@ fn phases_1_and_2_take_vertex_zero_colour() {
     // every pixel with corner 0's (71,71,219); phase 3 interpolates, and at corner 1 (40, 10),
     // the right end of row 10, it shows corner 1's own colour (0,0,91).
     let mut mesh = mesh_of(&[tri(right(10.0, 10.0, -0.5, 30.0), 1.0)]);
-    mesh.point_arrays[0].values = vec![1.0, 2.0, 3.0];
+    mesh.point_arrays[0].values = vec![1.0, 2.0, 3.0].into();
     for phase in [1, 2] {
         let (opts, ro) = course::project_1d(phase);
         let fb = draw(&mesh, &opts, &ro);

@@ -26,7 +26,7 @@ fn to_mesh(inp: &Input, with_scalars: bool) -> Mesh {
         kind,
         data_type: ScalarType::F64,
         components,
-        values,
+        values: values.into(),
     };
     let mut point_arrays = Vec::new();
     if let (true, Some(s)) = (with_scalars, &inp.scalars) {
@@ -42,7 +42,7 @@ fn to_mesh(inp: &Input, with_scalars: bool) -> Mesh {
     }
     Mesh {
         format: "independent test scene".into(),
-        positions: inp.positions.clone(),
+        positions: inp.positions.clone().into(),
         triangles: inp.triangles.iter().map(|t| t.map(|i| i as u32)).collect(),
         point_arrays,
         ..Mesh::default()

@@ -65,7 +65,7 @@ fn one_pixel_of_three_point_lighting_worked_by_hand() {
             [5.0, -5.0, 0.0],
             [5.0, 5.0, 0.0],
             [-5.0, 5.0, 0.0],
-        ],
+        ].into(),
         triangles: vec![[0, 1, 2], [0, 2, 3]],
         ..Mesh::default()
     };
@@ -74,7 +74,7 @@ fn one_pixel_of_three_point_lighting_worked_by_hand() {
         kind: ArrayKind::Normals,
         data_type: ScalarType::F64,
         components: 3,
-        values: [0.0, 0.0, 1.0].repeat(4),
+        values: [0.0, 0.0, 1.0].repeat(4).into(),
     });
     let spec = ViewSpec {
         width: 41,

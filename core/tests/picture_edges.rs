@@ -51,7 +51,7 @@ fn grid(n: u32, z: f64, size: f64) -> Mesh {
 }
 
 fn scalar(mesh: &mut Mesh, f: impl Fn([f64; 3]) -> f64) {
-    let values = mesh.positions.iter().map(|&p| f(p)).collect();
+    let values = mesh.positions.iter().map(f).collect();
     mesh.point_arrays.push(DataArray {
         name: "s".into(),
         kind: ArrayKind::Scalars,
@@ -188,7 +188,7 @@ fn two_inputs_joined_equal_the_combined_mesh() {
     let mut a = grid(5, 0.0, 4.0);
     scalar(&mut a, |p| p[0] + 2.0 * p[1]);
     let mut b = grid(4, 0.5, 3.0);
-    for p in &mut b.positions {
+    for p in b.positions.make_f64_mut() {
         *p = [p[0] + 1.0, p[2] + 0.3 * p[0], p[1]];
     }
     scalar(&mut b, |p| 5.0 - p[2]);
@@ -494,7 +494,7 @@ fn edges_are_vtk_extract_edges_of_the_cells() {
         let mine = cell_edges(&mesh);
         let got: BTreeSet<Pair> = mine
             .iter()
-            .map(|&[a, b]| unordered(mesh.positions[a as usize], mesh.positions[b as usize]))
+            .map(|&[a, b]| unordered(mesh.positions.get(a as usize), mesh.positions.get(b as usize)))
             .collect();
         assert_eq!(got.len(), mine.len(), "{name}: an edge given twice");
         let want: BTreeSet<Pair> = std::fs::read_to_string(dir.join(format!("{name}.edges")))

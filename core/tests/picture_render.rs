@@ -123,7 +123,7 @@ fn marker_mesh(to_world: impl Fn([f64; 3]) -> [f64; 3]) -> Mesh {
         kind: ArrayKind::Scalars,
         data_type: ScalarType::F64,
         components: 1,
-        values: vec![0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+        values: vec![0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0].into(),
     });
     mesh
 }

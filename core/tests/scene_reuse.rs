@@ -78,7 +78,7 @@ fn array(name: &str, kind: ArrayKind, components: usize, values: Vec<f64>) -> Da
         kind,
         data_type: ScalarType::F64,
         components,
-        values,
+        values: values.into(),
     }
 }
 
@@ -204,7 +204,7 @@ fn values_changed_in_place_between_frames_are_seen() {
         .iter_mut()
         .find(|a| a.name == "s")
         .unwrap();
-    s.values[7] = 1.25;
+    s.values.make_f64_mut()[7] = 1.25;
     let after = build_scene(&mesh, &movie_opts(4, course_scalar())).unwrap();
     assert_ne!(
         before,
@@ -225,12 +225,13 @@ fn a_scene_reused_across_meshes_is_a_fresh_scene() {
     // Two meshes of the same size whose scalars differ; and a smaller one.
     let a = sphere(20);
     let mut b = a.clone();
-    for v in &mut b
+    for v in b
         .point_arrays
         .iter_mut()
         .find(|x| x.name == "s")
         .unwrap()
         .values
+        .make_f64_mut()
     {
         *v = 7.0 - *v;
     }
@@ -363,8 +364,8 @@ fn a_scene_reused_across_shading_and_a_failed_build_is_a_fresh_scene() {
         .iter()
         .position(|a| a.name == "s")
         .unwrap();
-    let saved = mesh.point_arrays[good].values[3];
-    mesh.point_arrays[good].values[3] = 9.0;
+    let saved = mesh.point_arrays[good].values.get(3);
+    mesh.point_arrays[good].values.make_f64_mut()[3] = 9.0;
     check(
         &mut scene,
         &mesh,
@@ -372,7 +373,7 @@ fn a_scene_reused_across_shading_and_a_failed_build_is_a_fresh_scene() {
         "out of range",
     );
     assert!(build_scene_into(&mut scene, &mesh, &movie_opts(2, course_scalar())).is_err());
-    mesh.point_arrays[good].values[3] = saved;
+    mesh.point_arrays[good].values.make_f64_mut()[3] = saved;
     for f in 0..3 {
         check(
             &mut scene,

@@ -16,7 +16,7 @@ use meshshot_core::shade::{shade, LightingParameters};
 
 fn mesh(positions: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>) -> Mesh {
     Mesh {
-        positions,
+        positions: positions.into(),
         triangles,
         ..Mesh::default()
     }
@@ -121,7 +121,7 @@ fn flat_shading_uses_the_face_normal_and_gouraud_the_vertex_shade() {
         kind: ArrayKind::Normals,
         data_type: meshshot_core::mesh::ScalarType::F32,
         components: 3,
-        values: vec![1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.6, 0.0, 0.8],
+        values: vec![1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.6, 0.0, 0.8].into(),
     });
     let lighting = LightingParameters::default();
     let toward_eye = SceneOptions {
@@ -137,7 +137,7 @@ fn flat_shading_uses_the_face_normal_and_gouraud_the_vertex_shade() {
     )
     .unwrap();
     let tri = flat.triangle(0);
-    let face = meshshot_core::normals::face_normal(m.positions[0], m.positions[1], m.positions[2]);
+    let face = meshshot_core::normals::face_normal(m.positions.get(0), m.positions.get(1), m.positions.get(2));
     // (C-A) x (B-A) for this winding points to -z.
     assert_eq!(face, [0.0, 0.0, -1.0]);
     // V toward the eye from the centroid (0, -2/3, 0): hand-built here.
@@ -196,7 +196,7 @@ fn f64_array(name: &str, kind: ArrayKind, components: usize, values: Vec<f64>) -
         kind,
         data_type: meshshot_core::mesh::ScalarType::F64,
         components,
-        values,
+        values: values.into(),
     }
 }
 
@@ -340,8 +340,8 @@ fn array_selectors_parse_names_and_components() {
     assert_eq!(sel(":x"), Ok((":x".into(), Component::Magnitude)));
     assert!(sel("").is_err());
     assert!("w".parse::<Component>().is_err());
-    assert_eq!(Component::Magnitude.value(&[-2.0]), -2.0);
-    assert_eq!(Component::Magnitude.value(&[3.0, 4.0]), 5.0);
+    assert_eq!(Component::Magnitude.value_of(&[-2.0]), -2.0);
+    assert_eq!(Component::Magnitude.value_of(&[3.0, 4.0]), 5.0);
 }
 
 #[test]
@@ -355,7 +355,7 @@ fn byte_colours_are_divided_by_255_unless_colour_scalars() {
         kind,
         data_type: meshshot_core::mesh::ScalarType::U8,
         components: 3,
-        values,
+        values: values.into(),
     };
     // Raw bytes (a scalar array of unsigned_char) and colour scalars stored in [0, 1].
     m.point_arrays.push(bytes(
@@ -429,8 +429,8 @@ fn segments_and_points_draw_over_triangles_at_equal_depth_unlit() {
     assert_eq!(fb.get(2, 6)[1], 0, "the triangle is red, shaded");
     // Behind the triangle, the segment is hidden; without the depth test it shows.
     let mut behind = m.clone();
-    behind.positions[3][2] = 0.0;
-    behind.positions[4][2] = 0.0;
+    behind.positions.make_f64_mut()[3][2] = 0.0;
+    behind.positions.make_f64_mut()[4][2] = 0.0;
     let scene = build_scene(&behind, &opts).unwrap();
     assert_ne!(render_both(&scene, &ro).get(2, 4), [0, 255, 0]);
     let no_depth = RenderOptions {

@@ -69,13 +69,13 @@ fn check_2021_trace(rel: &str, input: &str, how: Printed) -> Option<usize> {
         } else if let Some(rest) = line.strip_prefix("Working on vertex ") {
             vert = rest.parse().unwrap();
             let p = mesh.triangles[tri][vert] as usize;
-            let pos = mesh.positions[p];
+            let pos = mesh.positions.get(p);
             let n = normals.tuple(p);
             let view = normalize(sub(cam.position, pos));
             comps = Some((
                 view,
-                [n[0], n[1], n[2]],
-                shade(&opts.lighting, [n[0], n[1], n[2]], light, view),
+                [n.get(0), n.get(1), n.get(2)],
+                shade(&opts.lighting, [n.get(0), n.get(1), n.get(2)], light, view),
             ));
         } else if let Some((view, n, s)) = comps {
             let what = format!("triangle {tri} vertex {vert}: {line}");

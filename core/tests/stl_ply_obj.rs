@@ -218,14 +218,14 @@ fn readers_give_what_vtk_readers_give() {
         }
         let shares_points = set.points.len() == vtk.points.len();
         if case.ext != "obj" || shares_points {
-            assert_points_eq(n, &set.points, &vtk.points);
+            assert_points_eq(n, &set.points.to_f64_vec(), &vtk.points);
             assert_eq!(polys, vtk.polys, "{n}: polygons");
             assert_eq!(verts, vtk.verts, "{n}: vertices");
         } else {
             // vtkOBJReader gives every corner its own point once normals or texture
             // coordinates appear: compare corner coordinates.
             assert_eq!(
-                coords(&set.points, &polys),
+                coords(&set.points.to_f64_vec(), &polys),
                 coords(&vtk.points, &vtk.polys),
                 "{n}: polygons"
             );
@@ -317,10 +317,10 @@ fn readers_give_what_vtk_readers_give() {
                 (ArrayKind::Field, 1),
                 "{n}: {name}"
             );
-            assert_eq!(&ours.values[..want.len()], &want[..], "{n}: {name}");
+            assert_eq!(&ours.values.slice(..want.len()), &want[..], "{n}: {name}");
             // Edge cells after the faces hold NaN in face arrays.
             assert!(
-                ours.values[want.len()..].iter().all(|v| v.is_nan()),
+                ours.values.slice(want.len()..).iter().all(|v| v.is_nan()),
                 "{n}: {name}"
             );
         }

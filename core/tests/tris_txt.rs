@@ -18,9 +18,9 @@ fn course_ws_tris() {
     assert_eq!(m.triangles.len(), 14702);
     assert_eq!(m.positions.len(), 3 * 14702);
     assert_eq!(m.triangles[5], [15, 16, 17]);
-    assert_eq!(m.positions[0], [-4.50408, -9.3236, 6.75384]);
-    assert_eq!(m.positions[1], [-4.50872, -9.27984, 7.13056]);
-    assert_eq!(m.positions[2], [-4.81912, -9.29824, 6.9384]);
+    assert_eq!(m.positions.get(0), [-4.50408, -9.3236, 6.75384]);
+    assert_eq!(m.positions.get(1), [-4.50872, -9.27984, 7.13056]);
+    assert_eq!(m.positions.get(2), [-4.81912, -9.29824, 6.9384]);
     let c = m.point_array("color").unwrap();
     assert_eq!((c.kind, c.components), (ArrayKind::ColorScalars, 3));
     assert_eq!(c.tuple(0), &[0.792784, 0.242060, 0.0]);
@@ -44,7 +44,7 @@ fn ws_tris_matches_the_2021_vtk_file() {
     let (tn, vn) = (t.point_normals().unwrap(), v.point_normals().unwrap());
     for (i, tri) in v.triangles.iter().enumerate() {
         for (k, &corner) in tri.iter().enumerate() {
-            let (p, q) = (v.positions[corner as usize], t.positions[3 * i + k]);
+            let (p, q) = (v.positions.get(corner as usize), t.positions.get(3 * i + k));
             for d in 0..3 {
                 assert!(
                     (p[d] - q[d]).abs() < 6e-7,
@@ -53,7 +53,7 @@ fn ws_tris_matches_the_2021_vtk_file() {
             }
             let (a, b) = (vn.tuple(corner as usize), tn.tuple(3 * i + k));
             for d in 0..3 {
-                assert!((a[d] - b[d]).abs() < 6e-7, "normal {i}/{k}: {a:?} vs {b:?}");
+                assert!((a.get(d) - b.get(d)).abs() < 6e-7, "normal {i}/{k}: {a:?} vs {b:?}");
             }
         }
     }
@@ -67,7 +67,7 @@ fn hand_made_texts() {
         0 0 1 1 1 1 0 0 1\n  1 0 1   0.5 0.5 0.5   0 0 1\n0 1 1/0.25 0.25 0.25/0 0 1\n\n";
     let m = parse_tris_txt(text, "t.txt").unwrap();
     assert_eq!(m.triangles, vec![[0, 1, 2], [3, 4, 5]]);
-    assert_eq!(m.positions[5], [0.0, 1.0, 1.0]);
+    assert_eq!(m.positions.get(5), [0.0, 1.0, 1.0]);
     assert_eq!(
         m.point_array("color").unwrap().tuple(5),
         &[0.25, 0.25, 0.25]

@@ -83,15 +83,15 @@ fn course_1d_binary_file() {
     assert_eq!(m.stats, Default::default());
     let t = m.triangles[0];
     close6(
-        m.positions[t[0] as usize],
+        m.positions.get(t[0] as usize),
         [551.020447, 877.551086, -0.953298],
     );
     close6(
-        m.positions[t[1] as usize],
+        m.positions.get(t[1] as usize),
         [539.305847, 877.551086, -0.938775],
     );
     close6(
-        m.positions[t[2] as usize],
+        m.positions.get(t[2] as usize),
         [551.020447, 864.702820, -0.938775],
     );
 
@@ -101,7 +101,7 @@ fn course_1d_binary_file() {
         (ArrayKind::Field, "int")
     );
     assert_eq!(
-        (base.components, base.tuples(), base.values.clone()),
+        (base.components, base.tuples(), base.values.to_vec()),
         (1, 3, vec![0.0; 3])
     );
     let bounds = arr(&m.field_arrays, "avtOriginalBounds");
@@ -141,17 +141,17 @@ fn course_2021_ascii_file() {
     assert_eq!(m.stats, Default::default());
     let t = m.triangles[0];
     assert_eq!(t, [7314, 0, 28]);
-    close6(m.positions[t[0] as usize], [-4.50408, -9.3236, 6.75384]);
-    close6(m.positions[t[1] as usize], [-4.50872, -9.27984, 7.13056]);
-    close6(m.positions[t[2] as usize], [-4.81912, -9.29824, 6.9384]);
+    close6(m.positions.get(t[0] as usize), [-4.50408, -9.3236, 6.75384]);
+    close6(m.positions.get(t[1] as usize), [-4.50872, -9.27984, 7.13056]);
+    close6(m.positions.get(t[2] as usize), [-4.81912, -9.29824, 6.9384]);
     // Double points keep their decimal value exactly.
-    assert_eq!(m.positions[0], [-4.50872, -9.27984, 7.13056]);
+    assert_eq!(m.positions.get(0), [-4.50872, -9.27984, 7.13056]);
 
     let b = arr(&m.field_arrays, "avtOriginalBounds");
-    assert_eq!(b.values[0], 3.0344);
+    assert_eq!(b.values.get(0), 3.0344);
     let vd = arr(&m.field_arrays, "VolumeDependent");
     assert_eq!(
-        (vd.data_type.legacy_name(), vd.values.clone()),
+        (vd.data_type.legacy_name(), vd.values.to_vec()),
         ("bit", vec![0.0])
     );
     let s = m.default_scalar().unwrap();
@@ -159,11 +159,11 @@ fn course_2021_ascii_file() {
         (s.name.as_str(), s.data_type.legacy_name()),
         ("hardyglobal", "double")
     );
-    assert_eq!(s.values[0], 4.3526517661);
+    assert_eq!(s.values.get(0), 4.3526517661);
     let n = m.point_normals().unwrap();
     assert_eq!(n.data_type.legacy_name(), "float");
     // `float` tokens are read as f32, as VTK does.
-    assert_eq!(n.values[0], f64::from(-0.012572f32));
+    assert_eq!(n.values.get(0), f64::from(-0.012572f32));
 }
 
 #[test]
@@ -266,13 +266,13 @@ fn hand_made_ascii() {
     assert_eq!(s.nonfinite_triangles, 0);
 
     let f = arr(&m.field_arrays, "when made");
-    assert_eq!((f.components, f.values.clone()), (1, vec![7.0, -8.0]));
+    assert_eq!((f.components, f.values.to_vec()), (1, vec![7.0, -8.0]));
     let c = arr(&m.cell_arrays, "cellid");
     assert_eq!(c.values.len(), 7);
 
     let t = arr(&m.point_arrays, "temp");
     assert_eq!(
-        (t.kind, t.components, t.values[13]),
+        (t.kind, t.components, t.values.get(13)),
         (ArrayKind::Scalars, 2, 14.5)
     );
     let rgb = arr(&m.point_arrays, "rgb");
@@ -280,19 +280,19 @@ fn hand_made_ascii() {
         (rgb.kind, rgb.data_type.legacy_name()),
         (ArrayKind::ColorScalars, "float")
     );
-    assert_eq!(rgb.values[0..3], [0.1, 0.2, 0.3]);
+    assert_eq!(rgb.values.slice(0..3), [0.1, 0.2, 0.3]);
     assert_eq!(arr(&m.point_arrays, "n").kind, ArrayKind::Normals);
     let v = arr(&m.point_arrays, "v");
     assert_eq!(
-        (v.kind, v.data_type.legacy_name(), v.values[20]),
+        (v.kind, v.data_type.legacy_name(), v.values.get(20)),
         (ArrayKind::Vectors, "short", -21.0)
     );
     let uv = arr(&m.point_arrays, "uv");
     assert_eq!((uv.kind, uv.components), (ArrayKind::Other, 2));
     assert_eq!(arr(&m.point_arrays, "t6").components, 9);
     let flags = arr(&m.point_arrays, "flags");
-    assert_eq!((flags.kind, flags.values[6]), (ArrayKind::Field, 255.0));
-    assert_eq!(arr(&m.point_arrays, "big").values[6], 70.0);
+    assert_eq!((flags.kind, flags.values.get(6)), (ArrayKind::Field, 255.0));
+    assert_eq!(arr(&m.point_arrays, "big").values.get(6), 70.0);
     assert_eq!(m.point_arrays.len(), 8);
 
     // The same file with CRLF line ends and upper-case keywords reads the same.
@@ -428,17 +428,17 @@ fn hand_made_binary() {
     let flags = arr(&m.field_arrays, "flags");
     assert_eq!(flags.values, vec![1., 0., 0., 0., 0., 0., 0., 1., 0., 1.]);
     assert_eq!(arr(&m.field_arrays, "bounds").values, vec![-1.5, 2.25]);
-    assert_eq!(m.positions[4], [2.0, 2.0, 0.5]);
+    assert_eq!(m.positions.get(4), [2.0, 2.0, 0.5]);
     assert_eq!(m.default_scalar().unwrap().values, vec![1., 2., 3., 4., 5.]);
     let c = arr(&m.point_arrays, "c");
     assert_eq!(
         (c.kind, c.components, c.data_type.legacy_name()),
         (ArrayKind::ColorScalars, 4, "unsigned_char")
     );
-    assert_eq!(c.values[..4], [0.0, 0.2, 1.0, 1.0]);
-    assert_eq!(m.point_normals().unwrap().values[14], -1.0);
+    assert_eq!(c.values.slice(..4), [0.0, 0.2, 1.0, 1.0]);
+    assert_eq!(m.point_normals().unwrap().values.get(14), -1.0);
     let ids = arr(&m.point_arrays, "ids");
-    assert_eq!((ids.kind, ids.values[4]), (ArrayKind::Field, -14.0));
+    assert_eq!((ids.kind, ids.values.get(4)), (ArrayKind::Field, -14.0));
     assert_eq!(arr(&m.cell_arrays, "ci").values, vec![1.0, -2.0, 3.0]);
 
     // No newline after a block, or blank lines before the next keyword: read the same.
@@ -525,21 +525,21 @@ fn unstructured_grid() {
 fn writer_picks_double_when_needed_and_writes_atomically() {
     let m = Mesh {
         format: "test".into(),
-        positions: vec![[0.1, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 1e300]],
+        positions: vec![[0.1, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 1e300]].into(),
         triangles: vec![[0, 1, 2]],
         point_arrays: vec![DataArray {
             name: "odd name".into(),
             kind: ArrayKind::Scalars,
             data_type: meshshot_core::mesh::ScalarType::I32,
             components: 1,
-            values: vec![1.0, 2.5, -3.0],
+            values: vec![1.0, 2.5, -3.0].into(),
         }],
         cell_arrays: vec![DataArray {
             name: "per_tri".into(),
             kind: ArrayKind::Vectors,
             data_type: meshshot_core::mesh::ScalarType::F32,
             components: 3,
-            values: vec![0.5, 0.25, -1.0],
+            values: vec![0.5, 0.25, -1.0].into(),
         }],
         ..Mesh::default()
     };

@@ -202,7 +202,7 @@ fn differences(got: &DataSet, want: &Expected) -> Vec<String> {
     if got.dims != want.dims {
         d.push(format!("dims {:?} vs VTK's {:?}", got.dims, want.dims));
     }
-    let pts: Vec<f64> = got.points.iter().flatten().copied().collect();
+    let pts: Vec<f64> = got.points.iter().flatten().collect();
     if !same_values(&pts, &want.points) {
         d.push(format!(
             "points differ ({} vs VTK's {} values; first difference at {:?})",
@@ -272,7 +272,7 @@ fn differences(got: &DataSet, want: &Expected) -> Vec<String> {
                     w.components
                 ));
             }
-            if !same_values(&a.values, &w.values) {
+            if !same_values(&a.values.to_vec(), &w.values) {
                 d.push(format!("{place} array {:?}: values differ", a.name));
             }
         }
@@ -423,7 +423,7 @@ fn writer_mesh(dir: &Path) -> meshshot_core::Mesh {
         kind: ArrayKind::Field,
         data_type: ScalarType::F32,
         components: 2,
-        values: vec![0.5, 1.5, -2.0, 3.25],
+        values: vec![0.5, 1.5, -2.0, 3.25].into(),
     }];
     m
 }
@@ -453,7 +453,7 @@ fn write_vtp_output_reads_in_vtk_as_the_mesh() {
         let want = parse_dump(&dump);
         assert_eq!(want.len(), 1);
         let w = &want[0];
-        let pts: Vec<f64> = m.positions.iter().flatten().copied().collect();
+        let pts: Vec<f64> = m.positions.iter().flatten().collect();
         assert!(same_values(&pts, &w.points), "points");
         // verts, lines, polys: VTK's order.
         let mut types = vec![1u8; m.vertices.len()];
@@ -480,7 +480,7 @@ fn write_vtp_output_reads_in_vtk_as_the_mesh() {
                 assert_eq!(g.kind, kind_name(a.kind), "{}", a.name);
                 assert_eq!(g.ty, a.data_type.xml_name(), "{}", a.name);
                 let want_values: Vec<f64> = if place == "point" {
-                    a.values.clone()
+                    a.values.to_vec()
                 } else {
                     sources.iter().flat_map(|&c| a.tuple(c).to_vec()).collect()
                 };
@@ -489,7 +489,7 @@ fn write_vtp_output_reads_in_vtk_as_the_mesh() {
         }
         let f: Vec<&ExpectedArray> = w.arrays.iter().filter(|a| a.place == "field").collect();
         assert_eq!(f.len(), 1);
-        assert!(same_values(&f[0].values, &m.field_arrays[0].values));
+        assert!(same_values(&f[0].values, &m.field_arrays[0].values.to_vec()));
         // And meshshot reads it back to the same drawing.
         let back = read_mesh(&path).unwrap();
         assert_eq!(back.positions, m.positions);

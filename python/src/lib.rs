@@ -159,9 +159,9 @@ fn array_dict<'py>(py: Python<'py>, arrays: &[DataArray]) -> PyResult<Bound<'py,
     for a in arrays {
         let k = a.components.max(1);
         let arr = if k == 1 {
-            PyArray1::from_vec(py, a.values.clone()).into_any()
+            PyArray1::from_vec(py, a.values.to_vec()).into_any()
         } else {
-            let values = Array2::from_shape_vec((a.tuples(), k), a.values.clone())
+            let values = Array2::from_shape_vec((a.tuples(), k), a.values.to_vec())
                 .map_err(|e| bad(py, format!("array {:?}: {e}", a.name)))?;
             PyArray2::from_owned_array(py, values).into_any()
         };
@@ -206,7 +206,7 @@ impl PyMesh {
     /// Every point, `(n, 3)` float64.
     #[getter]
     fn points<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let flat: Vec<f64> = self.mesh.positions.iter().flatten().copied().collect();
+        let flat: Vec<f64> = self.mesh.positions.iter().flatten().collect();
         let arr = Array2::from_shape_vec((self.mesh.positions.len(), 3), flat).expect("3 per row");
         PyArray2::from_owned_array(py, arr)
     }
@@ -667,7 +667,7 @@ fn data_arrays(
             kind,
             data_type: scalar_type_of(&dtype),
             components,
-            values: v,
+            values: v.into(),
         });
     }
     Ok(out)
@@ -725,7 +725,7 @@ fn dataset_of(
     let mut ds = DataSet {
         format: format.to_string(),
         kind,
-        points: positions,
+        points: positions.into(),
         dims: dims.unwrap_or([0; 3]),
         cells,
         block_name: set.get_item(7)?.extract()?,

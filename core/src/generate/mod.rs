@@ -209,16 +209,15 @@ pub fn by_resolution(kind: Kind, resolution: usize) -> Result<Mesh, GenerateErro
 /// (`POINTS n float`) and every point array declared `float` (the `Normals`) to `f32`;
 /// `double` arrays are left alone. A VTK writer that keeps exactly-representable values in
 /// their declared type then writes the same types (and, in BINARY, the same data bytes) as
-/// gen_mesh.py. Rounded normals are unit only to about 1e-7.
+/// gen_mesh.py. Rounded normals are unit only to about 1e-7. The rounded values are stored as
+/// `f32`, as a reader stores the file's.
 pub fn round_to_file_types(mesh: &mut Mesh) {
-    for p in &mut mesh.positions {
-        *p = p.map(|v| v as f32 as f64);
-    }
+    mesh.positions = crate::mesh::Coords::F32(
+        mesh.positions.iter().map(|p| p.map(|v| v as f32)).collect(),
+    );
     for a in &mut mesh.point_arrays {
         if a.data_type == crate::mesh::ScalarType::F32 {
-            for v in &mut a.values {
-                *v = *v as f32 as f64;
-            }
+            a.values = crate::mesh::Values::F32(a.values.iter().map(|v| v as f32).collect());
         }
     }
 }
@@ -235,7 +234,7 @@ pub(crate) fn assemble(
     debug_assert_eq!(normals.len(), 3 * positions.len());
     Mesh {
         format,
-        positions,
+        positions: positions.into(),
         triangles,
         point_arrays: vec![
             DataArray {
@@ -243,14 +242,14 @@ pub(crate) fn assemble(
                 kind: ArrayKind::Scalars,
                 data_type: crate::mesh::ScalarType::F64,
                 components: 1,
-                values: scalars,
+                values: scalars.into(),
             },
             DataArray {
                 name: "Normals".to_string(),
                 kind: ArrayKind::Normals,
                 data_type: crate::mesh::ScalarType::F32,
                 components: 3,
-                values: normals,
+                values: normals.into(),
             },
         ],
         ..Mesh::default()

@@ -105,7 +105,7 @@ type Node = u64;
 /// The contour being built.
 struct Builder<'a> {
     set: &'a DataSet,
-    scalar: &'a [f64],
+    scalar: &'a crate::mesh::Values,
     n_points: u64,
     /// Centroids: their cell's corner point ids (`centroid_corners[k]` for node
     /// `n_points + k`), in corner order.
@@ -128,7 +128,7 @@ struct Builder<'a> {
 impl<'a> Builder<'a> {
     fn pos(&self, n: Node) -> Vec3 {
         if n < self.n_points {
-            self.set.points[n as usize]
+            self.set.points.get(n as usize)
         } else {
             self.centroid_pos[(n - self.n_points) as usize]
         }
@@ -136,7 +136,7 @@ impl<'a> Builder<'a> {
 
     fn value(&self, n: Node) -> f64 {
         if n < self.n_points {
-            self.scalar[n as usize]
+            self.scalar.get(n as usize)
         } else {
             self.centroid_value[(n - self.n_points) as usize]
         }
@@ -225,7 +225,7 @@ impl<'a> Builder<'a> {
 
     /// Marching cubes on eight points in VTK hexahedron order.
     fn cube(&mut self, corners: [u32; 8], iso: f64, cell: u32) {
-        let f = corners.map(|p| self.scalar[p as usize]);
+        let f = corners.map(|p| self.scalar.get(p as usize));
         let mut case = 0usize;
         for (bit, &v) in f.iter().enumerate() {
             if v > iso {
@@ -235,7 +235,7 @@ impl<'a> Builder<'a> {
         if case == 0 || case == 255 {
             return;
         }
-        let p = corners.map(|c| self.set.points[c as usize]);
+        let p = corners.map(|c| self.set.points.get(c as usize));
         let handed = dot(cross(sub(p[1], p[0]), sub(p[3], p[0])), sub(p[4], p[0]));
         let mut v = [u32::MAX; 12];
         for t in TRI_TABLE[case].chunks_exact(3) {
@@ -274,7 +274,7 @@ impl<'a> Builder<'a> {
         }
         if corners
             .iter()
-            .any(|&p| !self.scalar[p as usize].is_finite())
+            .any(|&p| !self.scalar.get(p as usize).is_finite())
         {
             return;
         }
@@ -282,13 +282,13 @@ impl<'a> Builder<'a> {
         let mut c = [0.0; 3];
         let mut value = 0.0;
         for &p in &corners {
-            let q = self.set.points[p as usize];
+            let q = self.set.points.get(p as usize);
             c = [c[0] + q[0], c[1] + q[1], c[2] + q[2]];
-            value += self.scalar[p as usize];
+            value += self.scalar.get(p as usize);
         }
         let (lo, hi) = corners
             .iter()
-            .map(|&p| self.scalar[p as usize])
+            .map(|&p| self.scalar.get(p as usize))
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
                 (l.min(v), h.max(v))
             });
@@ -316,7 +316,7 @@ impl<'a> Builder<'a> {
 
     /// Iso-line segment of one triangle of a 2-D cell.
     fn triangle_segment(&mut self, t: [u32; 3], iso: f64, cell: u32) {
-        let f = t.map(|p| self.scalar[p as usize]);
+        let f = t.map(|p| self.scalar.get(p as usize));
         if f.iter().any(|v| !v.is_finite()) {
             return;
         }
@@ -334,7 +334,7 @@ impl<'a> Builder<'a> {
 
     /// Iso-point of one segment of a 1-D cell.
     fn segment_point(&mut self, a: u32, b: u32, iso: f64, cell: u32) {
-        let (fa, fb) = (self.scalar[a as usize], self.scalar[b as usize]);
+        let (fa, fb) = (self.scalar.get(a as usize), self.scalar.get(b as usize));
         if fa.is_finite() && fb.is_finite() && (fa > iso) != (fb > iso) {
             let p = self.point_on(a as Node, b as Node, iso);
             self.vertices.push(p);
@@ -343,7 +343,7 @@ impl<'a> Builder<'a> {
     }
 
     fn finite(&self, pts: &[u32]) -> bool {
-        pts.iter().all(|&p| self.scalar[p as usize].is_finite())
+        pts.iter().all(|&p| self.scalar.get(p as usize).is_finite())
     }
 
     /// One explicit cell for one value (`scratch` holds a 2-D cell's triangles).
@@ -432,12 +432,12 @@ impl<'a> Builder<'a> {
     /// The value of `array` (component `k`) at node `n`.
     fn array_at(&self, a: &DataArray, k: usize, n: Node) -> f64 {
         if n < self.n_points {
-            a.values[n as usize * a.components + k]
+            a.values.get(n as usize * a.components + k)
         } else {
             let corners = &self.centroid_corners[(n - self.n_points) as usize];
             let mut s = 0.0;
             for &p in corners {
-                s += a.values[p as usize * a.components + k];
+                s += a.values.get(p as usize * a.components + k);
             }
             s / corners.len() as f64
         }
@@ -543,7 +543,7 @@ pub fn contour(set: &DataSet, array: &str, values: &[f64]) -> Result<Mesh, Conto
                     crate::mesh::ScalarType::F64
                 },
                 components: a.components,
-                values,
+                values: values.into(),
             }
         })
         // Interpolated normals are not the contour's normals: keep them as plain vectors.
@@ -561,7 +561,7 @@ pub fn contour(set: &DataSet, array: &str, values: &[f64]) -> Result<Mesh, Conto
     };
     Ok(Mesh {
         format: format!("contour of {array} ({})", set.format),
-        positions: b.positions,
+        positions: b.positions.into(),
         triangles: b.triangles,
         point_arrays,
         cell_arrays: set.cell_arrays.clone(),
@@ -609,7 +609,7 @@ mod tests {
             kind: ArrayKind::Scalars,
             data_type: ScalarType::F64,
             components: 1,
-            values,
+            values: values.into(),
         }
     }
 
@@ -626,17 +626,17 @@ mod tests {
                 [2.0, 0.0, 0.0],
                 [0.0, 2.0, 0.0],
                 [0.0, 0.0, 2.0],
-            ],
+            ].into(),
             cells,
             point_arrays: vec![scalar("s", vec![1.0, 0.0, 0.0, 0.0])],
             ..DataSet::default()
         };
         let m = contour(&set, "s", &[0.5]).unwrap();
         assert_eq!(m.triangles.len(), 1);
-        let mut pos = m.positions.clone();
+        let mut pos = m.positions.to_f64_vec();
         pos.sort_by(|a, b| a.partial_cmp(b).unwrap());
         assert_eq!(pos, vec![[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]);
-        let [a, b, c] = m.triangles[0].map(|i| m.positions[i as usize]);
+        let [a, b, c] = m.triangles[0].map(|i| m.positions.get(i as usize));
         let n = cross(sub(b, a), sub(c, a));
         assert!(dot(n, [1.0, 1.0, 1.0]) > 0.0, "normal {n:?} points inward");
         assert_eq!(m.point_arrays[0].values, vec![0.5; 3]);
@@ -661,7 +661,7 @@ mod tests {
         }
         let set = DataSet {
             kind: DataSetKind::ImageData,
-            points,
+            points: points.into(),
             dims: [3, 3, 3],
             point_arrays: vec![scalar("d", s)],
             ..DataSet::default()
@@ -680,7 +680,7 @@ mod tests {
         assert_eq!(e.len(), 12);
         assert!(e.values().all(|&v| v == 0));
         for t in &m.triangles {
-            let [a, b, c] = t.map(|i| m.positions[i as usize]);
+            let [a, b, c] = t.map(|i| m.positions.get(i as usize));
             let n = cross(sub(b, a), sub(c, a));
             assert!(dot(n, a) < 0.0);
         }
@@ -694,7 +694,7 @@ mod tests {
             Err(ContourError::NoSuchArray { .. })
         ));
         let set = DataSet {
-            points: vec![[0.0; 3]; 2],
+            points: vec![[0.0; 3]; 2].into(),
             point_arrays: vec![scalar("s", vec![1.0])],
             ..DataSet::default()
         };
@@ -703,7 +703,7 @@ mod tests {
             Err(ContourError::WrongLength { .. })
         ));
         let set = DataSet {
-            points: vec![[0.0; 3]; 1],
+            points: vec![[0.0; 3]; 1].into(),
             point_arrays: vec![scalar("s", vec![1.0])],
             ..DataSet::default()
         };
@@ -727,7 +727,7 @@ mod tests {
         let s: Vec<f64> = points.iter().map(|p| p[0]).collect();
         let set = DataSet {
             kind: DataSetKind::ImageData,
-            points,
+            points: points.into(),
             dims: [3, 3, 1],
             point_arrays: vec![scalar("x", s)],
             ..DataSet::default()
@@ -761,7 +761,7 @@ mod tests {
         cells.push(CellType::WEDGE, &[0, 1, 2, 3, 4, 5]);
         let set = DataSet {
             kind: DataSetKind::UnstructuredGrid,
-            points: pts,
+            points: pts.into(),
             cells,
             point_arrays: vec![scalar("x", s)],
             ..DataSet::default()
@@ -774,7 +774,7 @@ mod tests {
             .triangles
             .iter()
             .map(|t| {
-                let [a, b, c] = t.map(|i| m.positions[i as usize]);
+                let [a, b, c] = t.map(|i| m.positions.get(i as usize));
                 let n = cross(sub(b, a), sub(c, a));
                 dot(n, n).sqrt() / 2.0
             })

@@ -59,7 +59,7 @@ pub fn cell_edges(mesh: &Mesh) -> Vec<[u32; 2]> {
     };
     let normal = |t: u32| -> Option<Vec3> {
         let tri = triangles[t as usize];
-        let p = |k: u32| mesh.positions.get(k as usize).copied();
+        let p = |k: u32| mesh.positions.try_get(k as usize);
         let (a, b, c) = (p(tri[0])?, p(tri[1])?, p(tri[2])?);
         Some(cross(sub(b, a), sub(c, a)))
     };
@@ -111,7 +111,7 @@ mod tests {
 
     fn mesh(positions: Vec<Vec3>, triangles: Vec<[u32; 3]>, cells: Vec<u32>) -> Mesh {
         Mesh {
-            positions,
+            positions: positions.into(),
             triangles,
             triangle_cells: cells,
             ..Mesh::default()

@@ -42,7 +42,7 @@ pub mod volume;
 
 use crate::dataset::{CellType, DataSet};
 use crate::io::error::ReadError;
-use crate::mesh::{DataArray, ReadStats, SourceSummary};
+use crate::mesh::{Coords, DataArray, ReadStats, SourceSummary};
 use crate::Mesh;
 use polygon::PolygonPath;
 use volume::{CellFaces, Volume};
@@ -61,9 +61,12 @@ pub(crate) struct Primitives {
 
 impl Primitives {
     /// A polygon's triangles by [`polygon::triangulate`], counting the path it took.
-    fn triangulated(&mut self, points: &[[f64; 3]], pts: &[u32], cell: u32) {
+    fn triangulated(&mut self, points: &Coords, pts: &[u32], cell: u32) {
         let before = self.triangles.len();
-        match polygon::triangulate(points, pts, &mut self.triangles) {
+        let path = crate::with_coords!(points, |v| {
+            polygon::triangulate(v, pts, &mut self.triangles)
+        });
+        match path {
             PolygonPath::Fan => {}
             PolygonPath::EarClipped => self.stats.polygons_ear_clipped += 1,
             PolygonPath::FanFallback => self.stats.polygons_fan_fallback += 1,
@@ -73,7 +76,7 @@ impl Primitives {
     }
 
     /// A polygon cell (at least three corners, or it is degenerate).
-    fn polygon(&mut self, points: &[[f64; 3]], pts: &[u32], cell: u32) {
+    fn polygon(&mut self, points: &Coords, pts: &[u32], cell: u32) {
         let n = pts.len();
         if n < 3 {
             self.stats.degenerate_cells += 1;
@@ -87,7 +90,7 @@ impl Primitives {
     }
 
     /// A face of a 3-D cell or of a lattice (three corners or more, already rotated).
-    pub(crate) fn face(&mut self, points: &[[f64; 3]], pts: &[u32], cell: u32) {
+    pub(crate) fn face(&mut self, points: &Coords, pts: &[u32], cell: u32) {
         if pts.len() >= 3 {
             self.triangulated(points, pts, cell);
         }
@@ -133,7 +136,7 @@ impl Primitives {
     /// The exterior faces of 3-D cell `c`.
     fn volume_faces(
         &mut self,
-        points: &[[f64; 3]],
+        points: &Coords,
         faces: CellFaces,
         classes: &volume::FaceClasses,
         c: usize,
@@ -183,7 +186,7 @@ fn is_curve(ty: CellType) -> bool {
 /// The primitives of one 0-, 1- or 2-D cell (point ids in range), appended to `out`; false
 /// (nothing appended) for 3-D cells and types this stage does not draw.
 pub(crate) fn cell_primitives(
-    points: &[[f64; 3]],
+    points: &Coords,
     ty: CellType,
     pts: &[u32],
     cell: u32,
@@ -248,8 +251,8 @@ pub(crate) fn primitives_of(set: &DataSet) -> Primitives {
 }
 
 /// Drops triangles with a non-finite corner, counting them.
-fn drop_nonfinite(points: &[[f64; 3]], prims: &mut Primitives) {
-    let finite = |i: u32| points[i as usize].iter().all(|v| v.is_finite());
+fn drop_nonfinite(points: &Coords, prims: &mut Primitives) {
+    let finite = |i: u32| points.get(i as usize).iter().all(|v| v.is_finite());
     if points.iter().all(|p| p.iter().all(|v| v.is_finite())) {
         return;
     }
@@ -466,7 +469,13 @@ pub(crate) fn append_meshes(meshes: Vec<Mesh>) -> Mesh {
         }
         point_off += m.positions.len() as u32;
         cell_off += n_cells as u32;
-        out.positions.extend(m.positions);
+        if bi == 0 {
+            // The first block's points as they are (an `f32` store stays `f32` while the
+            // others are `f32` too).
+            out.positions = m.positions;
+        } else {
+            out.positions.extend_from(&m.positions);
+        }
     }
     out.source.cell_types = types.into_iter().collect();
     out
@@ -489,7 +498,7 @@ fn merge_arrays(
             .iter_mut()
             .find(|d| d.name == a.name && d.components == a.components)
         {
-            dst.values.extend(a.values);
+            dst.values.extend_from(a.values.as_slice());
         }
     }
 }

@@ -28,6 +28,7 @@
 //! collinear corners) the polygon falls back to the fan, in well under a second.
 
 use crate::math::{cross, dot, length, normalize, sub, Vec3};
+use crate::storage::Point;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -51,12 +52,12 @@ const TURN_EPS: f64 = 1e-10;
 pub const WORK_LIMIT: usize = 200_000_000;
 
 /// Newell's normal of the polygon `pts` (not normalised), summed in corner order from `p_0`.
-pub fn newell_normal(points: &[[f64; 3]], pts: &[u32]) -> Vec3 {
-    let p0 = points[pts[0] as usize];
+pub fn newell_normal<P: Point>(points: &[P], pts: &[u32]) -> Vec3 {
+    let p0 = points[pts[0] as usize].wide();
     let mut n = [0.0; 3];
     for w in pts[1..].windows(2) {
-        let a = sub(points[w[0] as usize], p0);
-        let b = sub(points[w[1] as usize], p0);
+        let a = sub(points[w[0] as usize].wide(), p0);
+        let b = sub(points[w[1] as usize].wide(), p0);
         let c = cross(a, b);
         n = [n[0] + c[0], n[1] + c[1], n[2] + c[2]];
     }
@@ -65,11 +66,11 @@ pub fn newell_normal(points: &[[f64; 3]], pts: &[u32]) -> Vec3 {
 
 /// True when the polygon is convex by the module's rule (`normal` its Newell normal). Repeated
 /// consecutive corners are looked through (the turn is taken between distinct corners).
-pub fn is_convex(points: &[[f64; 3]], pts: &[u32], normal: Vec3) -> bool {
+pub fn is_convex<P: Point>(points: &[P], pts: &[u32], normal: Vec3) -> bool {
     if pts.len() <= 3 {
         return true;
     }
-    let at = |i: usize| points[pts[i] as usize];
+    let at = |i: usize| points[pts[i] as usize].wide();
     let n = pts.len();
     if (0..n).any(|i| at(i) == at((i + 1) % n)) {
         let distinct = distinct_corners(points, pts);
@@ -80,14 +81,14 @@ pub fn is_convex(points: &[[f64; 3]], pts: &[u32], normal: Vec3) -> bool {
 }
 
 /// The module's convexity test on corners no two consecutive of which coincide.
-fn turns_convex(points: &[[f64; 3]], pts: &[u32], normal: Vec3) -> bool {
+fn turns_convex<P: Point>(points: &[P], pts: &[u32], normal: Vec3) -> bool {
     let n = pts.len();
     let nlen = length(normal);
     let mut total_angle = 0.0;
     for i in 0..n {
-        let prev = points[pts[(i + n - 1) % n] as usize];
-        let here = points[pts[i] as usize];
-        let next = points[pts[(i + 1) % n] as usize];
+        let prev = points[pts[(i + n - 1) % n] as usize].wide();
+        let here = points[pts[i] as usize].wide();
+        let next = points[pts[(i + 1) % n] as usize].wide();
         let a = sub(here, prev);
         let b = sub(next, here);
         let c = cross(a, b);
@@ -106,8 +107,8 @@ fn turns_convex(points: &[[f64; 3]], pts: &[u32], normal: Vec3) -> bool {
 
 /// Indices (into `pts`) of the corners left when repeated consecutive ones (the last against
 /// the first too) are dropped.
-fn distinct_corners(points: &[[f64; 3]], pts: &[u32]) -> Vec<usize> {
-    let at = |i: usize| points[pts[i] as usize];
+fn distinct_corners<P: Point>(points: &[P], pts: &[u32]) -> Vec<usize> {
+    let at = |i: usize| points[pts[i] as usize].wide();
     let mut keep: Vec<usize> = Vec::with_capacity(pts.len());
     for i in 0..pts.len() {
         if keep.last().is_some_and(|&k| at(k) == at(i)) {
@@ -123,7 +124,7 @@ fn distinct_corners(points: &[[f64; 3]], pts: &[u32]) -> Vec<usize> {
 
 /// Triangulates one polygon into `out` by the module's rule and says which path it took.
 /// `pts` has at least three corners, all valid indices into `points`.
-pub fn triangulate(points: &[[f64; 3]], pts: &[u32], out: &mut Vec<[u32; 3]>) -> PolygonPath {
+pub fn triangulate<P: Point>(points: &[P], pts: &[u32], out: &mut Vec<[u32; 3]>) -> PolygonPath {
     if pts.len() == 3 {
         out.push([pts[0], pts[1], pts[2]]);
         return PolygonPath::Fan;
@@ -398,7 +399,7 @@ impl Ord for Candidate {
 }
 
 /// Ear clipping by the module's rule; false (with `out` partly written) when it gets stuck.
-pub fn ear_clip(points: &[[f64; 3]], pts: &[u32], out: &mut Vec<[u32; 3]>) -> bool {
+pub fn ear_clip<P: Point>(points: &[P], pts: &[u32], out: &mut Vec<[u32; 3]>) -> bool {
     let keep = distinct_corners(points, pts);
     let n = keep.len();
     if n < 3 {
@@ -410,7 +411,7 @@ pub fn ear_clip(points: &[[f64; 3]], pts: &[u32], out: &mut Vec<[u32; 3]>) -> bo
         return false;
     }
     let mut ring = Ring {
-        pos: ids.iter().map(|&i| points[i as usize]).collect(),
+        pos: ids.iter().map(|&i| points[i as usize].wide()).collect(),
         ids: &ids,
         prev: (0..n).map(|i| (i + n - 1) % n).collect(),
         next: (0..n).map(|i| (i + 1) % n).collect(),

@@ -452,7 +452,7 @@ mod tests {
     fn set_of(points: Vec<[f64; 3]>, cells: Cells) -> DataSet {
         DataSet {
             kind: DataSetKind::UnstructuredGrid,
-            points,
+            points: points.into(),
             cells,
             ..DataSet::default()
         }

@@ -209,9 +209,9 @@ pub fn drawn_cell_arrays(mesh: &Mesh) -> Vec<crate::mesh::DataArray> {
         if ids.clone().any(|&c| c as usize >= a.tuples()) {
             continue;
         }
-        let mut values = Vec::with_capacity(n_prims * k);
+        let mut values = a.values.empty_like();
         for &c in ids {
-            values.extend_from_slice(a.tuple(c as usize));
+            values.extend_from(a.tuple(c as usize));
         }
         out.push(crate::mesh::DataArray {
             values,

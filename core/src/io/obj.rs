@@ -394,13 +394,13 @@ fn finish(st: State, name: &str) -> Result<DataSet, ReadError> {
                 kind: ArrayKind::Normals,
                 data_type: ScalarType::F32,
                 components: 3,
-                values,
+                values: values.into(),
             });
         }
     }
     Ok(DataSet {
         format: "Wavefront OBJ".into(),
-        points: st.points,
+        points: st.points.into(),
         cells: st.cells,
         point_arrays,
         ..DataSet::default()
@@ -474,7 +474,7 @@ pub fn write_obj(mesh: &Mesh, path: &Path) -> std::io::Result<()> {
         for (i, p) in mesh.positions.iter().enumerate() {
             match colors {
                 Some(c) => {
-                    let t = c.tuple(i);
+                    let t = c.tuple(i).xyz();
                     writeln!(w, "v {} {} {} {} {} {}", p[0], p[1], p[2], t[0], t[1], t[2])?
                 }
                 None => writeln!(w, "v {} {} {}", p[0], p[1], p[2])?,
@@ -482,7 +482,7 @@ pub fn write_obj(mesh: &Mesh, path: &Path) -> std::io::Result<()> {
         }
         if let Some(a) = normals {
             for i in 0..n {
-                let t = a.tuple(i);
+                let t = a.tuple(i).xyz();
                 if a.data_type == ScalarType::F32 {
                     writeln!(w, "vn {} {} {}", t[0] as f32, t[1] as f32, t[2] as f32)?;
                 } else {
@@ -552,7 +552,7 @@ mod tests {
             vec![0., 0., 1., 0., 0., 1., 0., 0., 1., 0., 0., 0.]
         );
         let c = s.point_arrays.iter().find(|a| a.name == "RGB").unwrap();
-        assert_eq!(c.values[3..6], [0.0, 1.0, 0.0]);
+        assert_eq!(c.values.slice(3..6), [0.0, 1.0, 0.0]);
         let s = parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\nvn 0 1 0\nf 1//1 2//1 3//1\nf 2//2 4//2 3//2\n");
         assert!(s.point_arrays.is_empty());
     }

@@ -27,8 +27,10 @@
 
 use crate::dataset::{CellType, Cells, DataSet};
 use crate::io::error::{Location, ReadError};
-use crate::mesh::{ArrayKind, DataArray, ScalarType};
+use crate::mesh::{ArrayKind, Coords, DataArray, ScalarType};
+use crate::storage::Values as Stored;
 use crate::Mesh;
+use std::collections::TryReserveError;
 use std::path::Path;
 
 /// True for a PLY file's first line (`ply`).
@@ -648,15 +650,29 @@ struct Collect {
 }
 
 impl Collect {
-    fn into_array(self) -> DataArray {
-        DataArray {
+    /// The array, `f32` storage for a `float` property (its values came from `f32`s, so the
+    /// narrowing is exact).
+    fn into_array(self) -> Result<DataArray, TryReserveError> {
+        let values = if self.ty == ScalarType::F32 && self.divide == 1.0 {
+            Stored::F32(narrow(&self.values, |&v| v as f32)?)
+        } else {
+            Stored::F64(self.values)
+        };
+        Ok(DataArray {
             name: self.name,
             kind: self.kind,
             data_type: self.ty,
             components: self.components,
-            values: self.values,
-        }
+            values,
+        })
     }
+}
+
+/// `f` of every element, in a vector whose allocation may fail.
+fn narrow<A, B>(v: &[A], f: impl Fn(&A) -> B) -> Result<Vec<B>, TryReserveError> {
+    let mut out = crate::storage::try_vec(v.len())?;
+    out.extend(v.iter().map(f));
+    Ok(out)
 }
 
 /// The role of each property of a vertex or face element: the colour triple (or quadruple) when
@@ -737,6 +753,8 @@ fn read_body<V: Values>(h: &Header, mut src: V, name: &str) -> Result<DataSet, R
     let n_vertices = vertex_elements.first().map_or(0, |e| e.count);
 
     let mut points: Vec<[f64; 3]> = Vec::new();
+    // Every coordinate property is `float`: the points are kept as `f32`.
+    let mut points_f32 = false;
     let mut point_arrays: Vec<Collect> = Vec::new();
     let mut face_arrays: Vec<Collect> = Vec::new();
     let mut cells = Cells::new();
@@ -783,6 +801,12 @@ fn read_body<V: Values>(h: &Header, mut src: V, name: &str) -> Result<DataSet, R
                         ));
                     }
                 }
+                points_f32 = ["x", "y", "z"].iter().all(|axis| {
+                    el.props
+                        .iter()
+                        .filter(|p| p.name == *axis)
+                        .all(|p| matches!(p.kind, PropKind::Scalar(Ty::F32)))
+                });
                 let colors = plan_colors(el);
                 let has_normals = ["nx", "ny", "nz"].iter().all(|n| {
                     el.props
@@ -1134,11 +1158,32 @@ fn read_body<V: Values>(h: &Header, mut src: V, name: &str) -> Result<DataSet, R
     for a in &mut face_arrays {
         a.values.resize(n_cells * a.components, f64::NAN);
     }
+    let no_memory = |what: &str| {
+        ReadError::invalid(
+            name,
+            "vertex",
+            Location::File,
+            format!("not enough memory for the {what} as f32"),
+        )
+    };
+    let points = if points_f32 {
+        Coords::F32(narrow(&points, |p| p.map(|v| v as f32)).map_err(|_| no_memory("points"))?)
+    } else {
+        Coords::F64(points)
+    };
+    let arrays = |v: Vec<Collect>| -> Result<Vec<DataArray>, ReadError> {
+        v.into_iter()
+            .map(|c| {
+                let what = c.name.clone();
+                c.into_array().map_err(|_| no_memory(&what))
+            })
+            .collect()
+    };
     Ok(DataSet {
         points,
         cells,
-        point_arrays: point_arrays.into_iter().map(Collect::into_array).collect(),
-        cell_arrays: face_arrays.into_iter().map(Collect::into_array).collect(),
+        point_arrays: arrays(point_arrays)?,
+        cell_arrays: arrays(face_arrays)?,
         ..DataSet::default()
     })
 }
@@ -1315,9 +1360,9 @@ pub fn write_ply(mesh: &Mesh, path: &Path, binary: bool) -> std::io::Result<()> 
         w.write_all(head.as_bytes())?;
         let value = |p: &OutProp, i: usize| -> f64 {
             match p.array {
-                None => mesh.positions[i][p.coord],
+                None => mesh.positions.get(i)[p.coord],
                 Some((a, k, mul)) => {
-                    let v = a.values[i * a.components + k];
+                    let v = a.values.get(i * a.components + k);
                     if mul == 1.0 {
                         v
                     } else {
@@ -1401,7 +1446,7 @@ element face 2\nproperty list uchar int vertex_indices\nproperty int tag\nend_he
 2 7 8 1\n0 3\n3 0 1 2 10\n4 0 1 2 3 20\n";
         let s = parse_ply(t, "t.ply").unwrap();
         assert_eq!(s.format, "PLY ascii 1.0");
-        assert_eq!(s.points[3], [0.0, 1.0, 0.0]);
+        assert_eq!(s.points.get(3), [0.0, 1.0, 0.0]);
         assert_eq!(s.cells.types, vec![CellType::TRIANGLE, CellType::POLYGON]);
         assert_eq!(s.cells.connectivity, vec![0, 1, 2, 0, 1, 2, 3]);
         let rgb = s.point_arrays.iter().find(|a| a.name == "RGB").unwrap();
@@ -1409,7 +1454,7 @@ element face 2\nproperty list uchar int vertex_indices\nproperty int tag\nend_he
             (rgb.kind, rgb.data_type, rgb.components),
             (ArrayKind::ColorScalars, ScalarType::U8, 3)
         );
-        assert_eq!(rgb.values[9..12], [0.2, 0.2, 0.2]);
+        assert_eq!(rgb.values.slice(9..12), [0.2, 0.2, 0.2]);
         let q = s.point_arrays.iter().find(|a| a.name == "q").unwrap();
         assert_eq!(q.values, vec![0.5, 1.5, 2.5, 3.5]);
         assert_eq!(s.cell_arrays[0].values, vec![10.0, 20.0]);
@@ -1451,7 +1496,7 @@ property double z\nelement face 1\nproperty list uchar ushort vertex_indices\nen
             t.extend_from_slice(&i.to_be_bytes());
         }
         let s = parse_ply(&t, "t.ply").unwrap();
-        assert_eq!(s.points[0], [0.1, 0.0, 0.0]);
+        assert_eq!(s.points.get(0), [0.1, 0.0, 0.0]);
         assert_eq!(s.cells.connectivity, vec![0, 1, 2]);
         let n = t.len();
         t[n - 1] = 3;

@@ -87,7 +87,8 @@ struct PointMerger {
     slots: Vec<Slot>,
     mask: usize,
     recent: Vec<Slot>,
-    points: Vec<[f64; 3]>,
+    /// The distinct points, as the file's `f32`s.
+    points: Vec<[f32; 3]>,
 }
 
 /// Entries of the recent-point cache (16 bytes each: 256 KiB).
@@ -186,7 +187,7 @@ impl PointMerger {
         self.slots[i] = Slot { key, id: id as u32 };
         self.recent[r] = self.slots[i];
         self.points.try_reserve(1).map_err(|e| e.to_string())?;
-        self.points.push([p[0] as f64, p[1] as f64, p[2] as f64]);
+        self.points.push(p);
         if self.points.len() * 2 > self.slots.len() {
             self.grow()?;
         }
@@ -263,7 +264,7 @@ impl Builder {
         types.resize(n, CellType::TRIANGLE);
         Ok(DataSet {
             format,
-            points: self.merger.points,
+            points: crate::mesh::Coords::F32(self.merger.points),
             cells: Cells {
                 types,
                 offsets,
@@ -588,14 +589,14 @@ pub fn write_stl(mesh: &Mesh, path: &Path) -> std::io::Result<()> {
     })?;
     let p = &mesh.positions;
     if let Some(i) = mesh.triangles.iter().flatten().find(|&&i| {
-        p.get(i as usize)
+        p.try_get(i as usize)
             .is_some_and(|q| q.iter().any(|v| !(*v as f32).is_finite()))
     }) {
         return Err(std::io::Error::new(
             std::io::ErrorKind::InvalidInput,
             format!(
                 "point {i} ({:?}) has a coordinate that is not a finite f32",
-                p[*i as usize]
+                p.get(*i as usize)
             ),
         ));
     }
@@ -617,7 +618,7 @@ pub fn write_stl(mesh: &Mesh, path: &Path) -> std::io::Result<()> {
         w.write_all(&n.to_le_bytes())?;
         let mut rec = [0u8; FACET];
         for t in &mesh.triangles {
-            let [a, b, c] = t.map(|i| p[i as usize]);
+            let [a, b, c] = t.map(|i| p.get(i as usize));
             let nrm = normalize(cross(sub(b, a), sub(c, a)));
             for (k, v) in [nrm, a, b, c].iter().enumerate() {
                 for (j, x) in v.iter().enumerate() {

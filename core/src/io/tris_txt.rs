@@ -154,21 +154,21 @@ pub fn parse_tris_txt(text: &str, name: &str) -> Result<Mesh, TrisTxtError> {
             mesh.stats.nonfinite_triangles += 1;
         }
     }
-    mesh.positions = positions;
+    mesh.positions = positions.into();
     mesh.point_arrays = vec![
         DataArray {
             name: "color".into(),
             kind: ArrayKind::ColorScalars,
             data_type: crate::mesh::ScalarType::F64,
             components: 3,
-            values: colors,
+            values: colors.into(),
         },
         DataArray {
             name: "Normals".into(),
             kind: ArrayKind::Normals,
             data_type: crate::mesh::ScalarType::F64,
             components: 3,
-            values: normals,
+            values: normals.into(),
         },
     ];
     Ok(mesh)
@@ -251,7 +251,7 @@ mod tests {
         )
         .unwrap();
         assert_eq!(m.triangles, vec![[0, 1, 2]]);
-        assert_eq!(m.positions[1], [1.0, 0.0, 0.0]);
+        assert_eq!(m.positions.get(1), [1.0, 0.0, 0.0]);
         assert_eq!(m.point_array("color").unwrap().tuple(1), &[0.0, 1.0, 0.0]);
     }
 

@@ -45,7 +45,9 @@
 //! what` (ASCII and the header of any file).
 
 use crate::dataset::{CellType, DataSet, DataSetKind};
-use crate::mesh::{ArrayKind, DataArray, ScalarType};
+use crate::mesh::{ArrayKind, Coords, DataArray, ScalarType, Values};
+use crate::storage::try_vec;
+use std::collections::TryReserveError;
 use crate::Mesh;
 use std::path::Path;
 
@@ -209,32 +211,10 @@ impl DType {
     }
 }
 
-/// Decodes `count` big-endian values (`data.len() == dt.binary_len(count)`).
-fn decode_be(dt: DType, data: &[u8], count: usize) -> Vec<f64> {
-    macro_rules! conv {
-        ($t:ty, $n:literal) => {
-            map_chunks(data, $n, |c| {
-                let mut a = [0u8; $n];
-                a.copy_from_slice(c);
-                <$t>::from_be_bytes(a) as f64
-            })
-        };
-    }
-    match dt {
-        DType::Bit => (0..count)
-            .map(|i| f64::from((data[i / 8] >> (7 - i % 8)) & 1))
-            .collect(),
-        DType::I8 => data.iter().map(|&b| f64::from(b as i8)).collect(),
-        DType::U8 => data.iter().map(|&b| f64::from(b)).collect(),
-        DType::I16 => conv!(i16, 2),
-        DType::U16 => conv!(u16, 2),
-        DType::I32 | DType::IdType => conv!(i32, 4),
-        DType::U32 => conv!(u32, 4),
-        DType::I64 => conv!(i64, 8),
-        DType::U64 => conv!(u64, 8),
-        DType::F32 => conv!(f32, 4),
-        DType::F64 => conv!(f64, 8),
-    }
+/// Decodes `count` big-endian values (`data.len() == dt.binary_len(count)`) as `f64` (cell
+/// lists of the integer types other than 32-bit); the output's allocation may fail.
+fn decode_be(dt: DType, data: &[u8], count: usize) -> Result<Vec<f64>, TryReserveError> {
+    decode_values(dt, data, count).map(Values::into_f64_vec)
 }
 
 /// Below this many bytes an array is decoded on the calling thread.
@@ -242,36 +222,87 @@ const PAR_DECODE_BYTES: usize = 1 << 20;
 
 /// `f` of every `n`-byte chunk of `data`, in order: in parallel (rayon, each value written in
 /// place) for large arrays. Each value depends on its own bytes only, so the result is the
-/// same either way.
-fn map_chunks<T: Send>(data: &[u8], n: usize, f: impl Fn(&[u8]) -> T + Sync + Send) -> Vec<T> {
+/// same either way. The output's allocation may fail (an error, not an abort): the room is
+/// reserved first, and rayon's `collect_into_vec` writes into it without reallocating.
+fn try_map_chunks<T: Send>(
+    data: &[u8],
+    n: usize,
+    f: impl Fn(&[u8]) -> T + Sync + Send,
+) -> Result<Vec<T>, TryReserveError> {
     use rayon::prelude::*;
+    let mut out = try_vec(data.len() / n)?;
     if data.len() < PAR_DECODE_BYTES {
-        return data.chunks_exact(n).map(f).collect();
+        out.extend(data.chunks_exact(n).map(f));
+    } else {
+        data.par_chunks_exact(n)
+            .with_min_len(PAR_DECODE_BYTES / 16 / n)
+            .map(f)
+            .collect_into_vec(&mut out);
     }
-    let mut out = Vec::new();
-    data.par_chunks_exact(n)
-        .with_min_len(PAR_DECODE_BYTES / 16 / n)
-        .map(f)
-        .collect_into_vec(&mut out);
-    out
+    Ok(out)
 }
 
-/// Decodes BINARY points straight into triples.
-fn decode_points(dt: DType, data: &[u8], count: usize) -> Vec<[f64; 3]> {
-    let f4 = |c: &[u8]| f64::from(f32::from_be_bytes([c[0], c[1], c[2], c[3]]));
-    let f8 = |c: &[u8]| {
-        let mut a = [0u8; 8];
-        a.copy_from_slice(c);
-        f64::from_be_bytes(a)
-    };
-    match dt {
-        DType::F32 => map_chunks(data, 12, |c| [f4(&c[0..4]), f4(&c[4..8]), f4(&c[8..12])]),
-        DType::F64 => map_chunks(data, 24, |c| [f8(&c[0..8]), f8(&c[8..16]), f8(&c[16..24])]),
-        _ => decode_be(dt, data, count)
-            .chunks_exact(3)
-            .map(|c| [c[0], c[1], c[2]])
-            .collect(),
+#[inline(always)]
+fn be_f32(c: &[u8]) -> f32 {
+    f32::from_be_bytes([c[0], c[1], c[2], c[3]])
+}
+
+#[inline(always)]
+fn be_f64(c: &[u8]) -> f64 {
+    let mut a = [0u8; 8];
+    a.copy_from_slice(c);
+    f64::from_be_bytes(a)
+}
+
+/// Decodes `count` big-endian values (`data.len() == dt.binary_len(count)`) into their storage:
+/// `float` stays `f32`, every other type becomes `f64`; the output's allocation may fail.
+fn decode_values(dt: DType, data: &[u8], count: usize) -> Result<Values, TryReserveError> {
+    macro_rules! conv {
+        ($t:ty, $n:literal) => {
+            try_map_chunks(data, $n, |c| {
+                let mut a = [0u8; $n];
+                a.copy_from_slice(c);
+                <$t>::from_be_bytes(a) as f64
+            })?
+        };
     }
+    let small = |f: &dyn Fn(usize) -> f64| -> Result<Vec<f64>, TryReserveError> {
+        let mut v = try_vec(count)?;
+        v.extend((0..count).map(f));
+        Ok(v)
+    };
+    Ok(match dt {
+        DType::F32 => Values::F32(try_map_chunks(data, 4, be_f32)?),
+        DType::F64 => Values::F64(try_map_chunks(data, 8, be_f64)?),
+        DType::Bit => Values::F64(small(&|i| f64::from((data[i / 8] >> (7 - i % 8)) & 1))?),
+        DType::I8 => Values::F64(small(&|i| f64::from(data[i] as i8))?),
+        DType::U8 => Values::F64(small(&|i| f64::from(data[i]))?),
+        DType::I16 => Values::F64(conv!(i16, 2)),
+        DType::U16 => Values::F64(conv!(u16, 2)),
+        DType::I32 | DType::IdType => Values::F64(conv!(i32, 4)),
+        DType::U32 => Values::F64(conv!(u32, 4)),
+        DType::I64 => Values::F64(conv!(i64, 8)),
+        DType::U64 => Values::F64(conv!(u64, 8)),
+    })
+}
+
+/// Decodes BINARY points straight into triples: `float` points stay `f32`, every other type
+/// becomes `f64`; the output's allocation may fail.
+fn decode_points(dt: DType, data: &[u8], count: usize) -> Result<Coords, TryReserveError> {
+    Ok(match dt {
+        DType::F32 => Coords::F32(try_map_chunks(data, 12, |c| {
+            [be_f32(&c[0..4]), be_f32(&c[4..8]), be_f32(&c[8..12])]
+        })?),
+        DType::F64 => Coords::F64(try_map_chunks(data, 24, |c| {
+            [be_f64(&c[0..8]), be_f64(&c[8..16]), be_f64(&c[16..24])]
+        })?),
+        _ => {
+            let flat = decode_values(dt, data, count)?.into_f64_vec();
+            let mut pts = try_vec(count / 3)?;
+            pts.extend(flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
+            Coords::F64(pts)
+        }
+    })
 }
 
 /// An ASCII integer token: `(negative, magnitude)`.
@@ -736,14 +767,47 @@ impl<'a> Parser<'a> {
         Ok((start, &self.b[start..start + need]))
     }
 
-    /// Reads `count` values of type `dt` (COLOR_SCALARS aside).
-    fn read_values(&mut self, section: &str, dt: DType, count: usize) -> R<Vec<f64>> {
+    /// The error for an output allocation the allocator refused.
+    fn no_memory(&self, section: &str, at: usize, count: usize) -> VtkError {
+        self.err(
+            section,
+            at,
+            format!("not enough memory for {count} values of {section}"),
+        )
+    }
+
+    /// Reads `count` values of type `dt` (COLOR_SCALARS aside): `float` values as `f32` (a
+    /// BINARY file's bits, an ASCII token parsed as `f32`, as VTK does), others as `f64`.
+    fn read_values(&mut self, section: &str, dt: DType, count: usize) -> R<Values> {
         if self.binary {
-            let (_, data) = self.take_binary(section, dt, count)?;
-            return Ok(decode_be(dt, data, count));
+            let (start, data) = self.take_binary(section, dt, count)?;
+            return decode_values(dt, data, count).map_err(|_| self.no_memory(section, start, count));
         }
         self.check_room_ascii(section, count)?;
-        let mut out = Vec::with_capacity(count);
+        if dt == DType::F32 {
+            let mut out: Vec<f32> = try_vec(count).map_err(|_| self.no_memory(section, self.pos, count))?;
+            for i in 0..count {
+                let Some((at, tok)) = self.next_token() else {
+                    return Err(self.err(
+                        section,
+                        self.b.len(),
+                        format!("unexpected end of file after {i} of {count} values"),
+                    ));
+                };
+                match std::str::from_utf8(tok).ok().and_then(|t| t.parse::<f32>().ok()) {
+                    Some(v) => out.push(v),
+                    None => {
+                        return Err(self.err(
+                            section,
+                            at,
+                            format!("value {i} of {count}: {} is not a valid number", show(tok)),
+                        ));
+                    }
+                }
+            }
+            return Ok(Values::F32(out));
+        }
+        let mut out = try_vec(count).map_err(|_| self.no_memory(section, self.pos, count))?;
         for i in 0..count {
             let Some((at, tok)) = self.next_token() else {
                 return Err(self.err(
@@ -768,7 +832,7 @@ impl<'a> Parser<'a> {
                 }
             }
         }
-        Ok(out)
+        Ok(Values::F64(out))
     }
 
     /// Reads `count` non-negative integers (cell lists, cell types) as `u32`.
@@ -793,7 +857,8 @@ impl<'a> Parser<'a> {
                     .map(|c| u32::from_be_bytes([c[0], c[1], c[2], c[3]]))
                     .collect(),
                 _ => {
-                    let vals = decode_be(dt, data, count);
+                    let vals = decode_be(dt, data, count)
+                        .map_err(|_| self.no_memory(section, start, count))?;
                     let mut out = Vec::with_capacity(count);
                     for (i, v) in vals.into_iter().enumerate() {
                         if !(0.0..=f64::from(u32::MAX)).contains(&v) {
@@ -1285,7 +1350,8 @@ impl<'a> Parser<'a> {
             .ok_or_else(|| self.err(&sec, self.pos, "the array size overflows"))?;
         let mut values = self.read_values(&sec, dt, count)?;
         if kind == ArrayKind::ColorScalars && self.binary {
-            for v in &mut values {
+            // Bytes (`f64` storage): divided in place.
+            for v in values.make_f64_mut() {
                 *v /= 255.0;
             }
         }
@@ -1422,7 +1488,7 @@ impl<'a> Parser<'a> {
         let n = nx * ny * nz;
         match set.kind {
             DataSetKind::ImageData => {
-                let mut pts = Vec::new();
+                let mut pts: Vec<[f64; 3]> = Vec::new();
                 pts.try_reserve_exact(n).map_err(|_| {
                     self.err("DIMENSIONS", at, format!("{n} points do not fit in memory"))
                 })?;
@@ -1437,7 +1503,7 @@ impl<'a> Parser<'a> {
                         }
                     }
                 }
-                set.points = pts;
+                set.points = Coords::F64(pts);
             }
             DataSetKind::RectilinearGrid => {
                 for (axis, c) in coords.iter().enumerate() {
@@ -1449,7 +1515,7 @@ impl<'a> Parser<'a> {
                         ));
                     }
                 }
-                let mut pts = Vec::new();
+                let mut pts: Vec<[f64; 3]> = Vec::new();
                 pts.try_reserve_exact(n).map_err(|_| {
                     self.err("DIMENSIONS", at, format!("{n} points do not fit in memory"))
                 })?;
@@ -1460,7 +1526,7 @@ impl<'a> Parser<'a> {
                         }
                     }
                 }
-                set.points = pts;
+                set.points = Coords::F64(pts);
             }
             _ => {
                 if set.points.len() != n {
@@ -1514,7 +1580,7 @@ impl<'a> Parser<'a> {
                 let section = ["X_COORDINATES", "Y_COORDINATES", "Z_COORDINATES"][axis];
                 let n = self.expect_count(section, "the number of coordinates")?;
                 let (dt, _) = self.expect_dtype(section)?;
-                st.coords[axis] = self.read_values(section, dt, n)?;
+                st.coords[axis] = self.read_values(section, dt, n)?.into_f64_vec();
                 self.skip_metadata();
             }
         }
@@ -1537,11 +1603,24 @@ impl<'a> Parser<'a> {
             .checked_mul(3)
             .ok_or_else(|| self.err("POINTS", at, "the size overflows"))?;
         st.set.points = if self.binary {
-            let (_, data) = self.take_binary("POINTS", dt, count)?;
-            decode_points(dt, data, count)
+            let (start, data) = self.take_binary("POINTS", dt, count)?;
+            decode_points(dt, data, count).map_err(|_| self.no_memory("POINTS", start, count))?
         } else {
-            let v = self.read_values("POINTS", dt, count)?;
-            v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+            let at = self.pos;
+            let values = self.read_values("POINTS", dt, count)?;
+            let no_memory = |_| self.no_memory("POINTS", at, count);
+            match values {
+                Values::F32(v) => {
+                    let mut pts = try_vec(n).map_err(no_memory)?;
+                    pts.extend(v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
+                    Coords::F32(pts)
+                }
+                Values::F64(v) => {
+                    let mut pts = try_vec(n).map_err(no_memory)?;
+                    pts.extend(v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
+                    Coords::F64(pts)
+                }
+            }
         };
         self.skip_metadata();
         Ok(())
@@ -1853,7 +1932,7 @@ mod parallel_decode_tests {
     use super::*;
 
     /// Big-endian arrays above the parallel threshold decode to what each value's own bytes
-    /// say, element by element (`from_be_bytes` on each chunk, independently of `map_chunks`).
+    /// say, element by element (`from_be_bytes` on each chunk, independently of `try_map_chunks`).
     #[test]
     fn large_arrays_decode_value_by_value() {
         let mut state = 0x9e37_79b9_7f4a_7c15u64;
@@ -1872,22 +1951,24 @@ mod parallel_decode_tests {
             .chunks_exact(4)
             .map(|c| f64::from(f32::from_be_bytes([c[0], c[1], c[2], c[3]])))
             .collect();
-        assert!(same(&decode_be(DType::F32, &bytes, f32s.len()), &f32s));
+        assert!(same(&decode_be(DType::F32, &bytes, f32s.len()).unwrap(), &f32s));
         let f64s: Vec<f64> = bytes
             .chunks_exact(8)
             .map(|c| f64::from_be_bytes(c.try_into().unwrap()))
             .collect();
-        assert!(same(&decode_be(DType::F64, &bytes, f64s.len()), &f64s));
+        assert!(same(&decode_be(DType::F64, &bytes, f64s.len()).unwrap(), &f64s));
         let i32s: Vec<f64> = bytes
             .chunks_exact(4)
             .map(|c| f64::from(i32::from_be_bytes(c.try_into().unwrap())))
             .collect();
-        assert!(same(&decode_be(DType::I32, &bytes, i32s.len()), &i32s));
+        assert!(same(&decode_be(DType::I32, &bytes, i32s.len()).unwrap(), &i32s));
+        assert!(decode_values(DType::F32, &bytes, 4).unwrap().is_f32());
         for (dt, width) in [(DType::F32, 4), (DType::F64, 8)] {
-            let flat = decode_be(dt, &bytes, bytes.len() / width);
-            let points = decode_points(dt, &bytes, bytes.len() / width);
+            let flat = decode_be(dt, &bytes, bytes.len() / width).unwrap();
+            let points = decode_points(dt, &bytes, bytes.len() / width).unwrap();
+            assert_eq!(points.is_f32(), dt == DType::F32);
             let want: Vec<f64> = flat[..flat.len() / 3 * 3].to_vec();
-            let got: Vec<f64> = points.iter().flatten().copied().collect();
+            let got: Vec<f64> = points.iter().flatten().collect();
             assert!(same(&got, &want), "{dt:?} points");
         }
     }
@@ -1930,7 +2011,11 @@ mod tests {
     #[test]
     fn bits_unpack_msb_first() {
         assert_eq!(
-            decode_be(DType::Bit, &[0b1010_0000], 3),
+            decode_be(DType::Bit, &[0b1010_0000], 3).unwrap(),
+            vec![1.0, 0.0, 1.0]
+        );
+        assert_eq!(
+            decode_values(DType::Bit, &[0b1010_0000], 3).unwrap(),
             vec![1.0, 0.0, 1.0]
         );
     }

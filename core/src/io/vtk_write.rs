@@ -18,7 +18,7 @@
 //!   empty name is written as `unnamed`).
 //! - ASCII numbers are the shortest decimal that reads back to the same `f32` / `f64`.
 
-use crate::mesh::{ArrayKind, DataArray, ScalarType};
+use crate::mesh::{ArrayKind, DataArray, Real, ScalarType, Slice};
 use crate::Mesh;
 use std::io::Write;
 use std::path::Path;
@@ -44,14 +44,14 @@ pub fn vtk_bytes(mesh: &Mesh, binary: bool) -> Vec<u8> {
     }
 
     let n = mesh.positions.len();
-    let flat: Vec<f64> = mesh.positions.iter().flatten().copied().collect();
-    let ty = if flat.iter().all(|&v| fits(Ty::F32, v)) {
+    let flat = mesh.positions.flat();
+    let ty = if mesh.positions.is_f32() || flat.iter().all(|v| fits(Ty::F32, v)) {
         Ty::F32
     } else {
         Ty::F64
     };
     w.text(&format!("POINTS {n} {}\n", type_name(ty)));
-    w.values(ty, &flat, 3);
+    w.values(ty, flat, 3);
 
     let verts: Vec<Vec<u32>> = mesh.vertices.iter().map(|&v| vec![v]).collect();
     let lines: Vec<Vec<u32>> = mesh.lines.iter().map(|l| l.to_vec()).collect();
@@ -147,7 +147,7 @@ fn fits(ty: Ty, v: f64) -> bool {
 /// The type to write an array in, and the name to write: its own when the values fit.
 fn choose(a: &DataArray) -> (Ty, String) {
     let ty = a.data_type;
-    if a.values.iter().all(|&v| fits(ty, v)) {
+    if a.values.iter().all(|v| fits(ty, v)) {
         (ty, type_name(ty).to_string())
     } else {
         (Ty::F64, "double".into())
@@ -223,13 +223,19 @@ impl Writer {
     }
 
     /// The data of one array (header already written), `per_line` values per ASCII line.
-    fn values(&mut self, ty: Ty, vals: &[f64], per_line: usize) {
+    fn values(&mut self, ty: Ty, vals: Slice<'_>, per_line: usize) {
+        crate::with_slice!(vals, |v| self.values_of(ty, v, per_line))
+    }
+
+    /// [`Writer::values`] of values in their storage width.
+    fn values_of<T: Real>(&mut self, ty: Ty, vals: &[T], per_line: usize) {
         if self.binary {
             self.binary_values(ty, vals);
             return;
         }
         let per_line = per_line.max(1);
-        for (i, &v) in vals.iter().enumerate() {
+        for (i, v) in vals.iter().enumerate() {
+            let v = v.wide();
             let s = match ty {
                 Ty::F32 => fmt_f32(v as f32),
                 Ty::F64 => fmt_f64(v),
@@ -244,44 +250,44 @@ impl Writer {
         }
     }
 
-    fn binary_values(&mut self, ty: Ty, vals: &[f64]) {
+    fn binary_values<T: Real>(&mut self, ty: Ty, vals: &[T]) {
         let o = &mut self.out;
         match ty {
             Ty::Bit => {
                 let mut bytes = vec![0u8; vals.len().div_ceil(8)];
-                for (i, &v) in vals.iter().enumerate() {
-                    if v != 0.0 {
+                for (i, v) in vals.iter().enumerate() {
+                    if v.wide() != 0.0 {
                         bytes[i / 8] |= 0x80 >> (i % 8);
                     }
                 }
                 o.extend_from_slice(&bytes);
             }
-            Ty::I8 => o.extend(vals.iter().map(|&v| v as i8 as u8)),
-            Ty::U8 => o.extend(vals.iter().map(|&v| v as u8)),
+            Ty::I8 => o.extend(vals.iter().map(|v| v.wide() as i8 as u8)),
+            Ty::U8 => o.extend(vals.iter().map(|v| v.wide() as u8)),
             Ty::I16 => vals
                 .iter()
-                .for_each(|&v| o.extend_from_slice(&(v as i16).to_be_bytes())),
+                .for_each(|v| o.extend_from_slice(&(v.wide() as i16).to_be_bytes())),
             Ty::U16 => vals
                 .iter()
-                .for_each(|&v| o.extend_from_slice(&(v as u16).to_be_bytes())),
+                .for_each(|v| o.extend_from_slice(&(v.wide() as u16).to_be_bytes())),
             Ty::I32 => vals
                 .iter()
-                .for_each(|&v| o.extend_from_slice(&(v as i32).to_be_bytes())),
+                .for_each(|v| o.extend_from_slice(&(v.wide() as i32).to_be_bytes())),
             Ty::U32 => vals
                 .iter()
-                .for_each(|&v| o.extend_from_slice(&(v as u32).to_be_bytes())),
+                .for_each(|v| o.extend_from_slice(&(v.wide() as u32).to_be_bytes())),
             Ty::I64 => vals
                 .iter()
-                .for_each(|&v| o.extend_from_slice(&(v as i64).to_be_bytes())),
+                .for_each(|v| o.extend_from_slice(&(v.wide() as i64).to_be_bytes())),
             Ty::U64 => vals
                 .iter()
-                .for_each(|&v| o.extend_from_slice(&(v as u64).to_be_bytes())),
+                .for_each(|v| o.extend_from_slice(&(v.wide() as u64).to_be_bytes())),
             Ty::F32 => vals
                 .iter()
-                .for_each(|&v| o.extend_from_slice(&(v as f32).to_be_bytes())),
+                .for_each(|v| o.extend_from_slice(&(v.wide() as f32).to_be_bytes())),
             Ty::F64 => vals
                 .iter()
-                .for_each(|&v| o.extend_from_slice(&v.to_be_bytes())),
+                .for_each(|v| o.extend_from_slice(&v.wide().to_be_bytes())),
         }
         o.push(b'\n');
     }
@@ -297,7 +303,7 @@ impl Writer {
                 a.tuples()
             ));
             let used = a.tuples() * a.components;
-            self.values(ty, &a.values[..used], a.components.clamp(1, 9));
+            self.values(ty, a.values.slice(0..used), a.components.clamp(1, 9));
         }
     }
 
@@ -311,7 +317,7 @@ impl Writer {
                 ArrayKind::Scalars if (1..=4).contains(&c) => {
                     let (ty, tn) = choose(a);
                     self.text(&format!("SCALARS {name} {tn} {c}\nLOOKUP_TABLE default\n"));
-                    self.values(ty, &a.values, c);
+                    self.values(ty, a.values.as_slice(), c);
                 }
                 ArrayKind::ColorScalars if c >= 1 => {
                     self.text(&format!("COLOR_SCALARS {name} {c}\n"));
@@ -319,11 +325,11 @@ impl Writer {
                         self.out.extend(
                             a.values
                                 .iter()
-                                .map(|&v| (v * 255.0).round().clamp(0.0, 255.0) as u8),
+                                .map(|v| (v * 255.0).round().clamp(0.0, 255.0) as u8),
                         );
                         self.out.push(b'\n');
                     } else {
-                        self.values(Ty::F64, &a.values, c);
+                        self.values(Ty::F64, a.values.as_slice(), c);
                     }
                 }
                 ArrayKind::Normals | ArrayKind::Vectors if c == 3 => {
@@ -334,18 +340,18 @@ impl Writer {
                     };
                     let (ty, tn) = choose(a);
                     self.text(&format!("{kw} {name} {tn}\n"));
-                    self.values(ty, &a.values, 3);
+                    self.values(ty, a.values.as_slice(), 3);
                 }
                 ArrayKind::Other if (1..=3).contains(&c) => {
                     let (ty, tn) = choose(a);
                     self.text(&format!("TEXTURE_COORDINATES {name} {c} {tn}\n"));
-                    self.values(ty, &a.values, c);
+                    self.values(ty, a.values.as_slice(), c);
                 }
                 ArrayKind::Other if c == 6 || c == 9 => {
                     let kw = if c == 6 { "TENSORS6" } else { "TENSORS" };
                     let (ty, tn) = choose(a);
                     self.text(&format!("{kw} {name} {tn}\n"));
-                    self.values(ty, &a.values, 3);
+                    self.values(ty, a.values.as_slice(), 3);
                 }
                 _ => fields.push(a),
             }

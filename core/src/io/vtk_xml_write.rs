@@ -19,7 +19,7 @@
 //! - ASCII numbers are the shortest decimals that read back to the same value (`f32` for
 //!   `Float32` arrays); NaN and infinities are written as `nan`, `inf`, `-inf`.
 
-use crate::mesh::{ArrayKind, DataArray, ScalarType};
+use crate::mesh::{ArrayKind, DataArray, ScalarType, Slice, Values};
 use crate::Mesh;
 use std::io::Write;
 use std::path::Path;
@@ -36,22 +36,38 @@ struct Out<'a> {
     name: &'a str,
     ty: ScalarType,
     components: usize,
-    values: std::borrow::Cow<'a, [f64]>,
+    values: Vals<'a>,
+}
+
+/// An array's values to write: borrowed from the mesh, or made for the file (ids, expanded
+/// cell arrays), in their storage width.
+enum Vals<'a> {
+    Borrowed(Slice<'a>),
+    Owned(Values),
+}
+
+impl Vals<'_> {
+    fn slice(&self) -> Slice<'_> {
+        match self {
+            Vals::Borrowed(s) => *s,
+            Vals::Owned(v) => v.as_slice(),
+        }
+    }
 }
 
 /// The bytes of `mesh` as a `.vtp` file.
 pub fn vtp_bytes(mesh: &Mesh, binary: bool) -> Vec<u8> {
     let n_points = mesh.positions.len();
-    let flat: Vec<f64> = mesh.positions.iter().flatten().copied().collect();
+    let flat = mesh.positions.flat();
     let points = Out {
         name: "Points",
-        ty: if flat.iter().all(|&v| fits(ScalarType::F32, v)) {
+        ty: if mesh.positions.is_f32() || flat.iter().all(|v| fits(ScalarType::F32, v)) {
             ScalarType::F32
         } else {
             ScalarType::F64
         },
         components: 3,
-        values: flat.into(),
+        values: Vals::Borrowed(flat),
     };
     let nv = mesh.vertices.len();
     let nl = mesh.lines.len();
@@ -60,7 +76,7 @@ pub fn vtp_bytes(mesh: &Mesh, binary: bool) -> Vec<u8> {
         name: "",
         ty: ScalarType::I64,
         components: 1,
-        values: v.into(),
+        values: Vals::Owned(v.into()),
     };
     let verts = (
         ids(mesh.vertices.iter().map(|&i| i as f64).collect()),
@@ -79,7 +95,7 @@ pub fn vtp_bytes(mesh: &Mesh, binary: bool) -> Vec<u8> {
         .point_arrays
         .iter()
         .filter(|a| a.components > 0 && a.values.len() == n_points * a.components)
-        .map(|a| (a, out_of(a, a.values.as_slice().into())))
+        .map(|a| (a, out_of(a, Vals::Borrowed(a.values.as_slice()))))
         .collect();
     let sources: Option<Vec<u32>> = cell_sources(mesh);
     let cell_arrays: Vec<(&DataArray, Out)> = match &sources {
@@ -89,11 +105,11 @@ pub fn vtp_bytes(mesh: &Mesh, binary: bool) -> Vec<u8> {
             .iter()
             .filter(|a| a.components > 0 && src.iter().all(|&c| (c as usize) < a.tuples()))
             .map(|a| {
-                let mut v = Vec::with_capacity(src.len() * a.components);
+                let mut v = a.values.empty_like();
                 for &c in src {
-                    v.extend_from_slice(a.tuple(c as usize));
+                    v.extend_from(a.tuple(c as usize));
                 }
-                (a, out_of(a, v.into()))
+                (a, out_of(a, Vals::Owned(v)))
             })
             .collect(),
     };
@@ -101,7 +117,7 @@ pub fn vtp_bytes(mesh: &Mesh, binary: bool) -> Vec<u8> {
         .field_arrays
         .iter()
         .filter(|a| a.components > 0 && a.values.len() % a.components == 0)
-        .map(|a| out_of(a, a.values.as_slice().into()))
+        .map(|a| out_of(a, Vals::Borrowed(a.values.as_slice())))
         .collect();
 
     let mut w = Writer {
@@ -116,7 +132,7 @@ pub fn vtp_bytes(mesh: &Mesh, binary: bool) -> Vec<u8> {
     if !field_arrays.is_empty() {
         w.line("    <FieldData>");
         for a in &field_arrays {
-            let tuples = a.values.len() / a.components;
+            let tuples = a.values.slice().len() / a.components;
             w.array(a, &format!(" NumberOfTuples=\"{tuples}\""));
         }
         w.line("    </FieldData>");
@@ -208,8 +224,9 @@ fn active_attributes(arrays: &[(&DataArray, Out)]) -> String {
     s
 }
 
-fn out_of<'a>(a: &'a DataArray, values: std::borrow::Cow<'a, [f64]>) -> Out<'a> {
-    let ty = if a.data_type != ScalarType::Bit && values.iter().all(|&v| fits(a.data_type, v)) {
+fn out_of<'a>(a: &'a DataArray, values: Vals<'a>) -> Out<'a> {
+    let fit = |v: f64| fits(a.data_type, v);
+    let ty = if a.data_type != ScalarType::Bit && values.slice().iter().all(fit) {
         a.data_type
     } else {
         ScalarType::F64
@@ -281,15 +298,16 @@ impl Writer {
         if self.binary {
             let offset = self.appended.len();
             self.line(&format!("{head} format=\"appended\" offset=\"{offset}\"/>"));
-            let bytes = (a.values.len() * a.ty.size()) as u64;
+            let bytes = (a.values.slice().len() * a.ty.size()) as u64;
             self.appended.extend_from_slice(&bytes.to_le_bytes());
-            encode_le(a.ty, &a.values, &mut self.appended);
+            encode_le(a.ty, a.values.slice(), &mut self.appended);
             return;
         }
         self.line(&format!("{head} format=\"ascii\">"));
-        for chunk in a.values.chunks(9) {
+        let values = a.values.slice();
+        for start in (0..values.len()).step_by(9) {
             self.text.extend_from_slice(b"         ");
-            for &v in chunk {
+            for v in values.slice(start..values.len().min(start + 9)) {
                 self.text.push(b' ');
                 self.text.extend_from_slice(ascii(a.ty, v).as_bytes());
             }
@@ -315,9 +333,9 @@ fn ascii(ty: ScalarType, v: f64) -> String {
     }
 }
 
-fn encode_le(ty: ScalarType, values: &[f64], out: &mut Vec<u8>) {
+fn encode_le(ty: ScalarType, values: Slice<'_>, out: &mut Vec<u8>) {
     out.reserve(values.len() * ty.size());
-    for &v in values {
+    for v in values {
         match ty {
             ScalarType::Bit | ScalarType::U8 => out.push(v as u8),
             ScalarType::I8 => out.push(v as i8 as u8),
@@ -340,7 +358,7 @@ mod tests {
     #[test]
     fn a_written_vtp_reads_back() {
         let mesh = Mesh {
-            positions: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.1], [0.0, 1.0, 1e-300]],
+            positions: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.1], [0.0, 1.0, 1e-300]].into(),
             triangles: vec![[0, 1, 2]],
             triangle_cells: vec![1],
             lines: vec![[0, 1]],
@@ -350,14 +368,14 @@ mod tests {
                 kind: ArrayKind::Scalars,
                 data_type: ScalarType::U8,
                 components: 1,
-                values: vec![1.0, 2.0, 300.0],
+                values: vec![1.0, 2.0, 300.0].into(),
             }],
             cell_arrays: vec![DataArray {
                 name: "c".into(),
                 kind: ArrayKind::Field,
                 data_type: ScalarType::I32,
                 components: 1,
-                values: vec![7.0, 9.0],
+                values: vec![7.0, 9.0].into(),
             }],
             ..Mesh::default()
         };

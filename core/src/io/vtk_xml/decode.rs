@@ -1,6 +1,7 @@
 //! DataArray payloads: the bytes of one array as the file stores them (ASCII numbers, base64
 //! inline, raw or base64 appended; with their byte-count or compression header; zlib, LZ4 or
-//! LZMA blocks; either byte order) in, the array's values out (`f64`, or `i64` for cell arrays).
+//! LZMA blocks; either byte order) in, the array's values out (`Float32` as `f32`, every other
+//! type as `f64`, or `i64` for cell arrays).
 //!
 //! Every count read from the file (header words, block sizes, compressed sizes) is checked
 //! against the bytes that remain before anything is allocated, and decompression writes into a
@@ -8,6 +9,8 @@
 //! than about 1032 times its own size (zlib's largest possible ratio) plus 1 MiB.
 
 use crate::mesh::ScalarType;
+use crate::storage::{try_vec, Values};
+use std::collections::TryReserveError;
 use std::borrow::Cow;
 use std::ops::Range;
 
@@ -659,33 +662,47 @@ fn xz_decompress(data: &[u8], out: &mut [u8]) -> Result<(), String> {
 // ---------------------------------------------------------------------------------------------
 // Values
 
-/// Converts raw values of type `ty` to `f64` (64-bit integers beyond 2^53 round to nearest).
-pub fn to_f64(raw: &[u8], ty: ScalarType, big_endian: bool) -> Vec<f64> {
-    macro_rules! conv {
-        ($t:ty, $n:expr) => {{
-            let it = raw.chunks_exact($n);
-            if big_endian {
-                it.map(|c| <$t>::from_be_bytes(c.try_into().unwrap_or([0; $n])) as f64)
-                    .collect()
+/// Converts raw values of type `ty` to their storage: `Float32` stays `f32`, every other type
+/// becomes `f64` (64-bit integers beyond 2^53 round to nearest). The output's allocation may
+/// fail (an error, not an abort).
+pub fn to_values(raw: &[u8], ty: ScalarType, big_endian: bool) -> Result<Values, TryReserveError> {
+    fn conv<T, const N: usize>(
+        raw: &[u8],
+        f: impl Fn([u8; N]) -> T,
+    ) -> Result<Vec<T>, TryReserveError> {
+        let mut out = try_vec(raw.len() / N)?;
+        out.extend(
+            raw.chunks_exact(N)
+                .map(|c| f(c.try_into().unwrap_or([0; N]))),
+        );
+        Ok(out)
+    }
+    macro_rules! num {
+        ($t:ty, $n:expr) => {
+            Values::F64(if big_endian {
+                conv::<f64, $n>(raw, |c| <$t>::from_be_bytes(c) as f64)?
             } else {
-                it.map(|c| <$t>::from_le_bytes(c.try_into().unwrap_or([0; $n])) as f64)
-                    .collect()
-            }
-        }};
+                conv::<f64, $n>(raw, |c| <$t>::from_le_bytes(c) as f64)?
+            })
+        };
     }
-    match ty {
-        ScalarType::Bit => Vec::new(),
-        ScalarType::I8 => raw.iter().map(|&b| b as i8 as f64).collect(),
-        ScalarType::U8 => raw.iter().map(|&b| b as f64).collect(),
-        ScalarType::I16 => conv!(i16, 2),
-        ScalarType::U16 => conv!(u16, 2),
-        ScalarType::I32 => conv!(i32, 4),
-        ScalarType::U32 => conv!(u32, 4),
-        ScalarType::I64 => conv!(i64, 8),
-        ScalarType::U64 => conv!(u64, 8),
-        ScalarType::F32 => conv!(f32, 4),
-        ScalarType::F64 => conv!(f64, 8),
-    }
+    Ok(match ty {
+        ScalarType::Bit => Values::F64(Vec::new()),
+        ScalarType::I8 => Values::F64(conv::<f64, 1>(raw, |c| f64::from(c[0] as i8))?),
+        ScalarType::U8 => Values::F64(conv::<f64, 1>(raw, |c| f64::from(c[0]))?),
+        ScalarType::I16 => num!(i16, 2),
+        ScalarType::U16 => num!(u16, 2),
+        ScalarType::I32 => num!(i32, 4),
+        ScalarType::U32 => num!(u32, 4),
+        ScalarType::I64 => num!(i64, 8),
+        ScalarType::U64 => num!(u64, 8),
+        ScalarType::F32 => Values::F32(if big_endian {
+            conv::<f32, 4>(raw, f32::from_be_bytes)?
+        } else {
+            conv::<f32, 4>(raw, f32::from_le_bytes)?
+        }),
+        ScalarType::F64 => num!(f64, 8),
+    })
 }
 
 /// Converts raw integer values of type `ty` to `i64`; `Err(index)` of the first value that is
@@ -914,12 +931,27 @@ pub fn parse_ascii(ty: ScalarType, tok: &[u8]) -> Option<f64> {
     }
 }
 
-/// Parses `count` ASCII values (or all, when `None`) of type `ty` as `f64`.
-pub fn ascii_f64(
+/// Parses `count` ASCII values (or all, when `None`) of type `ty`: `Float32` tokens as `f32`
+/// (kept as `f32`), others as `f64`.
+pub fn ascii_values(
     tokens: &mut Tokens<'_>,
     ty: ScalarType,
     count: Option<usize>,
-) -> Result<Vec<f64>, AsciiError> {
+) -> Result<Values, AsciiError> {
+    if ty == ScalarType::F32 {
+        let parse = |tok: &[u8]| std::str::from_utf8(tok).ok()?.parse::<f32>().ok();
+        return ascii_run(tokens, ty, count, parse).map(Values::F32);
+    }
+    ascii_run(tokens, ty, count, |tok| parse_ascii(ty, tok)).map(Values::F64)
+}
+
+/// `count` values (or all) parsed by `parse`; `ty` names the type in messages.
+fn ascii_run<T>(
+    tokens: &mut Tokens<'_>,
+    ty: ScalarType,
+    count: Option<usize>,
+    parse: impl Fn(&[u8]) -> Option<T>,
+) -> Result<Vec<T>, AsciiError> {
     let mut out = Vec::with_capacity(count.unwrap_or(0).min(tokens.bound()));
     let end = tokens.ranges.last().map_or(0, |r| r.end);
     while count.is_none_or(|n| out.len() < n) {
@@ -932,7 +964,7 @@ pub fn ascii_f64(
             }
             break;
         };
-        let Some(v) = parse_ascii(ty, tok) else {
+        let Some(v) = parse(tok) else {
             return Err(AsciiError {
                 offset: at,
                 message: format!(

@@ -58,7 +58,7 @@ pub mod xml;
 
 use crate::dataset::{CellType, Cells, DataSet, DataSetKind};
 use crate::io::error::{Location, ReadError, ReadErrorKind};
-use crate::mesh::{ArrayKind, DataArray, ScalarType};
+use crate::mesh::{ArrayKind, Coords, DataArray, ScalarType};
 use decode::{Base64, Compressor, Encoding, Source};
 use std::borrow::Cow;
 use std::cell::Cell;
@@ -173,6 +173,12 @@ struct FileReader<'a> {
     decoded_budget: Cell<usize>,
     /// Lattice points (not backed by bytes) the file's structured pieces may still have.
     points_budget: Cell<usize>,
+}
+
+/// The values of a data array, in their storage width, and where they are.
+struct Stored {
+    values: crate::storage::Values,
+    location: Where,
 }
 
 /// Values of a DataArray and where they are (for later messages, e.g. a bad point id).
@@ -438,17 +444,17 @@ impl<'a> FileReader<'a> {
         piece: &'a Element,
         n: usize,
         section: &str,
-    ) -> Result<Vec<[f64; 3]>, ReadError> {
+    ) -> Result<Coords, ReadError> {
         let section = format!("{section} / Points");
         let Some(pts) = self.child(piece, "Points") else {
             if n == 0 {
-                return Ok(Vec::new());
+                return Ok(Coords::new());
             }
             return Err(self.at_el(&section, piece, format!("{n} points but no <Points>")));
         };
         let Some(arr) = self.child(pts, "DataArray") else {
             if n == 0 {
-                return Ok(Vec::new());
+                return Ok(Coords::new());
             }
             return Err(self.at_el(&section, pts, "no <DataArray> in <Points>"));
         };
@@ -471,11 +477,19 @@ impl<'a> FileReader<'a> {
         let count = n
             .checked_mul(3)
             .ok_or_else(|| self.at_el(&section, arr, "too many points"))?;
-        let v = self.array_f64(arr, &section, ty, Some(count))?;
-        Ok(v.values
-            .chunks_exact(3)
-            .map(|c| [c[0], c[1], c[2]])
-            .collect())
+        let v = self.array_values(arr, &section, ty, Some(count))?;
+        let no_memory = |_| {
+            self.invalid(
+                &section,
+                self.loc(v.location),
+                format!("not enough memory for {count} values of {section}"),
+            )
+        };
+        Ok(crate::with_values!(&v.values, |flat| {
+            let mut pts = crate::storage::try_vec(n).map_err(no_memory)?;
+            pts.extend(flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
+            Coords::from(pts)
+        }))
     }
 
     fn explicit_piece(
@@ -783,6 +797,7 @@ impl<'a> FileReader<'a> {
             self.points_budget.set(self.points_budget.get() - n);
         }
         let mut points: Vec<[f64; 3]> = Vec::new();
+        let mut read_points = None;
         let alloc = |v: &mut Vec<[f64; 3]>| {
             v.try_reserve_exact(n)
                 .map_err(|_| self.at_el(section, piece, format!("cannot allocate {n} points")))
@@ -859,7 +874,11 @@ impl<'a> FileReader<'a> {
                             format!("{} components, not 1", head.components),
                         ));
                     }
-                    axes.push(self.array_f64(arr, &asec, ty, Some(dims[a]))?.values);
+                    axes.push(
+                        self.array_values(arr, &asec, ty, Some(dims[a]))?
+                            .values
+                            .into_f64_vec(),
+                    );
                 }
                 alloc(&mut points)?;
                 for &z in &axes[2] {
@@ -871,12 +890,12 @@ impl<'a> FileReader<'a> {
                 }
             }
             _ => {
-                points = self.points(piece, n, section)?;
+                read_points = Some(self.points(piece, n, section)?);
             }
         }
         Ok(DataSet {
             kind,
-            points,
+            points: read_points.unwrap_or(Coords::F64(points)),
             dims,
             cells: Cells::new(),
             ..DataSet::default()
@@ -945,7 +964,7 @@ impl<'a> FileReader<'a> {
             let count = tuples
                 .checked_mul(head.components)
                 .ok_or_else(|| self.at_el(&asec, arr, "too many values"))?;
-            let values = self.array_f64(arr, &asec, ty, Some(count))?.values;
+            let values = self.array_values(arr, &asec, ty, Some(count))?.values;
             out.push(DataArray {
                 name: head.name,
                 kind,
@@ -972,7 +991,7 @@ impl<'a> FileReader<'a> {
                 ),
                 None => None,
             };
-            let v = self.array_f64(arr, &asec, ty, count)?;
+            let v = self.array_values(arr, &asec, ty, count)?;
             if v.values.len() % head.components != 0 {
                 return Err(self.invalid(
                     &asec,
@@ -1089,26 +1108,27 @@ impl<'a> FileReader<'a> {
         }
     }
 
-    /// The values of an array as `f64`: exactly `count` when given, else all.
-    fn array_f64(
+    /// The values of an array (`Float32` as `f32`, others as `f64`): exactly `count` when
+    /// given, else all.
+    fn array_values(
         &self,
         el: &Element,
         section: &str,
         ty: ScalarType,
         count: Option<usize>,
-    ) -> Result<Values<f64>, ReadError> {
+    ) -> Result<Stored, ReadError> {
         let format = self.format_of(el, section)?;
         if format == "ascii" {
             let location = Where::Text(el.start);
             let mut tokens = decode::Tokens::new(self.bytes, &el.text);
-            let values = decode::ascii_f64(&mut tokens, ty, count).map_err(|e| {
+            let values = decode::ascii_values(&mut tokens, ty, count).map_err(|e| {
                 self.invalid(
                     section,
                     Location::Line(xml::line_of(self.bytes, e.offset)),
                     e.message,
                 )
             })?;
-            return Ok(Values { values, location });
+            return Ok(Stored { values, location });
         }
         let (data, at) = self.payload(el, section, format)?;
         let size = ty.size();
@@ -1130,8 +1150,15 @@ impl<'a> FileReader<'a> {
                 return Err(self.invalid(section, location, format!("{n} values, {c} expected")));
             }
         }
-        Ok(Values {
-            values: decode::to_f64(&data, ty, self.enc.big_endian),
+        let values = decode::to_values(&data, ty, self.enc.big_endian).map_err(|_| {
+            self.invalid(
+                section,
+                location,
+                format!("not enough memory for {n} values of {section}"),
+            )
+        })?;
+        Ok(Stored {
+            values,
             location: Where::Byte(at),
         })
     }
