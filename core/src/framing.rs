@@ -850,10 +850,11 @@ pub fn clamped_by(mesh: &Mesh, source: ColorSource) -> Option<(usize, f64, f64)>
         }
     }
     let (lo, hi) = map.range();
-    let n = (0..array.tuples())
-        .map(|t| component.value(array.tuple(t)))
+    let c = array.components;
+    let n = crate::with_values!(&array.values, |values| (0..array.tuples())
+        .map(|t| component.value_of(&values[t * c..(t + 1) * c]))
         .filter(|v| v.is_nan() || *v < lo || *v > hi)
-        .count();
+        .count());
     Some((n, lo, hi))
 }
 

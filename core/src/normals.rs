@@ -47,7 +47,11 @@ pub fn vertex_normals_of<P: Point>(positions: &[P], triangles: &[[u32; 3]]) -> V
         if a >= n || b >= n || c >= n {
             continue;
         }
-        let f = face_normal(positions[a].wide(), positions[b].wide(), positions[c].wide());
+        let f = face_normal(
+            positions[a].wide(),
+            positions[b].wide(),
+            positions[c].wide(),
+        );
         for v in [a, b, c] {
             let s = &mut sums[v];
             s[0] += f[0];

@@ -7,7 +7,6 @@ use crate::camera::{to_device, Camera};
 use crate::color_map::{ColorMap, Lookup};
 use crate::math::{normalize, scale, sub, Mat4, Vec3};
 use crate::mesh::{ArrayKind, DataArray, Mesh, Point, Real, Slice, Values};
-use crate::{with_coords, with_slice, with_values};
 use crate::raster::{
     CellColors, DeviceScene, RasterVertex, ATTR_NX, ATTR_R, ATTR_SHADE, ATTR_Z, N_ATTRS,
 };
@@ -15,6 +14,7 @@ use crate::shade::{
     shade_lights, shade_lights_term, three_point_lights, LightingParameters, Lights,
     ShadeComponents, ShadeTerm,
 };
+use crate::{with_coords, with_slice, with_values};
 use rayon::prelude::*;
 use std::mem::MaybeUninit;
 
@@ -650,7 +650,12 @@ impl<'a> PointColors<'a> {
     /// The scalar as the map sees it (course mode reads it as a float).
     #[inline]
     fn scalar(arr: &DataArray, course: bool, i: usize) -> f64 {
-        with_values!(&arr.values, |v| Self::scalar_in(v, arr.components, course, i))
+        with_values!(&arr.values, |v| Self::scalar_in(
+            v,
+            arr.components,
+            course,
+            i
+        ))
     }
 
     /// [`PointColors::scalar`] with the array's values in their storage width.
@@ -1221,9 +1226,7 @@ impl PointPass<'_> {
         let mut nrm = [[0.0; 3]; BATCH];
         match self.normals {
             // `Normals::new` checked that the array has a tuple of three per point.
-            Normals::File(a) => a
-                .values
-                .copy_into(3 * start, nrm[..len].as_flattened_mut()),
+            Normals::File(a) => a.values.copy_into(3 * start, nrm[..len].as_flattened_mut()),
             Normals::Computed(c) => nrm[..len].copy_from_slice(&c[start..start + len]),
             Normals::None => {}
         }

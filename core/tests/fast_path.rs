@@ -850,7 +850,8 @@ fn very_wide_and_very_tall_images() {
                 [1.0, 1.0, 0.9],
                 [fw * 0.25, 2.0, 0.9],
                 [1.0, fh * 0.75, 0.9],
-            ].into(),
+            ]
+            .into(),
             triangles: vec![[0, 1, 2], [3, 4, 5], [6, 7, 8]],
             ..Mesh::default()
         };

@@ -17,7 +17,10 @@ fn normals(m: &Mesh) -> Vec<[f64; 3]> {
 }
 
 fn scalars(m: &Mesh) -> Vec<f64> {
-    m.point_array("hardyglobal").expect("hardyglobal").values.to_vec()
+    m.point_array("hardyglobal")
+        .expect("hardyglobal")
+        .values
+        .to_vec()
 }
 
 /// What every generated mesh must satisfy.

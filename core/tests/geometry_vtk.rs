@@ -535,7 +535,11 @@ fn contours_match_vtk_contour_filter() {
         let (diff, covered, isolated) = coverage_diff(&ours, &theirs);
         let (lo, hi) = ours.bounds().unwrap();
         let tol = length(sub(hi, lo)) * 1e-6;
-        let (m_ours, m_theirs) = matched_points(&ours.positions.to_f64_vec(), &theirs.positions.to_f64_vec(), tol);
+        let (m_ours, m_theirs) = matched_points(
+            &ours.positions.to_f64_vec(),
+            &theirs.positions.to_f64_vec(),
+            tol,
+        );
         println!(
             "{}: {} / {} triangles, {} / {} points ({m_ours} matched); {diff} of {covered} \
              covered pixels differ ({isolated} away from the common area)",

@@ -65,7 +65,8 @@ fn one_pixel_of_three_point_lighting_worked_by_hand() {
             [5.0, -5.0, 0.0],
             [5.0, 5.0, 0.0],
             [-5.0, 5.0, 0.0],
-        ].into(),
+        ]
+        .into(),
         triangles: vec![[0, 1, 2], [0, 2, 3]],
         ..Mesh::default()
     };

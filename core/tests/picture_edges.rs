@@ -494,7 +494,12 @@ fn edges_are_vtk_extract_edges_of_the_cells() {
         let mine = cell_edges(&mesh);
         let got: BTreeSet<Pair> = mine
             .iter()
-            .map(|&[a, b]| unordered(mesh.positions.get(a as usize), mesh.positions.get(b as usize)))
+            .map(|&[a, b]| {
+                unordered(
+                    mesh.positions.get(a as usize),
+                    mesh.positions.get(b as usize),
+                )
+            })
             .collect();
         assert_eq!(got.len(), mine.len(), "{name}: an edge given twice");
         let want: BTreeSet<Pair> = std::fs::read_to_string(dir.join(format!("{name}.edges")))

@@ -137,7 +137,11 @@ fn flat_shading_uses_the_face_normal_and_gouraud_the_vertex_shade() {
     )
     .unwrap();
     let tri = flat.triangle(0);
-    let face = meshshot_core::normals::face_normal(m.positions.get(0), m.positions.get(1), m.positions.get(2));
+    let face = meshshot_core::normals::face_normal(
+        m.positions.get(0),
+        m.positions.get(1),
+        m.positions.get(2),
+    );
     // (C-A) x (B-A) for this winding points to -z.
     assert_eq!(face, [0.0, 0.0, -1.0]);
     // V toward the eye from the centroid (0, -2/3, 0): hand-built here.

@@ -53,7 +53,10 @@ fn ws_tris_matches_the_2021_vtk_file() {
             }
             let (a, b) = (vn.tuple(corner as usize), tn.tuple(3 * i + k));
             for d in 0..3 {
-                assert!((a.get(d) - b.get(d)).abs() < 6e-7, "normal {i}/{k}: {a:?} vs {b:?}");
+                assert!(
+                    (a.get(d) - b.get(d)).abs() < 6e-7,
+                    "normal {i}/{k}: {a:?} vs {b:?}"
+                );
             }
         }
     }

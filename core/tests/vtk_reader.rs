@@ -142,7 +142,10 @@ fn course_2021_ascii_file() {
     let t = m.triangles[0];
     assert_eq!(t, [7314, 0, 28]);
     close6(m.positions.get(t[0] as usize), [-4.50408, -9.3236, 6.75384]);
-    close6(m.positions.get(t[1] as usize), [-4.50872, -9.27984, 7.13056]);
+    close6(
+        m.positions.get(t[1] as usize),
+        [-4.50872, -9.27984, 7.13056],
+    );
     close6(m.positions.get(t[2] as usize), [-4.81912, -9.29824, 6.9384]);
     // Double points keep their decimal value exactly.
     assert_eq!(m.positions.get(0), [-4.50872, -9.27984, 7.13056]);

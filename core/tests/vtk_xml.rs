@@ -489,7 +489,10 @@ fn write_vtp_output_reads_in_vtk_as_the_mesh() {
         }
         let f: Vec<&ExpectedArray> = w.arrays.iter().filter(|a| a.place == "field").collect();
         assert_eq!(f.len(), 1);
-        assert!(same_values(&f[0].values, &m.field_arrays[0].values.to_vec()));
+        assert!(same_values(
+            &f[0].values,
+            &m.field_arrays[0].values.to_vec()
+        ));
         // And meshshot reads it back to the same drawing.
         let back = read_mesh(&path).unwrap();
         assert_eq!(back.positions, m.positions);

@@ -644,7 +644,7 @@ fn frame_globally(
                     },
                     _ => {}
                 }
-                a.values.extend_from_slice(&t);
+                a.values.extend(t.iter().copied());
             };
             proxy(rlo);
             proxy(rhi);

@@ -212,9 +212,8 @@ pub fn by_resolution(kind: Kind, resolution: usize) -> Result<Mesh, GenerateErro
 /// gen_mesh.py. Rounded normals are unit only to about 1e-7. The rounded values are stored as
 /// `f32`, as a reader stores the file's.
 pub fn round_to_file_types(mesh: &mut Mesh) {
-    mesh.positions = crate::mesh::Coords::F32(
-        mesh.positions.iter().map(|p| p.map(|v| v as f32)).collect(),
-    );
+    mesh.positions =
+        crate::mesh::Coords::F32(mesh.positions.iter().map(|p| p.map(|v| v as f32)).collect());
     for a in &mut mesh.point_arrays {
         if a.data_type == crate::mesh::ScalarType::F32 {
             a.values = crate::mesh::Values::F32(a.values.iter().map(|v| v as f32).collect());

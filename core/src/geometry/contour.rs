@@ -626,7 +626,8 @@ mod tests {
                 [2.0, 0.0, 0.0],
                 [0.0, 2.0, 0.0],
                 [0.0, 0.0, 2.0],
-            ].into(),
+            ]
+            .into(),
             cells,
             point_arrays: vec![scalar("s", vec![1.0, 0.0, 0.0, 0.0])],
             ..DataSet::default()

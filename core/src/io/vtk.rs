@@ -47,8 +47,8 @@
 use crate::dataset::{CellType, DataSet, DataSetKind};
 use crate::mesh::{ArrayKind, Coords, DataArray, ScalarType, Values};
 use crate::storage::try_vec;
-use std::collections::TryReserveError;
 use crate::Mesh;
+use std::collections::TryReserveError;
 use std::path::Path;
 
 pub use crate::io::error::{Location, ReadError};
@@ -781,11 +781,13 @@ impl<'a> Parser<'a> {
     fn read_values(&mut self, section: &str, dt: DType, count: usize) -> R<Values> {
         if self.binary {
             let (start, data) = self.take_binary(section, dt, count)?;
-            return decode_values(dt, data, count).map_err(|_| self.no_memory(section, start, count));
+            return decode_values(dt, data, count)
+                .map_err(|_| self.no_memory(section, start, count));
         }
         self.check_room_ascii(section, count)?;
         if dt == DType::F32 {
-            let mut out: Vec<f32> = try_vec(count).map_err(|_| self.no_memory(section, self.pos, count))?;
+            let mut out: Vec<f32> =
+                try_vec(count).map_err(|_| self.no_memory(section, self.pos, count))?;
             for i in 0..count {
                 let Some((at, tok)) = self.next_token() else {
                     return Err(self.err(
@@ -794,7 +796,10 @@ impl<'a> Parser<'a> {
                         format!("unexpected end of file after {i} of {count} values"),
                     ));
                 };
-                match std::str::from_utf8(tok).ok().and_then(|t| t.parse::<f32>().ok()) {
+                match std::str::from_utf8(tok)
+                    .ok()
+                    .and_then(|t| t.parse::<f32>().ok())
+                {
                     Some(v) => out.push(v),
                     None => {
                         return Err(self.err(
@@ -1951,17 +1956,26 @@ mod parallel_decode_tests {
             .chunks_exact(4)
             .map(|c| f64::from(f32::from_be_bytes([c[0], c[1], c[2], c[3]])))
             .collect();
-        assert!(same(&decode_be(DType::F32, &bytes, f32s.len()).unwrap(), &f32s));
+        assert!(same(
+            &decode_be(DType::F32, &bytes, f32s.len()).unwrap(),
+            &f32s
+        ));
         let f64s: Vec<f64> = bytes
             .chunks_exact(8)
             .map(|c| f64::from_be_bytes(c.try_into().unwrap()))
             .collect();
-        assert!(same(&decode_be(DType::F64, &bytes, f64s.len()).unwrap(), &f64s));
+        assert!(same(
+            &decode_be(DType::F64, &bytes, f64s.len()).unwrap(),
+            &f64s
+        ));
         let i32s: Vec<f64> = bytes
             .chunks_exact(4)
             .map(|c| f64::from(i32::from_be_bytes(c.try_into().unwrap())))
             .collect();
-        assert!(same(&decode_be(DType::I32, &bytes, i32s.len()).unwrap(), &i32s));
+        assert!(same(
+            &decode_be(DType::I32, &bytes, i32s.len()).unwrap(),
+            &i32s
+        ));
         assert!(decode_values(DType::F32, &bytes, 4).unwrap().is_f32());
         for (dt, width) in [(DType::F32, 4), (DType::F64, 8)] {
             let flat = decode_be(dt, &bytes, bytes.len() / width).unwrap();

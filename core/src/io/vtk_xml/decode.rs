@@ -10,8 +10,8 @@
 
 use crate::mesh::ScalarType;
 use crate::storage::{try_vec, Values};
-use std::collections::TryReserveError;
 use std::borrow::Cow;
+use std::collections::TryReserveError;
 use std::ops::Range;
 
 /// A decoding error: what went wrong and the file byte offset where.

@@ -439,12 +439,7 @@ impl<'a> FileReader<'a> {
     }
 
     /// The one DataArray of `el` (the first with a type), e.g. of `<Points>`.
-    fn points(
-        &self,
-        piece: &'a Element,
-        n: usize,
-        section: &str,
-    ) -> Result<Coords, ReadError> {
+    fn points(&self, piece: &'a Element, n: usize, section: &str) -> Result<Coords, ReadError> {
         let section = format!("{section} / Points");
         let Some(pts) = self.child(piece, "Points") else {
             if n == 0 {

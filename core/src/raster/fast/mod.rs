@@ -231,7 +231,7 @@ impl Exec {
 ///
 /// // One triangle in pixel coordinates on a 64x48 image.
 /// let mesh = Mesh {
-///     positions: vec![[4.0, 4.0, 0.0], [60.0, 10.0, 0.0], [20.0, 44.0, 0.0]],
+///     positions: vec![[4.0, 4.0, 0.0], [60.0, 10.0, 0.0], [20.0, 44.0, 0.0]].into(),
 ///     triangles: vec![[0, 1, 2]],
 ///     ..Mesh::default()
 /// };
