@@ -16,7 +16,7 @@ use meshshot_core::framing::{
 };
 use meshshot_core::io::image::{write_image, write_picture, PngCompression, RgbImage};
 use meshshot_core::io::{Location, ReadError};
-use meshshot_core::mesh::{ArrayKind, DataArray, ScalarType};
+use meshshot_core::mesh::{ArrayKind, DataArray, ScalarType, Values};
 use meshshot_core::named::Named;
 use meshshot_core::overlay::BarPosition;
 use meshshot_core::postprocess::Picture;
@@ -654,20 +654,32 @@ fn data_arrays(
         let slice = values
             .as_slice()
             .map_err(|e| bad(py, format!("{}: array {name:?}: {e}", w.name)))?;
-        let mut v = Vec::new();
-        v.try_reserve_exact(slice.len()).map_err(|_| {
+        let no_memory = || {
             bad(
                 py,
                 format!("{}: array {name:?} cannot be allocated", w.name),
             )
-        })?;
-        v.extend_from_slice(slice);
+        };
+        let data_type = scalar_type_of(&dtype);
+        // A float32 array came widened (numpy's exact conversion): kept as f32 again, as the
+        // readers keep a file's float arrays.
+        let values = if data_type == ScalarType::F32 {
+            let mut v: Vec<f32> = Vec::new();
+            v.try_reserve_exact(slice.len()).map_err(|_| no_memory())?;
+            v.extend(slice.iter().map(|&x| x as f32));
+            Values::F32(v)
+        } else {
+            let mut v = Vec::new();
+            v.try_reserve_exact(slice.len()).map_err(|_| no_memory())?;
+            v.extend_from_slice(slice);
+            Values::F64(v)
+        };
         out.push(DataArray {
             name,
             kind,
-            data_type: scalar_type_of(&dtype),
+            data_type,
             components,
-            values: v.into(),
+            values,
         });
     }
     Ok(out)
