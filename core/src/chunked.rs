@@ -38,6 +38,7 @@ use crate::scene::{
     build_scene_into, Association, ColorSource, Scene, SceneError, SceneOptions, SceneStats,
     ShadingMode,
 };
+use crate::storage::{Coords, Values};
 use crate::Framebuffer;
 use rayon::prelude::*;
 use std::ops::Range;
@@ -329,9 +330,7 @@ fn part_mesh(
     for &k in gather.iter() {
         local[k as usize] = UNUSED;
     }
-    out.positions.clear();
-    out.positions
-        .extend(gather.iter().map(|&k| mesh.positions[k as usize]));
+    gather_coords(&mesh.positions, gather, &mut out.positions);
     out.point_arrays.truncate(mesh.point_arrays.len());
     for (j, a) in mesh.point_arrays.iter().enumerate() {
         match out.point_arrays.get_mut(j) {
@@ -348,23 +347,55 @@ fn gathered(a: &DataArray, gather: &[u32]) -> DataArray {
         kind: a.kind,
         data_type: a.data_type,
         components: a.components,
-        values: Vec::new(),
+        values: a.values.empty_like(),
     };
     gather_into(a, gather, &mut out);
     out
 }
 
-/// Array `a`'s tuples at `gather`, into `out` (its allocations reused).
+/// Array `a`'s tuples at `gather`, into `out` (its allocations reused), in `a`'s storage width.
 fn gather_into(a: &DataArray, gather: &[u32], out: &mut DataArray) {
     out.name.clone_from(&a.name);
     out.kind = a.kind;
     out.data_type = a.data_type;
     out.components = a.components;
-    out.values.clear();
     let c = a.components;
+    match &a.values {
+        Values::F64(v) => pick(v, gather, c, out.values.make_f64_mut()),
+        Values::F32(v) => {
+            if !matches!(out.values, Values::F32(_)) {
+                out.values = Values::F32(Vec::new());
+            }
+            let Values::F32(o) = &mut out.values else {
+                unreachable!("made f32 above")
+            };
+            pick(v, gather, c, o);
+        }
+    }
+}
+
+/// The points at `gather`, into `out` (its allocation reused), in `src`'s storage width.
+fn gather_coords(src: &Coords, gather: &[u32], out: &mut Coords) {
+    match src {
+        Coords::F64(v) => pick(v, gather, 1, out.make_f64_mut()),
+        Coords::F32(v) => {
+            if !out.is_f32() {
+                *out = Coords::new_f32();
+            }
+            let Coords::F32(o) = out else {
+                unreachable!("made f32 above")
+            };
+            pick(v, gather, 1, o);
+        }
+    }
+}
+
+/// The tuples of `stride` elements of `src` at `gather`, into `out` (cleared first).
+fn pick<T: Copy>(src: &[T], gather: &[u32], stride: usize, out: &mut Vec<T>) {
+    out.clear();
     for &k in gather {
         let k = k as usize;
-        out.values.extend_from_slice(&a.values[k * c..(k + 1) * c]);
+        out.extend_from_slice(&src[k * stride..(k + 1) * stride]);
     }
 }
 

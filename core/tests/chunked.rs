@@ -23,7 +23,7 @@ fn array(name: &str, kind: ArrayKind, components: usize, values: Vec<f64>) -> Da
         kind,
         data_type: ScalarType::F64,
         components,
-        values,
+        values: values.into(),
     }
 }
 
@@ -285,10 +285,10 @@ fn a_course_scalar_out_of_range_names_its_point_in_the_mesh() {
         .iter_mut()
         .find(|a| a.name == "s")
         .unwrap();
-    for v in &mut s.values {
+    for v in s.values.make_f64_mut().iter_mut() {
         *v = v.clamp(1.0, 5.9);
     }
-    s.values[n - 30] = 7.5;
+    s.values.make_f64_mut()[n - 30] = 7.5;
     let o = opts(
         Projection::Camera(camera(0, 3.0)),
         scalar(true),
@@ -344,9 +344,8 @@ fn plan_declines_what_chunks_cannot_draw() {
     assert!(plan(&mesh, &traced, small()).is_none());
     // A point array shorter than the points.
     let mut short = mesh.clone();
-    short.point_arrays[0].values.pop();
-    short.point_arrays[0].values.pop();
-    short.point_arrays[0].values.pop();
+    let len = short.point_arrays[0].values.len();
+    short.point_arrays[0].values.truncate(len - 3);
     assert!(plan(&short, &o, small()).is_none());
     // An index out of range: one scene reports it.
     let mut bad = mesh.clone();
@@ -368,8 +367,9 @@ fn scattered_indices_and_unused_points_chunk_the_same() {
     }
     mesh.positions.push([0.1, 0.2, 0.3]);
     for a in &mut mesh.point_arrays {
-        let last = a.values[a.values.len() - a.components..].to_vec();
-        a.values.extend(last);
+        let v = a.values.make_f64_mut();
+        let last = v[v.len() - a.components..].to_vec();
+        v.extend(last);
     }
     let o = opts(
         Projection::Camera(camera(2, 2.5)),
@@ -382,10 +382,10 @@ fn scattered_indices_and_unused_points_chunk_the_same() {
         .iter_mut()
         .find(|a| a.name == "s")
         .unwrap();
-    for v in &mut s.values {
+    for v in s.values.make_f64_mut().iter_mut() {
         *v = v.clamp(1.0, 5.9);
     }
-    *s.values.last_mut().unwrap() = 0.5;
+    *s.values.make_f64_mut().last_mut().unwrap() = 0.5;
     let o = SceneOptions {
         colors: scalar(true),
         ..o

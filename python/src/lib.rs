@@ -17,7 +17,7 @@ use meshshot_core::framing::{
 };
 use meshshot_core::io::image::{write_image, write_picture, PngCompression, RgbImage};
 use meshshot_core::io::{Location, ReadError};
-use meshshot_core::mesh::{ArrayKind, DataArray, ScalarType};
+use meshshot_core::mesh::{ArrayKind, DataArray, ScalarType, Values};
 use meshshot_core::named::Named;
 use meshshot_core::overlay::BarPosition;
 use meshshot_core::postprocess::Picture;
@@ -160,9 +160,9 @@ fn array_dict<'py>(py: Python<'py>, arrays: &[DataArray]) -> PyResult<Bound<'py,
     for a in arrays {
         let k = a.components.max(1);
         let arr = if k == 1 {
-            PyArray1::from_vec(py, a.values.clone()).into_any()
+            PyArray1::from_vec(py, a.values.to_vec()).into_any()
         } else {
-            let values = Array2::from_shape_vec((a.tuples(), k), a.values.clone())
+            let values = Array2::from_shape_vec((a.tuples(), k), a.values.to_vec())
                 .map_err(|e| bad(py, format!("array {:?}: {e}", a.name)))?;
             PyArray2::from_owned_array(py, values).into_any()
         };
@@ -207,7 +207,7 @@ impl PyMesh {
     /// Every point, `(n, 3)` float64.
     #[getter]
     fn points<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let flat: Vec<f64> = self.mesh.positions.iter().flatten().copied().collect();
+        let flat: Vec<f64> = self.mesh.positions.iter().flatten().collect();
         let arr = Array2::from_shape_vec((self.mesh.positions.len(), 3), flat).expect("3 per row");
         PyArray2::from_owned_array(py, arr)
     }
@@ -653,20 +653,32 @@ fn data_arrays(
         let slice = values
             .as_slice()
             .map_err(|e| bad(py, format!("{}: array {name:?}: {e}", w.name)))?;
-        let mut v = Vec::new();
-        v.try_reserve_exact(slice.len()).map_err(|_| {
+        let no_memory = || {
             bad(
                 py,
                 format!("{}: array {name:?} cannot be allocated", w.name),
             )
-        })?;
-        v.extend_from_slice(slice);
+        };
+        let data_type = scalar_type_of(&dtype);
+        // A float32 array came widened (numpy's exact conversion): kept as f32 again, as the
+        // readers keep a file's float arrays.
+        let values = if data_type == ScalarType::F32 {
+            let mut v: Vec<f32> = Vec::new();
+            v.try_reserve_exact(slice.len()).map_err(|_| no_memory())?;
+            v.extend(slice.iter().map(|&x| x as f32));
+            Values::F32(v)
+        } else {
+            let mut v = Vec::new();
+            v.try_reserve_exact(slice.len()).map_err(|_| no_memory())?;
+            v.extend_from_slice(slice);
+            Values::F64(v)
+        };
         out.push(DataArray {
             name,
             kind,
-            data_type: scalar_type_of(&dtype),
+            data_type,
             components,
-            values: v,
+            values,
         });
     }
     Ok(out)
@@ -724,7 +736,7 @@ fn dataset_of(
     let mut ds = DataSet {
         format: format.to_string(),
         kind,
-        points: positions,
+        points: positions.into(),
         dims: dims.unwrap_or([0; 3]),
         cells,
         block_name: set.get_item(7)?.extract()?,
