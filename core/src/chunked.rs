@@ -43,23 +43,42 @@ use crate::Framebuffer;
 use rayon::prelude::*;
 use std::ops::Range;
 
-/// How big one chunk may be.
+/// Which meshes are drawn in chunks, and how big one chunk may be.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ChunkLimits {
+    /// Meshes of more triangles or more points than this are drawn in chunks (others as one
+    /// scene).
+    pub above: usize,
     /// Triangles per chunk, at most.
     pub triangles: usize,
     /// Distinct points per chunk (the corners of its triangles), at most.
     pub points: usize,
 }
 
+impl ChunkLimits {
+    /// Chunks of `n` triangles on at most `n / 2` points (a closed surface has about twice as
+    /// many triangles as points) for meshes of more than `n` triangles.
+    pub fn of(n: usize) -> ChunkLimits {
+        ChunkLimits {
+            above: n,
+            triangles: n,
+            points: n.div_ceil(2),
+        }
+    }
+}
+
 impl Default for ChunkLimits {
-    /// 2^21 triangles on at most 2^20 points: a chunk's scene is at most about 200 MB (80-byte
-    /// points, the triangles copied twice, the front end's 32-byte points), and a mesh of up to
-    /// 2M triangles on 1M points is one scene, as before.
+    /// Meshes over 8M triangles, in chunks of 2^20 triangles on at most 2^19 points. One
+    /// scene costs about 70 bytes a triangle beyond the mesh (80-byte points, the triangles
+    /// copied, the front end's 32-byte points): 560 MB at 8M, where chunks would cost about a
+    /// quarter more time (measured on the 4M torus: 0.38–0.47 s for the whole process as one
+    /// scene, 0.53–0.59 s in 2 to 8 chunks). A chunk takes about 80 MB; at 20M triangles the
+    /// whole process peaks at 42 bytes a triangle with these chunks (49 with chunks of 2M).
     fn default() -> Self {
         ChunkLimits {
-            triangles: 1 << 21,
-            points: 1 << 20,
+            above: 8 << 20,
+            triangles: 1 << 20,
+            points: 1 << 19,
         }
     }
 }
@@ -89,8 +108,10 @@ pub fn plan(mesh: &Mesh, opts: &SceneOptions, limits: ChunkLimits) -> Option<Vec
     let limits = ChunkLimits {
         triangles: limits.triangles.max(1),
         points: limits.points.max(3),
+        ..limits
     };
-    if nt <= limits.triangles && n <= limits.points {
+    let big = nt > limits.above || n > limits.above;
+    if !big || (nt <= limits.triangles && n <= limits.points) {
         return None;
     }
     let cell_colors = matches!(
@@ -145,7 +166,8 @@ pub fn plan(mesh: &Mesh, opts: &SceneOptions, limits: ChunkLimits) -> Option<Vec
             points: used,
         });
     }
-    (parts.len() >= 2).then_some(parts)
+    // One part still leaves out the points no triangle uses.
+    (parts.len() >= 2 || parts.iter().any(|p| p.points < n)).then_some(parts)
 }
 
 /// The merged picture and what building and drawing the chunks counted.

@@ -149,6 +149,7 @@ fn check_parts(mesh: &Mesh, parts: &[Part], limits: ChunkLimits) {
 
 fn small() -> ChunkLimits {
     ChunkLimits {
+        above: 0,
         triangles: 150,
         points: 200,
     }
@@ -234,6 +235,7 @@ fn ties_and_fragments_at_the_far_value_merge_as_one_scene_orders_them() {
     }
     m.point_arrays.push(array("s", ArrayKind::Scalars, 1, s));
     let limits = ChunkLimits {
+        above: 0,
         triangles: 5,
         points: 1000,
     };
@@ -314,8 +316,17 @@ fn plan_declines_what_chunks_cannot_draw() {
         ShadingMode::Phong,
     );
     assert!(plan(&mesh, &o, small()).is_some());
-    // One scene fits.
+    // One scene fits: the mesh is not over the limit, or one chunk holds it.
     assert!(plan(&mesh, &o, ChunkLimits::default()).is_none());
+    let n = mesh.triangles.len();
+    assert!(plan(&mesh, &o, ChunkLimits::of(n)).is_none());
+    assert!(plan(&mesh, &o, ChunkLimits::of(n - 1)).is_some());
+    let one = ChunkLimits {
+        above: 0,
+        triangles: n,
+        points: mesh.positions.len(),
+    };
+    assert!(plan(&mesh, &o, one).is_none());
     // Segments or drawn points.
     let mut lines = mesh.clone();
     lines.lines.push([0, 1]);

@@ -84,11 +84,12 @@ pub struct CourseArgs {
     /// (created when missing; its parent must exist).
     #[arg(long, value_name = "DIR")]
     pub components: Option<PathBuf>,
-    /// Meshes of more triangles than this (or of more than half as many points) are built and
-    /// drawn that many triangles at a time, in chunks merged into the same picture: memory
-    /// beyond the mesh stays that of one chunk (about 100 bytes a triangle). 0: one scene.
-    #[arg(long, value_name = "N", default_value_t = meshshot_core::chunked::ChunkLimits::default().triangles)]
-    pub chunk_triangles: usize,
+    /// Meshes of more than N triangles (or points) are built and drawn N triangles at a time,
+    /// in chunks merged into the same picture: the memory beyond the mesh stays that of one chunk (about 80
+    /// bytes a triangle of it). 0: always one scene. Default: meshes over 8M triangles, in
+    /// chunks of 1M.
+    #[arg(long, value_name = "N")]
+    pub chunk_triangles: Option<usize>,
     /// Render on the plain (one-triangle-at-a-time) path instead of the fast path.
     #[arg(long)]
     pub plain: bool,

@@ -130,11 +130,12 @@ pub struct MovieArgs {
     /// Worker threads, one frame each (0 = all cores).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// Meshes of more triangles than this (or of more than half as many points) are built and
-    /// drawn that many triangles at a time, each frame in chunks merged into the same picture:
-    /// each worker's memory beyond the mesh stays that of one chunk. 0: one scene a frame.
-    #[arg(long, value_name = "N", default_value_t = meshshot_core::chunked::ChunkLimits::default().triangles)]
-    pub chunk_triangles: usize,
+    /// Meshes of more than N triangles (or points) are built and drawn N triangles at a time,
+    /// each frame in chunks merged into the same picture: each worker's memory beyond the mesh stays that of one chunk (about 80
+    /// bytes a triangle of it). 0: always one scene. Default: meshes over 8M triangles, in
+    /// chunks of 1M.
+    #[arg(long, value_name = "N")]
+    pub chunk_triangles: Option<usize>,
     /// No progress and no summary.
     #[arg(short, long)]
     pub quiet: bool,

@@ -295,11 +295,12 @@ pub struct RenderArgs {
     /// Worker threads (0 = all cores).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// Meshes of more triangles than this (or of more than half as many points) are built and
-    /// drawn that many triangles at a time, in chunks merged into the same picture: memory
-    /// beyond the mesh stays that of one chunk (about 100 bytes a triangle). 0: one scene.
-    #[arg(long, value_name = "N", default_value_t = meshshot_core::chunked::ChunkLimits::default().triangles)]
-    pub chunk_triangles: usize,
+    /// Meshes of more than N triangles (or points) are built and drawn N triangles at a time,
+    /// in chunks merged into the same picture: the memory beyond the mesh stays that of one chunk (about 80
+    /// bytes a triangle of it). 0: always one scene. Default: meshes over 8M triangles, in
+    /// chunks of 1M.
+    #[arg(long, value_name = "N")]
+    pub chunk_triangles: Option<usize>,
     /// Render on the plain (specification) path.
     #[arg(long)]
     pub plain: bool,
@@ -382,6 +383,9 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
         mesh
     } else if args.input.is_empty() {
         args.view.load(None)?
+    } else if let [path] = &args.input[..] {
+        // Not `combine` of one: that copies the mesh.
+        args.view.load(Some(path))?
     } else {
         let meshes = args
             .input

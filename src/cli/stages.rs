@@ -29,13 +29,14 @@ fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
 }
 
-/// The chunks of `--chunk-triangles N`: N triangles on at most N/2 points (a closed surface has
-/// about twice as many triangles as points); `None` for 0 (one scene).
-pub fn chunk_limits(chunk_triangles: usize) -> Option<ChunkLimits> {
-    (chunk_triangles > 0).then(|| ChunkLimits {
-        triangles: chunk_triangles,
-        points: chunk_triangles.div_ceil(2),
-    })
+/// The chunks of `--chunk-triangles N`: chunks of N triangles for meshes over N
+/// ([`ChunkLimits::of`]); `None` for 0 (one scene); without the option, the default limits.
+pub fn chunk_limits(chunk_triangles: Option<usize>) -> Option<ChunkLimits> {
+    match chunk_triangles {
+        None => Some(ChunkLimits::default()),
+        Some(0) => None,
+        Some(n) => Some(ChunkLimits::of(n)),
+    }
 }
 
 /// True when this process is a rank of an MPI job: its ranks share a picture by compositing,
