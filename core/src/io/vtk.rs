@@ -864,32 +864,27 @@ impl<'a> Parser<'a> {
         }
         self.check_room_ascii(section, count)?;
         if dt == DType::F32 {
-            let mut out: Vec<f32> =
-                try_vec(count).map_err(|_| self.no_memory(section, self.pos, count))?;
-            for i in 0..count {
-                let Some((at, tok)) = self.next_token() else {
-                    return Err(self.err(
-                        section,
-                        self.b.len(),
-                        format!("unexpected end of file after {i} of {count} values"),
-                    ));
-                };
-                match std::str::from_utf8(tok)
-                    .ok()
-                    .and_then(|t| t.parse::<f32>().ok())
-                {
-                    Some(v) => out.push(v),
-                    None => {
-                        return Err(self.err(
-                            section,
-                            at,
-                            format!("value {i} of {count}: {} is not a valid number", show(tok)),
-                        ));
-                    }
-                }
-            }
-            return Ok(Values::F32(out));
+            let parse = |tok: &[u8]| std::str::from_utf8(tok).ok()?.parse::<f32>().ok();
+            return self.read_ascii(section, count, "number", parse).map(Values::F32);
         }
+        let kind = if dt.is_float() {
+            "number"
+        } else {
+            "integer of its type"
+        };
+        self.read_ascii(section, count, kind, |tok| parse_ascii(dt, tok))
+            .map(Values::F64)
+    }
+
+    /// `count` ASCII tokens parsed by `parse` (a token it refuses is "not a valid `kind`"), into
+    /// a vector allocated fallibly.
+    fn read_ascii<T>(
+        &mut self,
+        section: &str,
+        count: usize,
+        kind: &str,
+        parse: impl Fn(&[u8]) -> Option<T>,
+    ) -> R<Vec<T>> {
         let mut out = try_vec(count).map_err(|_| self.no_memory(section, self.pos, count))?;
         for i in 0..count {
             let Some((at, tok)) = self.next_token() else {
@@ -899,14 +894,9 @@ impl<'a> Parser<'a> {
                     format!("unexpected end of file after {i} of {count} values"),
                 ));
             };
-            match parse_ascii(dt, tok) {
+            match parse(tok) {
                 Some(v) => out.push(v),
                 None => {
-                    let kind = if dt.is_float() {
-                        "number"
-                    } else {
-                        "integer of its type"
-                    };
                     return Err(self.err(
                         section,
                         at,
@@ -915,7 +905,7 @@ impl<'a> Parser<'a> {
                 }
             }
         }
-        Ok(Values::F64(out))
+        Ok(out)
     }
 
     /// Reads `count` non-negative integers (cell lists, cell types) as `u32`.
