@@ -277,20 +277,26 @@ fn normals_computed_for_the_whole_mesh_and_counts_over_it() {
     );
 }
 
-#[test]
-fn a_course_scalar_out_of_range_names_its_point_in_the_mesh() {
-    let mut mesh = sphere(20);
-    let n = mesh.positions.len();
-    // Course mode: every scalar in [1, 6) except one in a late chunk.
+/// The scalar `s` moved into the course map's range [1, 6), for a test to put one outside.
+fn course_scalars(mesh: &mut Mesh) -> &mut Vec<f64> {
     let s = mesh
         .point_arrays
         .iter_mut()
         .find(|a| a.name == "s")
         .unwrap();
-    for v in s.values.make_f64_mut().iter_mut() {
+    let values = s.values.make_f64_mut();
+    for v in values.iter_mut() {
         *v = v.clamp(1.0, 5.9);
     }
-    s.values.make_f64_mut()[n - 30] = 7.5;
+    values
+}
+
+#[test]
+fn a_course_scalar_out_of_range_names_its_point_in_the_mesh() {
+    let mut mesh = sphere(20);
+    let n = mesh.positions.len();
+    // Course mode: every scalar in [1, 6) except one in a late chunk.
+    course_scalars(&mut mesh)[n - 30] = 7.5;
     let o = opts(
         Projection::Camera(camera(0, 3.0)),
         scalar(true),
@@ -388,15 +394,7 @@ fn scattered_indices_and_unused_points_chunk_the_same() {
         ShadingMode::Phong,
     );
     check(&mesh, &o, &RenderOptions::default(), small(), "scattered");
-    let s = mesh
-        .point_arrays
-        .iter_mut()
-        .find(|a| a.name == "s")
-        .unwrap();
-    for v in s.values.make_f64_mut().iter_mut() {
-        *v = v.clamp(1.0, 5.9);
-    }
-    *s.values.make_f64_mut().last_mut().unwrap() = 0.5;
+    *course_scalars(&mut mesh).last_mut().unwrap() = 0.5;
     let o = SceneOptions {
         colors: scalar(true),
         ..o

@@ -865,7 +865,9 @@ impl<'a> Parser<'a> {
         self.check_room_ascii(section, count)?;
         if dt == DType::F32 {
             let parse = |tok: &[u8]| std::str::from_utf8(tok).ok()?.parse::<f32>().ok();
-            return self.read_ascii(section, count, "number", parse).map(Values::F32);
+            return self
+                .read_ascii(section, count, "number", parse)
+                .map(Values::F32);
         }
         let kind = if dt.is_float() {
             "number"
