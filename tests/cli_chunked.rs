@@ -51,6 +51,33 @@ fn render_in_chunks_is_the_plain_picture() {
 }
 
 #[test]
+fn normals_computed_for_chunks_are_the_whole_meshs() {
+    // An STL has no point normals: one scene computes them from the whole mesh (in pixel
+    // space for an orthographic view), and so must the chunks.
+    let stl = tmp("sphere.stl");
+    ok(&["convert", s(&mesh("sphere")), s(&stl)]);
+    for projection in ["perspective", "orthographic"] {
+        let (chunked, plain) = (
+            tmp(&format!("stl-{projection}-c.png")),
+            tmp(&format!("stl-{projection}-p.png")),
+        );
+        let args = [
+            "render",
+            s(&stl),
+            "--size",
+            "150x100",
+            "--projection",
+            projection,
+            "--stats",
+        ];
+        let out = ok(&[&args[..], &["--chunk-triangles", "2000", "-o", s(&chunked)]].concat());
+        assert!(stderr(&out).contains(" chunks)"), "{}", stderr(&out));
+        ok(&[&args[..], &["--plain", "-o", s(&plain)]].concat());
+        same_files(&chunked, &plain);
+    }
+}
+
+#[test]
 fn course_in_chunks_is_the_plain_picture() {
     let input = mesh("torus");
     let (chunked, plain) = (tmp("course-chunked.png"), tmp("course-plain.png"));
