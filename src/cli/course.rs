@@ -85,9 +85,9 @@ pub struct CourseArgs {
     #[arg(long, value_name = "DIR")]
     pub components: Option<PathBuf>,
     /// Meshes of more than N triangles (or points) are built and drawn N triangles at a time,
-    /// in chunks merged into the same picture: the memory beyond the mesh stays that of one chunk (about 80
-    /// bytes a triangle of it). 0: always one scene. Default: meshes over 8M triangles, in
-    /// chunks of 1M.
+    /// in chunks merged into the same picture: the memory beyond the mesh stays that of one
+    /// chunk (about 80 bytes a triangle of the chunk). 0: always one scene. Default: meshes
+    /// over 8M triangles, in chunks of 1M.
     #[arg(long, value_name = "N")]
     pub chunk_triangles: Option<usize>,
     /// Render on the plain (one-triangle-at-a-time) path instead of the fast path.

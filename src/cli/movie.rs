@@ -131,9 +131,9 @@ pub struct MovieArgs {
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
     /// Meshes of more than N triangles (or points) are built and drawn N triangles at a time,
-    /// each frame in chunks merged into the same picture: each worker's memory beyond the mesh stays that of one chunk (about 80
-    /// bytes a triangle of it). 0: always one scene. Default: meshes over 8M triangles, in
-    /// chunks of 1M.
+    /// each frame in chunks merged into the same picture: each worker's memory beyond the mesh
+    /// stays that of one chunk (about 80 bytes a triangle of the chunk). 0: always one scene.
+    /// Default: meshes over 8M triangles, in chunks of 1M.
     #[arg(long, value_name = "N")]
     pub chunk_triangles: Option<usize>,
     /// No progress and no summary.

@@ -296,9 +296,9 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
     /// Meshes of more than N triangles (or points) are built and drawn N triangles at a time,
-    /// in chunks merged into the same picture: the memory beyond the mesh stays that of one chunk (about 80
-    /// bytes a triangle of it). 0: always one scene. Default: meshes over 8M triangles, in
-    /// chunks of 1M.
+    /// in chunks merged into the same picture: the memory beyond the mesh stays that of one
+    /// chunk (about 80 bytes a triangle of the chunk). 0: always one scene. Default: meshes
+    /// over 8M triangles, in chunks of 1M.
     #[arg(long, value_name = "N")]
     pub chunk_triangles: Option<usize>,
     /// Render on the plain (specification) path.
@@ -405,16 +405,11 @@ pub fn run(args: RenderArgs) -> anyhow::Result<i32> {
         }
     };
     let bar = || scalar_bar_source(&mesh, &spec).map_err(with_hint);
-    // A mesh too big for one scene, drawn by one process: in chunks, when its scene carries
-    // nothing a chunk cannot (edges, translucency).
-    #[cfg(feature = "mpi")]
-    let whole_file = share.is_none();
-    #[cfg(not(feature = "mpi"))]
-    let whole_file = true;
-    let chunks = chunk_limits(args.chunk_triangles).filter(|_| whole_file && !args.plain);
-    let chunked = chunks
-        .filter(|_| !in_mpi_job())
-        .and_then(|limits| api::view_in_chunks(&mesh, &spec, args.threads, limits));
+    // A mesh too big for one scene, drawn by one process (the ranks of an MPI job share it by
+    // compositing instead): in chunks, when its scene carries nothing a chunk cannot (edges,
+    // translucency).
+    let chunks = chunk_limits(args.chunk_triangles).filter(|_| !args.plain && !in_mpi_job());
+    let chunked = chunks.and_then(|limits| api::view_in_chunks(&mesh, &spec, args.threads, limits));
     if let Some(done) = chunked {
         let done = done.map_err(|e| match e {
             api::ApiError::Framing(e) => with_hint(e),
