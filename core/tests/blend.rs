@@ -6,7 +6,7 @@
 use meshshot_core::bench::{course_1e_options, scale_for_size};
 use meshshot_core::generate::torus::torus;
 use meshshot_core::io::image::{write_image, PngCompression, RgbImage};
-use meshshot_core::mesh::{ArrayKind, DataArray, Mesh, ScalarType};
+use meshshot_core::mesh::{ArrayKind, Mesh};
 use meshshot_core::raster::blend::{is_blended, render_blended};
 use meshshot_core::raster::plain::{rasterize_triangle, FragmentSink};
 use meshshot_core::raster::{Attrs, DeviceScene, PixelShader, RasterVertex, ATTR_NX, N_ATTRS};
@@ -15,6 +15,7 @@ use meshshot_core::scene::{build_scene, ColorSource, Projection, SceneOptions, S
 use meshshot_core::Framebuffer;
 use proptest::prelude::*;
 mod common;
+use common::array;
 use common::{first_difference, renderer};
 
 /// A device-space corner with depth `z` and colour `rgb` (unlit scenes).
@@ -266,16 +267,6 @@ fn a_transparent_primitive_changes_nothing_but_the_depth() {
     let fb = plain_and_fast(&scene, &opts([1, 2, 3]));
     assert_eq!(fb.get(2, 2), [1, 2, 3]);
     assert_eq!(fb.depth[12], 0.25);
-}
-
-fn array(name: &str, kind: ArrayKind, components: usize, values: Vec<f64>) -> DataArray {
-    DataArray {
-        name: name.into(),
-        kind,
-        data_type: ScalarType::F64,
-        components,
-        values: values.into(),
-    }
 }
 
 /// A random mesh in pixel coordinates: triangles of every size at depths with many ties,

@@ -4,11 +4,12 @@
 //! triangles and points within the limits, or declines.
 
 mod common;
+use common::array;
 
 use meshshot_core::camera::Camera;
 use meshshot_core::chunked::{plan, render_parts, ChunkLimits, Part};
 use meshshot_core::color_map::ColorMap;
-use meshshot_core::mesh::{ArrayKind, DataArray, Mesh, ScalarType};
+use meshshot_core::mesh::{ArrayKind, Mesh};
 use meshshot_core::raster::RenderOptions;
 use meshshot_core::render::{render_plain, Simd};
 use meshshot_core::scene::{
@@ -16,16 +17,6 @@ use meshshot_core::scene::{
     ShadingMode, ViewDirection,
 };
 use meshshot_core::shade::{LightingParameters, Sidedness};
-
-fn array(name: &str, kind: ArrayKind, components: usize, values: Vec<f64>) -> DataArray {
-    DataArray {
-        name: name.into(),
-        kind,
-        data_type: ScalarType::F64,
-        components,
-        values: values.into(),
-    }
-}
 
 /// A sphere with a scalar `s` partly outside [1, 6) (so a general map clamps some), a
 /// 3-component `vec` and an `rgb` colour array.

@@ -2,9 +2,12 @@
 //! cache, its buffers) gives, bit for bit, the scene a fresh `build_scene` gives; and
 //! `shade_lights_term` is `shade_lights(..).term(..)` to the bit.
 
+mod common;
+use common::array;
+
 use meshshot_core::camera::Camera;
 use meshshot_core::color_map::ColorMap;
-use meshshot_core::mesh::{ArrayKind, DataArray, Mesh, ScalarType};
+use meshshot_core::mesh::{ArrayKind, Mesh};
 use meshshot_core::raster::ATTR_R;
 use meshshot_core::scene::{
     build_scene, build_scene_into, Association, ColorSource, Component, LightDirection, Projection,
@@ -70,16 +73,6 @@ fn compare(got: &Scene, want: &Scene) -> Result<(), String> {
         return Err("vertex shading".into());
     }
     Ok(())
-}
-
-fn array(name: &str, kind: ArrayKind, components: usize, values: Vec<f64>) -> DataArray {
-    DataArray {
-        name: name.into(),
-        kind,
-        data_type: ScalarType::F64,
-        components,
-        values: values.into(),
-    }
 }
 
 /// A sphere with a scalar `s` in the course map's range [1, 6), a 3-component `vec` and an

@@ -194,3 +194,19 @@ pub fn renderer(threads: usize, band_height: usize, simd: Simd) -> Arc<Renderer>
     made.push((config, r.clone()));
     r
 }
+
+/// A named `f64` data array of `components` values a tuple, for the tests' meshes.
+pub fn array(
+    name: &str,
+    kind: meshshot_core::mesh::ArrayKind,
+    components: usize,
+    values: Vec<f64>,
+) -> meshshot_core::mesh::DataArray {
+    meshshot_core::mesh::DataArray {
+        name: name.into(),
+        kind,
+        data_type: meshshot_core::mesh::ScalarType::F64,
+        components,
+        values: values.into(),
+    }
+}
