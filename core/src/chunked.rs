@@ -30,7 +30,7 @@
 //! most [`ChunkLimits::points`] points and [`ChunkLimits::triangles`] triangles), and the
 //! merged picture's winners (8 bytes a pixel) beside two framebuffers.
 
-use crate::composite::wins;
+use crate::composite::Partial;
 use crate::mesh::{ArrayKind, DataArray, Mesh, ScalarType};
 use crate::raster::fast::{FastStats, Renderer};
 use crate::raster::RenderOptions;
@@ -40,7 +40,6 @@ use crate::scene::{
 };
 use crate::storage::{Coords, Values};
 use crate::Framebuffer;
-use rayon::prelude::*;
 use std::ops::Range;
 
 /// Which meshes are drawn in chunks, and how big one chunk may be.
@@ -236,14 +235,7 @@ pub fn render_parts(
         }
     });
 
-    let (width, height) = (opts.width, opts.height);
-    let mut merged = Framebuffer {
-        width,
-        height,
-        rgb: Vec::new(),
-        depth: Vec::new(),
-    };
-    let mut merged_ids: Vec<u64> = Vec::new();
+    let mut merged = Partial::empty(opts.width, opts.height, render.background);
     let mut sub = Mesh::default();
     let mut scene = Scene::default();
     let mut fb = Framebuffer::new(0, 0);
@@ -258,7 +250,7 @@ pub fn render_parts(
     };
     let mut fast = FastStats::default();
     let mut build = std::time::Duration::ZERO;
-    for (k, part) in parts.iter().enumerate() {
+    for part in parts {
         let t = std::time::Instant::now();
         part_mesh(mesh, part, (&mut local, &mut gather), &mut sub);
         if let Some(map) = map {
@@ -279,46 +271,12 @@ pub fn render_parts(
         // `part.triangles.start + source_ids[j - 1]`; global ids are that plus one.
         let first = part.triangles.start as u64 + 1;
         let source = &scene.source_ids;
-        if k == 0 {
-            merged.rgb = std::mem::take(&mut fb.rgb);
-            merged.depth = std::mem::take(&mut fb.depth);
-            merged_ids.clear();
-            merged_ids.extend(ids.iter().map(|&j| {
-                if j == 0 {
-                    0
-                } else {
-                    first + u64::from(source[j as usize - 1])
-                }
-            }));
-            continue;
-        }
-        let depth_test = render.depth_test;
-        merged
-            .rgb
-            .par_chunks_mut(3 * width.max(1))
-            .zip(merged.depth.par_chunks_mut(width.max(1)))
-            .zip(merged_ids.par_chunks_mut(width.max(1)))
-            .enumerate()
-            .for_each(|(row, ((rgb, depth), gids))| {
-                let at = row * width;
-                for c in 0..width {
-                    let j = ids[at + c];
-                    if j == 0 {
-                        continue;
-                    }
-                    let gid = first + u64::from(source[j as usize - 1]);
-                    let z = fb.depth[at + c];
-                    if wins(depth_test, (z, gid), (depth[c], gids[c])) {
-                        rgb[3 * c..3 * c + 3].copy_from_slice(&fb.rgb[3 * (at + c)..][..3]);
-                        depth[c] = z;
-                        gids[c] = gid;
-                    }
-                }
-            });
+        let global = |j: u32| first + u64::from(source[j as usize - 1]);
+        merged.absorb(&fb, &ids, global, render.depth_test);
     }
-    fast.fragments_kept = merged_ids.iter().filter(|&&g| g != 0).count() as u64;
+    fast.fragments_kept = merged.ids.iter().filter(|&&g| g != 0).count() as u64;
     Ok(ChunkedRender {
-        framebuffer: merged,
+        framebuffer: merged.into_framebuffer(),
         scene_stats: stats,
         fast,
         parts: parts.len(),

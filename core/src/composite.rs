@@ -26,6 +26,7 @@
 
 use crate::raster::DeviceScene;
 use crate::Framebuffer;
+use rayon::prelude::*;
 
 /// Bytes one pixel takes in a message: depth (f64), global id (u64), colour (3 bytes).
 pub const PIXEL_BYTES: usize = 8 + 8 + 3;
@@ -246,6 +247,60 @@ impl Partial {
             ids: local_ids.iter().map(|&l| map.global(l)).collect(),
             rgb: fb.rgb,
         })
+    }
+
+    /// A `width` x `height` picture no fragment covers: `background` everywhere, depth -1,
+    /// id 0 (what merging starts from).
+    pub fn empty(width: usize, height: usize, background: [u8; 3]) -> Partial {
+        Partial {
+            width,
+            height,
+            depth: vec![-1.0; width * height],
+            ids: vec![0; width * height],
+            rgb: background.repeat(width * height),
+        }
+    }
+
+    /// Merges in a render of the same size held in memory (`fb`, its winners' local ids
+    /// `local`, 0 where uncovered) by [`wins`], each local id taken to its global id by
+    /// `global`; rows in parallel. For the chunks of one process ([`crate::chunked`]).
+    pub fn absorb(
+        &mut self,
+        fb: &Framebuffer,
+        local: &[u32],
+        global: impl Fn(u32) -> u64 + Sync,
+        depth_test: bool,
+    ) {
+        let w = self.width.max(1);
+        self.rgb
+            .par_chunks_mut(3 * w)
+            .zip(self.depth.par_chunks_mut(w))
+            .zip(self.ids.par_chunks_mut(w))
+            .enumerate()
+            .for_each(|(row, ((rgb, depth), ids))| {
+                for c in 0..depth.len() {
+                    let i = row * w + c;
+                    if local[i] == 0 {
+                        continue;
+                    }
+                    let (z, id) = (fb.depth[i], global(local[i]));
+                    if wins(depth_test, (z, id), (depth[c], ids[c])) {
+                        depth[c] = z;
+                        ids[c] = id;
+                        rgb[3 * c..3 * c + 3].copy_from_slice(&fb.rgb[3 * i..3 * i + 3]);
+                    }
+                }
+            });
+    }
+
+    /// The merged picture's colour and depth.
+    pub fn into_framebuffer(self) -> Framebuffer {
+        Framebuffer {
+            width: self.width,
+            height: self.height,
+            rgb: self.rgb,
+            depth: self.depth,
+        }
     }
 
     fn encode(&self, range: std::ops::Range<usize>) -> Vec<u8> {
