@@ -1,4 +1,4 @@
-//! Movies: a frame range, a per-frame scene function and a sink in; a PNG/PNM frame sequence,
+//! Movies: a frame range, a per-frame scene (or frame) function and a sink in; a PNG/PNM frame sequence,
 //! an animated PNG or an ffmpeg video (and a timing report) out, one frame per worker thread.
 //!
 //! # How a movie runs

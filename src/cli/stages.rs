@@ -1,5 +1,6 @@
-//! Timed rendering for the CLI: a scene and the path in, the framebuffer and a `--stats` line
-//! (time per stage, triangles culled, fragments tested and kept) out.
+//! Timed rendering for the CLI: a scene and the path in (or a render drawn in chunks), the
+//! framebuffer and a `--stats` line (time per stage, triangles culled, fragments tested and
+//! kept) out.
 
 use meshshot_core::chunked::{ChunkLimits, ChunkedRender};
 use meshshot_core::io::atomic::write_atomic;
