@@ -1,5 +1,6 @@
-//! Movies: a frame range, a per-frame scene (or frame) function and a sink in; a PNG/PNM frame sequence,
-//! an animated PNG or an ffmpeg video (and a timing report) out, one frame per worker thread.
+//! Movies: a frame range, a per-frame scene (or frame) function and a sink in; a PNG/PNM frame
+//! sequence, an animated PNG or an ffmpeg video (and a timing report) out, one frame per worker
+//! thread.
 //!
 //! # How a movie runs
 //! The frames of the job (the range, minus other shards' frames, minus finished ones on
